@@ -1,0 +1,120 @@
+// areabench validate | graph | evaluate
+#include <iostream>
+#include <memory>
+
+#include "areabench/errors.hpp"
+#include "areabench/graph.hpp"
+#include "areabench/instance.hpp"
+#include "areabench/oa/svp_variance.hpp"
+#include "areabench/registry.hpp"
+#include "common.hpp"
+
+namespace areabench::cli {
+
+namespace {
+
+json graph_json(const PathGraph& g) {
+  const BigCount p = g.path_count();
+  json j;
+  j["nodes"] = g.node_count();
+  j["arcs"] = g.arc_count();
+  // Exact: a JSON number only while a double holds it exactly, else a decimal string.
+  if (p.exact_in_double()) j["paths"] = p.to_uint64();
+  else j["paths"] = p.str();
+  j["stages"] = g.stages();
+  j["levels_m"] = g.levels_m();
+  j["stage_spacing_m"] = g.stage_spacing();
+  j["max_step_m"] = g.max_step_m();
+  return j;
+}
+
+}  // namespace
+
+void add_validate(CLI::App& app) {
+  auto* c = app.add_subcommand("validate", "Check an instance file; exit 0 if valid, 2 with the field otherwise");
+  auto file = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  c->add_option("FILE", *file, "instance file (JSON, // comments allowed)")->required();
+  c->add_flag("--json", *as_json, "print a JSON summary");
+  c->callback([=] {
+    const Instance inst = load_instance(*file);
+    const PathGraph g(inst);
+    if (g.stage_nodes(g.stages()).empty())
+      throw InputError(*file, "graph", "expected at least one feasible path: no node of the last stage is reachable "
+                                       "under the pitch limit and the seabed clearance");
+    if (*as_json) {
+      json j = {{"file", *file}, {"valid", true}, {"name", inst.name}, {"content_hash", inst.content_hash},
+                {"graph", graph_json(g)}};
+      print_json(j);
+    } else {
+      std::cout << *file << ": valid instance '" << inst.name << "' (" << g.node_count() << " nodes, "
+                << g.arc_count() << " arcs, " << g.path_count().str() << " paths)\n";
+    }
+  });
+}
+
+void add_graph(CLI::App& app) {
+  auto* c = app.add_subcommand("graph", "Path-graph size: nodes, arcs and the exact number of start-end paths");
+  auto file = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  c->add_option("FILE", *file, "instance file")->required();
+  c->add_flag("--json", *as_json, "JSON output: {nodes, arcs, paths (string when not exact as a double), ...}");
+  c->callback([=] {
+    const Instance inst = load_instance(*file);
+    const PathGraph g(inst);
+    const json j = graph_json(g);
+    if (*as_json) {
+      print_json(j);
+      return;
+    }
+    std::cout << "nodes  " << g.node_count() << "\narcs   " << g.arc_count() << "\npaths  " << g.path_count().str()
+              << "\nstages " << g.stages() << " (" << g.stage_spacing() << " m)\nlevels " << g.levels_m().size()
+              << " (max step " << g.max_step_m() << " m per stage)\n";
+  });
+}
+
+void add_evaluate(CLI::App& app) {
+  auto* c = app.add_subcommand("evaluate", "Every applicable objective for a path (depths in metres)");
+  auto file = std::make_shared<std::string>();
+  auto path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  auto with_maps = std::make_shared<bool>(false);
+  c->add_option("FILE", *file, "instance file")->required();
+  c->add_option("--path", *path, "waypoint depths z0,z1,...,zN in metres (one per stage, z0 = start depth)")->required();
+  c->add_flag("--json", *as_json, "JSON output");
+  c->add_flag("--maps", *with_maps, "include prior and posterior sigma maps (m/s) on the SVP points");
+  c->callback([=] {
+    const Instance inst = load_instance(*file);
+    const std::vector<double> z = parse_depths(*path);
+    check_path(inst, z);
+    Solution s;
+    s.depths_m = z;
+    std::vector<ObjectiveValue> all;
+    json maps = json::object();
+    for (const auto& info : objective_registry().all()) {
+      if (!info.applicable(inst)) continue;
+      auto obj = info.make(inst, Params(info.name, info.params, {}));
+      auto d = obj->details(s);
+      all.insert(all.end(), d.begin(), d.end());
+    }
+    if (*with_maps) {
+      const oa::SvpVarianceObjective svp(inst);
+      const auto& M = svp.model();
+      std::vector<double> r(M.size()), zz(M.size());
+      for (int i = 0; i < M.size(); ++i) r[i] = M.svp_range(i), zz[i] = M.svp_depth(i);
+      const Eigen::VectorXd post = svp.posterior_sigma(z);
+      maps["svp_points"] = {{"range_m", r}, {"depth_m", zz}};
+      maps["prior_sigma_m_s"] = std::vector<double>(M.sigma().data(), M.sigma().data() + M.size());
+      maps["posterior_sigma_m_s"] = std::vector<double>(post.data(), post.data() + post.size());
+    }
+    if (*as_json) {
+      json j = {{"instance", inst.name}, {"file", *file}, {"path_m", z}, {"objectives", objectives_json(all)}};
+      if (*with_maps) j["maps"] = maps;
+      print_json(j);
+      return;
+    }
+    for (const auto& o : all) std::cout << o.name << " = " << format_value(o.value) << " " << o.unit << "\n";
+  });
+}
+
+}  // namespace areabench::cli

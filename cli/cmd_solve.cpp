@@ -1,0 +1,129 @@
+// areabench solve | list
+#include <iostream>
+#include <memory>
+
+#include "areabench/instance.hpp"
+#include "areabench/registry.hpp"
+#include "common.hpp"
+
+namespace areabench::cli {
+
+namespace {
+const char* type_name(ParamType t) {
+  switch (t) {
+    case ParamType::Int: return "int";
+    case ParamType::Real: return "real";
+    case ParamType::Bool: return "bool";
+    case ParamType::String: return "string";
+  }
+  return "?";
+}
+json params_json(const std::vector<ParamSpec>& ps) {
+  json a = json::array();
+  for (const auto& p : ps) a.push_back({{"name", p.name}, {"type", type_name(p.type)}, {"default", p.default_value}, {"help", p.help}});
+  return a;
+}
+}  // namespace
+
+void add_solve(CLI::App& app) {
+  auto* c = app.add_subcommand("solve", "Run one solver on an instance; the result is re-scored by the shared objectives");
+  struct Opts {
+    std::string file, solver, problem = "svp_path", init;
+    double time_limit = 0;
+    long long max_evals = -1;
+    std::uint64_t seed = 1;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  c->add_option("FILE", o->file, "instance file")->required();
+  c->add_option("--solver", o->solver, "solver spec NAME[:key=value,...] (see `areabench list solvers`)")->required();
+  c->add_option("--problem", o->problem, "problem spec (default svp_path)");
+  c->add_option("--time-limit", o->time_limit, "wall-time budget in seconds (0: none)");
+  c->add_option("--max-evals", o->max_evals, "objective-evaluation budget (-1: none)");
+  c->add_option("--seed", o->seed, "random seed");
+  c->add_option("--init", o->init, "initial path z0,...,zN in metres for solvers that take one");
+  c->add_flag("--json", o->json, "JSON output");
+  c->callback([=] {
+    const Instance inst = load_instance(o->file);
+    auto problem = make_problem(o->problem, inst);
+    auto solver = make_solver(o->solver);
+    SolveOptions so;
+    if (o->time_limit > 0) so.budget.time_limit_s = o->time_limit;
+    so.budget.max_evaluations = o->max_evals;
+    so.seed = o->seed;
+    if (!o->init.empty()) {
+      so.initial.depths_m = parse_depths(o->init);
+      problem->check(so.initial);
+    }
+    SolveSummary s;
+    if (!solver->supports(*problem)) {
+      SolveContext ctx(*problem, so);
+      s = ctx.finish(SolveStatus::Unsupported, solver->name() + " does not handle problem " + problem->name());
+    } else {
+      s = solver->solve(*problem, so);
+    }
+    std::vector<ObjectiveValue> values;
+    if (!s.solution.empty()) {
+      try {
+        values = problem->report(s.solution);  // recomputed by the shared objective code
+      } catch (const std::exception& e) {
+        s.status = SolveStatus::Invalid;
+        s.message = std::string("solver returned an infeasible solution: ") + e.what();
+      }
+    }
+    if (o->json) {
+      json j = summary_json(s);
+      j["solver"] = o->solver;
+      j["problem"] = problem->name();
+      j["instance"] = inst.name;
+      j["seed"] = o->seed;
+      j["objectives"] = objectives_json(values);
+      print_json(j);
+    } else {
+      std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";
+      if (!s.solution.depths_m.empty()) {
+        std::cout << "path_m    ";
+        for (double z : s.solution.depths_m) std::cout << " " << format_value(z);
+        std::cout << "\n";
+      }
+      for (const auto& v : values) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+      std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
+    }
+    if (s.status == SolveStatus::Error) throw Exit{kExitFailure, "solver error: " + s.message};
+  });
+}
+
+void add_list(CLI::App& app) {
+  auto* c = app.add_subcommand("list", "List registered solvers, problems or objectives with their parameters");
+  auto what = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  c->add_option("WHAT", *what, "solvers | problems | objectives")->required()->check(CLI::IsMember({"solvers", "problems", "objectives"}));
+  c->add_flag("--json", *as_json, "JSON output");
+  c->callback([=] {
+    json out = json::array();
+    if (*what == "solvers") {
+      for (const auto& s : solver_registry().all()) {
+        json sp = json::array();
+        for (auto d : s.spaces) sp.push_back(to_string(d));
+        out.push_back({{"name", s.name}, {"summary", s.summary}, {"spaces", sp}, {"params", params_json(s.params)}});
+      }
+    } else if (*what == "problems") {
+      for (const auto& p : problem_registry().all()) out.push_back({{"name", p.name}, {"summary", p.summary}, {"params", params_json(p.params)}});
+    } else {
+      for (const auto& p : objective_registry().all())
+        out.push_back({{"name", p.name}, {"unit", p.unit}, {"summary", p.summary}, {"params", params_json(p.params)}});
+    }
+    if (*as_json) {
+      print_json(out);
+      return;
+    }
+    for (const auto& e : out) {
+      std::cout << e["name"].get<std::string>() << "  -  " << e["summary"].get<std::string>() << "\n";
+      for (const auto& p : e["params"])
+        std::cout << "    " << p["name"].get<std::string>() << " (" << p["type"].get<std::string>() << ", default "
+                  << p["default"].get<std::string>() << "): " << p["help"].get<std::string>() << "\n";
+    }
+  });
+}
+
+}  // namespace areabench::cli

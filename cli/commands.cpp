@@ -1,0 +1,16 @@
+#include "commands.hpp"
+
+namespace areabench::cli {
+
+void add_validate(CLI::App&);
+void add_graph(CLI::App&);
+void add_evaluate(CLI::App&);
+void add_solve(CLI::App&);
+void add_list(CLI::App&);
+void add_sweep(CLI::App&);
+
+std::vector<CommandAdder> commands() {
+  return {add_validate, add_graph, add_evaluate, add_solve, add_list, add_sweep};
+}
+
+}  // namespace areabench::cli

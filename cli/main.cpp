@@ -1,0 +1,46 @@
+// areabench: benchmark optimization solvers on AUV sampling problems (Wang 2007).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "areabench/errors.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+
+int main(int argc, char** argv) {
+  using namespace areabench;
+  CLI::App app{"areabench: benchmark optimization solvers on AUV sampling problems (Wang, MIT 2007)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "areabench 0.1.0");
+  for (auto add : cli::commands()) add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return cli::kExitBadInput;
+  } catch (const cli::Exit& e) {
+    if (!e.message.empty()) std::cerr << "areabench: " << e.message << "\n";
+    return e.code;
+  } catch (const InputError& e) {
+    std::cerr << "areabench: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const InfeasibleSolution& e) {
+    std::cerr << "areabench: infeasible path: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const NotPositiveDefinite& e) {
+    std::cerr << "areabench: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "areabench: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "areabench: error: " << e.what() << "\n";
+    return cli::kExitFailure;
+  }
+  return cli::kExitOk;
+}

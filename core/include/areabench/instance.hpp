@@ -1,0 +1,104 @@
+#pragma once
+// An areabench instance: one vertical section, its SVP prior, the AUV, the path graph, the OA
+// grid and the acoustic set-up. The file format is documented in instances/README.md and
+// instances/instance.schema.json; load_instance() is the only parser.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "areabench/grid.hpp"
+
+namespace areabench {
+
+struct Section {
+  double max_range_m = 0;  // AUV path and acoustic section run from r = 0 to here
+  Curve bathymetry_m;      // seabed depth zb(r), metres
+  // Fluid seabed, each a profile against depth BELOW THE SEABED (m), as RAM takes them.
+  Curve sediment_sound_speed_m_s;
+  Curve sediment_density_g_cm3;
+  Curve sediment_attenuation_db_per_lambda;
+  double seabed_depth(double r) const { return bathymetry_m.at(r); }
+};
+
+// SVP prior (thesis Ch. 5.3.1): c = c̄ + C1 (+ C2 in the noise), C1 ~ N(0, (σσᵀ)∘ρ), Eq. 5.16.
+struct SvpPrior {
+  Field2D mean_m_s;         // principal estimate c̄ on the SVP grid
+  Field2D sigma_m_s;        // error standard deviation of C1 on the same grid
+  double Lr_m = 1000;       // horizontal correlation length of C1
+  double Lz_m = 5;          // vertical correlation length of C1
+  double noise_variance = 0.04;       // Rω, (m/s)²: CTD noise + C2 per raw sample (Eq. 5.5, 5.15)
+  double unresolved_variance = 0.0;   // Λc2, (m/s)², added back to the posterior (Eq. 5.9)
+  std::string model;        // "thermocline" (parametric), "arrays" or "csv": provenance only
+};
+
+struct Auv {
+  double speed_m_s = 1.54;
+  double ctd_rate_hz = 1.0;
+  double max_pitch_deg = 15.0;
+  double depth_min_m = 5;        // UB
+  double depth_max_m = 80;       // LB
+  double seabed_clearance_m = 5; // the path keeps at least this far above the seabed
+  double start_depth_m = 5;      // z0
+  double sample_spacing_m() const { return speed_m_s / ctd_rate_hz; }  // v·dt along the path
+};
+
+struct GraphSpec {
+  double stage_spacing_m = 1000;  // Δr between waypoints
+  double level_spacing_m = 10;    // VR between depth levels UB + j·VR <= LB
+};
+
+struct OaGridSpec {
+  double range_step_m = 125;
+  double depth_step_m = 2.34;
+};
+
+struct PeSettings {  // RAM's knobs; see objectives/pe
+  double dr_m = 10, dz_m = 0.5;
+  int pade_terms = 6, stability_constraints = 1;
+  double stability_range_m = 0;
+  double c0_m_s = 1500;
+  double max_depth_m = 0;         // computational depth incl. sediment; 0: 2 x deepest seabed
+  double absorbing_layer_m = 0;   // 0: RAM's default (about a third of the grid below the seabed)
+};
+
+struct Acoustics {
+  double frequency_hz = 100;
+  double hydrophone_depth_m = 50;  // source by reciprocity (Ch. 5.3.2), at r = 0
+  double tl_range_step_m = 192, tl_depth_step_m = 15;
+  double tl_min_range_m = 0;       // 0: one step
+  double tl_max_depth_m = 0;       // 0: deepest seabed
+  double alpha = 0.1;              // fractional range-average window of TLr, Eq. 5.22
+  std::string tl_weights = "cell_area";  // "cell_area" (m²) or "uniform"
+  PeSettings pe;
+};
+
+struct BestKnown {
+  std::string objective;        // objective name, e.g. "svp_variance"
+  double value = 0;             // in that objective's unit
+  std::vector<double> path_m;   // the path that reached it, if known
+  std::string solver;
+};
+
+struct Instance {
+  std::string name, description;
+  std::string file;          // where it was loaded from ("" if built in code)
+  std::string content_hash;  // hex FNV-1a 64 of the canonical JSON (comments and whitespace removed)
+  std::string raw_json;      // canonical JSON, for problem-specific sections read by later layers
+  Section section;
+  SvpPrior svp;
+  Auv auv;
+  GraphSpec graph;
+  OaGridSpec oa;
+  std::string svp_weights = "cell_area";  // "cell_area" (m²) or "uniform"
+  Acoustics acoustics;
+  std::vector<BestKnown> best_known;
+
+  int stages() const;  // N = max_range / Δr
+  const BestKnown* best_for(const std::string& objective) const;
+};
+
+// Parses and validates. Throws InputError (file, field path, expectation) on any problem.
+Instance load_instance(const std::string& path);
+Instance parse_instance(const std::string& text, const std::string& file_label);
+
+}  // namespace areabench

@@ -1,0 +1,66 @@
+#pragma once
+// Name -> factory registries for solvers, problems and objectives. Registration lines live in
+// solvers/src/registry.cpp, problems/src/registry.cpp and objectives/registry.cpp.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "areabench/params.hpp"
+#include "areabench/problem.hpp"
+#include "areabench/solver.hpp"
+
+namespace areabench {
+
+struct SolverInfo {
+  std::string name, summary;
+  std::vector<DecisionSpace> spaces;  // decision spaces it can handle
+  std::vector<ParamSpec> params;
+  std::function<std::unique_ptr<Solver>(const Params&)> make;
+};
+
+struct ProblemInfo {
+  std::string name, summary;
+  std::vector<ParamSpec> params;
+  // Whether the instance carries what the problem needs (e.g. an acoustic set-up).
+  std::function<bool(const Instance&)> applicable;
+  std::function<std::unique_ptr<Problem>(const Instance&, const Params&)> make;
+};
+
+struct ObjectiveInfo {
+  std::string name, unit, summary;
+  std::vector<ParamSpec> params;
+  std::function<bool(const Instance&)> applicable;
+  std::function<std::unique_ptr<Objective>(const Instance&, const Params&)> make;
+};
+
+template <class Info>
+class Registry {
+ public:
+  void add(Info info);
+  const Info* find(const std::string& name) const;
+  // Throws std::invalid_argument("unknown <kind> 'x'; known: a, b, c").
+  const Info& get(const std::string& name) const;
+  const std::vector<Info>& all() const { return items_; }
+  explicit Registry(std::string kind) : kind_(std::move(kind)) {}
+
+ private:
+  std::string kind_;
+  std::vector<Info> items_;
+};
+
+Registry<SolverInfo>& solver_registry();
+Registry<ProblemInfo>& problem_registry();
+Registry<ObjectiveInfo>& objective_registry();
+
+// "name:k=v" -> instance; unknown names/params throw std::invalid_argument listing the known ones.
+std::unique_ptr<Solver> make_solver(const std::string& spec);
+std::unique_ptr<Problem> make_problem(const std::string& spec, const Instance& inst);
+std::unique_ptr<Objective> make_objective(const std::string& spec, const Instance& inst);
+
+// Filled by the component libraries; called once by the registry accessors.
+void register_builtin_solvers(Registry<SolverInfo>& r);
+void register_builtin_problems(Registry<ProblemInfo>& r);
+void register_builtin_objectives(Registry<ObjectiveInfo>& r);
+
+}  // namespace areabench

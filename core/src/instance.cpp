@@ -1,0 +1,384 @@
+#include "areabench/instance.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "json_reader.hpp"
+
+namespace areabench {
+
+using detail::JNode;
+using detail::json;
+
+int Instance::stages() const {
+  return static_cast<int>(std::lround(section.max_range_m / graph.stage_spacing_m));
+}
+
+const BestKnown* Instance::best_for(const std::string& objective) const {
+  for (const auto& b : best_known)
+    if (b.objective == objective) return &b;
+  return nullptr;
+}
+
+namespace {
+
+// Axis: [x0, x1, ...] strictly increasing, or {"start", "stop", "step"} / {"start", "stop", "count"}.
+Axis read_axis(const JNode& n) {
+  Axis a;
+  if (n.is_array()) {
+    a.x = n.numbers();
+  } else {
+    n.only({"start", "stop", "step", "count"});
+    const double s = n.at("start").number(), e = n.at("stop").number();
+    if (!(e > s)) n.at("stop").fail("expected stop > start");
+    if (n.has("step") == n.has("count")) n.fail("expected exactly one of 'step' or 'count'");
+    int count;
+    if (n.has("step")) {
+      const double h = n.at("step").positive();
+      count = static_cast<int>(std::floor((e - s) / h + 1e-9)) + 1;
+      if (count > 100000) n.at("step").fail("expected at most 100000 points");
+      for (int i = 0; i < count; ++i) a.x.push_back(s + i * h);
+    } else {
+      const long long c = n.at("count").integer();
+      if (c < 2 || c > 100000) n.at("count").fail("expected an integer in [2, 100000]");
+      count = static_cast<int>(c);
+      for (int i = 0; i < count; ++i) a.x.push_back(s + (e - s) * i / (count - 1));
+    }
+  }
+  if (a.x.empty()) n.fail("expected at least one coordinate");
+  for (size_t i = 1; i < a.x.size(); ++i)
+    if (!(a.x[i] > a.x[i - 1])) n.fail("expected strictly increasing coordinates (index " + std::to_string(i) + ")");
+  return a;
+}
+
+// Curve: [[x, y], ...] with strictly increasing x.
+Curve read_curve(const JNode& n, const char* what_y, bool y_positive) {
+  Curve c;
+  const size_t k = n.size();
+  if (k == 0) n.fail(std::string("expected at least one [x, ") + what_y + "] pair");
+  for (size_t i = 0; i < k; ++i) {
+    JNode p = n[i];
+    if (!p.is_array() || p.size() != 2) p.fail(std::string("expected a pair [x, ") + what_y + "]");
+    const double x = p[0].number();
+    const double y = y_positive ? p[1].positive() : p[1].nonnegative();
+    if (!c.pts.empty() && !(x > c.pts.back().first)) p[0].fail("expected x strictly increasing");
+    c.pts.emplace_back(x, y);
+  }
+  return c;
+}
+
+// Curve from a number (constant) or pairs.
+Curve read_curve_or_const(const JNode& n, const char* what_y, bool y_positive) {
+  if (n.is_number()) {
+    Curve c;
+    c.pts.emplace_back(0.0, y_positive ? n.positive() : n.nonnegative());
+    return c;
+  }
+  return read_curve(n, what_y, y_positive);
+}
+
+Curve read_bathymetry(const JNode& n, double rmax) {
+  if (n.is_array()) return read_curve(n, "depth_m", true);
+  n.only({"shelf_break"});
+  JNode s = n.at("shelf_break");
+  s.only({"shelf_depth_m", "deep_depth_m", "break_range_m", "width_m"});
+  const double z1 = s.at("shelf_depth_m").positive(), z2 = s.at("deep_depth_m").positive();
+  const double rb = s.at("break_range_m").number(), w = s.at("width_m").positive();
+  // zb(r) = z1 + (z2 - z1) (1 + tanh((r - rb) / (w/2))) / 2, tabulated every min(w/20, rmax/200).
+  Curve c;
+  const double h = std::max(1.0, std::min(w / 20, rmax / 200));
+  for (double r = 0; r <= rmax + h; r += h)
+    c.pts.emplace_back(r, z1 + (z2 - z1) * 0.5 * (1 + std::tanh((r - rb) / (0.5 * w))));
+  return c;
+}
+
+struct ThermoclineModel {
+  double c_surface = 1515, g_mixed = 0.0, drop = 25, thickness = 10, g_deep = 0.017;
+  Curve z_t;  // thermocline centre depth vs range
+  double iw_amp = 0, iw_len = 5000, iw_phase_deg = 0;
+  double xi_rms = 0.8, sigma0 = 0.1;
+
+  double centre(double r) const {
+    return z_t.at(r) + iw_amp * std::sin(2 * M_PI * r / iw_len + iw_phase_deg * M_PI / 180);
+  }
+  // c̄ = c_s + g_m z − (Δc/2)(1 + tanh ζ) + g_d (h/2) softplus(ζ), ζ = (z − z_t(r)) / (h/2).
+  double mean(double r, double z) const {
+    const double zeta = (z - centre(r)) / (0.5 * thickness);
+    const double softplus = zeta > 30 ? zeta : std::log1p(std::exp(zeta));
+    return c_surface + g_mixed * z - 0.5 * drop * (1 + std::tanh(zeta)) + g_deep * 0.5 * thickness * softplus;
+  }
+  // σ = sqrt(σ0² + (ξ ∂c̄/∂z|thermocline)²): an uncertain displacement ξ of the thermocline.
+  double sigma(double r, double z) const {
+    const double zeta = (z - centre(r)) / (0.5 * thickness);
+    const double sech = 1.0 / std::cosh(zeta);
+    const double grad = drop / thickness * sech * sech;
+    return std::sqrt(sigma0 * sigma0 + xi_rms * xi_rms * grad * grad);
+  }
+};
+
+ThermoclineModel read_model(const JNode& n) {
+  n.only({"type", "surface_speed_m_s", "mixed_layer_gradient_per_s", "thermocline_depth_m",
+          "thermocline_thickness_m", "speed_drop_m_s", "deep_gradient_per_s", "internal_wave",
+          "displacement_rms_m", "background_sigma_m_s"});
+  const std::string type = n.at("type").string();
+  if (type != "thermocline") n.at("type").fail("expected \"thermocline\" (the only parametric model)");
+  ThermoclineModel m;
+  m.c_surface = n.number_or("surface_speed_m_s", m.c_surface);
+  m.g_mixed = n.number_or("mixed_layer_gradient_per_s", m.g_mixed);
+  m.drop = n.number_or("speed_drop_m_s", m.drop);
+  m.thickness = n.positive_or("thermocline_thickness_m", m.thickness);
+  m.g_deep = n.number_or("deep_gradient_per_s", m.g_deep);
+  if (auto t = n.opt("thermocline_depth_m")) m.z_t = read_curve_or_const(*t, "depth_m", false);
+  else m.z_t.pts.emplace_back(0.0, 25.0);
+  if (auto w = n.opt("internal_wave")) {
+    w->only({"amplitude_m", "wavelength_m", "phase_deg"});
+    m.iw_amp = w->nonnegative_or("amplitude_m", 0);
+    m.iw_len = w->positive_or("wavelength_m", m.iw_len);
+    m.iw_phase_deg = w->number_or("phase_deg", 0);
+  }
+  m.xi_rms = n.nonnegative_or("displacement_rms_m", m.xi_rms);
+  m.sigma0 = n.nonnegative_or("background_sigma_m_s", m.sigma0);
+  return m;
+}
+
+// Values on the grid: [[v(r0,z0), v(r0,z1), ...], ...] (one row per range) or {"csv": "file"}
+// (one line per range, comma-separated values per depth, '#' comment lines), relative to the instance.
+Eigen::MatrixXd read_values(const JNode& n, int nr, int nz, const std::string& dir, std::string* csv_text) {
+  Eigen::MatrixXd v(nr, nz);
+  if (n.is_object()) {
+    n.only({"csv"});
+    const std::string rel = n.at("csv").string();
+    const std::string path = (std::filesystem::path(dir) / rel).string();
+    const std::string text = detail::read_text_file(path, n.file() + ": field '" + n.path() + ".csv'");
+    if (csv_text) *csv_text += text;
+    std::istringstream in(text);
+    std::string line;
+    int row = 0, lineno = 0;
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (row >= nr) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nr) + " rows (one per SVP range)");
+      std::istringstream ls(line);
+      std::string cell;
+      int col = 0;
+      while (std::getline(ls, cell, ',')) {
+        char* end = nullptr;
+        const double x = std::strtod(cell.c_str(), &end);
+        if (end == cell.c_str() || !std::isfinite(x))
+          throw InputError(path, "line " + std::to_string(lineno) + " column " + std::to_string(col + 1), "expected a finite number, got '" + cell + "'");
+        if (col >= nz) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nz) + " values (one per SVP depth)");
+        v(row, col++) = x;
+      }
+      if (col != nz) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nz) + " values (one per SVP depth), got " + std::to_string(col));
+      ++row;
+    }
+    if (row != nr) throw InputError(path, "(rows)", "expected " + std::to_string(nr) + " rows, got " + std::to_string(row));
+    return v;
+  }
+  if (n.size() != static_cast<size_t>(nr)) n.fail("expected " + std::to_string(nr) + " rows (one per SVP range), got " + std::to_string(n.size()));
+  for (int i = 0; i < nr; ++i) {
+    JNode row = n[i];
+    if (row.size() != static_cast<size_t>(nz)) row.fail("expected " + std::to_string(nz) + " values (one per SVP depth)");
+    for (int j = 0; j < nz; ++j) v(i, j) = row[j].number();
+  }
+  return v;
+}
+
+std::string hex64(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+Instance parse_instance(const std::string& text, const std::string& file) {
+  const json doc = detail::parse_json_text(text, file);
+  JNode root(doc, "", file);
+  if (!root.is_object()) root.fail("expected a JSON object at the top level");
+  root.only({"$schema", "name", "description", "section", "svp", "auv", "graph", "oa_grid", "weights",
+             "acoustics", "best_known", "yoyo", "routing"});
+  Instance I;
+  I.file = file;
+  I.name = root.string_or("name", std::filesystem::path(file).stem().string());
+  I.description = root.string_or("description", "");
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+
+  // section
+  {
+    JNode s = root.at("section");
+    s.only({"max_range_m", "bathymetry_m", "sediment"});
+    I.section.max_range_m = s.at("max_range_m").positive();
+    I.section.bathymetry_m = read_bathymetry(s.at("bathymetry_m"), I.section.max_range_m);
+    auto sed = s.opt("sediment");
+    if (sed) sed->only({"sound_speed_m_s", "density_g_cm3", "attenuation_db_per_lambda"});
+    auto prof = [&](const char* key, double def, bool positive) {
+      if (sed) if (auto p = sed->opt(key)) return read_curve_or_const(*p, key, positive);
+      Curve c;
+      c.pts.emplace_back(0.0, def);
+      return c;
+    };
+    I.section.sediment_sound_speed_m_s = prof("sound_speed_m_s", 1700.0, true);
+    I.section.sediment_density_g_cm3 = prof("density_g_cm3", 1.5, true);
+    I.section.sediment_attenuation_db_per_lambda = prof("attenuation_db_per_lambda", 0.5, false);
+  }
+
+  // auv
+  {
+    JNode a = root.at("auv");
+    a.only({"speed_m_s", "ctd_rate_hz", "max_pitch_deg", "depth_min_m", "depth_max_m", "seabed_clearance_m",
+            "start_depth_m"});
+    auto& A = I.auv;
+    A.speed_m_s = a.positive_or("speed_m_s", A.speed_m_s);
+    A.ctd_rate_hz = a.positive_or("ctd_rate_hz", A.ctd_rate_hz);
+    A.max_pitch_deg = a.at("max_pitch_deg").positive();
+    if (A.max_pitch_deg >= 90) a.at("max_pitch_deg").fail("expected a pitch in (0, 90) degrees");
+    A.depth_min_m = a.at("depth_min_m").nonnegative();
+    A.depth_max_m = a.at("depth_max_m").positive();
+    if (!(A.depth_max_m > A.depth_min_m))
+      a.at("depth_max_m").fail("expected depth_max_m (LB) > depth_min_m (UB) = " + std::to_string(A.depth_min_m));
+    A.seabed_clearance_m = a.nonnegative_or("seabed_clearance_m", A.seabed_clearance_m);
+    A.start_depth_m = a.nonnegative_or("start_depth_m", A.depth_min_m);
+    if (A.start_depth_m > A.depth_max_m) a.at("start_depth_m").fail("expected start depth <= depth_max_m");
+    if (A.start_depth_m + A.seabed_clearance_m > I.section.seabed_depth(0))
+      a.at("start_depth_m").fail("expected the start to keep the seabed clearance at r = 0");
+  }
+
+  // graph
+  {
+    JNode g = root.at("graph");
+    g.only({"stage_spacing_m", "level_spacing_m"});
+    I.graph.stage_spacing_m = g.at("stage_spacing_m").positive();
+    I.graph.level_spacing_m = g.at("level_spacing_m").positive();
+    const double N = I.section.max_range_m / I.graph.stage_spacing_m;
+    if (std::abs(N - std::round(N)) > 1e-6 * std::max(1.0, N) || std::round(N) < 1)
+      g.at("stage_spacing_m").fail("expected a divisor of section.max_range_m (an integer number >= 1 of stages)");
+    if (std::round(N) > 10000) g.at("stage_spacing_m").fail("expected at most 10000 stages");
+    const double levels = (I.auv.depth_max_m - I.auv.depth_min_m) / I.graph.level_spacing_m;
+    if (levels > 10000) g.at("level_spacing_m").fail("expected at most 10000 depth levels");
+  }
+
+  // oa grid
+  {
+    JNode o = root.at("oa_grid");
+    o.only({"range_step_m", "depth_step_m"});
+    I.oa.range_step_m = o.at("range_step_m").positive();
+    I.oa.depth_step_m = o.at("depth_step_m").positive();
+    const double nodes = (I.section.max_range_m / I.oa.range_step_m + 1) * (I.auv.depth_max_m / I.oa.depth_step_m + 2);
+    if (nodes > 2e6) o.fail("expected an OA grid of at most 2e6 nodes, got about " + std::to_string(nodes));
+  }
+
+  // svp prior
+  std::string csv_text;
+  {
+    JNode p = root.at("svp");
+    p.only({"grid", "model", "mean_m_s", "sigma_m_s", "Lr_m", "Lz_m", "noise_variance_m2_s2",
+            "unresolved_variance_m2_s2"});
+    JNode g = p.at("grid");
+    g.only({"ranges_m", "depths_m"});
+    Axis ar = read_axis(g.at("ranges_m")), az = read_axis(g.at("depths_m"));
+    if (ar.x.front() > 0 || ar.x.back() < I.section.max_range_m)
+      g.at("ranges_m").fail("expected the SVP ranges to cover [0, section.max_range_m]");
+    if (ar.size() * az.size() > 200000) g.fail("expected at most 200000 SVP grid points");
+    const int nr = ar.size(), nz = az.size();
+    std::optional<ThermoclineModel> model;
+    if (auto m = p.opt("model")) model = read_model(*m);
+    auto field = [&](const char* key, bool is_mean) {
+      Field2D f;
+      f.r = ar;
+      f.z = az;
+      if (auto v = p.opt(key)) {
+        f.v = read_values(*v, nr, nz, dir, &csv_text);
+      } else if (model) {
+        f.v.resize(nr, nz);
+        for (int i = 0; i < nr; ++i)
+          for (int j = 0; j < nz; ++j) f.v(i, j) = is_mean ? model->mean(ar.x[i], az.x[j]) : model->sigma(ar.x[i], az.x[j]);
+      } else {
+        p.fail(std::string("expected either 'model' or '") + key + "'");
+      }
+      return f;
+    };
+    I.svp.mean_m_s = field("mean_m_s", true);
+    I.svp.sigma_m_s = field("sigma_m_s", false);
+    I.svp.model = model ? "thermocline" : (p.opt("mean_m_s") && p.at("mean_m_s").is_object() ? "csv" : "arrays");
+    for (int i = 0; i < nr; ++i)
+      for (int j = 0; j < nz; ++j) {
+        const double c = I.svp.mean_m_s.v(i, j), s = I.svp.sigma_m_s.v(i, j);
+        const std::string at = "[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+        if (!(c >= 1300 && c <= 1800)) throw InputError(file, "svp.mean_m_s" + at, "expected a sea-water sound speed in [1300, 1800] m/s, got " + std::to_string(c));
+        if (!(s >= 0 && s <= 100)) throw InputError(file, "svp.sigma_m_s" + at, "expected a standard deviation in [0, 100] m/s, got " + std::to_string(s));
+      }
+    I.svp.Lr_m = p.at("Lr_m").positive();
+    I.svp.Lz_m = p.at("Lz_m").positive();
+    I.svp.noise_variance = p.at("noise_variance_m2_s2").positive();
+    I.svp.unresolved_variance = p.nonnegative_or("unresolved_variance_m2_s2", 0.0);
+  }
+
+  if (auto w = root.opt("weights")) {
+    w->only({"svp"});
+    I.svp_weights = w->string_or("svp", "cell_area");
+    if (I.svp_weights != "cell_area" && I.svp_weights != "uniform") w->at("svp").fail("expected \"cell_area\" or \"uniform\"");
+  }
+
+  if (auto a = root.opt("acoustics")) {
+    a->only({"frequency_hz", "hydrophone_depth_m", "tl_grid", "alpha", "tl_weights", "pe"});
+    auto& X = I.acoustics;
+    X.frequency_hz = a->at("frequency_hz").positive();
+    X.hydrophone_depth_m = a->at("hydrophone_depth_m").positive();
+    if (X.hydrophone_depth_m >= I.section.seabed_depth(0)) a->at("hydrophone_depth_m").fail("expected a hydrophone above the seabed at r = 0");
+    if (auto t = a->opt("tl_grid")) {
+      t->only({"range_step_m", "depth_step_m", "min_range_m", "max_depth_m"});
+      X.tl_range_step_m = t->positive_or("range_step_m", X.tl_range_step_m);
+      X.tl_depth_step_m = t->positive_or("depth_step_m", X.tl_depth_step_m);
+      X.tl_min_range_m = t->nonnegative_or("min_range_m", 0);
+      X.tl_max_depth_m = t->nonnegative_or("max_depth_m", 0);
+    }
+    X.alpha = a->nonnegative_or("alpha", X.alpha);
+    X.tl_weights = a->string_or("tl_weights", X.tl_weights);
+    if (X.tl_weights != "cell_area" && X.tl_weights != "uniform") a->at("tl_weights").fail("expected \"cell_area\" or \"uniform\"");
+    if (auto pe = a->opt("pe")) {
+      pe->only({"dr_m", "dz_m", "pade_terms", "stability_constraints", "stability_range_m", "c0_m_s", "max_depth_m",
+                "absorbing_layer_m"});
+      auto& P = X.pe;
+      P.dr_m = pe->positive_or("dr_m", P.dr_m);
+      P.dz_m = pe->positive_or("dz_m", P.dz_m);
+      if (auto v = pe->opt("pade_terms")) {
+        P.pade_terms = static_cast<int>(v->integer());
+        if (P.pade_terms < 1 || P.pade_terms > 10) v->fail("expected an integer in [1, 10]");
+      }
+      if (auto v = pe->opt("stability_constraints")) {
+        P.stability_constraints = static_cast<int>(v->integer());
+        if (P.stability_constraints < 0 || P.stability_constraints > 2) v->fail("expected 0, 1 or 2 (RAM's ns)");
+      }
+      P.stability_range_m = pe->nonnegative_or("stability_range_m", 0);
+      P.c0_m_s = pe->positive_or("c0_m_s", P.c0_m_s);
+      P.max_depth_m = pe->nonnegative_or("max_depth_m", 0);
+      P.absorbing_layer_m = pe->nonnegative_or("absorbing_layer_m", 0);
+    }
+  }
+
+  if (auto b = root.opt("best_known")) {
+    for (size_t i = 0; i < b->size(); ++i) {
+      JNode e = (*b)[i];
+      e.only({"objective", "value", "path_m", "solver"});
+      BestKnown k;
+      k.objective = e.at("objective").string();
+      k.value = e.at("value").number();
+      if (auto p = e.opt("path_m")) k.path_m = p->numbers();
+      k.solver = e.string_or("solver", "");
+      I.best_known.push_back(std::move(k));
+    }
+  }
+
+  I.raw_json = doc.dump();
+  I.content_hash = hex64(detail::fnv1a64(csv_text, detail::fnv1a64(I.raw_json)));
+  return I;
+}
+
+Instance load_instance(const std::string& path) {
+  return parse_instance(detail::read_text_file(path, path), path);
+}
+
+}  // namespace areabench

@@ -1,0 +1,50 @@
+#include "areabench/registry.hpp"
+
+#include <stdexcept>
+
+namespace areabench {
+
+template <class Info>
+void Registry<Info>::add(Info info) {
+  if (find(info.name)) throw std::logic_error(kind_ + " '" + info.name + "' registered twice");
+  items_.push_back(std::move(info));
+}
+
+template <class Info>
+const Info* Registry<Info>::find(const std::string& name) const {
+  for (const auto& i : items_)
+    if (i.name == name) return &i;
+  return nullptr;
+}
+
+template <class Info>
+const Info& Registry<Info>::get(const std::string& name) const {
+  if (const Info* i = find(name)) return *i;
+  std::string known;
+  for (const auto& i : items_) known += (known.empty() ? "" : ", ") + i.name;
+  throw std::invalid_argument("unknown " + kind_ + " '" + name + "'; known: " + known);
+}
+
+template class Registry<SolverInfo>;
+template class Registry<ProblemInfo>;
+template class Registry<ObjectiveInfo>;
+
+std::unique_ptr<Solver> make_solver(const std::string& text) {
+  const Spec s = parse_spec(text);
+  const auto& info = solver_registry().get(s.name);
+  return info.make(Params(info.name, info.params, s.values));
+}
+
+std::unique_ptr<Problem> make_problem(const std::string& text, const Instance& inst) {
+  const Spec s = parse_spec(text);
+  const auto& info = problem_registry().get(s.name);
+  return info.make(inst, Params(info.name, info.params, s.values));
+}
+
+std::unique_ptr<Objective> make_objective(const std::string& text, const Instance& inst) {
+  const Spec s = parse_spec(text);
+  const auto& info = objective_registry().get(s.name);
+  return info.make(inst, Params(info.name, info.params, s.values));
+}
+
+}  // namespace areabench

@@ -1,0 +1,34 @@
+// The registries, filled on first use by the component libraries' registration functions.
+// This translation unit is its own library (areabench_registry), linked after them.
+#include "areabench/registry.hpp"
+
+namespace areabench {
+
+Registry<SolverInfo>& solver_registry() {
+  static Registry<SolverInfo> r = [] {
+    Registry<SolverInfo> x("solver");
+    register_builtin_solvers(x);
+    return x;
+  }();
+  return r;
+}
+
+Registry<ProblemInfo>& problem_registry() {
+  static Registry<ProblemInfo> r = [] {
+    Registry<ProblemInfo> x("problem");
+    register_builtin_problems(x);
+    return x;
+  }();
+  return r;
+}
+
+Registry<ObjectiveInfo>& objective_registry() {
+  static Registry<ObjectiveInfo> r = [] {
+    Registry<ObjectiveInfo> x("objective");
+    register_builtin_objectives(x);
+    return x;
+  }();
+  return r;
+}
+
+}  // namespace areabench

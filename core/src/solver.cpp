@@ -1,0 +1,84 @@
+#include "areabench/solver.hpp"
+
+#include <stdexcept>
+
+namespace areabench {
+
+const char* to_string(DecisionSpace s) {
+  switch (s) {
+    case DecisionSpace::GraphPath: return "graph_path";
+    case DecisionSpace::ContinuousDepths: return "continuous_depths";
+    case DecisionSpace::IntegerReal: return "integer_real";
+    case DecisionSpace::Policy: return "policy";
+  }
+  return "?";
+}
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::Optimal: return "optimal";
+    case SolveStatus::Feasible: return "feasible";
+    case SolveStatus::Timeout: return "timeout";
+    case SolveStatus::Unsupported: return "unsupported";
+    case SolveStatus::Invalid: return "invalid";
+    case SolveStatus::Error: return "error";
+  }
+  return "?";
+}
+
+SolveStatus status_from_string(const std::string& s) {
+  for (auto st : {SolveStatus::Optimal, SolveStatus::Feasible, SolveStatus::Timeout, SolveStatus::Unsupported,
+                  SolveStatus::Invalid, SolveStatus::Error})
+    if (s == to_string(st)) return st;
+  throw std::invalid_argument("unknown solve status '" + s + "'");
+}
+
+bool Problem::has_space(DecisionSpace s) const {
+  for (auto x : spaces())
+    if (x == s) return true;
+  return false;
+}
+
+SolveContext::SolveContext(Problem& p, const SolveOptions& o)
+    : problem_(p), options_(o), t0_(std::chrono::steady_clock::now()) {
+  evals0_ = p.objective().evaluations();
+  segs0_ = p.objective().segment_evaluations();
+}
+
+double SolveContext::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+long long SolveContext::evaluations() const { return problem_.objective().evaluations() - evals0_; }
+
+bool SolveContext::out_of_budget() const {
+  const auto& b = options_.budget;
+  if (b.max_evaluations >= 0 && evaluations() >= b.max_evaluations) return true;
+  return elapsed_s() >= b.time_limit_s;
+}
+
+bool SolveContext::better(double a, double b) const {
+  return problem_.objective().sense() == Sense::Maximize ? a > b : a < b;
+}
+
+bool SolveContext::offer(const Solution& s, double value) {
+  if (has_best_ && !better(value, best_value_)) return false;
+  has_best_ = true;
+  best_ = s;
+  best_value_ = value;
+  if (options_.progress) options_.progress({elapsed_s(), evaluations(), value});
+  return true;
+}
+
+SolveSummary SolveContext::finish(SolveStatus status, std::string message) const {
+  SolveSummary s;
+  s.status = status;
+  s.message = std::move(message);
+  if (status != SolveStatus::Unsupported) s.solution = best_;
+  s.wall_s = elapsed_s();
+  s.evaluations = evaluations();
+  s.segment_evaluations = problem_.objective().segment_evaluations() - segs0_;
+  return s;
+}
+
+}  // namespace areabench

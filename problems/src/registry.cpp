@@ -1,0 +1,19 @@
+// Problem registrations: one add() per problem.
+#include "areabench/oa/svp_variance.hpp"
+#include "areabench/problems/path_problem.hpp"
+#include "areabench/registry.hpp"
+
+namespace areabench {
+
+void register_builtin_problems(Registry<ProblemInfo>& r) {
+  r.add({"svp_path", "AUV path maximizing the SVP-variance reduction (Eq. 7.3), graph or continuous depths",
+         {},
+         [](const Instance&) { return true; },
+         [](const Instance& inst, const Params&) -> std::unique_ptr<Problem> {
+           return std::make_unique<ObjectivePathProblem>("svp_path", inst, [](const Instance& i) {
+             return std::make_unique<oa::SvpVarianceObjective>(i);
+           });
+         }});
+}
+
+}  // namespace areabench

@@ -1,0 +1,25 @@
+#include "path_solver.hpp"
+
+namespace areabench::solvers {
+
+PathProblem* as_path_problem(Problem& p, DecisionSpace space) {
+  return p.has_space(space) ? dynamic_cast<PathProblem*>(&p) : nullptr;
+}
+const PathProblem* as_path_problem(const Problem& p, DecisionSpace space) {
+  return p.has_space(space) ? dynamic_cast<const PathProblem*>(&p) : nullptr;
+}
+
+double offer_path(SolveContext& ctx, const std::vector<double>& depths_m) {
+  Solution s;
+  s.depths_m = depths_m;
+  const double v = ctx.problem().objective().evaluate(s);
+  ctx.offer(s, v);
+  return v;
+}
+
+SolveSummary unsupported(Problem& p, const SolveOptions& o, const std::string& why) {
+  SolveContext ctx(p, o);
+  return ctx.finish(SolveStatus::Unsupported, why);
+}
+
+}  // namespace areabench::solvers

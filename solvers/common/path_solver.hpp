@@ -1,0 +1,33 @@
+#pragma once
+// Helpers shared by the path-problem solvers.
+#include <string>
+#include <vector>
+
+#include "areabench/graph.hpp"
+#include "areabench/problem.hpp"
+#include "areabench/solver.hpp"
+
+namespace areabench::solvers {
+
+// The PathProblem behind p when it offers `space`, else null.
+PathProblem* as_path_problem(Problem& p, DecisionSpace space = DecisionSpace::GraphPath);
+const PathProblem* as_path_problem(const Problem& p, DecisionSpace space = DecisionSpace::GraphPath);
+
+// Evaluates a path through the problem's shared objective and offers it to the context.
+double offer_path(SolveContext& ctx, const std::vector<double>& depths_m);
+
+// Summary for a problem the solver does not handle.
+SolveSummary unsupported(Problem& p, const SolveOptions& o, const std::string& why);
+
+// Runs body(ctx) and turns exceptions into status Error (keeping the incumbent).
+template <class Body>
+SolveSummary guarded(Problem& p, const SolveOptions& o, Body&& body) {
+  SolveContext ctx(p, o);
+  try {
+    return body(ctx);
+  } catch (const std::exception& e) {
+    return ctx.finish(SolveStatus::Error, e.what());
+  }
+}
+
+}  // namespace areabench::solvers

@@ -1,0 +1,19 @@
+// Solver registrations: one line per solver. A solver lives in its own folder under solvers/
+// (picked up by solvers/CMakeLists.txt) and exposes a SolverInfo factory declared here.
+#include "areabench/registry.hpp"
+
+namespace areabench::solvers {
+SolverInfo exhaustive_info();
+SolverInfo yoyo_info();
+SolverInfo predetermined_info();
+}  // namespace areabench::solvers
+
+namespace areabench {
+
+void register_builtin_solvers(Registry<SolverInfo>& r) {
+  r.add(solvers::exhaustive_info());
+  r.add(solvers::yoyo_info());
+  r.add(solvers::predetermined_info());
+}
+
+}  // namespace areabench
