@@ -1,0 +1,240 @@
+#include "areabench/pe/ramio.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace areabench::pe {
+namespace {
+
+// Fortran list-directed records from a text stream, with line numbers for errors.
+class RecordReader {
+ public:
+  RecordReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
+
+  std::string read_title() {
+    std::string line;
+    if (!std::getline(in_, line)) fail("a title line", "end of file");
+    ++line_no_;
+    return line;
+  }
+
+  // Reads `count` numbers starting on the next non-blank line; false at end of file when
+  // allow_eof and nothing was read.
+  bool read(std::size_t count, const std::string& what, std::vector<double>& out, bool allow_eof = false) {
+    out.clear();
+    std::string line;
+    while (out.size() < count) {
+      if (!std::getline(in_, line)) {
+        if (allow_eof && out.empty()) return false;
+        fail(std::to_string(count) + " numbers (" + what + ")", "end of file");
+      }
+      ++line_no_;
+      std::istringstream ls(tokens_of(line));
+      std::string tok;
+      while (out.size() < count && ls >> tok) {
+        double v;
+        if (!parse_number(tok, v)) fail(std::to_string(count) + " numbers (" + what + ")", tok);
+        out.push_back(v);
+      }
+    }
+    last_line_ = line_no_;
+    return true;
+  }
+
+  int integer(double v, const std::string& what) const {
+    if (!(std::abs(v) < 2e9) || v != std::floor(v))
+      fail("an integer for " + what, std::to_string(v));
+    return static_cast<int>(v);
+  }
+
+  [[noreturn]] void fail(const std::string& expected, const std::string& found) const {
+    throw RamFormatError(name_ + ":" + std::to_string(line_no_) + ": expected " + expected + ", found '" +
+                         found + "'");
+  }
+  [[noreturn]] void fail_value(const std::string& message) const {
+    throw RamFormatError(name_ + ":" + std::to_string(last_line_) + ": " + message);
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  static std::string tokens_of(const std::string& line) {
+    std::string s = line;
+    for (char& ch : s)
+      if (ch == ',' || ch == '\t' || ch == '\r') ch = ' ';
+    return s;
+  }
+  static bool parse_number(std::string tok, double& v) {
+    for (char& ch : tok)
+      if (ch == 'd' || ch == 'D') ch = 'e';
+    if (tok.empty()) return false;
+    errno = 0;
+    char* end = nullptr;
+    v = std::strtod(tok.c_str(), &end);
+    return end == tok.c_str() + tok.size() && errno == 0 && std::isfinite(v);
+  }
+
+  std::istream& in_;
+  std::string name_;
+  int line_no_ = 0, last_line_ = 0;
+};
+
+// Reads (z, value) pairs until z < 0.
+DepthProfile read_profile(RecordReader& rr, const std::string& what) {
+  DepthProfile p;
+  std::vector<double> v;
+  for (;;) {
+    rr.read(2, "z, " + what + " (terminate with -1 -1)", v);
+    if (v[0] < 0.0) break;
+    if (!p.empty() && !(v[0] > p.back().z_m))
+      rr.fail_value(what + " profile depth " + std::to_string(v[0]) +
+                    " m: expected depths strictly increasing (previous " + std::to_string(p.back().z_m) + " m)");
+    p.push_back({v[0], v[1]});
+  }
+  if (p.empty()) rr.fail_value(what + " profile: expected at least one (z, value) line before -1 -1");
+  return p;
+}
+
+void read_profile_set(RecordReader& rr, RangeProfiles& s) {
+  s.water_c = read_profile(rr, "cw");
+  s.seabed_c = read_profile(rr, "cb");
+  s.seabed_rho = read_profile(rr, "rhob");
+  s.seabed_attn = read_profile(rr, "attn");
+}
+
+// Atomic write: temporary in the same directory, fsync, rename.
+template <class Body>
+void atomic_write(const std::string& path, Body&& body) {
+  std::string tmpl = path + ".tmp.XXXXXX";
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  const int fd = ::mkstemp(buf.data());
+  if (fd < 0) throw std::runtime_error(path + ": cannot create temporary file: " + std::strerror(errno));
+  const std::string tmp(buf.data());
+  std::FILE* f = ::fdopen(fd, "w");
+  if (f == nullptr) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": fdopen failed: " + std::strerror(errno));
+  }
+  bool ok = body(f);
+  ok = std::fflush(f) == 0 && ok;
+  ok = ::fsync(fd) == 0 && ok;
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string err = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": write failed: " + err);
+  }
+}
+
+}  // namespace
+
+RamInput parse_ram_in(std::istream& in, const std::string& name) {
+  RecordReader rr(in, name);
+  RamInput out;
+  Config& c = out.problem.config;
+  Environment& e = out.problem.environment;
+  std::vector<double> v;
+  out.title = rr.read_title();
+  rr.read(3, "freq, zs, zr", v);
+  c.frequency_hz = v[0];
+  c.source_depth_m = v[1];
+  c.receiver_depth_m = v[2];
+  rr.read(3, "rmax, dr, ndr", v);
+  c.max_range_m = v[0];
+  c.dr_m = v[1];
+  c.ndr = rr.integer(v[2], "ndr");
+  rr.read(4, "zmax, dz, ndz, zmplt", v);
+  c.max_depth_m = v[0];
+  c.dz_m = v[1];
+  c.ndz = rr.integer(v[2], "ndz");
+  c.plot_max_depth_m = v[3];
+  rr.read(4, "c0, np, ns, rs", v);
+  c.c0_mps = v[0];
+  c.pade_terms = rr.integer(v[1], "np");
+  c.stability_constraints = rr.integer(v[2], "ns");
+  c.stability_range_m = v[3];
+  for (;;) {
+    rr.read(2, "rb, zb (terminate with -1 -1)", v);
+    if (v[0] < 0.0) break;
+    if (!e.bathymetry.empty() && !(v[0] > e.bathymetry.back().range_m))
+      rr.fail_value("bathymetry range " + std::to_string(v[0]) + " m: expected ranges strictly increasing");
+    e.bathymetry.push_back({v[0], v[1]});
+  }
+  if (e.bathymetry.empty()) rr.fail_value("bathymetry: expected at least one (rb, zb) line before -1 -1");
+  e.profiles.emplace_back();
+  read_profile_set(rr, e.profiles.back());
+  while (rr.read(1, "rp (range of the next profile update)", v, true)) {
+    if (!(v[0] > e.profiles.back().range_m))
+      rr.fail_value("rp = " + std::to_string(v[0]) + " m: expected a range greater than the previous update (" +
+                    std::to_string(e.profiles.back().range_m) + " m)");
+    RangeProfiles s;
+    s.range_m = v[0];
+    read_profile_set(rr, s);
+    e.profiles.push_back(std::move(s));
+  }
+  try {
+    validate(out.problem);
+  } catch (const std::invalid_argument& ex) {
+    throw RamFormatError(name + ": " + ex.what());
+  }
+  return out;
+}
+
+RamInput read_ram_in(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw RamFormatError(path + ": cannot open for reading");
+  return parse_ram_in(f, path);
+}
+
+RamRun run_ram_file(const std::string& ram_in_path) {
+  RamRun run;
+  run.input = read_ram_in(ram_in_path);
+  Solver solver(run.input.problem);
+  OutputRequest req;
+  req.ram_line = true;
+  req.ram_grid = true;
+  solver.run(req, run.result);
+  return run;
+}
+
+void write_tl_line(const std::string& path, const Result& r) {
+  atomic_write(path, [&](std::FILE* f) {
+    for (std::size_t k = 0; k < r.line_range_m.size(); ++k)
+      if (std::fprintf(f, "%15.6f %15.7f\n", r.line_range_m[k], r.line_tl_db[k]) < 0) return false;
+    return true;
+  });
+}
+
+void write_tl_grid(const std::string& path, const Result& r) {
+  atomic_write(path, [&](std::FILE* f) {
+    const auto nr = static_cast<std::size_t>(r.grid_tl_db.cols());
+    const auto nd = static_cast<std::size_t>(r.grid_tl_db.rows());
+    if (std::fprintf(f,
+                     "# areabench tl.grid v1: line 2 n_ranges n_depths, line 3 depths (m), then per range: "
+                     "range (m) and TL (dB re 1 m) at each depth\n%zu %zu\n",
+                     nr, nd) < 0)
+      return false;
+    for (std::size_t d = 0; d < nd; ++d)
+      if (std::fprintf(f, d + 1 < nd ? "%.6g " : "%.6g", r.grid_depth_m[d]) < 0) return false;
+    std::fputc('\n', f);
+    for (std::size_t k = 0; k < nr; ++k) {
+      if (std::fprintf(f, "%.6f", r.grid_range_m[k]) < 0) return false;
+      for (std::size_t d = 0; d < nd; ++d)
+        if (std::fprintf(f, " %.4f", r.grid_tl_db(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))) < 0)
+          return false;
+      std::fputc('\n', f);
+    }
+    return true;
+  });
+}
+
+}  // namespace areabench::pe
