@@ -1,1 +1,90 @@
-int main(){}
+// bench_pe: one PE range step and full solves of areabench_pe.
+// Environment (RAM-test-like, scaled to a 1200 m grid): bathymetry 200 m at r = 0 sloping to
+// 400 m at 10 km, RAM's test water profile, seabed 1700 m/s, 1.5 g/cm³, 0.5 dB/λ to 800 m,
+// absorbing ramp to 10 dB/λ at 1100 m; c0 = 1500 m/s, 6 Padé terms, 1 stability constraint.
+// Cases: 100 Hz, 12 km, dr 20 m, dz 0.5 m (RAM 1.5, single precision -O2: ~0.2 s) and
+// 400 Hz, dr 5 m, dz 0.25 m (RAM: ~0.9 s).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "areabench/pe/solver.hpp"
+
+namespace pe = areabench::pe;
+
+namespace {
+
+pe::Problem make_problem(double f, double dr, double dz, bool field2d) {
+  pe::Problem p;
+  auto& c = p.config;
+  c.frequency_hz = f;
+  c.source_depth_m = 50.0;
+  c.receiver_depth_m = 50.0;
+  c.max_range_m = 12000.0;
+  c.dr_m = dr;
+  c.max_depth_m = 1200.0;
+  c.dz_m = dz;
+  c.ndz = 1;
+  c.plot_max_depth_m = 500.0;
+  c.c0_mps = 1500.0;
+  c.pade_terms = 6;
+  c.stability_constraints = 1;
+  c.stability_range_m = 0.0;
+  p.environment.bathymetry = {{0.0, 200.0}, {10000.0, 400.0}};
+  pe::RangeProfiles s;
+  s.water_c = {{0.0, 1480.0}, {100.0, 1520.0}, {400.0, 1530.0}};
+  s.seabed_c = {{0.0, 1700.0}};
+  s.seabed_rho = {{0.0, 1.5}};
+  s.seabed_attn = pe::ram_absorbing_layer(0.5, 800.0, 1100.0);
+  p.environment.profiles = {s};
+  if (field2d) {
+    // 21 x 41 SVP grid with a range-dependent thermocline, updated at every range step.
+    pe::SoundSpeedGrid g;
+    for (int i = 0; i <= 20; ++i) g.ranges_m.push_back(600.0 * i);
+    for (int j = 0; j <= 40; ++j) g.depths_m.push_back(10.0 * j);
+    for (double r : g.ranges_m)
+      for (double z : g.depths_m)
+        g.c_mps.push_back(1480.0 + 40.0 / (1.0 + std::exp(-(z - 40.0 - r / 1000.0) / 8.0)) + 0.025 * z);
+    p.environment.water_field = std::move(g);
+  }
+  return p;
+}
+
+void BM_Step(benchmark::State& st, double f, double dr, double dz, bool field2d) {
+  pe::Solver solver(make_problem(f, dr, dz, field2d));
+  solver.start();
+  for (auto _ : st) {
+    if (solver.done()) {
+      st.PauseTiming();
+      solver.start();
+      st.ResumeTiming();
+    }
+    solver.step();
+    benchmark::DoNotOptimize(solver.envelope().data());
+  }
+  st.counters["points"] = solver.grid().n;
+}
+
+void BM_Solve(benchmark::State& st, double f, double dr, double dz, bool field2d) {
+  pe::Solver solver(make_problem(f, dr, dz, field2d));
+  pe::OutputRequest req;  // tl.line at 50 m, like RAM
+  pe::Result res;
+  for (auto _ : st) {
+    solver.run(req, res);
+    benchmark::DoNotOptimize(res.line_tl_db.data());
+  }
+  st.counters["steps"] = solver.grid().n_steps;
+  st.counters["points"] = solver.grid().n;
+}
+
+BENCHMARK_CAPTURE(BM_Step, f100_dr20_dz0p5, 100.0, 20.0, 0.5, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, f400_dr5_dz0p25, 400.0, 5.0, 0.25, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, f100_dr20_dz0p5_field2d, 100.0, 20.0, 0.5, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Solve, f100_dr20_dz0p5, 100.0, 20.0, 0.5, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Solve, f400_dr5_dz0p25, 400.0, 5.0, 0.25, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Solve, f100_dr20_dz0p5_field2d, 100.0, 20.0, 0.5, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Solve, f400_dr5_dz0p25_field2d, 400.0, 5.0, 0.25, true)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

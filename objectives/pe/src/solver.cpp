@@ -264,7 +264,7 @@ void Solver::step() {
 
   // Bathymetry at mid-step (RAM updat).
   const int jz = iz_;
-  while (r >= bathy_[ib_ + 1].range_m) ++ib_;
+  while (ib_ + 2 < bathy_.size() && r >= bathy_[ib_ + 1].range_m) ++ib_;
   const BathymetryPoint& b0 = bathy_[ib_];
   const BathymetryPoint& b1 = bathy_[ib_ + 1];
   const double zb =

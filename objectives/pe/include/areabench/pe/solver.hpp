@@ -151,7 +151,8 @@ class Solver {
   StageMatrices mats_, starter_;
   std::vector<cplx> u_, v_, u_prev_;
   std::vector<BathymetryPoint> bathy_;  // with RAM's sentinel at 2·rmax
-  int iz_ = 0, ib_ = 0, ns_ = 0, step_ = 0;
+  int iz_ = 0, ns_ = 0, step_ = 0;
+  std::size_t ib_ = 0;
   std::size_t next_set_ = 1;
   double rs_ = 0.0;
   bool has_field_ = false;
