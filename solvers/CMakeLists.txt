@@ -14,3 +14,4 @@ endif()
 add_library(areabench_all INTERFACE)
 target_link_libraries(areabench_all INTERFACE areabench_registry areabench_solvers areabench_problems
                       areabench_objectives areabench_core)
+target_link_libraries(areabench_solvers PUBLIC areabench_registry)  # solvers may build other solvers by name

@@ -281,6 +281,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     Axis ar = read_axis(g.at("ranges_m")), az = read_axis(g.at("depths_m"));
     if (ar.x.front() > 0 || ar.x.back() < I.section.max_range_m)
       g.at("ranges_m").fail("expected the SVP ranges to cover [0, section.max_range_m]");
+    if (az.x.front() > I.auv.depth_min_m || az.x.back() < I.auv.depth_max_m)
+      g.at("depths_m").fail("expected the SVP depths to cover the AUV depth range [depth_min_m, depth_max_m]");
     if (ar.size() * az.size() > 200000) g.fail("expected at most 200000 SVP grid points");
     const int nr = ar.size(), nz = az.size();
     std::optional<ThermoclineModel> model;

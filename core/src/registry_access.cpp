@@ -31,4 +31,22 @@ Registry<ObjectiveInfo>& objective_registry() {
   return r;
 }
 
+std::unique_ptr<Solver> make_solver(const std::string& text) {
+  const Spec s = parse_spec(text);
+  const auto& info = solver_registry().get(s.name);
+  return info.make(Params(info.name, info.params, s.values));
+}
+
+std::unique_ptr<Problem> make_problem(const std::string& text, const Instance& inst) {
+  const Spec s = parse_spec(text);
+  const auto& info = problem_registry().get(s.name);
+  return info.make(inst, Params(info.name, info.params, s.values));
+}
+
+std::unique_ptr<Objective> make_objective(const std::string& text, const Instance& inst) {
+  const Spec s = parse_spec(text);
+  const auto& info = objective_registry().get(s.name);
+  return info.make(inst, Params(info.name, info.params, s.values));
+}
+
 }  // namespace areabench

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every dependency (Debian packages, idempotent: skips what is installed), then
+# configures and builds areabench in Release into build/ (or $AREABENCH_BUILD_DIR).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${AREABENCH_BUILD_DIR:-$here/build}"
+
+packages=(build-essential cmake ninja-build ccache pkg-config git
+  libeigen3-dev libboost-graph-dev libompl-dev libnlopt-cxx-dev coinor-libipopt-dev libpagmo-dev
+  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libsqlite3-dev sqlite3 libopenmpi-dev openmpi-bin python3-jsonschema)
+# gnuplot without its X11/Qt recommendations: reports render SVG/PNG offline.
+packages_norec=(gnuplot-nox)
+
+missing=()
+for p in "${packages[@]}" "${packages_norec[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  norec=() rec=()
+  for p in "${missing[@]}"; do
+    if [[ " ${packages_norec[*]} " == *" $p "* ]]; then norec+=("$p"); else rec+=("$p"); fi
+  done
+  ((${#rec[@]})) && $sudo apt-get install -y -qq "${rec[@]}"
+  ((${#norec[@]})) && $sudo apt-get install -y -qq --no-install-recommends "${norec[@]}"
+else
+  echo "setup: all Debian packages present"
+fi
+
+jobs="${AREABENCH_JOBS:-$(nproc)}"
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$jobs"

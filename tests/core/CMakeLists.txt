@@ -1,0 +1,8 @@
+add_executable(test_core test_graph.cpp test_oa.cpp test_solvers_basic.cpp test_instance.cpp test_cli.cpp)
+target_link_libraries(test_core PRIVATE areabench_all nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_core PRIVATE
+  AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances"
+  AREABENCH_CLI="$<TARGET_FILE:areabench>")
+add_dependencies(test_core areabench)
+areabench_warnings(test_core)
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)

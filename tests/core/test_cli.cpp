@@ -1,0 +1,143 @@
+// End-to-end tests of the areabench binary: exit codes, messages, JSON contract.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "helpers.hpp"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args, bool merge_stderr = true) {
+  const std::string cmd = std::string(AREABENCH_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string inst(const char* name) { return areabench::test::instance_path(name); }
+
+std::string write_tmp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(Cli, GraphJsonContract) {
+  const Result r = run("graph " + inst("fig7-10.json") + " --json", false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["nodes"], 17);
+  EXPECT_EQ(j["arcs"], 46);
+  EXPECT_EQ(j["paths"], 139);
+}
+
+TEST(Cli, PathCountBecomesAStringWhenNotExactAsDouble) {
+  std::string t = areabench::test::tiny_instance_text();
+  // 5 levels, all reachable per stage, 400 stages of 5 m: 5^400 paths.
+  t.replace(t.find("\"max_pitch_deg\": 2"), 18, "\"max_pitch_deg\": 85");
+  t.replace(t.find("\"stage_spacing_m\": 500"), 22, "\"stage_spacing_m\": 5");
+  const Result r = run("graph " + write_tmp("areabench_big.json", t) + " --json", false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["paths"].is_string());
+  EXPECT_EQ(j["paths"].get<std::string>().size(), 280u);  // 5^400 has 280 digits
+}
+
+TEST(Cli, ValidateAndBadInput) {
+  EXPECT_EQ(run("validate " + inst("mb06-b5.json")).code, 0);
+  const std::string ok = areabench::test::tiny_instance_text();
+  struct Case {
+    std::string text, field;
+  };
+  auto sub = [&](const std::string& a, const std::string& b) {
+    std::string s = ok;
+    s.replace(s.find(a), a.size(), b);
+    return s;
+  };
+  const std::vector<Case> cases = {
+      {"{ not json", "(document)"},
+      {sub("\"Lz_m\": 5.000000,", ""), "svp.Lz_m"},
+      {sub("\"max_pitch_deg\": 2", "\"max_pitch_deg\": \"steep\""), "auv.max_pitch_deg"},
+      {sub("\"range_step_m\": 125", "\"range_step_m\": -125"), "oa_grid.range_step_m"},
+      {sub("\"depth_min_m\": 5", "\"depth_min_m\": 50"), "auv.depth_max_m"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const std::string f = write_tmp("areabench_bad" + std::to_string(i++) + ".json", c.text);
+    const Result r = run("validate " + f);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find(f), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(c.field), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(run("validate /nonexistent/x.json").code, 2);
+}
+
+TEST(Cli, EvaluateAndSolveAgree) {
+  const Result s = run("solve " + inst("small.json") + " --solver exhaustive --json", false);
+  ASSERT_EQ(s.code, 0) << s.out;
+  const auto js = nlohmann::json::parse(s.out);
+  EXPECT_EQ(js["status"], "optimal");
+  EXPECT_EQ(js["solver"], "exhaustive");
+  EXPECT_GT(js["evaluations"].get<long long>(), 4000);
+  EXPECT_GE(js["wall_s"].get<double>(), 0);
+  std::string path;
+  for (const auto& z : js["path_m"]) path += (path.empty() ? "" : ",") + std::to_string(z.get<double>());
+  const Result e = run("evaluate " + inst("small.json") + " --path " + path + " --json", false);
+  ASSERT_EQ(e.code, 0) << e.out;
+  const auto je = nlohmann::json::parse(e.out);
+  const double a = js["objectives"]["svp_variance.reduction"]["value"], b = je["objectives"]["svp_variance.reduction"]["value"];
+  EXPECT_NEAR(a, b, 1e-9 * a);
+  EXPECT_EQ(je["objectives"]["svp_variance.reduction"]["unit"], "(m/s)^2*m^2");
+  // Maps: one prior and one posterior σ per SVP point in the water, posterior <= prior.
+  const Result m = run("evaluate " + inst("small.json") + " --path " + path + " --json --maps", false);
+  const auto jm = nlohmann::json::parse(m.out)["maps"];
+  ASSERT_EQ(jm["prior_sigma_m_s"].size(), jm["posterior_sigma_m_s"].size());
+  for (size_t i = 0; i < jm["prior_sigma_m_s"].size(); ++i)
+    EXPECT_LE(jm["posterior_sigma_m_s"][i].get<double>(), jm["prior_sigma_m_s"][i].get<double>() + 1e-12);
+}
+
+TEST(Cli, InfeasiblePathAndUnknownSolverExitTwo) {
+  Result r = run("evaluate " + inst("small.json") + " --path 5,25,65,45,35,25,15");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("segment 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pitch"), std::string::npos) << r.out;
+  r = run("evaluate " + inst("small.json") + " --path 5,x,65");
+  EXPECT_EQ(r.code, 2);
+  r = run("solve " + inst("small.json") + " --solver nosuch");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("exhaustive"), std::string::npos) << r.out;
+  r = run("solve " + inst("small.json") + " --solver exhaustive:bogus=1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("max_paths"), std::string::npos) << r.out;
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(run("solve --help").code, 0);
+}
+
+TEST(Cli, ListAndUnsupported) {
+  const Result r = run("list solvers --json", false);
+  ASSERT_EQ(r.code, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  bool found = false;
+  for (const auto& s : j) found |= s["name"] == "exhaustive";
+  EXPECT_TRUE(found);
+  const Result u = run("solve " + inst("mb06-b5.json") + " --solver exhaustive --json", false);
+  EXPECT_EQ(u.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(u.out)["status"], "unsupported");
+}
+
+}  // namespace
