@@ -37,7 +37,15 @@ areabench_require(OMPL_FOUND "OMPL" "libompl-dev")
 if(NOT TARGET areabench::ompl)
   add_library(areabench::ompl INTERFACE IMPORTED)
   target_include_directories(areabench::ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(areabench::ompl INTERFACE ${OMPL_LIBRARIES})
+  # omplConfig also lists Boost dev links (libboost_filesystem.so, libboost_system.so) that Debian
+  # may not install; libompl.so names its own runtime Boost libraries, so missing files are dropped.
+  set(_areabench_ompl_libs)
+  foreach(_lib ${OMPL_LIBRARIES})
+    if(NOT IS_ABSOLUTE "${_lib}" OR EXISTS "${_lib}")
+      list(APPEND _areabench_ompl_libs "${_lib}")
+    endif()
+  endforeach()
+  target_link_libraries(areabench::ompl INTERFACE ${_areabench_ompl_libs})
 endif()
 
 # The plain find_package(NLopt) resolves to the C library, on which some C++ algorithms throw.

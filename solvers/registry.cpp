@@ -6,6 +6,7 @@ namespace areabench::solvers {
 SolverInfo exhaustive_info();
 SolverInfo yoyo_info();
 SolverInfo predetermined_info();
+SolverInfo ga_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -14,6 +15,7 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::exhaustive_info());
   r.add(solvers::yoyo_info());
   r.add(solvers::predetermined_info());
+  r.add(solvers::ga_info());
 }
 
 }  // namespace areabench
