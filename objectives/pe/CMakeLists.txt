@@ -5,6 +5,7 @@ add_library(areabench_pe STATIC
   src/tridiag.cpp
   src/solver.cpp
   src/range_average.cpp
+  src/tangent.cpp
 )
 add_library(areabench::pe ALIAS areabench_pe)
 target_include_directories(areabench_pe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "areabench/pe/range_average.hpp"
+#include "interp.hpp"
 
 namespace areabench::pe {
 namespace {
@@ -50,22 +51,6 @@ double grid_speed(const SoundSpeedGrid& g, std::size_t ir, double wr, int iz, do
   const double c00 = g.c_mps[ir * nd + iz0], c01 = g.c_mps[ir * nd + iz1];
   const double c10 = g.c_mps[ir1 * nd + iz0], c11 = g.c_mps[ir1 * nd + iz1];
   return (1.0 - wr) * ((1.0 - wz) * c00 + wz * c01) + wr * ((1.0 - wz) * c10 + wz * c11);
-}
-
-// Bracket of x in increasing knots: index i and weight w of knot i+1, clamped outside.
-void bracket(const std::vector<double>& knots, double x, std::size_t& i, double& w) {
-  if (knots.size() == 1 || x <= knots.front()) {
-    i = 0;
-    w = 0.0;
-    return;
-  }
-  if (x >= knots.back()) {
-    i = knots.size() - 1;
-    w = 0.0;
-    return;
-  }
-  i = static_cast<std::size_t>(std::upper_bound(knots.begin(), knots.end(), x) - knots.begin()) - 1;
-  w = (x - knots[i]) / (knots[i + 1] - knots[i]);
 }
 
 }  // namespace
@@ -114,7 +99,7 @@ void Solver::set_water_field(WaterField field) {
     for (int i = 1; i <= grid_.n; ++i) {
       std::size_t k;
       double w;
-      bracket(g->depths_m, grid_.depth(i), k, w);
+      detail::bracket(g->depths_m, grid_.depth(i), k, w);
       wz_idx_[i] = static_cast<int>(k);
       wz_w_[i] = w;
     }
@@ -160,7 +145,7 @@ void Solver::eval_water(double r) {
   if (const auto* g = std::get_if<SoundSpeedGrid>(&problem_.environment.water_field)) {
     std::size_t ir;
     double wr;
-    bracket(g->ranges_m, r, ir, wr);
+    detail::bracket(g->ranges_m, r, ir, wr);
     for (int i = 1; i <= top; ++i) cw_[i] = grid_speed(*g, ir, wr, wz_idx_[i], wz_w_[i]);
   } else {
     const auto& f = std::get<SoundSpeedFunction>(problem_.environment.water_field);

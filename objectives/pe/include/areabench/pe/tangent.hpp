@@ -1,0 +1,34 @@
+// Tangent-linear (forward-mode) derivative of TL / TLr with respect to the water sound speed at
+// the nodes of an SVP grid (thesis Eq. 5.28-5.30: the matrix A = ∂TLr/∂c).
+//
+// The water field is the bilinear SoundSpeedGrid of the problem; column j of the Jacobian is the
+// derivative with respect to c_mps[j]. The march is differentiated exactly (same discretisation,
+// same Padé stages, same self-starter, same depth/range interpolation): for every stage
+// R w = S u the tangent solves R dw = S du + dA·(num·u - den·w), reusing the primal
+// factorisation. A column's tangent stays zero, and costs nothing, until the first range step
+// whose mid-range lies inside its node's range support; nodes whose depth support has no water
+// point never start. Cost: about (1 + 1.5·mean active columns) primal marches.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "areabench/pe/input.hpp"
+#include "areabench/pe/solver.hpp"
+
+namespace areabench::pe {
+
+struct TlJacobian {
+  // TLr (request.range_average_alpha > 0) or TL (alpha = 0), dB, n_depths × n_ranges as
+  // Result::tlr_db / Result::tl_db.
+  Eigen::MatrixXd value_db;
+  // d value / d c, dB per m/s: row d + n_depths·q (receiver depth d, receiver range q, i.e.
+  // value_db in column-major order), column = index into SoundSpeedGrid::c_mps.
+  Eigen::MatrixXd d_value_dc;
+};
+
+// problem.environment.water_field must hold a SoundSpeedGrid; request supplies the receiver
+// grid (receiver_ranges_m, receiver_depths_m) and α; its other fields are ignored.
+// Throws std::invalid_argument on a bad problem or request.
+TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request);
+
+}  // namespace areabench::pe
