@@ -1,4 +1,6 @@
-# Benchmarks: Google Benchmark micro-benchmarks (micro/, pe/) and, later, the suite runner.
+# Benchmarks: Google Benchmark micro-benchmarks (micro/, pe/) and the suite runner (runner/, always
+# built: the CLI links it).
+add_subdirectory(runner)
 if(AREABENCH_BUILD_BENCH)
   foreach(sub micro pe)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

@@ -8,9 +8,11 @@ void add_evaluate(CLI::App&);
 void add_solve(CLI::App&);
 void add_list(CLI::App&);
 void add_sweep(CLI::App&);
+void add_run(CLI::App&);
+void add_generate(CLI::App&);
 
 std::vector<CommandAdder> commands() {
-  return {add_validate, add_graph, add_evaluate, add_solve, add_list, add_sweep};
+  return {add_validate, add_graph, add_evaluate, add_solve, add_list, add_sweep, add_run, add_generate};
 }
 
 }  // namespace areabench::cli

@@ -1,0 +1,44 @@
+#pragma once
+// One run: build the problem and the solver from their specs, solve under the budget, and
+// recompute every reported figure with the shared objective code (problem->report()).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "areabench/instance.hpp"
+#include "areabench/objective.hpp"
+#include "areabench/solver.hpp"
+
+namespace areabench::runner {
+
+// Status strings are SolveStatus's (optimal, feasible, timeout, unsupported, invalid, error).
+struct RunResult {
+  std::string status = "error";
+  std::string message;
+  double wall_s = 0;   // wall time of solve(), s (problem construction excluded)
+  double cpu_s = 0;    // CPU time of the process (forked run) or thread (in-process run), s
+  long long evaluations = 0, segment_evaluations = 0;
+  std::vector<double> path_m;  // z0..zN, metres (empty: no solution)
+  std::vector<double> params;  // IntegerReal solutions
+  std::map<std::string, double> stats;
+  std::vector<ObjectiveValue> objectives;  // problem->report(solution), primary first
+  std::vector<ProgressEvent> progress;     // incumbent improvements (SolveOptions::progress)
+  std::string objective, unit, sense;      // primary objective of the problem
+  std::string started, finished;           // ISO 8601 UTC
+  int rank = 0;                            // MPI rank that ran it
+  bool has_value() const { return !objectives.empty(); }
+  double value() const { return objectives.empty() ? 0.0 : objectives.front().value; }
+};
+
+std::string result_to_json(const RunResult& r);
+RunResult result_from_json(const std::string& text);  // throws std::runtime_error on malformed text
+
+// Runs solver `solver_spec` on problem `problem_spec` of `inst`. Never throws: an exception
+// becomes status "error", a pair the solver or problem refuses becomes "unsupported", a solution
+// that fails the problem's check becomes "invalid". `live` (may be empty) sees every progress event.
+// thread_cpu: measure CPU time of the calling thread instead of the whole process.
+RunResult execute_run(const Instance& inst, const std::string& problem_spec, const std::string& solver_spec,
+                      const Budget& budget, std::uint64_t seed, const ProgressHook& live, bool thread_cpu);
+
+}  // namespace areabench::runner

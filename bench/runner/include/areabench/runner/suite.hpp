@@ -1,0 +1,61 @@
+#pragma once
+// Benchmark suites (instances/suites/*.json, format in instances/suites/README.md): which
+// instances, problems, solver specs, repetitions and budgets make up a sweep. A suite expands
+// into a deterministic list of runs; each run has a stable key (for resume) and a seed derived
+// from (suite seed, instance content hash, solver spec, repetition).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "areabench/instance.hpp"
+#include "areabench/solver.hpp"
+
+namespace areabench::runner {
+
+struct SuiteInstance {
+  Instance instance;
+  std::string source;  // file path, or "generate:FAMILY/seed/index" for generated instances
+};
+
+struct SuiteSolver {
+  std::string spec;       // canonical "name:k=v" (parameters equal to their defaults dropped)
+  int repetitions = 1;
+  Budget budget;
+  double hard_limit_s = 0;  // wall time after which the run's process is killed; 0: none
+};
+
+struct Suite {
+  std::string name, file;
+  std::uint64_t seed = 1;
+  std::vector<SuiteInstance> instances;
+  std::vector<std::string> problems;  // problem specs, canonical
+  std::vector<SuiteSolver> solvers;
+};
+
+struct RunSpec {
+  int instance = 0;          // index into Suite::instances
+  std::string problem;       // problem spec
+  int solver = 0;            // index into Suite::solvers
+  int repetition = 0;        // 0-based
+  std::uint64_t seed = 0;    // < 2^63 (fits an SQLite integer)
+  std::string key;           // unique identity of the run in a database (resume)
+};
+
+// Parses and validates a suite file: unknown fields, unknown solvers/problems/parameters,
+// globs that match nothing and malformed budgets are InputError naming the file and the field.
+Suite load_suite(const std::string& path);
+Suite parse_suite(const std::string& text, const std::string& file);
+
+// Every (instance, problem, solver, repetition) of the suite, in a fixed order.
+std::vector<RunSpec> expand_runs(const Suite& s);
+
+// "name:k=v" with keys sorted and values equal to the registered defaults dropped; throws
+// std::invalid_argument for an unknown solver or parameter.
+std::string canonical_solver_spec(const std::string& spec);
+std::string canonical_problem_spec(const std::string& spec);
+
+// Run seed: FNV-1a 64 of "suite_seed|instance_hash|solver_spec|repetition", top bit cleared.
+std::uint64_t run_seed(std::uint64_t suite_seed, const std::string& instance_hash, const std::string& solver_spec,
+                       int repetition);
+
+}  // namespace areabench::runner

@@ -1,0 +1,77 @@
+#include "areabench/runner/mpi.hpp"
+
+#include <mpi.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace areabench::runner::mpi {
+
+namespace {
+constexpr int kTagTask = 101, kTagResult = 102;
+World g_world;
+bool g_started = false;
+}  // namespace
+
+bool launched_by_mpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+}
+
+World start() {
+  if (g_started) return g_world;
+  g_started = true;
+  if (!launched_by_mpirun()) return g_world;
+  int inited = 0;
+  MPI_Initialized(&inited);
+  if (!inited) MPI_Init(nullptr, nullptr);
+  g_world.active = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
+  return g_world;
+}
+
+void stop() {
+  if (!g_world.active) return;
+  int fin = 0;
+  MPI_Finalized(&fin);
+  if (!fin) MPI_Finalize();
+  g_world.active = false;
+}
+
+void send_task(int dest, int index) { MPI_Send(&index, 1, MPI_INT, dest, kTagTask, MPI_COMM_WORLD); }
+
+int recv_task() {
+  int index = -1;
+  MPI_Recv(&index, 1, MPI_INT, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return index;
+}
+
+// Payload: the run index as text, a newline, then the result JSON.
+void send_result(int index, const std::string& payload) {
+  const std::string msg = std::to_string(index) + "\n" + payload;
+  MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD);
+}
+
+bool poll_result(int& source, int& index, std::string& payload) {
+  int flag = 0;
+  MPI_Status st;
+  MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
+  if (!flag) return false;
+  int n = 0;
+  MPI_Get_count(&st, MPI_CHAR, &n);
+  std::vector<char> buf(static_cast<size_t>(n));
+  MPI_Recv(buf.data(), n, MPI_CHAR, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  source = st.MPI_SOURCE;
+  const std::string msg(buf.begin(), buf.end());
+  const auto nl = msg.find('\n');
+  index = std::stoi(msg.substr(0, nl));
+  payload = msg.substr(nl + 1);
+  return true;
+}
+
+void barrier() {
+  if (g_world.active) MPI_Barrier(MPI_COMM_WORLD);
+}
+
+}  // namespace areabench::runner::mpi

@@ -1,0 +1,255 @@
+#include "areabench/runner/suite.hpp"
+
+#include <glob.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "areabench/registry.hpp"
+#include "areabench/runner/generate.hpp"
+#include "json_reader.hpp"
+
+namespace areabench::runner {
+
+using detail::JNode;
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class Info>
+std::string canonical(const Registry<Info>& reg, const std::string& text) {
+  Spec s = parse_spec(text);
+  const Info& info = reg.get(s.name);
+  Params check(info.name, info.params, s.values);  // throws on unknown keys / ill-typed values
+  for (const auto& p : info.params) {
+    auto it = s.values.find(p.name);
+    if (it != s.values.end() && it->second == p.default_value) s.values.erase(it);
+  }
+  return s.str();
+}
+
+Budget read_budget(const JNode& n, Budget b, double* hard_limit) {
+  n.only({"time_s", "evaluations", "hard_limit_s"});
+  if (auto t = n.opt("time_s")) b.time_limit_s = t->positive();
+  if (auto e = n.opt("evaluations")) {
+    b.max_evaluations = e->integer();
+    if (b.max_evaluations < 1 && b.max_evaluations != -1) e->fail("expected a positive integer, or -1 for unlimited");
+  }
+  if (auto h = n.opt("hard_limit_s")) *hard_limit = h->positive();
+  return b;
+}
+
+// Default hard limit: twice the solver's own time budget plus 30 s for set-up and reporting.
+double default_hard_limit(const Budget& b) {
+  return std::isfinite(b.time_limit_s) ? 2 * b.time_limit_s + 30 : 0;
+}
+
+int read_repetitions(const JNode& n) {
+  const long long r = n.integer();
+  if (r < 1 || r > 100000) n.fail("expected an integer in [1, 100000]");
+  return static_cast<int>(r);
+}
+
+std::vector<std::string> glob_files(const std::string& pattern) {
+  glob_t g{};
+  std::vector<std::string> out;
+  if (::glob(pattern.c_str(), 0, nullptr, &g) == 0)
+    for (size_t i = 0; i < g.gl_pathc; ++i) out.emplace_back(g.gl_pathv[i]);
+  globfree(&g);
+  return out;
+}
+
+}  // namespace
+
+std::string canonical_solver_spec(const std::string& spec) { return canonical(solver_registry(), spec); }
+std::string canonical_problem_spec(const std::string& spec) { return canonical(problem_registry(), spec); }
+
+std::uint64_t run_seed(std::uint64_t suite_seed, const std::string& instance_hash, const std::string& solver_spec,
+                       int repetition) {
+  const std::string key = std::to_string(suite_seed) + "|" + instance_hash + "|" + solver_spec + "|" + std::to_string(repetition);
+  return detail::fnv1a64(key) & 0x7fffffffffffffffull;
+}
+
+Suite parse_suite(const std::string& text, const std::string& file) {
+  const detail::json doc = detail::parse_json_text(text, file);
+  JNode root(doc, "", file);
+  if (!root.is_object()) root.fail("expected a JSON object at the top level");
+  root.only({"$schema", "name", "description", "seed", "repetitions", "budget", "instances", "problems", "solvers"});
+  Suite s;
+  s.file = file;
+  s.name = root.string_or("name", fs::path(file).stem().string());
+  if (auto v = root.opt("seed")) {
+    const long long x = v->integer();
+    if (x < 0) v->fail("expected a non-negative integer");
+    s.seed = static_cast<std::uint64_t>(x);
+  }
+  int reps = 1;
+  if (auto v = root.opt("repetitions")) reps = read_repetitions(*v);
+  Budget budget;
+  double hard = -1;
+  if (auto b = root.opt("budget")) budget = read_budget(*b, budget, &hard);
+  if (hard < 0) hard = default_hard_limit(budget);
+  const fs::path dir = fs::path(file).parent_path();
+
+  // instances
+  {
+    JNode list = root.at("instances");
+    if (list.size() == 0) list.fail("expected at least one instance");
+    std::set<std::string> seen;
+    auto add = [&](Instance inst, std::string source) {
+      if (!seen.insert(inst.content_hash).second) return;  // same content listed twice
+      s.instances.push_back({std::move(inst), std::move(source)});
+    };
+    for (size_t i = 0; i < list.size(); ++i) {
+      JNode e = list[i];
+      if (e.is_string()) {
+        const std::string pat = e.string();
+        const std::string full = fs::path(pat).is_absolute() ? pat : (dir / pat).lexically_normal().string();
+        std::vector<std::string> files;
+        if (pat.find_first_of("*?[") != std::string::npos) {
+          files = glob_files(full);
+          if (files.empty()) e.fail("expected a glob matching at least one instance file (relative to the suite file), '" + full + "' matches none");
+        } else {
+          if (!fs::is_regular_file(full)) e.fail("expected an instance file (relative to the suite file); '" + full + "' does not exist");
+          files.push_back(full);
+        }
+        for (const auto& f : files) add(load_instance(f), f);
+      } else if (e.is_object()) {
+        e.only({"generate", "count", "seed"});
+        const std::string fam = e.at("generate").string();
+        bool known = false;
+        for (const auto& f : generator_families()) known |= f == fam;
+        if (!known) {
+          std::string names;
+          for (const auto& f : generator_families()) names += (names.empty() ? "" : ", ") + f;
+          e.at("generate").fail("expected a generator family (" + names + "), got '" + fam + "'");
+        }
+        const long long count = e.at("count").integer();
+        if (count < 1 || count > 10000) e.at("count").fail("expected an integer in [1, 10000]");
+        long long gseed = 1;
+        if (auto v = e.opt("seed")) {
+          gseed = v->integer();
+          if (gseed < 0) v->fail("expected a non-negative integer");
+        }
+        for (int k = 0; k < count; ++k) {
+          const std::string label = "generate:" + fam + "/" + std::to_string(gseed) + "/" + std::to_string(k);
+          add(parse_instance(generate_instance(fam, static_cast<std::uint64_t>(gseed), k), label), label);
+        }
+      } else {
+        e.fail("expected an instance file, a glob, or {\"generate\": FAMILY, \"count\": N, \"seed\": S}");
+      }
+    }
+  }
+
+  // problems
+  if (auto p = root.opt("problems")) {
+    if (p->size() == 0) p->fail("expected at least one problem spec");
+    for (size_t i = 0; i < p->size(); ++i) {
+      JNode e = (*p)[i];
+      const std::string spec = e.string();
+      if (spec == "*") {
+        for (const auto& info : problem_registry().all()) s.problems.push_back(info.name);
+        continue;
+      }
+      try {
+        s.problems.push_back(canonical_problem_spec(spec));
+      } catch (const std::invalid_argument& ex) {
+        e.fail(std::string("expected a registered problem spec: ") + ex.what());
+      }
+    }
+  } else {
+    s.problems.push_back("svp_path");
+  }
+
+  // solvers: "spec", "*" (every registered solver with default parameters), or
+  // {"spec": ..., "repetitions": n, "budget": {...}, "exclude": [names] (only with "*")}.
+  {
+    JNode list = root.at("solvers");
+    if (list.size() == 0) list.fail("expected at least one solver spec");
+    std::vector<SuiteSolver> wild, expl;
+    for (size_t i = 0; i < list.size(); ++i) {
+      JNode e = list[i];
+      SuiteSolver base;
+      base.repetitions = reps;
+      base.budget = budget;
+      base.hard_limit_s = hard;
+      std::string spec;
+      std::set<std::string> exclude;
+      if (e.is_string()) {
+        spec = e.string();
+      } else if (e.is_object()) {
+        e.only({"spec", "repetitions", "budget", "exclude"});
+        spec = e.at("spec").string();
+        if (auto r = e.opt("repetitions")) base.repetitions = read_repetitions(*r);
+        if (auto b = e.opt("budget")) {
+          double h = -1;
+          base.budget = read_budget(*b, budget, &h);
+          base.hard_limit_s = h >= 0 ? h : default_hard_limit(base.budget);
+        }
+        if (auto x = e.opt("exclude")) {
+          if (spec != "*") x->fail("expected 'exclude' only with \"spec\": \"*\"");
+          for (size_t k = 0; k < x->size(); ++k) {
+            const std::string name = (*x)[k].string();
+            if (!solver_registry().find(name)) (*x)[k].fail("expected a registered solver name, got '" + name + "'");
+            exclude.insert(name);
+          }
+        }
+      } else {
+        e.fail("expected a solver spec string (\"name:k=v\", or \"*\") or an object with \"spec\"");
+      }
+      if (spec == "*") {
+        for (const auto& info : solver_registry().all()) {
+          if (exclude.count(info.name)) continue;
+          SuiteSolver w = base;
+          w.spec = info.name;
+          wild.push_back(w);
+        }
+        continue;
+      }
+      try {
+        base.spec = canonical_solver_spec(spec);
+      } catch (const std::invalid_argument& ex) {
+        (e.is_object() ? e.at("spec") : e).fail(std::string("expected a registered solver spec: ") + ex.what());
+      }
+      expl.push_back(base);
+    }
+    // Explicit entries override wildcard entries with the same canonical spec; order: file order.
+    std::set<std::string> explicit_specs;
+    for (const auto& x : expl) explicit_specs.insert(x.spec);
+    std::set<std::string> done;
+    for (const auto& w : wild)
+      if (!explicit_specs.count(w.spec) && done.insert(w.spec).second) s.solvers.push_back(w);
+    for (const auto& x : expl)
+      if (done.insert(x.spec).second) s.solvers.push_back(x);
+  }
+  return s;
+}
+
+Suite load_suite(const std::string& path) { return parse_suite(detail::read_text_file(path, path), path); }
+
+std::vector<RunSpec> expand_runs(const Suite& s) {
+  std::vector<RunSpec> runs;
+  for (int i = 0; i < static_cast<int>(s.instances.size()); ++i)
+    for (const auto& p : s.problems)
+      for (int k = 0; k < static_cast<int>(s.solvers.size()); ++k) {
+        const SuiteSolver& sv = s.solvers[k];
+        for (int r = 0; r < sv.repetitions; ++r) {
+          RunSpec x;
+          x.instance = i;
+          x.problem = p;
+          x.solver = k;
+          x.repetition = r;
+          const std::string& h = s.instances[i].instance.content_hash;
+          x.seed = run_seed(s.seed, h, sv.spec, r);
+          char budget[96];
+          std::snprintf(budget, sizeof budget, "t=%.17g,e=%lld", sv.budget.time_limit_s, sv.budget.max_evaluations);
+          x.key = h + "|" + p + "|" + sv.spec + "|" + budget + "|seed=" + std::to_string(s.seed) + "|rep=" + std::to_string(r);
+          runs.push_back(std::move(x));
+        }
+      }
+  return runs;
+}
+
+}  // namespace areabench::runner

@@ -1,0 +1,461 @@
+#include "areabench/runner/sweep.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "areabench/runner/database.hpp"
+#include "areabench/runner/execute.hpp"
+#include "areabench/runner/mpi.hpp"
+
+namespace areabench::runner {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using json = nlohmann::json;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Finished {
+  int index;
+  RunResult result;
+};
+
+// Runs of this process: forked children (isolate) or threads.
+class Pool {
+ public:
+  virtual ~Pool() = default;
+  virtual int free_slots() const = 0;
+  virtual int active() const = 0;
+  virtual void start(int index) = 0;
+  // Waits up to timeout_ms for completions.
+  virtual std::vector<Finished> poll(int timeout_ms) = 0;
+};
+
+struct Job {
+  const Suite* suite;
+  const std::vector<RunSpec>* runs;
+  int rank;
+  const Instance& instance(int i) const { return suite->instances[(*runs)[i].instance].instance; }
+  const SuiteSolver& solver(int i) const { return suite->solvers[(*runs)[i].solver]; }
+};
+
+bool write_all(int fd, const std::string& s) {
+  size_t off = 0;
+  while (off < s.size()) {
+    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    off += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+class ForkPool : public Pool {
+ public:
+  ForkPool(Job job, int slots) : job_(job), slots_(slots) {}
+  ~ForkPool() override {
+    for (auto& c : children_) {
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, nullptr, 0);
+      close(c.fd);
+    }
+  }
+  int free_slots() const override { return slots_ - static_cast<int>(children_.size()); }
+  int active() const override { return static_cast<int>(children_.size()); }
+
+  void start(int index) override {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    std::fflush(nullptr);
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) child(index, fds[1], parent);  // never returns
+    close(fds[1]);
+    fcntl(fds[0], F_SETFL, fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+    Child c;
+    c.pid = pid;
+    c.fd = fds[0];
+    c.index = index;
+    c.t0 = Clock::now();
+    c.hard_limit_s = job_.solver(index).hard_limit_s;
+    children_.push_back(std::move(c));
+  }
+
+  std::vector<Finished> poll(int timeout_ms) override {
+    std::vector<Finished> done;
+    if (children_.empty()) return done;
+    std::vector<pollfd> pfd;
+    for (auto& c : children_) pfd.push_back({c.fd, POLLIN, 0});
+    ::poll(pfd.data(), pfd.size(), timeout_ms);
+    for (size_t i = 0; i < children_.size();) {
+      Child& c = children_[i];
+      const bool eof = drain(c);
+      const bool over = c.hard_limit_s > 0 && since(c.t0) > c.hard_limit_s;
+      if (!eof && !over) {
+        ++i;
+        continue;
+      }
+      if (!eof) kill(c.pid, SIGKILL);
+      int st = 0;
+      rusage ru{};
+      wait4(c.pid, &st, 0, &ru);
+      drain(c);
+      close(c.fd);
+      done.push_back({c.index, conclude(c, st, ru, !eof)});
+      children_.erase(children_.begin() + static_cast<long>(i));
+    }
+    return done;
+  }
+
+ private:
+  struct Child {
+    pid_t pid = 0;
+    int fd = -1, index = 0;
+    Clock::time_point t0;
+    double hard_limit_s = 0;
+    std::string buf, result;
+    std::vector<ProgressEvent> progress;
+  };
+
+  [[noreturn]] void child(int index, int fd, pid_t parent) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // die with the sweep (kill -9 of the runner)
+    if (getppid() != parent) _exit(3);
+    if (!std::getenv("AREABENCH_RUN_VERBOSE")) {  // solver libraries (Ipopt, ...) print banners
+      const int dn = open("/dev/null", O_WRONLY);
+      if (dn >= 0) {
+        dup2(dn, 1);
+        dup2(dn, 2);
+        close(dn);
+      }
+    }
+    const RunSpec& r = (*job_.runs)[index];
+    const SuiteSolver& sv = job_.solver(index);
+    auto live = [fd](const ProgressEvent& e) {
+      char line[128];
+      std::snprintf(line, sizeof line, "P %.17g %lld %.17g\n", e.elapsed_s, e.evaluations, e.best_value);
+      write_all(fd, line);
+    };
+    RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, live, false);
+    res.rank = job_.rank;
+    res.progress.clear();  // streamed already
+    write_all(fd, "R " + result_to_json(res) + "\n");
+    close(fd);
+    _exit(0);
+  }
+
+  // Reads what is available; true at end of file.
+  bool drain(Child& c) {
+    char buf[65536];
+    for (;;) {
+      const ssize_t n = ::read(c.fd, buf, sizeof buf);
+      if (n > 0) {
+        c.buf.append(buf, static_cast<size_t>(n));
+        size_t nl;
+        while ((nl = c.buf.find('\n')) != std::string::npos) {
+          const std::string line = c.buf.substr(0, nl);
+          c.buf.erase(0, nl + 1);
+          if (line.rfind("P ", 0) == 0) {
+            ProgressEvent e;
+            if (std::sscanf(line.c_str() + 2, "%lf %lld %lf", &e.elapsed_s, &e.evaluations, &e.best_value) == 3 &&
+                (c.progress.size() < 20000 || e.elapsed_s - c.progress.back().elapsed_s >= 1e-3))
+              c.progress.push_back(e);
+          } else if (line.rfind("R ", 0) == 0) {
+            c.result = line.substr(2);
+          }
+        }
+        continue;
+      }
+      if (n == 0) return true;
+      if (errno == EINTR) continue;
+      return false;  // EAGAIN: nothing more for now
+    }
+  }
+
+  RunResult conclude(Child& c, int st, const rusage& ru, bool killed) {
+    RunResult r;
+    const double cpu = ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
+    if (!killed && !c.result.empty()) {
+      try {
+        r = result_from_json(c.result);
+        r.progress = std::move(c.progress);
+        return r;
+      } catch (const std::exception& e) {
+        r.message = e.what();
+      }
+    }
+    r.wall_s = since(c.t0);
+    r.cpu_s = cpu;
+    r.rank = job_.rank;
+    r.progress = std::move(c.progress);
+    if (!r.progress.empty()) r.evaluations = r.progress.back().evaluations;
+    r.finished = now_utc_iso();
+    char msg[160];
+    if (killed) {
+      r.status = to_string(SolveStatus::Timeout);
+      std::snprintf(msg, sizeof msg, "killed at the hard limit of %.0f s (the solver overran its time budget); no solution kept",
+                    c.hard_limit_s);
+    } else if (WIFSIGNALED(st)) {
+      r.status = to_string(SolveStatus::Error);
+      std::snprintf(msg, sizeof msg, "run process died of signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
+    } else {
+      r.status = to_string(SolveStatus::Error);
+      std::snprintf(msg, sizeof msg, "run process exited with code %d without a result", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+    }
+    r.message = msg + (r.message.empty() ? "" : ": " + r.message);
+    return r;
+  }
+
+  Job job_;
+  int slots_;
+  std::vector<Child> children_;
+};
+
+class ThreadPool : public Pool {
+ public:
+  ThreadPool(Job job, int slots) : job_(job), slots_(slots) {}
+  ~ThreadPool() override {
+    for (auto& [i, t] : threads_) t.join();
+  }
+  int free_slots() const override { return slots_ - running_; }
+  int active() const override { return running_; }
+  void start(int index) override {
+    ++running_;
+    threads_.emplace(index, std::thread([this, index] {
+      const RunSpec& r = (*job_.runs)[index];
+      const SuiteSolver& sv = job_.solver(index);
+      RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, {}, true);
+      res.rank = job_.rank;
+      std::lock_guard<std::mutex> g(m_);
+      done_.push_back({index, std::move(res)});
+      cv_.notify_all();
+    }));
+  }
+  std::vector<Finished> poll(int timeout_ms) override {
+    std::vector<Finished> out;
+    {
+      std::unique_lock<std::mutex> g(m_);
+      cv_.wait_for(g, std::chrono::milliseconds(timeout_ms), [&] { return !done_.empty(); });
+      out.swap(done_);
+    }
+    for (auto& f : out) {
+      auto it = threads_.find(f.index);
+      it->second.join();
+      threads_.erase(it);
+      --running_;
+    }
+    return out;
+  }
+
+ private:
+  Job job_;
+  int slots_, running_ = 0;
+  std::map<int, std::thread> threads_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<Finished> done_;
+};
+
+std::string fmt_duration(double s) {
+  char b[32];
+  if (!std::isfinite(s) || s < 0) return "--";
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  return b;
+}
+
+// Progress display: a redrawn bar on a terminal, one line per finished run otherwise.
+class Progress {
+ public:
+  Progress(std::ostream& out, bool bar, int total, int todo) : out_(out), bar_(bar), total_(total), todo_(todo) {}
+  void started(const std::string& what) {
+    current_ = what;
+    draw();
+  }
+  void finished(int done_total, const std::string& what, const RunResult& r) {
+    done_total_ = done_total;
+    ++done_now_;
+    if (bar_) {
+      draw();
+      return;
+    }
+    char v[64] = "";
+    if (r.has_value()) std::snprintf(v, sizeof v, " %.6g %s", r.value(), r.unit.c_str());
+    char line[512];
+    std::snprintf(line, sizeof line, "[%*d/%d] %s: %s%s, %.3f s, %lld evaluations%s%s", width(), done_total_, total_,
+                  what.c_str(), r.status.c_str(), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ",
+                  r.message.substr(0, 160).c_str());
+    out_ << line << "\n" << std::flush;
+  }
+  void tick() {
+    if (bar_ && since(last_) > 0.5) draw();
+  }
+  void close() {
+    if (bar_) out_ << "\n" << std::flush;
+  }
+  void set_done(int d) { done_total_ = d; }
+
+ private:
+  int width() const { return static_cast<int>(std::to_string(total_).size()); }
+  void draw() {
+    if (!bar_) return;
+    last_ = Clock::now();
+    const double el = since(t0_);
+    const double eta = done_now_ > 0 ? el / done_now_ * (todo_ - done_now_) : std::nan("");
+    const int W = 30;
+    const int fill = total_ > 0 ? W * done_total_ / total_ : W;
+    std::string b(static_cast<size_t>(fill), '#');
+    b.append(static_cast<size_t>(W - fill), '.');
+    char line[400];
+    std::snprintf(line, sizeof line, "\r[%s] %d/%d  elapsed %s  ETA %s  %s", b.c_str(), done_total_, total_,
+                  fmt_duration(el).c_str(), fmt_duration(eta).c_str(), current_.substr(0, 60).c_str());
+    out_ << line << "\033[K" << std::flush;
+  }
+  std::ostream& out_;
+  bool bar_;
+  int total_, todo_, done_total_ = 0, done_now_ = 0;
+  std::string current_;
+  Clock::time_point t0_ = Clock::now(), last_ = Clock::now();
+};
+
+std::string describe(const Suite& s, const RunSpec& r) {
+  return s.instances[r.instance].instance.name + " " + r.problem + " " + s.solvers[r.solver].spec + " #" +
+         std::to_string(r.repetition);
+}
+
+void worker_loop(const Suite& suite, const std::vector<RunSpec>& runs, const SweepOptions& o, int rank) {
+  Job job{&suite, &runs, rank};
+  std::unique_ptr<Pool> pool;
+  if (o.isolate) pool = std::make_unique<ForkPool>(job, 1);
+  else pool = std::make_unique<ThreadPool>(job, 1);
+  for (;;) {
+    const int index = mpi::recv_task();
+    if (index < 0) break;
+    pool->start(index);
+    std::vector<Finished> f;
+    while (f.empty()) f = pool->poll(200);
+    mpi::send_result(index, result_to_json(f.front().result));
+  }
+}
+
+}  // namespace
+
+SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
+  const auto t0 = Clock::now();
+  const mpi::World world = mpi::start();
+  const std::vector<RunSpec> runs = expand_runs(suite);
+  SweepSummary sum;
+  sum.ranks = world.size;
+  sum.total = static_cast<int>(runs.size());
+  if (world.rank != 0) {
+    sum.root = false;
+    worker_loop(suite, runs, o, world.rank);
+    mpi::barrier();
+    mpi::stop();
+    return sum;
+  }
+  std::ostream& log = o.log ? *o.log : std::cerr;
+  const int jobs = std::max(1, o.jobs);
+  std::vector<int> pending;
+  std::vector<Database::RunIds> ids(runs.size());
+  std::unique_ptr<Database> db;
+  try {
+    db = std::make_unique<Database>(o.db_path);
+    const auto finished = db->finished_keys();
+    std::vector<long long> inst_id(suite.instances.size()), solver_id(suite.solvers.size());
+    for (size_t i = 0; i < suite.instances.size(); ++i) inst_id[i] = db->ensure_instance(suite.instances[i]);
+    for (size_t k = 0; k < suite.solvers.size(); ++k) solver_id[k] = db->ensure_solver(suite.solvers[k].spec);
+    for (size_t i = 0; i < runs.size(); ++i) {
+      ids[i] = {sum.experiment_id, inst_id[runs[i].instance], solver_id[runs[i].solver]};
+      if (finished.count(runs[i].key)) ++sum.skipped;
+      else pending.push_back(static_cast<int>(i));
+    }
+    if (!pending.empty()) {
+      sum.experiment_id = db->add_experiment(current_context(), suite, jobs, world.size);
+      for (auto& x : ids) x.experiment = sum.experiment_id;
+    }
+  } catch (...) {
+    for (int w = 1; w < world.size; ++w) mpi::send_task(w, -1);
+    mpi::barrier();
+    mpi::stop();
+    throw;
+  }
+
+  const bool bar = o.progress == 1 || (o.progress < 0 && &log == &std::cerr && isatty(2));
+  Progress prog(log, bar, sum.total, static_cast<int>(pending.size()));
+  log << "suite " << suite.name << ": " << sum.total << " runs, " << sum.skipped << " already in " << o.db_path
+      << ", " << pending.size() << " to do (" << jobs << " local job" << (jobs > 1 ? "s" : "")
+      << (world.size > 1 ? ", " + std::to_string(world.size - 1) + " MPI worker ranks" : std::string()) << ")\n";
+  prog.set_done(sum.skipped);
+
+  Job job{&suite, &runs, 0};
+  std::unique_ptr<Pool> pool;
+  if (o.isolate) pool = std::make_unique<ForkPool>(job, jobs);
+  else pool = std::make_unique<ThreadPool>(job, jobs);
+
+  size_t next = 0;
+  int done_total = sum.skipped;
+  int remote_active = 0;
+  auto record = [&](int index, const RunResult& r) {
+    db->insert_run(ids[index], runs[index], suite.solvers[runs[index].solver], r);
+    ++sum.executed;
+    ++sum.statuses[r.status];
+    prog.finished(++done_total, describe(suite, runs[index]), r);
+  };
+  // Workers first get one run each; each result earns the next.
+  for (int w = 1; w < world.size; ++w) {
+    if (next < pending.size()) {
+      prog.started(describe(suite, runs[pending[next]]) + " (rank " + std::to_string(w) + ")");
+      mpi::send_task(w, pending[next++]);
+      ++remote_active;
+    } else {
+      mpi::send_task(w, -1);
+    }
+  }
+  while (next < pending.size() || pool->active() > 0 || remote_active > 0) {
+    while (pool->free_slots() > 0 && next < pending.size()) {
+      prog.started(describe(suite, runs[pending[next]]));
+      pool->start(pending[next++]);
+    }
+    for (auto& f : pool->poll(world.size > 1 ? 10 : 200)) record(f.index, f.result);
+    int src = 0, index = 0;
+    std::string payload;
+    while (remote_active > 0 && mpi::poll_result(src, index, payload)) {
+      record(index, result_from_json(payload));
+      if (next < pending.size()) {
+        prog.started(describe(suite, runs[pending[next]]) + " (rank " + std::to_string(src) + ")");
+        mpi::send_task(src, pending[next++]);
+      } else {
+        mpi::send_task(src, -1);
+        --remote_active;
+      }
+    }
+    prog.tick();
+  }
+  prog.close();
+  mpi::barrier();
+  mpi::stop();
+  sum.wall_s = since(t0);
+  return sum;
+}
+
+}  // namespace areabench::runner

@@ -1,0 +1,41 @@
+// areabench run SUITE: the benchmark runner (bench/runner). Every pending (instance, problem,
+// solver, repetition) of the suite is run in its own process and recorded in the SQLite database;
+// re-running resumes. Under mpirun the runs are spread over the ranks.
+#include <iostream>
+
+#include "areabench/runner/suite.hpp"
+#include "areabench/runner/sweep.hpp"
+#include "common.hpp"
+
+namespace areabench::cli {
+
+void add_run(CLI::App& app) {
+  auto* c = app.add_subcommand("run", "Run a benchmark suite into the results database (resumes; MPI-aware)");
+  struct Opts {
+    std::string suite, db = "results/areabench.sqlite";
+    int jobs = 1;
+    bool in_process = false, no_bar = false;
+  };
+  auto o = std::make_shared<Opts>();
+  c->add_option("SUITE", o->suite, "suite file (instances/suites/*.json)")->required();
+  c->add_option("--db", o->db, "results database (default results/areabench.sqlite)");
+  c->add_option("--jobs,-j", o->jobs, "runs executed at once on this process (default 1)")->check(CLI::Range(1, 256));
+  c->add_flag("--in-process", o->in_process, "run solvers on threads of this process instead of forked children");
+  c->add_flag("--no-progress-bar", o->no_bar, "plain log lines even on a terminal");
+  c->callback([=] {
+    const runner::Suite suite = runner::load_suite(o->suite);
+    runner::SweepOptions so;
+    so.db_path = o->db;
+    so.jobs = o->jobs;
+    so.isolate = !o->in_process;
+    if (o->no_bar) so.progress = 0;
+    const runner::SweepSummary s = runner::run_suite(suite, so);
+    if (!s.root) return;
+    std::cout << "suite " << suite.name << ": " << s.executed << " runs executed, " << s.skipped << " skipped (already in "
+              << o->db << "), " << s.total << " in total, " << format_value(s.wall_s) << " s";
+    for (const auto& [status, n] : s.statuses) std::cout << (status == s.statuses.begin()->first ? "; " : ", ") << status << " " << n;
+    std::cout << "\n";
+  });
+}
+
+}  // namespace areabench::cli
