@@ -86,6 +86,15 @@ void check_against_fd(double alpha) {
 TEST(Tangent, TlrMatchesCentralDifferences) { check_against_fd(0.1); }
 TEST(Tangent, TlMatchesCentralDifferences) { check_against_fd(0.0); }
 
+TEST(Tangent, ThreadsGiveIdenticalResults) {
+  const pe::Problem p = small_problem();
+  const pe::OutputRequest req = receivers(0.1);
+  const pe::TlJacobian a = pe::tl_jacobian(p, req, {1});
+  const pe::TlJacobian b = pe::tl_jacobian(p, req, {2});
+  EXPECT_EQ((a.d_value_dc - b.d_value_dc).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_THROW(pe::tl_jacobian(p, req, {0}), std::invalid_argument);
+}
+
 TEST(Tangent, RequiresSvpGrid) {
   pe::Problem p = small_problem();
   pe::RangeProfiles& s = p.environment.profiles[0];

@@ -346,13 +346,14 @@ void Solver::run(const OutputRequest& req, Result& out) {
     out.line_range_m.reserve(ns);
     out.line_tl_db.reserve(ns);
   }
+  out.grid_range_m.reserve(n_grid_r);
   out.fields.assign(snap_k.size(), FieldSnapshot{});
   const std::size_t nd = rd.size();
   std::vector<double> ihist(nd * static_cast<std::size_t>(ns));
 
   auto record = [&](int k) {
     const double r = k * dr;
-    if (req.ram_line) {
+    if (req.ram_line && (!req.line_every_ndr || k % c.ndr == 0)) {
       out.line_range_m.push_back(r);
       out.line_tl_db.push_back(-20.0 * std::log10(std::abs(psi(line)) + kEps) + 10.0 * std::log10(r));
     }

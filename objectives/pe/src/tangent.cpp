@@ -1,8 +1,13 @@
 #include "areabench/pe/tangent.hpp"
 
+#include <atomic>
+#include <barrier>
 #include <cmath>
+#include <functional>
+#include <thread>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -12,10 +17,54 @@
 namespace areabench::pe {
 namespace {
 
+// Fixed team of threads; run(f) calls f(t) for t = 0..threads-1 (t = 0 on the caller) and returns
+// when all are done.
+class Team {
+ public:
+  explicit Team(int threads) : n_(threads), start_(threads), done_(threads) {
+    for (int t = 1; t < n_; ++t) workers_.emplace_back([this, t] { loop(t); });
+  }
+  ~Team() {
+    if (n_ == 1) return;
+    stop_ = true;
+    start_.arrive_and_wait();
+    for (auto& w : workers_) w.join();
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  int size() const { return n_; }
+  void run(const std::function<void(int)>& f) {
+    if (n_ == 1) {
+      f(0);
+      return;
+    }
+    job_ = &f;
+    start_.arrive_and_wait();
+    f(0);
+    done_.arrive_and_wait();
+  }
+
+ private:
+  void loop(int t) {
+    for (;;) {
+      start_.arrive_and_wait();
+      if (stop_) return;
+      (*job_)(t);
+      done_.arrive_and_wait();
+    }
+  }
+  int n_;
+  std::barrier<> start_, done_;
+  std::vector<std::thread> workers_;
+  const std::function<void(int)>* job_ = nullptr;
+  std::atomic<bool> stop_{false};
+};
+
 class TangentMarch final : public Solver::StageObserver {
  public:
-  TangentMarch(Solver& solver, const SoundSpeedGrid& g, const OutputRequest& req)
-      : s_(solver), g_(g), n_(solver.grid().n), nd_(static_cast<int>(req.receiver_depths_m.size())) {
+  TangentMarch(Solver& solver, const SoundSpeedGrid& g, const OutputRequest& req, int threads)
+      : s_(solver), g_(g), n_(solver.grid().n), nd_(static_cast<int>(req.receiver_depths_m.size())),
+        team_(threads) {
     const int n = n_;
     const int nrz = static_cast<int>(g.depths_m.size());
     const int ncol = static_cast<int>(g.c_mps.size());
@@ -42,10 +91,15 @@ class TangentMarch final : public Solver::StageObserver {
       cols_[c].b = c % nrz;
     }
     hist_.assign(s_.problem().config.pade_terms + 1, std::vector<cplx>(n + 1));
-    work_.assign(n + 1, 0.0);
-    dalpw_.assign(n + 2, 0.0);
-    dksq_.assign(n + 2, 0.0);
-    drow_.resize(n + 1);
+    scratch_.resize(team_.size());
+    for (Scratch& sc : scratch_) {
+      for (int b = 0; b < kBlock; ++b) {
+        sc.work[b].assign(n + 1, 0.0);
+        sc.drow[b].resize(n + 1);
+      }
+      sc.dalpw.assign(n + 2, 0.0);
+      sc.dksq.assign(n + 2, 0.0);
+    }
     for (double z : req.receiver_depths_m) recv_.push_back(s_.sampler(z));
 
     const int ns = s_.grid().n_steps;
@@ -89,21 +143,43 @@ class TangentMarch final : public Solver::StageObserver {
     double wr;
     detail::bracket(g_.ranges_m, re_, ir, wr);
     const int iz = s_.interface_index();
-    for (Column& col : cols_) {
-      const double wa = range_weight(col.a, ir, wr);
-      int rlo = 0, rhi = -1;
-      if (wa != 0.0) {
-        const int plo = sup_lo_[col.b], phi = std::min(sup_hi_[col.b], iz);
-        if (plo <= phi) {
-          activate(col);
-          fill_row_derivatives(col, wa, plo, phi, rlo, rhi);
-        }
-      }
-      if (!col.active) continue;
-      for (int jj = 0; jj < m.terms(); ++jj)
-        m.apply_stage_tangent(jj, hist_[jj].data(), hist_[jj + 1].data(), col.du.data(), work_.data(),
-                              rhi >= rlo ? drow_.data() : nullptr, rlo, rhi);
+    todo_.clear();
+    for (std::size_t c = 0; c < cols_.size(); ++c) {
+      Column& col = cols_[c];
+      col.wa = range_weight(col.a, ir, wr);
+      col.plo = sup_lo_[col.b];
+      col.phi = std::min(sup_hi_[col.b], iz);
+      if (col.wa != 0.0 && col.plo <= col.phi) activate(col);
+      else col.wa = 0.0;
+      if (col.active) todo_.push_back(static_cast<int>(c));
     }
+    const std::function<void(int)> job = [&](int t) {
+      const std::size_t nt = static_cast<std::size_t>(team_.size());
+      const std::size_t c0 = todo_.size() * t / nt, c1 = todo_.size() * (t + 1) / nt;
+      Scratch& sc = scratch_[t];
+      for (std::size_t c = c0; c < c1; c += kBlock) {
+        const int k = static_cast<int>(std::min<std::size_t>(kBlock, c1 - c));
+        cplx* du[kBlock];
+        cplx* work[kBlock];
+        const OperatorRow* dA[kBlock];
+        int lo[kBlock], hi[kBlock];
+        for (int b = 0; b < k; ++b) {
+          Column& col = cols_[todo_[c + b]];
+          du[b] = col.du.data();
+          work[b] = sc.work[b].data();
+          lo[b] = 0;
+          hi[b] = -1;
+          dA[b] = nullptr;
+          if (col.wa != 0.0) {
+            fill_row_derivatives(col, sc, sc.drow[b], lo[b], hi[b]);
+            dA[b] = sc.drow[b].data();
+          }
+        }
+        for (int jj = 0; jj < m.terms(); ++jj)
+          m.apply_stage_tangent_block(jj, hist_[jj].data(), hist_[jj + 1].data(), k, du, work, dA, lo, hi);
+      }
+    };
+    team_.run(job);
     last_ir_ = ir;
     last_wr_ = wr;
   }
@@ -156,10 +232,18 @@ class TangentMarch final : public Solver::StageObserver {
   }
 
  private:
+  static constexpr int kBlock = StageMatrices::kMaxTangentBlock;
   struct Column {
     int a = 0, b = 0;
     bool active = false;
+    double wa = 0.0;   // range weight of the node at the current step
+    int plo = 0, phi = -1;  // perturbed water points at the current step
     std::vector<cplx> du;
+  };
+  struct Scratch {
+    std::vector<cplx> work[kBlock];
+    std::vector<OperatorRow> drow[kBlock];
+    std::vector<double> dalpw, dksq;
   };
 
   void activate(Column& col) {
@@ -192,37 +276,35 @@ class TangentMarch final : public Solver::StageObserver {
   }
 
   // dA rows for δc_i = wa·W_b(z_i) at water points plo..phi (see tridiag.hpp for A).
-  void fill_row_derivatives(const Column& col, double wa, int plo, int phi, int& rlo, int& rhi) {
+  void fill_row_derivatives(const Column& col, Scratch& sc, std::vector<OperatorRow>& drow, int& rlo,
+                            int& rhi) const {
     const auto& pc = s_.point_coefficients();
     const auto& cw = s_.water_speed();
     const double w2 = s_.grid().omega * s_.grid().omega;
-    const int n = n_;
-    const int lo = std::max(1, plo - 1), hi = std::min(n, phi + 1);
-    for (int i = lo; i <= hi; ++i) {
-      dalpw_[i] = 0.0;
-      dksq_[i] = 0.0;
-    }
+    const int n = n_, plo = col.plo, phi = col.phi;
+    double* dalpw = sc.dalpw.data();
+    double* dksq = sc.dksq.data();
     for (int i = plo; i <= phi; ++i) {
-      const double dc = wa * depth_weight(col.b, i);
-      dalpw_[i] = pc.f3[i] * dalpw_rel(i) * dc;  // f3 = alpw in water
-      dksq_[i] = -2.0 * w2 / (cw[i] * cw[i] * cw[i]) * dc;
+      const double dc = col.wa * depth_weight(col.b, i);
+      dalpw[i] = pc.f3[i] * dalpw_rel(i) * dc;  // f3 = alpw in water
+      dksq[i] = -2.0 * w2 / (cw[i] * cw[i] * cw[i]) * dc;
     }
     const double dz = s_.grid().dz_m;
     const double cfact = 0.5 / (dz * dz);
     constexpr double dfact = 1.0 / 12.0;
     rlo = std::max(2, plo - 1);
     rhi = std::min(n - 1, phi + 1);
-    auto df1 = [&](int i) { return (i >= plo && i <= phi) ? -dalpw_[i] / (pc.f3[i] * pc.f3[i]) : 0.0; };
-    auto df3 = [&](int i) { return (i >= plo && i <= phi) ? dalpw_[i] : 0.0; };
-    auto dk = [&](int i) { return (i >= plo && i <= phi) ? dksq_[i] : 0.0; };
     const auto& f1 = pc.f1;
     const auto& f2 = pc.f2;
     const auto& f3 = pc.f3;
+    auto df1 = [&](int i) { return (i >= plo && i <= phi) ? -dalpw[i] / (f3[i] * f3[i]) : 0.0; };
+    auto df3 = [&](int i) { return (i >= plo && i <= phi) ? dalpw[i] : 0.0; };
+    auto dk = [&](int i) { return (i >= plo && i <= phi) ? dksq[i] : 0.0; };
     for (int i = rlo; i <= rhi; ++i) {
       const double dc1 = cfact * (f2[i - 1] + f2[i]) * (df1(i) * f3[i - 1] + f1[i] * df3(i - 1));
       const double dc2 = -cfact * (f2[i - 1] + 2.0 * f2[i] + f2[i + 1]) * (df1(i) * f3[i] + f1[i] * df3(i));
       const double dc3 = cfact * (f2[i] + f2[i + 1]) * (df1(i) * f3[i + 1] + f1[i] * df3(i + 1));
-      OperatorRow& r = drow_[i - rlo];
+      OperatorRow& r = drow[i - rlo];
       r.d1 = dc1 + dfact * (dk(i - 1) + dk(i));
       r.d2 = dc2 + dfact * (dk(i - 1) + 6.0 * dk(i) + dk(i + 1));
       r.d3 = dc3 + dfact * (dk(i) + dk(i + 1));
@@ -233,11 +315,12 @@ class TangentMarch final : public Solver::StageObserver {
   const SoundSpeedGrid& g_;
   int n_, nd_;
   std::vector<int> wz_idx_, sup_lo_, sup_hi_;
-  std::vector<double> wz_w_, dalpw_, dksq_, di_;
+  Team team_;
+  std::vector<double> wz_w_, di_;
   std::vector<Column> cols_;
+  std::vector<int> todo_;
+  std::vector<Scratch> scratch_;
   std::vector<std::vector<cplx>> hist_;
-  std::vector<cplx> work_;
-  std::vector<OperatorRow> drow_;
   std::vector<DepthSampler> recv_;
   std::vector<std::vector<std::pair<int, double>>> cover_;
   Eigen::VectorXd ir_;
@@ -248,13 +331,15 @@ class TangentMarch final : public Solver::StageObserver {
 
 }  // namespace
 
-TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request) {
+TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request, const TangentOptions& options) {
+  if (options.threads < 1)
+    throw std::invalid_argument("TangentOptions.threads = " + std::to_string(options.threads) + ": expected >= 1");
   const auto* g = std::get_if<SoundSpeedGrid>(&problem.environment.water_field);
   if (g == nullptr)
     throw std::invalid_argument("tl_jacobian: Environment.water_field must hold a SoundSpeedGrid (the SVP grid)");
   Solver solver(problem);
   const auto& grid = std::get<SoundSpeedGrid>(solver.problem().environment.water_field);
-  TangentMarch tm(solver, grid, request);
+  TangentMarch tm(solver, grid, request, options.threads);
   solver.set_observer(&tm);
   solver.start();
   tm.on_output(1);

@@ -150,9 +150,8 @@ void StageMatrices::eliminate(int j, cplx* u, cplx* v) const {
   for (int i = iz + 2; i <= n - 1; ++i) u[i] = v[i] - rw[i].r1 * u[i - 1];
 }
 
-void StageMatrices::apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du,
-                                        cplx* v, const OperatorRow* dA, int row_lo,
-                                        int row_hi) const {
+void StageMatrices::tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v,
+                                const OperatorRow* dA, int row_lo, int row_hi) const {
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const cplx* rf = rfact_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int n = n_;
@@ -160,18 +159,62 @@ void StageMatrices::apply_stage_tangent(int j, const cplx* u_in, const cplx* u_o
     const Row& a = rw[i];
     v[i] = a.s1 * du[i - 1] + a.s2 * du[i] + a.s3 * du[i + 1];
   }
-  if (dA != nullptr) {
-    const cplx p1 = num_[j], p2 = den_[j];
-    const int lo = std::max(row_lo, 2), hi = std::min(row_hi, n - 1);
-    for (int i = lo; i <= hi; ++i) {
-      const OperatorRow& d = dA[i - row_lo];
-      const cplx x = d.d1 * (p1 * u_in[i - 1] - p2 * u_out[i - 1]) +
-                     d.d2 * (p1 * u_in[i] - p2 * u_out[i]) +
-                     d.d3 * (p1 * u_in[i + 1] - p2 * u_out[i + 1]);
-      v[i] += rf[i] * x;
-    }
+  if (dA == nullptr) return;
+  const cplx p1 = num_[j], p2 = den_[j];
+  const int lo = std::max(row_lo, 2), hi = std::min(row_hi, n - 1);
+  for (int i = lo; i <= hi; ++i) {
+    const OperatorRow& d = dA[i - row_lo];
+    const cplx x = d.d1 * (p1 * u_in[i - 1] - p2 * u_out[i - 1]) + d.d2 * (p1 * u_in[i] - p2 * u_out[i]) +
+                   d.d3 * (p1 * u_in[i + 1] - p2 * u_out[i + 1]);
+    v[i] += rf[i] * x;
   }
+}
+
+void StageMatrices::apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du,
+                                        cplx* v, const OperatorRow* dA, int row_lo,
+                                        int row_hi) const {
+  tangent_rhs(j, u_in, u_out, du, v, dA, row_lo, row_hi);
   eliminate(j, du, v);
+}
+
+template <int K>
+void StageMatrices::eliminate_block(int j, cplx* const* u, cplx* const* v) const {
+  const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
+  const int iz = iz_, n = n_;
+  for (int b = 0; b < K; ++b) v[b][1] = v[b][n] = 0.0;
+  for (int i = 2; i <= iz; ++i) {
+    const cplx r1 = rw[i].r1;
+    for (int b = 0; b < K; ++b) v[b][i] -= r1 * v[b][i - 1];
+  }
+  for (int i = n - 1; i >= iz + 2; --i) {
+    const cplx r3 = rw[i].r3;
+    for (int b = 0; b < K; ++b) v[b][i] -= r3 * v[b][i + 1];
+  }
+  const int ip = iz + 1;
+  for (int b = 0; b < K; ++b)
+    u[b][ip] = (v[b][ip] - rw[ip].r1 * v[b][iz] - rw[ip].r3 * v[b][iz + 2]) * pivot_inv_[j];
+  for (int i = iz; i >= 2; --i) {
+    const cplx r3 = rw[i].r3;
+    for (int b = 0; b < K; ++b) u[b][i] = v[b][i] - r3 * u[b][i + 1];
+  }
+  for (int i = iz + 2; i <= n - 1; ++i) {
+    const cplx r1 = rw[i].r1;
+    for (int b = 0; b < K; ++b) u[b][i] = v[b][i] - r1 * u[b][i - 1];
+  }
+}
+
+void StageMatrices::apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k,
+                                              cplx* const* du, cplx* const* work,
+                                              const OperatorRow* const* dA, const int* row_lo,
+                                              const int* row_hi) const {
+  assert(k >= 1 && k <= kMaxTangentBlock);
+  for (int b = 0; b < k; ++b) tangent_rhs(j, u_in, u_out, du[b], work[b], dA[b], row_lo[b], row_hi[b]);
+  switch (k) {
+    case 1: eliminate_block<1>(j, du, work); break;
+    case 2: eliminate_block<2>(j, du, work); break;
+    case 3: eliminate_block<3>(j, du, work); break;
+    default: eliminate_block<4>(j, du, work); break;
+  }
 }
 
 }  // namespace areabench::pe

@@ -48,6 +48,7 @@ struct DepthSampler {
 
 struct OutputRequest {
   bool ram_line = true;    // TL at Config::receiver_depth_m at every march range (tl.line)
+  bool line_every_ndr = false;  // tl.line only at every ndr-th march range (RAM 1.5 writes all)
   bool ram_grid = false;   // RAM tl.grid: every ndr-th range, points I = ndz, 2ndz, .. <= nzplt
   // Receiver grid for tl_db / tlr_db. Ranges in [dr, n_steps·dr]; depths inside the grid.
   std::vector<double> receiver_ranges_m;

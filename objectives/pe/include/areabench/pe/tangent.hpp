@@ -26,9 +26,14 @@ struct TlJacobian {
   Eigen::MatrixXd d_value_dc;
 };
 
+struct TangentOptions {
+  int threads = 1;  // worker threads sharing the tangent columns (>= 1); results do not depend on it
+};
+
 // problem.environment.water_field must hold a SoundSpeedGrid; request supplies the receiver
 // grid (receiver_ranges_m, receiver_depths_m) and α; its other fields are ignored.
 // Throws std::invalid_argument on a bad problem or request.
-TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request);
+TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request,
+                       const TangentOptions& options = {});
 
 }  // namespace areabench::pe

@@ -87,6 +87,14 @@ class StageMatrices {
   void apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du, cplx* work,
                            const OperatorRow* dA, int row_lo, int row_hi) const;
 
+  // The same for k <= kMaxTangentBlock perturbations at once (du[b], work[b], dA[b],
+  // row_lo[b], row_hi[b] for b < k); the k elimination sweeps run interleaved, which hides the
+  // latency of the recurrences. Results are identical to k calls of apply_stage_tangent.
+  static constexpr int kMaxTangentBlock = 4;
+  void apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k, cplx* const* du,
+                                 cplx* const* work, const OperatorRow* const* dA, const int* row_lo,
+                                 const int* row_hi) const;
+
   const Row& row(int j, int i) const { return rows_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
   cplx rfact(int j, int i) const { return rfact_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
   cplx pivot_inverse(int j) const { return pivot_inv_[j]; }
@@ -95,6 +103,10 @@ class StageMatrices {
 
  private:
   void eliminate(int j, cplx* u, cplx* v) const;  // forward + pivot + back, rhs already in v
+  void tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v,
+                   const OperatorRow* dA, int row_lo, int row_hi) const;
+  template <int K>
+  void eliminate_block(int j, cplx* const* u, cplx* const* v) const;
 
   int np_ = 0, n_ = 0, iz_ = 0;
   std::vector<Row> rows_;
