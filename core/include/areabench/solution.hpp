@@ -17,6 +17,10 @@ struct Solution {
   std::vector<double> depths_m;  // GraphPath / ContinuousDepths: z0..zN at ranges k·Δr
   std::vector<double> params;    // IntegerReal: e.g. {p, gamma}
   std::string policy_json;       // Policy: serialized policy (problem-defined)
+  // GraphPath round trips (lookback:round_trip=true): the return leg's depths in travel order,
+  // stage N back to stage 0 (first = depths_m.back(), last = z0). Not scored by Objective::evaluate,
+  // which sees the outbound leg depths_m only; empty for one-way paths.
+  std::vector<double> return_depths_m;
   bool empty() const { return depths_m.empty() && params.empty() && policy_json.empty(); }
 };
 

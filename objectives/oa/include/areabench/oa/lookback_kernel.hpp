@@ -1,0 +1,78 @@
+#pragma once
+// Fast window evaluation for look-back and other segment-DFS solvers on the SVP-variance objective
+// (diagonal weight factor B = diag(b), Eq. 5.19 / 7.3). Same block-Cholesky mathematics as
+// IncrementalOa::push_data, with two savings that do not change the result beyond ~1e-10 relative:
+//  - each segment's data block (project_segment), its signal+noise covariance and its rows of
+//    (G Bᵀ)ᵀ are computed once per segment (SegmentBlockSet::add) and reused by every window;
+//  - only SVP points inside the correlation footprint enter the products: a point whose
+//    correlation with every datum of a block is below rho_cut (exp(-d²/2L²) < 1e-10 by default,
+//    in range and depth separately) gets no column for that block. Points deeper than the cut
+//    below the deepest OA node are dropped altogether.
+// A linearised-TL objective (dense B) does not use this file; it goes through
+// Objective::incremental().
+#include <Eigen/Core>
+#include <vector>
+
+#include "areabench/oa/oa.hpp"
+
+namespace areabench::oa {
+
+// Immutable once built; share one set between threads, give each thread its own BlockWindow.
+class SegmentBlockSet {
+ public:
+  // b_diag: the diagonal weight factor over the model's active SVP points (√w for SVP variance).
+  SegmentBlockSet(const OaModel& model, Eigen::VectorXd b_diag, double rho_cut = 1e-10);
+  // Segment (r0,z0)->(r1,z1), metres; include_end adds the final waypoint's sample (the same
+  // convention as OaPathEvaluator: true for the segment that ends at the maximum range).
+  // Returns the block id. Not thread-safe.
+  int add(double r0, double z0, double r1, double z1, bool include_end);
+  int size() const { return static_cast<int>(blocks_.size()); }
+  int block_rows(int id) const { return static_cast<int>(blocks_[id].ir.size()); }
+  int columns() const { return static_cast<int>(cols_.size()); }  // SVP points kept after the depth cut
+  const OaModel& model() const { return model_; }
+
+ private:
+  friend class BlockWindow;
+  struct Block {
+    std::vector<int> ir, iz;    // OA-grid indices of the data
+    std::vector<double> sig;    // σ at the data nodes, m/s
+    Eigen::MatrixXd K;          // Cov(d_b, d_b) incl. noise Rω/N_i, (m/s)²
+    Eigen::MatrixXd H;          // m_b x (c1 - c0): (G_b Bᵀ)ᵀ over the kept columns c0..c1-1
+    int c0 = 0, c1 = 0;
+  };
+  const OaModel& model_;
+  Eigen::VectorXd b_;
+  double cut_r_m_ = 0, cut_z_m_ = 0;
+  std::vector<int> cols_;         // kept SVP point indices, range-major (as in OaModel)
+  std::vector<double> col_r_;     // their ranges, m (non-decreasing)
+  std::vector<double> rr_, rz_;   // OA-OA correlation by index difference (Eq. 5.16)
+  std::vector<Block> blocks_;
+  DataSet scratch_;
+};
+
+// Block-Cholesky stack of segment blocks. push() returns the increment of Σ b_i² UR_ii, i.e. the
+// marginal reduction of that segment given the blocks below it; pop() is O(1).
+class BlockWindow {
+ public:
+  explicit BlockWindow(const SegmentBlockSet& set);
+  double push(int block);  // throws NotPositiveDefinite
+  void pop();
+  void clear();
+  int depth() const { return static_cast<int>(stack_.size()); }
+  double value() const { return stack_.empty() ? 0.0 : stack_.back().value; }
+
+ private:
+  struct Level {
+    int m = 0, c0 = 0, c1 = 0;  // state before the push
+    double value = 0;           // objective after the push
+  };
+  void reserve(int m);
+  const SegmentBlockSet& set_;
+  int m_ = 0, c0_ = 0, c1_ = 0;
+  std::vector<int> ir_, iz_;
+  std::vector<double> sig_;
+  Eigen::MatrixXd L_, Y_;
+  std::vector<Level> stack_;
+};
+
+}  // namespace areabench::oa

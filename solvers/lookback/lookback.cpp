@@ -1,0 +1,609 @@
+// n-step look-back on the augmented graph (thesis Ch. 7.3.2, Fig. 7-11 and 7-13).
+//
+// A state at layer k carries the waypoints v_max(0,k-n) .. v_k (the last n segments). The arc
+// from that state to the one ending in v_{k+1} has the length R' = marginal reduction of segment
+// (v_k, v_{k+1}) given the n segments before it (R'_{k,k+1} ≈ R_{k-n..k+1} - R_{k-n..k}), so the
+// objective becomes additive and the best augmented path is a shortest path. n = 0 scores
+// isolated segments; with n >= N-1 every arc sees the whole history, the sum of arc lengths is
+// the exact objective and the result equals exhaustive search.
+//
+// Arc costs: one depth-first search per window root (layer t, node u, first successor), pushing
+// segments into the objective's incremental evaluator (block Cholesky), so windows sharing a
+// prefix share its factorization; roots are shared between threads. For the SVP-variance
+// objective a precomputed-block kernel (objectives/oa lookback_kernel) replaces the generic
+// evaluator; it gives the same increments to ~1e-10 relative (fast=false selects the generic one).
+//
+// Round trip (round_trip=true, end of Ch. 7.3.2): outbound look-back; then the return leg from the
+// turn point back to the start, its arcs scored with the outbound data already in the evaluator
+// (the outbound posterior is the prior); then the outbound leg again with the return leg as prior,
+// constrained to the same turn point; repeat until the outbound leg stops changing.
+#include "lookback.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+// g++ 12 reports a false -Wmaybe-uninitialized inside Boost's edge iterator (boost::optional)
+// when Bellman-Ford is inlined; silenced for the Boost headers only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/bellman_ford_shortest_paths.hpp>
+#include <boost/graph/dag_shortest_paths.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
+#pragma GCC diagnostic pop
+
+#include "../common/path_solver.hpp"
+#include "areabench/graph.hpp"
+#include "areabench/oa/lookback_kernel.hpp"
+#include "areabench/oa/svp_variance.hpp"
+#include "areabench/registry.hpp"
+
+namespace areabench::solvers {
+namespace {
+
+struct Seg {
+  double r0, z0, r1, z1;  // metres
+};
+
+// A layered DAG over the graph's nodes: layer t is stage t outbound, stage N - t on the return.
+struct Layers {
+  int N = 0;
+  int source = 0;
+  std::vector<double> range_m;          // per layer
+  std::vector<double> depth_m;          // per graph node
+  std::vector<int> layer;               // per graph node; -1: not on any source-to-end path
+  std::vector<std::vector<int>> succ;   // per graph node: next-layer nodes on source-to-end paths
+  std::vector<char> end_ok;             // per graph node: may be the last waypoint (layer N)
+};
+
+// Keeps only nodes on some source-to-allowed-end path.
+void prune(Layers& L) {
+  const int nn = static_cast<int>(L.layer.size());
+  std::vector<char> fwd(nn, 0), bwd(nn, 0);
+  std::vector<std::vector<int>> by_layer(L.N + 1);
+  for (int v = 0; v < nn; ++v)
+    if (L.layer[v] >= 0) by_layer[L.layer[v]].push_back(v);
+  fwd[L.source] = 1;
+  for (int t = 0; t < L.N; ++t)
+    for (int u : by_layer[t])
+      if (fwd[u])
+        for (int v : L.succ[u]) fwd[v] = 1;
+  for (int v : by_layer[L.N]) bwd[v] = L.end_ok[v];
+  for (int t = L.N - 1; t >= 0; --t)
+    for (int u : by_layer[t])
+      for (int v : L.succ[u])
+        if (bwd[v]) bwd[u] = 1;
+  for (int v = 0; v < nn; ++v) {
+    if (!(fwd[v] && bwd[v])) {
+      L.layer[v] = -1;
+      L.succ[v].clear();
+      continue;
+    }
+    auto& s = L.succ[v];
+    s.erase(std::remove_if(s.begin(), s.end(), [&](int w) { return !(fwd[w] && bwd[w]); }), s.end());
+  }
+  if (L.layer[L.source] < 0) throw std::runtime_error("look-back: no feasible path from the source to an allowed end");
+}
+
+// Outbound: stage k = layer k; end_node >= 0 restricts the last waypoint.
+Layers forward_layers(const PathGraph& g, int end_node) {
+  Layers L;
+  L.N = g.stages();
+  L.source = g.start();
+  const int nn = g.node_count();
+  L.depth_m.resize(nn);
+  L.layer.assign(nn, -1);
+  L.succ.assign(nn, {});
+  L.end_ok.assign(nn, 0);
+  for (int t = 0; t <= L.N; ++t) L.range_m.push_back(g.stage_range(t));
+  for (int v = 0; v < nn; ++v) {
+    if (v == g.end()) continue;
+    L.depth_m[v] = g.nodes()[v].depth_m;
+    L.layer[v] = g.nodes()[v].stage;
+    for (int w : g.successors(v))
+      if (w != g.end()) L.succ[v].push_back(w);
+    L.end_ok[v] = L.layer[v] == L.N && (end_node < 0 || v == end_node);
+  }
+  prune(L);
+  return L;
+}
+
+// Return leg: from the turn node at stage N (layer 0) back to the start node (layer N).
+Layers return_layers(const PathGraph& g, int turn) {
+  Layers L;
+  L.N = g.stages();
+  L.source = turn;
+  const int nn = g.node_count();
+  L.depth_m.resize(nn);
+  L.layer.assign(nn, -1);
+  L.succ.assign(nn, {});
+  L.end_ok.assign(nn, 0);
+  for (int t = 0; t <= L.N; ++t) L.range_m.push_back(g.stage_range(L.N - t));
+  for (int v = 0; v < nn; ++v) {
+    if (v == g.end()) continue;
+    L.depth_m[v] = g.nodes()[v].depth_m;
+    L.layer[v] = L.N - g.nodes()[v].stage;
+    for (int w : g.successors(v))
+      if (w != g.end()) L.succ[w].push_back(v);  // reversed arc w -> v
+  }
+  L.end_ok[g.start()] = 1;
+  prune(L);
+  return L;
+}
+
+std::vector<Seg> segments_of(const Layers& L, const std::vector<int>& nodes) {
+  std::vector<Seg> s;
+  for (size_t t = 0; t + 1 < nodes.size(); ++t)
+    s.push_back({L.range_m[t], L.depth_m[nodes[t]], L.range_m[t + 1], L.depth_m[nodes[t + 1]]});
+  return s;
+}
+
+// Push/pop of segments by id, generic (Objective::incremental) or SVP fast kernel.
+class WindowEval {
+ public:
+  virtual ~WindowEval() = default;
+  virtual double push(int seg) = 0;
+  virtual void pop() = 0;
+};
+
+class GenericEval : public WindowEval {
+ public:
+  GenericEval(Objective& obj, const std::vector<Seg>& segs) : ev_(obj.incremental()), segs_(segs) {
+    if (!ev_) throw std::runtime_error("look-back needs an objective with an incremental evaluator");
+  }
+  double push(int s) override {
+    const Seg& g = segs_[s];
+    return ev_->push(g.r0, g.z0, g.r1, g.z1);
+  }
+  void pop() override { ev_->pop(); }
+
+ private:
+  std::unique_ptr<IncrementalPathEvaluator> ev_;
+  const std::vector<Seg>& segs_;
+};
+
+// Counts like OaPathEvaluator: one segment evaluation per push, one evaluation when a push ends
+// at the maximum range.
+class FastEval : public WindowEval {
+ public:
+  FastEval(Objective& obj, const oa::SegmentBlockSet& set, const std::vector<char>& ends_path)
+      : obj_(obj), w_(set), ends_path_(ends_path) {}
+  double push(int s) override {
+    obj_.count_segment();
+    if (ends_path_[s]) obj_.count_evaluation();
+    return w_.push(s);
+  }
+  void pop() override { w_.pop(); }
+
+ private:
+  Objective& obj_;
+  oa::BlockWindow w_;
+  const std::vector<char>& ends_path_;
+};
+
+struct Record {
+  std::string from, to;  // state keys
+  double gain;           // arc length, objective unit, larger is better
+};
+
+// Number of DFS windows (and of arc costs) the pass will evaluate.
+struct WindowCount {
+  double pushes = 0, arcs = 0;
+};
+
+WindowCount count_windows(const Layers& L, int n) {
+  const int nn = static_cast<int>(L.layer.size());
+  const int D = std::min(n + 1, L.N);
+  // paths[d][u]: number of d-segment paths starting at u.
+  std::vector<std::vector<double>> paths(D + 1, std::vector<double>(nn, 0.0));
+  for (int u = 0; u < nn; ++u) paths[0][u] = L.layer[u] >= 0 ? 1.0 : 0.0;
+  for (int d = 1; d <= D; ++d)
+    for (int u = 0; u < nn; ++u)
+      for (int v : L.succ[u]) paths[d][u] += paths[d - 1][v];
+  WindowCount c;
+  for (int d = 1; d <= D; ++d) {
+    c.pushes += paths[d][L.source];
+    c.arcs += paths[d][L.source];
+  }
+  for (int u = 0; u < nn; ++u) {
+    const int t = L.layer[u];
+    if (t < 1 || t + n + 1 > L.N) continue;
+    for (int d = 1; d <= n + 1; ++d) c.pushes += paths[d][u];
+    c.arcs += paths[n + 1][u];
+  }
+  return c;
+}
+
+struct PassResult {
+  bool complete = false;
+  std::vector<int> nodes;  // layer 0 .. N
+  double estimate = 0;
+  std::map<std::string, double> stats;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One look-back pass on L with `prior` segments pushed below every window.
+PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const std::vector<Seg>& prior,
+                    const LookbackOptions& o) {
+  const auto t_arcs = std::chrono::steady_clock::now();
+  Objective& obj = p.objective();
+  const double sign = obj.sense() == Sense::Maximize ? 1.0 : -1.0;
+  const int n = o.n, N = L.N;
+  const int nn = static_cast<int>(L.layer.size());
+
+  // Segment table: the prior first, then every arc of L.
+  std::vector<Seg> segs = prior;
+  std::vector<std::vector<int>> arc_seg(nn);
+  for (int u = 0; u < nn; ++u) {
+    if (L.layer[u] < 0) continue;
+    for (int v : L.succ[u]) {
+      arc_seg[u].push_back(static_cast<int>(segs.size()));
+      segs.push_back({L.range_m[L.layer[u]], L.depth_m[u], L.range_m[L.layer[v]], L.depth_m[v]});
+    }
+  }
+  const double max_range = p.instance().section.max_range_m;
+  std::vector<char> ends_path(segs.size());
+  for (size_t s = 0; s < segs.size(); ++s) ends_path[s] = segs[s].r1 >= max_range - 1e-9;
+
+  std::unique_ptr<oa::SegmentBlockSet> blocks;
+  auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&obj);
+  if (o.fast && svp) {
+    blocks = std::make_unique<oa::SegmentBlockSet>(svp->model(), svp->model().weights().cwiseSqrt());
+    for (size_t s = 0; s < segs.size(); ++s) blocks->add(segs[s].r0, segs[s].z0, segs[s].r1, segs[s].z1, ends_path[s]);
+  }
+
+  // Work units: (root layer, root node, first successor index).
+  struct Unit {
+    int t0, u, i;
+  };
+  std::vector<Unit> units;
+  for (int u = 0; u < nn; ++u) {
+    const int t = L.layer[u];
+    if (t < 0 || t >= N || (t > 0 && t + n + 1 > N)) continue;
+    for (int i = 0; i < static_cast<int>(L.succ[u].size()); ++i) units.push_back({t, u, i});
+  }
+  std::vector<std::vector<Record>> records(units.size());
+
+  const bool wide = nn > 65535;
+  auto key = [&](const std::vector<int>& win, int lo, int hi) {  // nodes win[lo..hi]
+    std::string k;
+    for (int i = lo; i <= hi; ++i) {
+      if (wide) {
+        const std::uint32_t v = static_cast<std::uint32_t>(win[i]);
+        k.append(reinterpret_cast<const char*>(&v), 4);
+      } else {
+        const std::uint16_t v = static_cast<std::uint16_t>(win[i]);
+        k.append(reinterpret_cast<const char*>(&v), 2);
+      }
+    }
+    return k;
+  };
+
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex err_mu;
+  std::string error;
+  auto worker = [&]() {
+    try {
+      std::unique_ptr<WindowEval> ev;
+      if (blocks) ev = std::make_unique<FastEval>(obj, *blocks, ends_path);
+      else ev = std::make_unique<GenericEval>(obj, segs);
+      for (size_t s = 0; s < prior.size(); ++s) ev->push(static_cast<int>(s));
+      std::vector<int> win(n + 2);
+      long long pushes = 0;
+      while (!stop) {
+        const size_t k = next.fetch_add(1);
+        if (k >= units.size()) break;
+        const Unit un = units[k];
+        auto& out = records[k];
+        auto visit = [&](auto&& self, int d, double gain) -> void {
+          // win[0..d] holds the window; the segment win[d-1] -> win[d] was just pushed.
+          if (un.t0 == 0 || d == n + 1) {
+            const int from_lo = std::max(0, un.t0 + d - 1 - n) - un.t0, to_lo = std::max(0, un.t0 + d - n) - un.t0;
+            out.push_back({key(win, from_lo, d - 1), key(win, to_lo, d), gain});
+          }
+          if ((++pushes & 255) == 0 && ctx.out_of_budget()) stop = true;
+          if (d == n + 1 || un.t0 + d == N || stop) return;
+          const int u = win[d];
+          for (size_t i = 0; i < L.succ[u].size() && !stop; ++i) {
+            win[d + 1] = L.succ[u][i];
+            const double g = sign * ev->push(arc_seg[u][i]);
+            self(self, d + 1, g);
+            ev->pop();
+          }
+        };
+        win[0] = un.u;
+        win[1] = L.succ[un.u][un.i];
+        const double g = sign * ev->push(arc_seg[un.u][un.i]);
+        visit(visit, 1, g);
+        ev->pop();
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lk(err_mu);
+      if (error.empty()) error = e.what();
+      stop = true;
+    }
+  };
+  int nthreads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  nthreads = std::max(1, std::min<int>(nthreads, static_cast<int>(units.size())));
+  {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nthreads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+  }
+  if (!error.empty()) throw std::runtime_error(error);
+
+  PassResult res;
+  long long arc_costs = 0;
+  for (const auto& r : records) arc_costs += static_cast<long long>(r.size());
+  const double arc_s = seconds_since(t_arcs);
+  res.stats["arc_cost_s"] = arc_s;
+  res.stats["arc_costs"] = static_cast<double>(arc_costs);
+  res.stats["arc_costs_per_s"] = arc_s > 0 ? arc_costs / arc_s : 0.0;
+  res.stats["threads"] = nthreads;
+  res.stats["fast_kernel"] = blocks ? 1.0 : 0.0;
+  if (stop) return res;
+
+  // Augmented graph: vertex 0 is the source state, the last one an artificial sink joined from
+  // every layer-N state whose last waypoint is an allowed end.
+  const auto t_sp = std::chrono::steady_clock::now();
+  std::unordered_map<std::string, int> id;
+  std::vector<int> last_node, state_layer;
+  auto state = [&](const std::string& k, int last, int layer) {
+    auto [it, fresh] = id.try_emplace(k, static_cast<int>(last_node.size()));
+    if (fresh) {
+      last_node.push_back(last);
+      state_layer.push_back(layer);
+    }
+    return it->second;
+  };
+  {
+    std::vector<int> src{L.source};
+    state(key(src, 0, 0), L.source, 0);
+  }
+  struct Edge {
+    int f, t;
+    double gain;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(arc_costs + 64);
+  double cmax = 0;
+  for (size_t k = 0; k < units.size(); ++k) {
+    for (const Record& r : records[k]) {
+      const auto last = [&](const std::string& s) {
+        int v;
+        if (wide) {
+          std::uint32_t x;
+          std::memcpy(&x, s.data() + s.size() - 4, 4);
+          v = static_cast<int>(x);
+        } else {
+          std::uint16_t x;
+          std::memcpy(&x, s.data() + s.size() - 2, 2);
+          v = x;
+        }
+        return v;
+      };
+      const int lf = last(r.from), lt = last(r.to);
+      const int f = state(r.from, lf, L.layer[lf]), t = state(r.to, lt, L.layer[lt]);
+      edges.push_back({f, t, r.gain});
+      cmax = std::max(cmax, r.gain);
+    }
+    std::vector<Record>().swap(records[k]);
+  }
+  const int states = static_cast<int>(last_node.size());
+  const int sink = states;
+  for (int s = 0; s < states; ++s)
+    if (state_layer[s] == N && L.end_ok[last_node[s]]) edges.push_back({s, sink, 0.0});
+
+  // Costs C - gain with C = max(0, largest gain) >= every gain: non-negative, as Dijkstra needs.
+  // Every source-to-sink path has exactly N + 1 arcs, so the shift adds (N + 1)·C to every path
+  // alike and the shortest path under C - gain is the path of largest total gain.
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
+                                      boost::property<boost::edge_weight_t, double>>;
+  Graph gr(states + 1);
+  for (const Edge& e : edges) boost::add_edge(e.f, e.t, cmax - e.gain, gr);
+  std::vector<double> dist(states + 1, std::numeric_limits<double>::infinity());
+  std::vector<Graph::vertex_descriptor> pred(states + 1);
+  for (int v = 0; v <= states; ++v) pred[v] = v;
+  if (o.sp == "dag") {
+    boost::dag_shortest_paths(gr, 0, boost::distance_map(dist.data()).predecessor_map(pred.data()));
+  } else if (o.sp == "dijkstra") {
+    boost::dijkstra_shortest_paths(gr, 0, boost::distance_map(dist.data()).predecessor_map(pred.data()));
+  } else if (o.sp == "bellman-ford") {
+    dist[0] = 0;
+    boost::bellman_ford_shortest_paths(
+        gr, states + 1,
+        boost::weight_map(boost::get(boost::edge_weight, gr)).distance_map(dist.data()).predecessor_map(pred.data()));
+  } else {
+    throw std::invalid_argument("lookback: sp must be dag, dijkstra or bellman-ford, got '" + o.sp + "'");
+  }
+  if (!std::isfinite(dist[sink])) throw std::runtime_error("look-back: the augmented graph has no source-to-sink path");
+  std::vector<int> nodes;
+  for (int v = static_cast<int>(pred[sink]); v != 0; v = static_cast<int>(pred[v])) nodes.push_back(last_node[v]);
+  nodes.push_back(L.source);
+  std::reverse(nodes.begin(), nodes.end());
+  if (static_cast<int>(nodes.size()) != N + 1) throw std::logic_error("look-back: path of wrong length");
+  res.complete = true;
+  res.nodes = std::move(nodes);
+  res.estimate = sign * ((N + 1) * cmax - dist[sink]);
+  res.stats["shortest_path_s"] = seconds_since(t_sp);
+  res.stats["states"] = states + 1;
+  res.stats["arcs"] = static_cast<double>(edges.size());
+  res.stats["lookback_estimate"] = res.estimate;
+  return res;
+}
+
+std::vector<double> depths_of(const Layers& L, const std::vector<int>& nodes) {
+  std::vector<double> z;
+  for (int v : nodes) z.push_back(L.depth_m[v]);
+  return z;
+}
+
+void add_stats(std::map<std::string, double>& into, const std::map<std::string, double>& from) {
+  for (const auto& [k, v] : from) {
+    if (k == "arc_costs_per_s" || k == "threads" || k == "fast_kernel" || k == "lookback_estimate") {
+      into[k] = v;
+    } else {
+      into[k] += v;
+    }
+  }
+}
+
+void check_options(const LookbackOptions& o) {
+  if (o.n < 0) throw std::invalid_argument("lookback: n must be >= 0, got " + std::to_string(o.n));
+  if (o.sp != "dag" && o.sp != "dijkstra" && o.sp != "bellman-ford")
+    throw std::invalid_argument("lookback: sp must be dag, dijkstra or bellman-ford, got '" + o.sp + "'");
+}
+
+}  // namespace
+
+LookbackResult lookback_path(SolveContext& ctx, PathProblem& p, const LookbackOptions& o) {
+  check_options(o);
+  const Layers L = forward_layers(p.graph(), -1);
+  PassResult r = run_pass(ctx, p, L, {}, o);
+  LookbackResult out;
+  out.complete = r.complete;
+  out.estimate = r.estimate;
+  out.stats = r.stats;
+  if (r.complete) out.depths_m = depths_of(L, r.nodes);
+  return out;
+}
+
+namespace {
+
+class Lookback : public Solver {
+ public:
+  explicit Lookback(const Params& p) {
+    o_.n = static_cast<int>(p.get_int("n"));
+    o_.sp = p.get_string("sp");
+    o_.threads = static_cast<int>(p.get_int("threads"));
+    o_.fast = p.get_bool("fast");
+    o_.max_windows = p.get_real("max_windows");
+    round_trip_ = p.get_bool("round_trip");
+    max_iterations_ = static_cast<int>(p.get_int("max_iterations"));
+    check_options(o_);
+    if (max_iterations_ < 1) throw std::invalid_argument("lookback: max_iterations must be >= 1");
+  }
+  std::string name() const override { return "lookback"; }
+  bool supports(const Problem& p) const override { return as_path_problem(p) != nullptr; }
+
+  SolveSummary solve(Problem& p, const SolveOptions& so) override {
+    PathProblem* pp = as_path_problem(p);
+    if (!pp) return unsupported(p, so, "look-back needs a graph-path problem");
+    const PathGraph& g = pp->graph();
+    const WindowCount wc = count_windows(forward_layers(g, -1), o_.n);
+    if (!(wc.pushes <= o_.max_windows))
+    {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "refused: n=%d needs %.3g window pushes, more than max_windows=%.3g", o_.n, wc.pushes,
+                    o_.max_windows);
+      return unsupported(p, so, std::string(buf) + " (lower n or raise max_windows)");
+    }
+    return guarded(p, so, [&](SolveContext& ctx) { return round_trip_ ? solve_round_trip(ctx, *pp) : solve_one_way(ctx, *pp); });
+  }
+
+ private:
+  SolveSummary solve_one_way(SolveContext& ctx, PathProblem& p) {
+    LookbackResult r = lookback_path(ctx, p, o_);
+    if (!r.complete) {
+      SolveSummary s = ctx.finish(SolveStatus::Timeout, "budget exhausted while computing arc costs");
+      s.stats = r.stats;
+      return s;
+    }
+    offer_path(ctx, r.depths_m);
+    const bool exact = o_.n >= p.graph().stages() - 1;
+    SolveSummary s = ctx.finish(exact ? SolveStatus::Optimal : SolveStatus::Feasible,
+                                exact ? "n >= N-1: every arc sees the whole history (exact)"
+                                      : std::to_string(o_.n) + "-step look-back (approximate additive objective)");
+    s.stats = r.stats;
+    return s;
+  }
+
+  SolveSummary solve_round_trip(SolveContext& ctx, PathProblem& p) {
+    const PathGraph& g = p.graph();
+    std::map<std::string, double> stats;
+    const Layers out0 = forward_layers(g, -1);
+    PassResult fwd = run_pass(ctx, p, out0, {}, o_);
+    add_stats(stats, fwd.stats);
+    auto timeout = [&]() {
+      SolveSummary s = ctx.finish(SolveStatus::Timeout, "budget exhausted during the round-trip iterations");
+      s.stats = stats;
+      return s;
+    };
+    if (!fwd.complete) return timeout();
+    const int turn = fwd.nodes.back();
+    const Layers back = return_layers(g, turn), out = forward_layers(g, turn);
+    std::vector<int> ret;
+    int it = 0;
+    bool converged = false;
+    while (it < max_iterations_ && !converged) {
+      ++it;
+      PassResult r = run_pass(ctx, p, back, segments_of(out, fwd.nodes), o_);
+      add_stats(stats, r.stats);
+      if (!r.complete) return timeout();
+      ret = r.nodes;
+      PassResult f = run_pass(ctx, p, out, segments_of(back, ret), o_);
+      add_stats(stats, f.stats);
+      if (!f.complete) return timeout();
+      converged = f.nodes == fwd.nodes;
+      fwd = std::move(f);
+    }
+    Solution sol;
+    sol.depths_m = depths_of(out, fwd.nodes);
+    sol.return_depths_m = depths_of(back, ret);
+    // Both legs scored by the shared incremental evaluator: outbound segments, then the return.
+    auto ev = p.objective().incremental();
+    for (const Seg& s : segments_of(out, fwd.nodes)) ev->push(s.r0, s.z0, s.r1, s.z1);
+    const double outbound = ev->value();
+    for (const Seg& s : segments_of(back, ret)) ev->push(s.r0, s.z0, s.r1, s.z1);
+    stats["round_trip_objective"] = ev->value();
+    stats["return_leg_gain"] = ev->value() - outbound;
+    stats["round_trip_iterations"] = it;
+    stats["round_trip_converged"] = converged ? 1.0 : 0.0;
+    stats["arc_costs_per_s"] = stats["arc_cost_s"] > 0 ? stats["arc_costs"] / stats["arc_cost_s"] : 0.0;
+    ctx.offer(sol, p.objective().evaluate(sol));
+    SolveSummary s = ctx.finish(SolveStatus::Feasible,
+                                std::string("round trip: outbound leg in depths_m, return leg in return_depths_m; ") +
+                                    (converged ? "converged" : "not converged") + " after " + std::to_string(it) +
+                                    " iteration(s)");
+    s.stats = stats;
+    return s;
+  }
+
+  LookbackOptions o_;
+  bool round_trip_ = false;
+  int max_iterations_ = 10;
+};
+
+}  // namespace
+
+SolverInfo lookback_info() {
+  return {"lookback",
+          "n-step look-back on the augmented graph (Ch. 7.3.2), Boost.Graph shortest path; n >= N-1 is exact",
+          {DecisionSpace::GraphPath},
+          {{"n", ParamType::Int, "1", "segments of history per state (0: isolated segments)"},
+           {"sp", ParamType::String, "dag", "shortest path: dag (topological, linear) | dijkstra | bellman-ford"},
+           {"threads", ParamType::Int, "0", "arc-cost threads (0: all cores)"},
+           {"fast", ParamType::Bool, "true", "use the precomputed-block SVP kernel when the objective is svp_variance"},
+           {"max_windows", ParamType::Real, "1e8", "refuse when the arc costs need more window pushes than this"},
+           {"round_trip", ParamType::Bool, "false", "also plan the return leg (outbound/return iterations, Ch. 7.3.2)"},
+           {"max_iterations", ParamType::Int, "10", "round trip: at most this many return+outbound passes"}},
+          [](const Params& p) { return std::make_unique<Lookback>(p); }};
+}
+
+}  // namespace areabench::solvers
