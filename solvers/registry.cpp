@@ -6,6 +6,9 @@ namespace areabench::solvers {
 SolverInfo exhaustive_info();
 SolverInfo yoyo_info();
 SolverInfo predetermined_info();
+SolverInfo lookback_info();
+SolverInfo greedy_info();
+SolverInfo local_info();
 SolverInfo ga_info();
 }  // namespace areabench::solvers
 
@@ -15,6 +18,9 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::exhaustive_info());
   r.add(solvers::yoyo_info());
   r.add(solvers::predetermined_info());
+  r.add(solvers::lookback_info());
+  r.add(solvers::greedy_info());
+  r.add(solvers::local_info());
   r.add(solvers::ga_info());
 }
 
