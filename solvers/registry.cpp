@@ -10,6 +10,7 @@ SolverInfo lookback_info();
 SolverInfo greedy_info();
 SolverInfo local_info();
 SolverInfo ga_info();
+SolverInfo nlopt_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -22,6 +23,7 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::greedy_info());
   r.add(solvers::local_info());
   r.add(solvers::ga_info());
+  r.add(solvers::nlopt_info());
 }
 
 }  // namespace areabench
