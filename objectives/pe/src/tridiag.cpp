@@ -213,7 +213,11 @@ void StageMatrices::apply_stage_tangent_block(int j, const cplx* u_in, const cpl
     case 1: eliminate_block<1>(j, du, work); break;
     case 2: eliminate_block<2>(j, du, work); break;
     case 3: eliminate_block<3>(j, du, work); break;
-    default: eliminate_block<4>(j, du, work); break;
+    case 4: eliminate_block<4>(j, du, work); break;
+    case 5: eliminate_block<5>(j, du, work); break;
+    case 6: eliminate_block<6>(j, du, work); break;
+    case 7: eliminate_block<7>(j, du, work); break;
+    default: eliminate_block<8>(j, du, work); break;
   }
 }
 

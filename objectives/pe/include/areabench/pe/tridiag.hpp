@@ -90,7 +90,7 @@ class StageMatrices {
   // The same for k <= kMaxTangentBlock perturbations at once (du[b], work[b], dA[b],
   // row_lo[b], row_hi[b] for b < k); the k elimination sweeps run interleaved, which hides the
   // latency of the recurrences. Results are identical to k calls of apply_stage_tangent.
-  static constexpr int kMaxTangentBlock = 4;
+  static constexpr int kMaxTangentBlock = 8;
   void apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k, cplx* const* du,
                                  cplx* const* work, const OperatorRow* const* dA, const int* row_lo,
                                  const int* row_hi) const;
