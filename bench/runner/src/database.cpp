@@ -304,10 +304,10 @@ std::vector<StoredRun> load_runs(Database& db) {
     }
   }
   {
-    Stmt q(db.handle(), "SELECT run_id, objective, value, unit FROM objective_values");
+    Stmt q(db.handle(), "SELECT run_id, objective, value, unit FROM objective_values ORDER BY rowid");
     while (q.step()) {
       auto it = by_id.find(q.i64(0));
-      if (it != by_id.end()) out[it->second].objectives[q.text(1)] = {q.dbl(2), q.text(3)};
+      if (it != by_id.end()) out[it->second].objectives.push_back({q.text(1), q.dbl(2), q.text(3)});
     }
   }
   {

@@ -62,7 +62,7 @@ struct StoredRun {
   std::string objective, unit, sense;  // primary
   bool has_value = false;
   double value = 0;                    // primary objective value
-  std::map<std::string, std::pair<double, std::string>> objectives;  // name -> (value, unit)
+  std::vector<ObjectiveValue> objectives;  // as problem->report() gave them, primary first
   std::vector<ProgressEvent> progress;
   // Instance size figures.
   long long nodes = 0, arcs = 0, stages = 0, levels = 0, svp_points = 0;

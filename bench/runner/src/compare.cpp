@@ -1,0 +1,471 @@
+#include "areabench/runner/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+namespace areabench::runner {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool better(double a, double b, const std::string& sense) { return sense == "min" ? a < b : a > b; }
+
+bool tie(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+void mean_sd(const std::vector<double>& x, double& mean, double& sd) {
+  mean = 0;
+  sd = 0;
+  if (x.empty()) return;
+  for (double v : x) mean += v;
+  mean /= x.size();
+  if (x.size() < 2) return;
+  double s = 0;
+  for (double v : x) s += (v - mean) * (v - mean);
+  sd = std::sqrt(s / (x.size() - 1));
+}
+
+// best_known value for the objective from the stored instance JSON, if any.
+bool best_known(const std::string& instance_json, const std::string& objective, double& value) {
+  if (instance_json.empty()) return false;
+  try {
+    const json j = json::parse(instance_json);
+    if (!j.contains("best_known")) return false;
+    for (const auto& b : j["best_known"])
+      if (b.value("objective", "") == objective && b.contains("value")) {
+        value = b["value"].get<double>();
+        return true;
+      }
+  } catch (const json::exception&) {
+  }
+  return false;
+}
+
+// Dolan-Moré profile from ratios per (group, solver): points at each distinct finite ratio.
+std::vector<Curve1D> profile(const std::vector<std::string>& solvers, const std::vector<std::map<std::string, double>>& ratios) {
+  std::vector<Curve1D> out;
+  const double P = static_cast<double>(ratios.size());
+  for (const auto& s : solvers) {
+    std::vector<double> r;
+    for (const auto& g : ratios) {
+      auto it = g.find(s);
+      r.push_back(it == g.end() ? kInf : it->second);
+    }
+    std::sort(r.begin(), r.end());
+    Curve1D c;
+    c.solver = s;
+    for (size_t i = 0; i < r.size(); ++i) {
+      if (!std::isfinite(r[i])) break;
+      if (i + 1 < r.size() && r[i + 1] == r[i]) continue;
+      c.points.emplace_back(r[i], (i + 1) / P);
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string pct(double f) {
+  if (!std::isfinite(f)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g%%", 100 * f);
+  return b;
+}
+std::string num(double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+std::string num3(double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+std::string statuses(const std::map<std::string, int>& m) {
+  std::string s;
+  for (const auto& [k, n] : m) s += (s.empty() ? "" : " ") + k + ":" + std::to_string(n);
+  return s;
+}
+json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+double Curve1D::at(double x) const {
+  double y = 0;
+  for (const auto& [px, py] : points)
+    if (px <= x) y = py;
+  return y;
+}
+
+double relative_gap(double v, double ref, const std::string& sense) {
+  const double scale = ref != 0 ? std::abs(ref) : 1.0;
+  return (sense == "min" ? v - ref : ref - v) / scale;
+}
+
+Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) {
+  Comparison C;
+  C.options = o;
+  C.runs = static_cast<int>(runs.size());
+  for (const auto& r : runs)
+    if (std::find(C.solvers.begin(), C.solvers.end(), r.solver) == C.solvers.end()) C.solvers.push_back(r.solver);
+
+  // Group runs by (instance hash, problem), keeping database order.
+  std::vector<std::vector<const StoredRun*>> members;
+  std::map<std::pair<std::string, std::string>, int> gi;
+  for (const auto& r : runs) {
+    auto key = std::make_pair(r.instance_hash, r.problem);
+    auto it = gi.find(key);
+    if (it == gi.end()) {
+      it = gi.emplace(key, static_cast<int>(C.groups.size())).first;
+      CompareGroup g;
+      g.instance = r.instance;
+      g.problem = r.problem;
+      g.nodes = r.nodes;
+      g.stages = r.stages;
+      g.levels = r.levels;
+      g.paths = r.paths;
+      C.groups.push_back(g);
+      members.emplace_back();
+    }
+    members[it->second].push_back(&r);
+  }
+
+  std::vector<std::map<std::string, double>> qratio, tratio;
+  std::map<std::string, std::vector<double>> hits;   // solver -> hitting times (inf: never)
+  std::map<std::pair<std::string, std::string>, WinRate> wins;
+
+  for (size_t g = 0; g < C.groups.size(); ++g) {
+    CompareGroup& G = C.groups[g];
+    const auto& M = members[g];
+    for (const auto* r : M)
+      if (!r->objective.empty()) {
+        G.objective = r->objective;
+        G.unit = r->unit;
+        G.sense = r->sense;
+        break;
+      }
+    // Reference value.
+    double best_run = 0, best_opt = 0;
+    bool any = false, any_opt = false;
+    for (const auto* r : M) {
+      if (!r->has_value) continue;
+      if (!any || better(r->value, best_run, G.sense)) best_run = r->value, any = true;
+      if (r->status == "optimal" && (!any_opt || better(r->value, best_opt, G.sense))) best_opt = r->value, any_opt = true;
+    }
+    double bk = 0;
+    if (best_known(M.front()->instance_json, G.objective, bk)) {
+      G.has_reference = true;
+      G.reference = bk;
+      G.reference_source = "best_known";
+      if (any && better(best_run, bk, G.sense)) G.reference = best_run, G.reference_source = "best run (beats best_known)";
+    } else if (any_opt) {
+      G.has_reference = true;
+      G.reference = best_opt;
+      G.reference_source = "optimal run";
+    } else if (any) {
+      G.has_reference = true;
+      G.reference = best_run;
+      G.reference_source = "best run";
+    }
+
+    // Cells per solver.
+    std::map<std::string, std::vector<const StoredRun*>> by_solver;
+    for (const auto* r : M) by_solver[r->solver].push_back(r);
+    std::map<std::string, double> mean_value, mean_gap, mean_wall;
+    for (const auto& s : C.solvers) {
+      auto it = by_solver.find(s);
+      if (it == by_solver.end()) continue;
+      CompareCell cell;
+      cell.instance = G.instance;
+      cell.problem = G.problem;
+      cell.solver = s;
+      std::vector<double> walls, cpus, evals, gaps;
+      std::map<std::string, std::vector<double>> vals;
+      std::map<std::string, std::string> units;
+      std::vector<std::string> order;  // report order, primary first
+      for (const auto* r : it->second) {
+        ++cell.runs;
+        ++cell.statuses[r->status];
+        walls.push_back(r->wall_s);
+        cpus.push_back(r->cpu_s);
+        evals.push_back(static_cast<double>(r->evaluations));
+        if (!r->has_value) continue;
+        ++cell.with_value;
+        if (G.has_reference) gaps.push_back(relative_gap(r->value, G.reference, G.sense));
+        for (const auto& ov : r->objectives) {
+          if (!vals.count(ov.name)) order.push_back(ov.name);
+          vals[ov.name].push_back(ov.value);
+          units[ov.name] = ov.unit;
+        }
+      }
+      double sd;
+      mean_sd(walls, cell.wall_mean, cell.wall_sd);
+      mean_sd(cpus, cell.cpu_mean, sd);
+      mean_sd(evals, cell.evals_mean, sd);
+      if (!gaps.empty()) {
+        mean_sd(gaps, cell.gap_mean, cell.gap_sd);
+        cell.gap_best = *std::min_element(gaps.begin(), gaps.end());
+      }
+      for (const auto& name : order) {
+        ObjectiveStat st;
+        st.name = name;
+        st.unit = units[name];
+        st.n = static_cast<int>(vals[name].size());
+        mean_sd(vals[name], st.mean, st.sd);
+        cell.objectives.push_back(st);
+      }
+      if (cell.with_value > 0) {
+        std::vector<double> pv;
+        for (const auto* r : it->second)
+          if (r->has_value) pv.push_back(r->value);
+        mean_sd(pv, mean_value[s], sd);
+        mean_gap[s] = cell.gap_mean;
+      }
+      mean_wall[s] = cell.wall_mean;
+      G.cells.push_back(static_cast<int>(C.cells.size()));
+      C.cells.push_back(std::move(cell));
+    }
+
+    // Win rates: all cross pairs of runs.
+    for (const auto& a : C.solvers)
+      for (const auto& b : C.solvers) {
+        if (a == b || !by_solver.count(a) || !by_solver.count(b)) continue;
+        WinRate& w = wins[{a, b}];
+        w.a = a;
+        w.b = b;
+        for (const auto* ra : by_solver[a])
+          for (const auto* rb : by_solver[b]) {
+            if (!ra->has_value && !rb->has_value) continue;
+            if (ra->has_value && !rb->has_value) ++w.wins;
+            else if (!ra->has_value) ++w.losses;
+            else if (tie(ra->value, rb->value)) ++w.ties;
+            else if (better(ra->value, rb->value, G.sense)) ++w.wins;
+            else ++w.losses;
+          }
+      }
+
+    // Profiles.
+    std::map<std::string, double> q, t;
+    bool have_best = false;
+    double mbest = 0;
+    for (const auto& [s, m] : mean_value)
+      if (!have_best || better(m, mbest, G.sense)) mbest = m, have_best = true;
+    for (const auto& [s, m] : mean_value) q[s] = 1 + std::abs(mbest - m) / (mbest != 0 ? std::abs(mbest) : 1.0);
+    double tmin = kInf;
+    for (const auto& [s, gap] : mean_gap)
+      if (std::isfinite(gap) && gap <= o.solved_gap) tmin = std::min(tmin, std::max(1e-6, mean_wall[s]));
+    for (const auto& [s, gap] : mean_gap)
+      if (std::isfinite(gap) && gap <= o.solved_gap) t[s] = std::max(1e-6, mean_wall[s]) / tmin;
+    qratio.push_back(q);
+    tratio.push_back(t);
+
+    // Hitting times for the ECDF.
+    for (const auto* r : M) {
+      if (r->status == "unsupported") continue;
+      for (double target : o.target_gaps) {
+        double hit = kInf;
+        if (G.has_reference) {
+          for (const auto& e : r->progress)
+            if (relative_gap(e.best_value, G.reference, G.sense) <= target + 1e-12) {
+              hit = e.elapsed_s;
+              break;
+            }
+          if (!std::isfinite(hit) && r->progress.empty() && r->has_value &&
+              relative_gap(r->value, G.reference, G.sense) <= target + 1e-12)
+            hit = r->wall_s;
+        }
+        hits[r->solver].push_back(hit);
+      }
+    }
+  }
+
+  for (const auto& [k, w] : wins) C.win_rates.push_back(w);
+  C.quality_profile = profile(C.solvers, qratio);
+  C.time_profile = profile(C.solvers, tratio);
+  for (const auto& s : C.solvers) {
+    Curve1D c;
+    c.solver = s;
+    auto& h = hits[s];
+    std::sort(h.begin(), h.end());
+    for (size_t i = 0; i < h.size(); ++i) {
+      if (!std::isfinite(h[i])) break;
+      if (i + 1 < h.size() && h[i + 1] == h[i]) continue;
+      c.points.emplace_back(h[i], static_cast<double>(i + 1) / h.size());
+    }
+    C.ecdf.push_back(std::move(c));
+  }
+  return C;
+}
+
+std::string format_markdown(const Comparison& C) {
+  std::ostringstream md;
+  md << "# areabench comparison\n\n" << C.runs << " runs, " << C.groups.size() << " (instance, problem) groups, "
+     << C.solvers.size() << " solver configurations. Gap: relative to the reference value of each group "
+     << "(best_known, else the best optimal run, else the best run); 0% is the reference, larger is worse.\n";
+  for (const auto& G : C.groups) {
+    md << "\n## " << G.instance << " / " << G.problem << "\n\n";
+    md << "Objective `" << G.objective << "` [" << G.unit << "], " << (G.sense == "min" ? "minimized" : "maximized")
+       << "; graph " << G.nodes << " nodes, " << G.stages << " stages, " << G.levels << " levels, " << G.paths << " paths; reference "
+       << (G.has_reference ? num(G.reference) + " (" + G.reference_source + ")" : std::string("none")) << ".\n\n";
+    md << "| solver | runs | status | " << G.objective << " mean ± sd [" << G.unit << "] | gap mean ± sd | best gap | wall s mean ± sd | CPU s | evaluations |\n";
+    md << "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+    for (int ci : G.cells) {
+      const auto& c = C.cells[ci];
+      std::string v = "-";
+      if (!c.objectives.empty()) v = num(c.objectives.front().mean) + " ± " + num3(c.objectives.front().sd);
+      md << "| `" << c.solver << "` | " << c.runs << " | " << statuses(c.statuses) << " | " << v << " | "
+         << (std::isfinite(c.gap_mean) ? pct(c.gap_mean) + " ± " + pct(c.gap_sd) : "-") << " | " << pct(c.gap_best) << " | "
+         << num3(c.wall_mean) << " ± " << num3(c.wall_sd) << " | " << num3(c.cpu_mean) << " | " << num(c.evals_mean) << " |\n";
+    }
+    // Every objective of the report (mean ± sd).
+    std::vector<std::pair<std::string, std::string>> names;
+    for (int ci : G.cells)
+      for (const auto& o : C.cells[ci].objectives)
+        if (std::find_if(names.begin(), names.end(), [&](auto& p) { return p.first == o.name; }) == names.end())
+          names.emplace_back(o.name, o.unit);
+    if (names.size() > 1) {
+      md << "\nAll reported objectives (mean ± sd over runs with a solution):\n\n| solver |";
+      for (const auto& [n, u] : names) md << " " << n << " [" << u << "] |";
+      md << "\n|---|";
+      for (size_t i = 0; i < names.size(); ++i) md << "---:|";
+      md << "\n";
+      for (int ci : G.cells) {
+        const auto& c = C.cells[ci];
+        if (c.objectives.empty()) continue;
+        md << "| `" << c.solver << "` |";
+        for (const auto& [n, u] : names) {
+          auto it = std::find_if(c.objectives.begin(), c.objectives.end(), [&](auto& o) { return o.name == n; });
+          md << " " << (it == c.objectives.end() ? std::string("-") : num(it->mean) + " ± " + num3(it->sd)) << " |";
+        }
+        md << "\n";
+      }
+    }
+  }
+  if (C.solvers.size() > 1) {
+    md << "\n## Pairwise win rates\n\nRow solver against column solver: share of run pairs on the same (instance, problem) "
+          "that the row wins (ties count one half).\n\n| |";
+    for (const auto& s : C.solvers) md << " `" << s << "` |";
+    md << "\n|---|";
+    for (size_t i = 0; i < C.solvers.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const auto& a : C.solvers) {
+      md << "| `" << a << "` |";
+      for (const auto& b : C.solvers) {
+        auto it = std::find_if(C.win_rates.begin(), C.win_rates.end(), [&](const WinRate& w) { return w.a == a && w.b == b; });
+        md << " " << (a == b || it == C.win_rates.end() ? std::string("") : pct(it->rate())) << " |";
+      }
+      md << "\n";
+    }
+  }
+  auto prof = [&](const char* title, const std::vector<Curve1D>& P, const std::vector<double>& taus, const char* note) {
+    md << "\n## " << title << "\n\n" << note << "\n\n| solver |";
+    for (double t : taus) md << " τ = " << num(t) << " |";
+    md << "\n|---|";
+    for (size_t i = 0; i < taus.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const auto& c : P) {
+      md << "| `" << c.solver << "` |";
+      for (double t : taus) md << " " << num3(c.at(t)) << " |";
+      md << "\n";
+    }
+  };
+  prof("Performance profile: solution quality", C.quality_profile, {1.0, 1.001, 1.01, 1.1, 1.5, 2.0},
+       "Share of groups on which the solver's mean objective is within a factor τ of the best solver's "
+       "(ratio 1 + |best − mean| / |best|).");
+  char note[256];
+  std::snprintf(note, sizeof note,
+                "Share of groups the solver solves (mean gap ≤ %s) within τ times the fastest solving solver's mean wall time.",
+                pct(C.options.solved_gap).c_str());
+  prof("Performance profile: wall time", C.time_profile, {1.0, 2.0, 5.0, 10.0, 100.0, 1000.0}, note);
+  std::string targets;
+  for (double g : C.options.target_gaps) targets += (targets.empty() ? "" : ", ") + pct(g);
+  md << "\n## ECDF of runtime to reach target gaps\n\nShare of (run, target) pairs reached by time t; targets " << targets
+     << " (from the anytime progress table).\n\n| solver | t = 1 ms | 10 ms | 100 ms | 1 s | 10 s | 100 s |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& c : C.ecdf) {
+    md << "| `" << c.solver << "` |";
+    for (double t : {1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0}) md << " " << num3(c.at(t)) << " |";
+    md << "\n";
+  }
+  return md.str();
+}
+
+std::string format_csv(const Comparison& C) {
+  std::ostringstream out;
+  out << "instance,problem,solver,runs,runs_with_value,statuses,reference,reference_source,objective,unit,n,mean,sd,"
+         "gap_mean,gap_sd,gap_best,wall_s_mean,wall_s_sd,cpu_s_mean,evaluations_mean\n";
+  for (const auto& G : C.groups)
+    for (int ci : G.cells) {
+      const auto& c = C.cells[ci];
+      auto row = [&](const ObjectiveStat* o) {
+        out << csv_field(c.instance) << "," << csv_field(c.problem) << "," << csv_field(c.solver) << "," << c.runs << ","
+            << c.with_value << "," << csv_field(statuses(c.statuses)) << "," << (G.has_reference ? num(G.reference) : "") << ","
+            << csv_field(G.reference_source) << "," << (o ? csv_field(o->name) : "") << "," << (o ? csv_field(o->unit) : "") << ","
+            << (o ? o->n : 0) << "," << (o ? num(o->mean) : "") << "," << (o ? num(o->sd) : "") << ","
+            << (std::isfinite(c.gap_mean) ? num(c.gap_mean) : "") << "," << (std::isfinite(c.gap_mean) ? num(c.gap_sd) : "") << ","
+            << (std::isfinite(c.gap_best) ? num(c.gap_best) : "") << "," << num(c.wall_mean) << "," << num(c.wall_sd) << ","
+            << num(c.cpu_mean) << "," << num(c.evals_mean) << "\n";
+      };
+      if (c.objectives.empty()) row(nullptr);
+      for (const auto& o : c.objectives) row(&o);
+    }
+  return out.str();
+}
+
+std::string format_json(const Comparison& C) {
+  json j;
+  j["runs"] = C.runs;
+  j["solvers"] = C.solvers;
+  j["solved_gap"] = C.options.solved_gap;
+  j["target_gaps"] = C.options.target_gaps;
+  j["groups"] = json::array();
+  for (const auto& G : C.groups) {
+    json g = {{"instance", G.instance}, {"problem", G.problem}, {"objective", G.objective}, {"unit", G.unit},
+              {"sense", G.sense}, {"reference", G.has_reference ? json(G.reference) : json(nullptr)},
+              {"reference_source", G.reference_source}, {"nodes", G.nodes}, {"stages", G.stages}, {"levels", G.levels},
+              {"paths", G.paths}, {"solvers", json::array()}};
+    for (int ci : G.cells) {
+      const auto& c = C.cells[ci];
+      json objs = json::array();
+      for (const auto& o : c.objectives)
+        objs.push_back({{"name", o.name}, {"unit", o.unit}, {"n", o.n}, {"mean", jnum(o.mean)}, {"sd", jnum(o.sd)}});
+      g["solvers"].push_back({{"solver", c.solver}, {"runs", c.runs}, {"runs_with_value", c.with_value},
+                              {"statuses", c.statuses}, {"objectives", objs}, {"gap_mean", jnum(c.gap_mean)},
+                              {"gap_sd", jnum(c.gap_sd)}, {"gap_best", jnum(c.gap_best)}, {"wall_s_mean", jnum(c.wall_mean)},
+                              {"wall_s_sd", jnum(c.wall_sd)}, {"cpu_s_mean", jnum(c.cpu_mean)},
+                              {"evaluations_mean", jnum(c.evals_mean)}});
+    }
+    j["groups"].push_back(g);
+  }
+  j["win_rates"] = json::array();
+  for (const auto& w : C.win_rates)
+    j["win_rates"].push_back({{"a", w.a}, {"b", w.b}, {"wins", w.wins}, {"losses", w.losses}, {"ties", w.ties},
+                              {"rate", jnum(w.rate())}});
+  auto curves = [](const std::vector<Curve1D>& P) {
+    json a = json::array();
+    for (const auto& c : P) {
+      json pts = json::array();
+      for (const auto& [x, y] : c.points) pts.push_back({x, y});
+      a.push_back({{"solver", c.solver}, {"points", pts}});
+    }
+    return a;
+  };
+  j["quality_profile"] = curves(C.quality_profile);
+  j["time_profile"] = curves(C.time_profile);
+  j["ecdf"] = curves(C.ecdf);
+  return j.dump(2);
+}
+
+}  // namespace areabench::runner

@@ -1,0 +1,34 @@
+// areabench compare: per instance and solver statistics, win rates, performance profiles and
+// runtime ECDFs from the results database (definitions in bench/runner/include/.../compare.hpp).
+#include <iostream>
+
+#include "areabench/runner/compare.hpp"
+#include "areabench/runner/database.hpp"
+#include "common.hpp"
+
+namespace areabench::cli {
+
+void add_compare(CLI::App& app) {
+  auto* c = app.add_subcommand("compare", "Compare solvers over the runs in the results database");
+  struct Opts {
+    std::string db = "results/areabench.sqlite", format = "md";
+    double solved_gap = 0.01;
+  };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--db", o->db, "results database (default results/areabench.sqlite)");
+  c->add_option("--format", o->format, "md (default), csv or json")->check(CLI::IsMember({"md", "csv", "json"}));
+  c->add_option("--solved-gap", o->solved_gap, "time profile: gap (fraction) that counts as solved (default 0.01)")
+      ->check(CLI::NonNegativeNumber);
+  c->callback([=] {
+    runner::Database db(o->db, true);
+    runner::CompareOptions co;
+    co.solved_gap = o->solved_gap;
+    const auto cmp = runner::compare(runner::load_runs(db), co);
+    if (cmp.runs == 0) throw Exit{kExitBadInput, "results database '" + o->db + "' holds no runs"};
+    if (o->format == "md") std::cout << runner::format_markdown(cmp);
+    else if (o->format == "csv") std::cout << runner::format_csv(cmp);
+    else std::cout << runner::format_json(cmp) << "\n";
+  });
+}
+
+}  // namespace areabench::cli
