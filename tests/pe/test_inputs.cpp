@@ -77,6 +77,10 @@ TEST(Validation, BadScalarsNameTheField) {
   p.config.stability_constraints = 3;
   expect_invalid(p, {"Config.stability_constraints"});
   p = good_problem();
+  p.config.pade_terms = 1;
+  p.config.stability_constraints = 2;
+  expect_invalid(p, {"Config.stability_constraints", "<= pade_terms"});
+  p = good_problem();
   p.config.max_range_m = 10.0;
   expect_invalid(p, {"Config.max_range_m", ">= dr_m"});
   p = good_problem();

@@ -56,6 +56,9 @@ void validate(const Problem& problem) {
     fail("Config.pade_terms", c.pade_terms, "1.." + std::to_string(kMaxPadeTerms));
   if (c.stability_constraints < 0 || c.stability_constraints > 2)
     fail("Config.stability_constraints", c.stability_constraints, "0, 1 or 2");
+  if (c.stability_constraints > c.pade_terms)
+    fail("Config.stability_constraints", c.stability_constraints,
+         "<= pade_terms (each constraint is a zero of the degree-np numerator)");
   if (!std::isfinite(c.stability_range_m) || c.stability_range_m < 0.0)
     fail("Config.stability_range_m", c.stability_range_m, "a finite range >= 0 m");
   if (c.ndr < 1) fail("Config.ndr", c.ndr, ">= 1");

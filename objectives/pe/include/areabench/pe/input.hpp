@@ -73,7 +73,7 @@ struct Config {
   double plot_max_depth_m = 0.0;   // [zmplt] deepest tl.grid depth, m, <= zmax
   double c0_mps = 1500.0;          // [c0] reference sound speed, m/s, > 0
   int pade_terms = 6;              // [np] 1..kMaxPadeTerms
-  int stability_constraints = 1;   // [ns] 0, 1 or 2 (numerator zeros at X = -3 and X = -1.5)
+  int stability_constraints = 1;   // [ns] 0, 1 or 2, <= np (numerator zeros at X = -3, -1.5)
   double stability_range_m = 0.0;  // [rs] constraints switched off for steps starting at r >= rs;
                                    // rs < dr keeps them on for the whole march (RAM 1.5)
 };
