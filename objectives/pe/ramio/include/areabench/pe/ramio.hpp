@@ -19,11 +19,10 @@
 //
 // tl.line (as RAM): one line per march range, "range_m TL_dB" at zr.
 // tl.grid (areabench ASCII, replaces RAM's unformatted binary):
-//   line 1: "# areabench tl.grid v1: TL dB re 1 m; line 2: n_ranges n_depths; line 3: depths m;
-//            then per range: range_m TL(depth_1) .. TL(depth_n)"
+//   line 1: a '#' comment naming the format
 //   line 2: n_ranges n_depths
 //   line 3: the n_depths depths (m) of RAM's tl.grid rows, (I-1)·dz for I = ndz, 2ndz, .. <= nzplt
-//   then n_ranges lines: range (m) followed by n_depths TL values (dB).
+//   then n_ranges lines: range (m, every ndr-th march range) and n_depths TL values (dB re 1 m).
 #pragma once
 
 #include <istream>
