@@ -1,0 +1,31 @@
+// areabench report --out DIR: static HTML + Markdown report with gnuplot figures (SVG and PNG).
+#include <iostream>
+
+#include "areabench/runner/database.hpp"
+#include "areabench/runner/report.hpp"
+#include "common.hpp"
+
+namespace areabench::cli {
+
+void add_report(CLI::App& app) {
+  auto* c = app.add_subcommand("report", "Write an offline HTML report with gnuplot figures from the results database");
+  struct Opts {
+    std::string db = "results/areabench.sqlite", out;
+    double solved_gap = 0.01;
+  };
+  auto o = std::make_shared<Opts>();
+  c->add_option("--db", o->db, "results database (default results/areabench.sqlite)");
+  c->add_option("--out,-o", o->out, "output folder (index.html, summary.md, figures)")->required();
+  c->add_option("--solved-gap", o->solved_gap, "time profile: gap (fraction) that counts as solved (default 0.01)")
+      ->check(CLI::NonNegativeNumber);
+  c->callback([=] {
+    runner::Database db(o->db, true);
+    runner::ReportOptions ro;
+    ro.out_dir = o->out;
+    ro.compare.solved_gap = o->solved_gap;
+    const auto files = runner::write_report(runner::load_runs(db), ro);
+    std::cout << files.html << "\n" << files.markdown << "\n" << files.figures.size() << " figures (SVG + PNG)\n";
+  });
+}
+
+}  // namespace areabench::cli
