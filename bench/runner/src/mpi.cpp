@@ -8,6 +8,9 @@
 
 namespace areabench::runner::mpi {
 
+// Ipopt's sequential MUMPS (libmpiseq) exports stub MPI_Init, MPI_Comm_rank and MPI_Finalize that
+// interpose over OpenMPI's; the profiling names PMPI_* always reach OpenMPI, so start-up and
+// shut-down use them.
 namespace {
 constexpr int kTagTask = 101, kTagResult = 102;
 World g_world;
@@ -23,19 +26,19 @@ World start() {
   g_started = true;
   if (!launched_by_mpirun()) return g_world;
   int inited = 0;
-  MPI_Initialized(&inited);
-  if (!inited) MPI_Init(nullptr, nullptr);
+  PMPI_Initialized(&inited);
+  if (!inited) PMPI_Init(nullptr, nullptr);
   g_world.active = true;
-  MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
+  PMPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
+  PMPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
   return g_world;
 }
 
 void stop() {
   if (!g_world.active) return;
   int fin = 0;
-  MPI_Finalized(&fin);
-  if (!fin) MPI_Finalize();
+  PMPI_Finalized(&fin);
+  if (!fin) PMPI_Finalize();
   g_world.active = false;
 }
 
