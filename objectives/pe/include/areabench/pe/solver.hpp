@@ -136,7 +136,6 @@ class Solver {
   void load_profiles(std::size_t set);
   void eval_water(double r);
   void update_points(int a, int b);
-  int seabed_index(double r) const;
   void rebuild(int a, int b);
   void march_stages(int phase, const StageMatrices& m);
 
