@@ -1,0 +1,155 @@
+// compare on a hand-made database: known means, standard deviations, gaps, win rates, profiles, ECDF.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "areabench/runner/compare.hpp"
+#include "areabench/runner/database.hpp"
+#include "test_helpers.hpp"
+
+namespace areabench::runner {
+namespace {
+
+struct Maker {
+  Database& db;
+  Database::RunIds ids;
+  int n = 0;
+  void run(long long inst, long long solver, int rep, const std::string& status, double value, bool has_value, double wall,
+           std::vector<ProgressEvent> progress = {}) {
+    RunSpec spec;
+    spec.problem = "svp_path";
+    spec.repetition = rep;
+    spec.seed = 100 + n;
+    spec.key = "run" + std::to_string(n++);
+    SuiteSolver sv;
+    RunResult r;
+    r.status = status;
+    r.wall_s = wall;
+    r.cpu_s = wall;
+    r.evaluations = 10;
+    r.objective = "svp_variance";
+    r.unit = "(m/s)^2*m^2";
+    r.sense = "max";
+    if (has_value) {
+      r.objectives = {{"svp_variance.reduction", value, "(m/s)^2*m^2"}, {"svp_variance.reduction_percent", value / 2, "%"}};
+      r.path_m = {5, 15};
+    }
+    r.progress = std::move(progress);
+    Database::RunIds i = ids;
+    i.instance = inst;
+    i.solver = solver;
+    db.insert_run(i, spec, sv, r);
+  }
+};
+
+TEST(Compare, HandMadeDatabase) {
+  const std::string dir = test::temp_dir("compare");
+  Database db(dir + "/db.sqlite");
+  Suite suite;
+  suite.name = "hand";
+  const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
+  SuiteInstance A, B;
+  A.instance.name = "A";
+  A.instance.content_hash = "hashA";
+  A.instance.raw_json = R"({"best_known": [{"objective": "svp_variance", "value": 100}]})";
+  B.instance.name = "B";
+  B.instance.content_hash = "hashB";
+  B.instance.raw_json = "{}";
+  const long long a = db.ensure_instance(A), b = db.ensure_instance(B);
+  EXPECT_EQ(db.ensure_instance(A), a);  // idempotent
+  const long long s1 = db.ensure_solver("s1"), s2 = db.ensure_solver("s2");
+  Maker m{db, {exp, 0, 0}};
+  m.run(a, s1, 0, "feasible", 90, true, 1, {{0.5, 3, 70}, {1.0, 6, 90}});
+  m.run(a, s1, 1, "feasible", 80, true, 3);
+  m.run(a, s2, 0, "optimal", 100, true, 10);
+  m.run(a, s2, 1, "feasible", 95, true, 10);
+  m.run(b, s1, 0, "optimal", 50, true, 4);
+  m.run(b, s2, 0, "feasible", 40, true, 1);
+  m.run(b, s2, 1, "error", 0, false, 1);
+
+  CompareOptions o;
+  o.solved_gap = 0.03;
+  o.target_gaps = {0.1, 0.0};
+  const Comparison C = compare(load_runs(db), o);
+  ASSERT_EQ(C.groups.size(), 2u);
+  ASSERT_EQ(C.solvers, (std::vector<std::string>{"s1", "s2"}));
+  const CompareGroup& GA = C.groups[0];
+  const CompareGroup& GB = C.groups[1];
+  EXPECT_EQ(GA.reference_source, "best_known");
+  EXPECT_DOUBLE_EQ(GA.reference, 100);
+  EXPECT_EQ(GB.reference_source, "optimal run");
+  EXPECT_DOUBLE_EQ(GB.reference, 50);
+
+  const CompareCell& a1 = C.cells[GA.cells[0]];
+  EXPECT_EQ(a1.solver, "s1");
+  ASSERT_EQ(a1.objectives.size(), 2u);
+  EXPECT_EQ(a1.objectives[0].name, "svp_variance.reduction");
+  EXPECT_DOUBLE_EQ(a1.objectives[0].mean, 85);
+  EXPECT_NEAR(a1.objectives[0].sd, std::sqrt(50.0), 1e-12);
+  EXPECT_DOUBLE_EQ(a1.objectives[1].mean, 42.5);
+  EXPECT_NEAR(a1.gap_mean, 0.15, 1e-12);
+  EXPECT_NEAR(a1.gap_sd, std::sqrt(0.005), 1e-12);
+  EXPECT_NEAR(a1.gap_best, 0.10, 1e-12);
+  EXPECT_DOUBLE_EQ(a1.wall_mean, 2);
+  EXPECT_NEAR(a1.wall_sd, std::sqrt(2.0), 1e-12);
+  const CompareCell& a2 = C.cells[GA.cells[1]];
+  EXPECT_DOUBLE_EQ(a2.objectives[0].mean, 97.5);
+  EXPECT_NEAR(a2.gap_mean, 0.025, 1e-12);
+  EXPECT_EQ(a2.statuses.at("optimal"), 1);
+  EXPECT_EQ(a2.statuses.at("feasible"), 1);
+  const CompareCell& b2 = C.cells[GB.cells[1]];
+  EXPECT_EQ(b2.runs, 2);
+  EXPECT_EQ(b2.with_value, 1);
+  EXPECT_EQ(b2.statuses.at("error"), 1);
+  EXPECT_NEAR(b2.gap_mean, 0.2, 1e-12);
+
+  // Win rates over cross pairs: A: s1 loses 4 of 4; B: s1 beats 40 and the valueless run.
+  for (const auto& w : C.win_rates) {
+    if (w.a == "s1") {
+      EXPECT_EQ(w.wins, 2);
+      EXPECT_EQ(w.losses, 4);
+      EXPECT_NEAR(w.rate(), 1.0 / 3, 1e-12);
+    } else {
+      EXPECT_NEAR(w.rate(), 2.0 / 3, 1e-12);
+    }
+  }
+  // Quality profile: A ratios s1 1 + 12.5/97.5, s2 1; B ratios s1 1, s2 1 + 10/50.
+  const Curve1D& q1 = C.quality_profile[0];
+  const Curve1D& q2 = C.quality_profile[1];
+  EXPECT_DOUBLE_EQ(q1.at(1.0), 0.5);
+  EXPECT_DOUBLE_EQ(q1.at(1.128), 0.5);
+  EXPECT_DOUBLE_EQ(q1.at(1.1283), 1.0);
+  ASSERT_EQ(q1.points.size(), 2u);
+  EXPECT_NEAR(q1.points[1].first, 1 + 12.5 / 97.5, 1e-12);
+  EXPECT_DOUBLE_EQ(q2.at(1.0), 0.5);
+  EXPECT_DOUBLE_EQ(q2.at(1.19), 0.5);
+  EXPECT_DOUBLE_EQ(q2.at(1.2), 1.0);
+  // Time profile (solved: mean gap <= 3%): A solved by s2 only, B by s1 only.
+  EXPECT_DOUBLE_EQ(C.time_profile[0].at(1.0), 0.5);
+  EXPECT_DOUBLE_EQ(C.time_profile[0].at(1e9), 0.5);
+  EXPECT_DOUBLE_EQ(C.time_profile[1].at(1.0), 0.5);
+  // ECDF of s1: 3 runs x 2 targets; hits at 1.0 s (gap 10%) and 4.0 s (B, both targets).
+  const Curve1D& e1 = C.ecdf[0];
+  EXPECT_DOUBLE_EQ(e1.at(0.99), 0.0);
+  EXPECT_DOUBLE_EQ(e1.at(1.0), 1.0 / 6);
+  EXPECT_DOUBLE_EQ(e1.at(4.0), 0.5);
+  EXPECT_DOUBLE_EQ(e1.at(1e9), 0.5);
+
+  // The formats carry the same numbers; the CLI prints them.
+  const auto j = nlohmann::json::parse(format_json(C));
+  EXPECT_DOUBLE_EQ(j["groups"][0]["solvers"][0]["objectives"][0]["mean"].get<double>(), 85);
+  EXPECT_DOUBLE_EQ(j["groups"][0]["reference"].get<double>(), 100);
+  const std::string csv = format_csv(C);
+  EXPECT_NE(csv.find("A,svp_path,s1,2,2,feasible:2,100,best_known,svp_variance.reduction,(m/s)^2*m^2,2,85,7.07107,0.15,"),
+            std::string::npos) << csv;
+  const std::string md = format_markdown(C);
+  EXPECT_NE(md.find("| `s1` | 2 | feasible:2 | 85 ± 7.07 | 15% ± 7.07% | 10% |"), std::string::npos) << md;
+  const auto r = test::cli("compare --db '" + dir + "/db.sqlite' --format json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["groups"][1]["reference_source"], "optimal run");
+  EXPECT_EQ(test::cli("compare --db '" + dir + "/none.sqlite'").code, 2);
+}
+
+}  // namespace
+}  // namespace areabench::runner

@@ -1,0 +1,20 @@
+#pragma once
+// Shared helpers of the runner tests: temporary folders, running the CLI, small suite files.
+#include <string>
+
+namespace areabench::runner::test {
+
+// A fresh empty folder under the system temp dir, removed at exit of the test program.
+std::string temp_dir(const std::string& tag);
+void write_file(const std::string& path, const std::string& text);
+std::string read_file(const std::string& path);
+
+struct CliResult {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+// Runs the areabench CLI with the given arguments (shell-quoted by the caller where needed).
+CliResult cli(const std::string& args);
+std::string instance_path(const std::string& name);  // instances/<name>
+
+}  // namespace areabench::runner::test

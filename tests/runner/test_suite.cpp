@@ -1,0 +1,165 @@
+// Suite parsing, bad suite files (exit 2 naming file and field), seeds, and the instance generator.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "areabench/errors.hpp"
+#include "areabench/graph.hpp"
+#include "areabench/registry.hpp"
+#include "areabench/runner/generate.hpp"
+#include "areabench/runner/suite.hpp"
+#include "test_helpers.hpp"
+
+namespace areabench::runner {
+namespace {
+
+using test::cli;
+using test::instance_path;
+
+const std::string kInstances = std::string(AREABENCH_SOURCE_DIR) + "/instances";
+
+TEST(Suite, ParsesFilesGlobsGeneratedWildcardAndOverrides) {
+  const std::string text = R"({
+    // comments are allowed
+    "name": "t", "seed": 42, "repetitions": 3,
+    "budget": {"time_s": 4, "evaluations": 1000},
+    "instances": ["fig7-10.json", "sm*.json", "fig7-10.json", {"generate": "shelf", "count": 2, "seed": 9}],
+    "solvers": ["*", {"spec": "exhaustive:max_paths=1e7", "repetitions": 1, "budget": {"time_s": 2, "hard_limit_s": 5}},
+                "yoyo"]
+  })";
+  const Suite s = parse_suite(text, kInstances + "/suite.json");
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.seed, 42u);
+  ASSERT_EQ(s.instances.size(), 4u);  // the duplicate fig7-10 is dropped
+  EXPECT_EQ(s.instances[0].instance.name, "fig7-10");
+  EXPECT_EQ(s.instances[1].instance.name, "small");
+  EXPECT_EQ(s.instances[2].source, "generate:shelf/9/0");
+  EXPECT_EQ(s.problems, std::vector<std::string>{"svp_path"});
+  // Every registered solver once; exhaustive with its override (default max_paths dropped).
+  ASSERT_EQ(s.solvers.size(), solver_registry().all().size());
+  std::set<std::string> specs;
+  for (const auto& v : s.solvers) {
+    specs.insert(v.spec);
+    if (v.spec == "exhaustive") {
+      EXPECT_EQ(v.repetitions, 1);
+      EXPECT_DOUBLE_EQ(v.budget.time_limit_s, 2);
+      EXPECT_EQ(v.budget.max_evaluations, 1000);
+      EXPECT_DOUBLE_EQ(v.hard_limit_s, 5);
+    } else {
+      EXPECT_EQ(v.repetitions, 3);
+      EXPECT_DOUBLE_EQ(v.budget.time_limit_s, 4);
+      EXPECT_DOUBLE_EQ(v.hard_limit_s, 2 * 4 + 30);
+    }
+  }
+  for (const auto& info : solver_registry().all()) EXPECT_TRUE(specs.count(info.name)) << info.name;
+
+  const auto runs = expand_runs(s);
+  size_t expected = 0;
+  for (const auto& v : s.solvers) expected += v.repetitions * s.instances.size();
+  EXPECT_EQ(runs.size(), expected);
+  std::set<std::string> keys;
+  for (const auto& r : runs) {
+    keys.insert(r.key);
+    EXPECT_EQ(r.seed, run_seed(42, s.instances[r.instance].instance.content_hash, s.solvers[r.solver].spec, r.repetition));
+    EXPECT_LT(r.seed, 1ull << 63);
+  }
+  EXPECT_EQ(keys.size(), runs.size());
+}
+
+TEST(Suite, SeedsDependOnEveryPart) {
+  const auto a = run_seed(1, "abc", "ga", 0);
+  EXPECT_EQ(a, run_seed(1, "abc", "ga", 0));
+  EXPECT_NE(a, run_seed(2, "abc", "ga", 0));
+  EXPECT_NE(a, run_seed(1, "abd", "ga", 0));
+  EXPECT_NE(a, run_seed(1, "abc", "ga:x=1", 0));
+  EXPECT_NE(a, run_seed(1, "abc", "ga", 1));
+}
+
+TEST(Suite, CanonicalSpecsDropDefaults) {
+  EXPECT_EQ(canonical_solver_spec("exhaustive:max_paths=1e7"), "exhaustive");
+  EXPECT_EQ(canonical_solver_spec("exhaustive:max_paths=5000"), "exhaustive:max_paths=5000");
+  EXPECT_THROW(canonical_solver_spec("no_such_solver"), std::invalid_argument);
+  EXPECT_THROW(canonical_solver_spec("exhaustive:bogus=1"), std::invalid_argument);
+}
+
+struct BadCase {
+  std::string body;
+  const char* field;     // expected in the message
+  const char* expected;  // expected in the message
+};
+
+TEST(Suite, BadSuiteFilesExitTwoNamingFileAndField) {
+  const std::string dir = test::temp_dir("bad-suites");
+  const BadCase cases[] = {
+      {R"({"instances": ["x.json"], "solvers": ["yoyo"]})", "instances[0]", "does not exist"},
+      {R"({"instances": ["nomatch*.json"], "solvers": ["yoyo"]})", "instances[0]", "matches none"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("], "solvers": ["nosuch"]})", "solvers[0]", "unknown solver 'nosuch'"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("], "solvers": ["exhaustive:depth=3"]})", "solvers[0]", "depth"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("], "solvers": ["yoyo"], "budget": {"time_s": -1}})", "budget.time_s", "positive"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("], "solvers": ["yoyo"], "repetitons": 2})", "repetitons", "unknown"},
+      {R"({"instances": [{"generate": "reef", "count": 2}], "solvers": ["yoyo"]})", "instances[0].generate", "shelf"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("], "solvers": []})", "solvers", "at least one"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("]})", "solvers", "missing"},
+      {R"({"instances": [")" + instance_path("small.json") + R"("], "solvers": ["yoyo"], "problems": ["nope"]})", "problems[0]", "unknown problem"},
+      {R"({"instances": [")" + instance_path("small.json") + R"(", "solvers": ["yoyo"]})", "(document)", "valid JSON"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const std::string file = dir + "/bad" + std::to_string(i++) + ".json";
+    test::write_file(file, c.body);
+    const auto r = cli("run '" + file + "' --db '" + dir + "/db.sqlite'");
+    EXPECT_EQ(r.code, 2) << c.body << "\n" << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.field), std::string::npos) << "field " << c.field << " in: " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << "'" << c.expected << "' in: " << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/db.sqlite"));  // nothing written for a bad suite
+}
+
+TEST(Generate, DeterministicValidAndVaried) {
+  const std::string a = generate_instance("shelf", 5, 0), b = generate_instance("shelf", 5, 0);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, generate_instance("shelf", 5, 1));
+  EXPECT_NE(a, generate_instance("shelf", 6, 0));
+  EXPECT_THROW(generate_instance("reef", 1, 0), std::invalid_argument);
+  std::set<double> thermocline_drop, lr;
+  for (const char* fam : {"shelf", "flat"})
+    for (int i = 0; i < 8; ++i) {
+      const Instance inst = parse_instance(generate_instance(fam, 11, i), "gen");
+      const PathGraph g(inst);
+      EXPECT_GE(g.stages(), 4);
+      EXPECT_LE(g.stages(), 10);
+      EXPECT_GE(g.levels_m().size(), 2u);
+      EXPECT_FALSE(g.path_count() == BigCount(0));
+      // Plausible ocean: the prior mean is a sea-water sound speed and σ is positive and bounded.
+      EXPECT_GT(inst.svp.mean_m_s.v.minCoeff(), 1400);
+      EXPECT_LT(inst.svp.mean_m_s.v.maxCoeff(), 1560);
+      EXPECT_GT(inst.svp.sigma_m_s.v.maxCoeff(), 0.1);
+      EXPECT_LT(inst.svp.sigma_m_s.v.maxCoeff(), 30);
+      EXPECT_GE(inst.svp.Lr_m, 300);
+      EXPECT_LE(inst.svp.Lr_m, 2000);
+      lr.insert(inst.svp.Lr_m);
+      if (std::string(fam) == "flat") EXPECT_DOUBLE_EQ(inst.section.seabed_depth(0), inst.section.seabed_depth(inst.section.max_range_m));
+      else EXPECT_GT(inst.section.seabed_depth(inst.section.max_range_m), inst.section.seabed_depth(0));
+    }
+  EXPECT_GT(lr.size(), 8u);  // parameters actually vary
+}
+
+TEST(Generate, CliWritesFilesThatValidate) {
+  const std::string dir = test::temp_dir("generate");
+  const auto r = cli("generate shelf --count 3 --seed 7 --out '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++n;
+    const auto v = cli("validate '" + e.path().string() + "'");
+    EXPECT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("valid instance"), std::string::npos) << v.output;
+  }
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(cli("generate reef --count 1 --out '" + dir + "'").code, 2);
+}
+
+}  // namespace
+}  // namespace areabench::runner
