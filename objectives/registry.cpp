@@ -1,6 +1,8 @@
 // Objective registrations: one add() per objective.
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/tl/linear_tl.hpp"
+#include "areabench/tl/mc_tl.hpp"
 
 namespace areabench {
 
@@ -12,6 +14,8 @@ void register_builtin_objectives(Registry<ObjectiveInfo>& r) {
          [](const Instance& inst, const Params&) -> std::unique_ptr<Objective> {
            return std::make_unique<oa::SvpVarianceObjective>(inst);
          }});
+  r.add(tl::linear_tl_info());
+  r.add(tl::mc_tl_info());
 }
 
 }  // namespace areabench

@@ -2,6 +2,7 @@
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/problems/path_problem.hpp"
 #include "areabench/registry.hpp"
+#include "linear_tl_path.hpp"
 
 namespace areabench {
 
@@ -14,6 +15,7 @@ void register_builtin_problems(Registry<ProblemInfo>& r) {
              return std::make_unique<oa::SvpVarianceObjective>(i);
            });
          }});
+  r.add(linear_tl_path_info());
 }
 
 }  // namespace areabench

@@ -1,0 +1,75 @@
+#pragma once
+// Linearised TL objective (thesis Eq. 5.28, 5.29, 5.44): with TLr ≈ TLr0 + A·Δc the posterior
+// TLr covariance is A·Λc(+)·Aᵀ, and the path maximizes the weighted trace of its reduction,
+//   tr(W_TL · A · UR · Aᵀ),  UR = Cov(c1,d') Cov(d',d')⁻¹ Cov(c1,d')ᵀ (Eq. 5.19),
+// in dB²·m² (W_TL = TL-cell water area) or dB² ("uniform" tl_weights). It reuses the OA code
+// with the dense weight factor B = W_TL^½ A (q x n): oa::OaModel::trace_reduction for full
+// paths, oa::IncrementalOa for segment-by-segment evaluation, so every path solver works on it.
+//
+// A is taken at the principal estimate with zero measurement error (thesis Ch. 5.4.4) and is
+// built once per (instance, options) through the cache of jacobian.hpp.
+// Failure modes: InputError from the PE set-up; NotPositiveDefinite from the OA covariance.
+#include <memory>
+
+#include "areabench/objective.hpp"
+#include "areabench/oa/oa.hpp"
+#include "areabench/oa/svp_variance.hpp"
+#include "areabench/params.hpp"
+#include "areabench/tl/jacobian.hpp"
+
+namespace areabench {
+struct ObjectiveInfo;
+}
+
+namespace areabench::tl {
+
+// Prior covariance Λc(-) = (σσᵀ)∘ρ of C1 at the SVP points of the model (Eq. 5.16), (m/s)².
+Eigen::MatrixXd prior_covariance(const oa::OaModel& model);
+
+// Unit of a weighted TL variance: "dB^2*m^2" (cell_area) or "dB^2" (uniform).
+std::string tl_variance_unit(const Instance& inst);
+
+class LinearTlObjective : public Objective {
+ public:
+  LinearTlObjective(const Instance& inst, const JacobianOptions& opt);
+  std::string name() const override { return "linear_tl"; }
+  std::string unit() const override { return unit_; }
+  // reduction (primary), prior total tr(W A Λ(-) Aᵀ), posterior total (prior - reduction +
+  // Λc2·tr(W A Aᵀ)), percent reduced.
+  std::vector<ObjectiveValue> details(const Solution& s) const override;
+  std::unique_ptr<IncrementalPathEvaluator> incremental() override;
+
+  const Instance& instance() const { return *inst_; }
+  const oa::OaModel& model() const { return *model_; }
+  const PeSetup& setup() const { return setup_; }
+  const Jacobian& jacobian() const { return *J_; }
+  const Eigen::MatrixXd& weight_factor() const { return B_; }  // W^½ A
+  double reduction(const std::vector<double>& depths_m) const;
+  double prior_total() const { return prior_total_; }
+  double unresolved_total() const { return unresolved_total_; }
+  // Per TL point: linear prior variance diag(A Λ(-) Aᵀ) and posterior diag(A Λ(+) Aᵀ), dB².
+  Eigen::VectorXd prior_variance_map() const;
+  Eigen::VectorXd posterior_variance_map(const std::vector<double>& depths_m) const;
+
+ protected:
+  double do_evaluate(const Solution& s) override { return reduction(s.depths_m); }
+
+ private:
+  std::shared_ptr<const Instance> inst_;
+  std::shared_ptr<const oa::OaModel> model_;
+  PeSetup setup_;
+  std::shared_ptr<const Jacobian> J_;
+  Eigen::MatrixXd B_;
+  Eigen::MatrixXd prior_cov_;
+  double prior_total_ = 0, unresolved_total_ = 0;
+  std::string unit_;
+};
+
+// Parameters shared by the TL objectives and problems: field, method, step, sigma_step, cache.
+std::vector<ParamSpec> jacobian_param_specs();
+JacobianOptions jacobian_options(const Params& p);
+
+// Registry entries (objectives/registry.cpp adds them).
+ObjectiveInfo linear_tl_info();
+
+}  // namespace areabench::tl

@@ -1,0 +1,147 @@
+#pragma once
+// Monte-Carlo TL objective (thesis Eq. 5.23, steps 1-7 of Ch. 5.3.2): the expected posterior
+// TLr variance of a path, E_truth[ Σ_q w_q var(TLr_q | data) ], in dB²·m² (or dB²).
+//
+// Procedure for a path (DataSet d' from oa::project_path, raw samples from oa::sample_path):
+//  1. T truths c̄ + C1 sampled from the prior (Eq. 5.16) on the union of the SVP and OA axes.
+//  2. CTD data: every raw sample reads the truth at its nearest OA node plus noise N(0, Rω);
+//     samples of one node are averaged (the measurement model of Eq. 5.6).
+//  3. OA posterior mean c(+) (OaModel::posterior_mean, Eq. 5.8).
+//  4. Posterior covariance Λc(+) (Eq. 5.9) is never formed: each realization is drawn by
+//     "perturbing the data" (Matheron's rule) with the same OA gain K = Cov(c1,d') Cov(d',d')⁻¹:
+//       c_k = c(+) + x_s - K (x_d + ε),   (x_s, x_d) ~ prior at (SVP points, data nodes),
+//     ε ~ N(0, Rω/N_i), plus N(0, Λc2) per SVP point (the unresolved part, Eq. 5.9) when
+//     `unresolved`. This is exactly N(c(+), Λc(+)).
+//  5. Prior samples use the separable Gaussian kernel: on the rectangular union grid the
+//     correlation is ρ_r ⊗ ρ_z, so X = S_r Z S_zᵀ with S = symmetric square roots of the 1-D
+//     correlation matrices (eigen-decomposition, negative round-off eigenvalues clipped) and Z
+//     iid N(0,1); the value at a point is σ(p)·X(p). No dense Cholesky of the full grid.
+//  6. One PE run per realization (realizations only perturb the SVP points in the water; the
+//     PE field is bilinear on the SVP grid as in setup.hpp), sample variance of TLr per
+//     TL point, weighted sum; mean over truths.
+//  7. Standard error: sd over truths / √T when T >= 2, else the jackknife over realizations.
+// Common random numbers: every random number comes from a stream seeded by (seed, truth,
+// realization, purpose), and the path-independent draws (fields, Λc2 noise) come first, so the
+// same seed gives the same truths, fields and noise for every path. Realizations run on
+// `threads` threads (one pe::Solver each); results do not depend on the thread count.
+#include <Eigen/Core>
+#include <cstdint>
+#include <random>
+
+#include "areabench/objective.hpp"
+#include "areabench/oa/oa.hpp"
+#include "areabench/params.hpp"
+#include "areabench/tl/jacobian.hpp"
+#include "areabench/tl/setup.hpp"
+
+namespace areabench {
+struct ObjectiveInfo;
+}
+
+namespace areabench::tl {
+
+// Correlated N(0, ρ) fields on the union grid of the SVP axes and the OA grid axes.
+class PriorSampler {
+ public:
+  explicit PriorSampler(const oa::OaModel& model);
+  // X (union ranges x union depths) with Cov(X(a), X(b)) = ρ(a, b); uses nr·nz normals of rng.
+  // Thread-safe (no state besides rng).
+  void sample(std::mt19937_64& rng, Eigen::MatrixXd& X) const;
+  // Prior perturbation C1 = σ·X at SVP point i / at OA node `node`, m/s.
+  double svp(const Eigen::MatrixXd& X, int i) const { return model_.sigma()[i] * X(svp_r_[i], svp_z_[i]); }
+  double node(const Eigen::MatrixXd& X, int node) const;
+  int union_ranges() const { return static_cast<int>(Sr_.rows()); }
+  int union_depths() const { return static_cast<int>(Sz_.rows()); }
+
+ private:
+  const oa::OaModel& model_;
+  Eigen::MatrixXd Sr_, Sz_;
+  std::vector<int> svp_r_, svp_z_, oa_r_, oa_z_;
+};
+
+struct McOptions {
+  int truths = 4;             // T >= 1
+  int realizations = 50;      // R >= 2 per truth
+  std::uint64_t seed = 1;
+  int threads = 0;            // 0: hardware concurrency
+  bool unresolved = true;     // add N(0, Λc2) at SVP points to posterior realizations
+};
+
+struct McResult {
+  double value = 0;        // mean over truths of Σ w var(field)
+  double std_error = 0;
+  std::vector<double> per_truth;
+  // samples[t](k, q): field value (dB) of realization k of truth t at TL point q; kept on request.
+  std::vector<Eigen::MatrixXd> samples;
+  Eigen::VectorXd variance_map;  // per TL point, mean over truths of var (dB²)
+  long long pe_runs = 0;
+  double seconds = 0;
+};
+
+// Estimate ± standard error from the first `count` realizations of every truth (Fig. 5-8c).
+struct McEstimate {
+  int realizations = 0;
+  double value = 0, std_error = 0;
+};
+McEstimate mc_estimate(const McResult& r, const Eigen::VectorXd& weights, int count);
+
+// Path-dependent pieces of one Monte-Carlo evaluation (steps 1-4).
+struct McPrepared {
+  oa::DataSet data;                  // d' of the path (empty: a-priori)
+  Eigen::MatrixXd gain;              // Cov(c1,d') Cov(d',d')⁻¹, n x m
+  Eigen::VectorXd noise_sd;          // sqrt(Rω / N_i), m/s
+  std::vector<Eigen::VectorXd> cplus;  // c(+) per truth at the SVP points, m/s
+  double unresolved_sd = 0;          // sqrt(Λc2) added per SVP point, m/s
+};
+
+class MonteCarloTl {
+ public:
+  MonteCarloTl(const Instance& inst, McOptions opt);
+  const PeSetup& setup() const { return setup_; }
+  const oa::OaModel& model() const { return *model_; }
+  const McOptions& options() const { return opt_; }
+  // Posterior (Eq. 5.23) for a path of depths z0..zN; field Tlr (default) or Tl.
+  McResult posterior(const std::vector<double>& depths_m, Field field = Field::Tlr, bool keep_samples = false) const;
+  // A-priori variance: realizations c̄ + C1 (no data, no Λc2), `realizations` of them (truths
+  // are irrelevant). Fills both maps when tl_map / tlr_map are given.
+  McResult prior(int realizations, Field field = Field::Tlr, bool keep_samples = false,
+                 Eigen::VectorXd* tl_map = nullptr, Eigen::VectorXd* tlr_map = nullptr) const;
+  // Steps 1-4: truths, data, posterior means and the gain (depths == nullptr: a-priori, 1 truth).
+  McPrepared prepare(const std::vector<double>* depths_m, int truths, bool unresolved) const;
+  // Realization k of truth t at the SVP points (m/s); deterministic in (seed, t, k).
+  void realization(const McPrepared& p, int t, int k, Eigen::VectorXd& c_svp, Eigen::MatrixXd& scratch) const;
+
+ private:
+  McResult run(const McPrepared& p, int realizations, Field field, bool keep, Eigen::VectorXd* tl_map,
+               Eigen::VectorXd* tlr_map) const;
+  std::shared_ptr<const Instance> inst_;
+  std::shared_ptr<const oa::OaModel> model_;
+  PeSetup setup_;
+  PriorSampler sampler_;
+  McOptions opt_;
+};
+
+class McTlObjective : public Objective {
+ public:
+  McTlObjective(const Instance& inst, McOptions opt, Field field);
+  std::string name() const override { return "mc_tl"; }
+  std::string unit() const override { return unit_; }
+  Sense sense() const override { return Sense::Minimize; }
+  // posterior (primary, expected posterior variance), std_error, pe_runs.
+  std::vector<ObjectiveValue> details(const Solution& s) const override;
+  const MonteCarloTl& engine() const { return mc_; }
+
+ protected:
+  double do_evaluate(const Solution& s) override { return mc_.posterior(s.depths_m, field_).value; }
+
+ private:
+  MonteCarloTl mc_;
+  Field field_;
+  std::string unit_;
+};
+
+std::vector<ParamSpec> mc_param_specs();  // truths, realizations, seed, threads, unresolved, field
+McOptions mc_options(const Params& p);
+ObjectiveInfo mc_tl_info();
+
+}  // namespace areabench::tl

@@ -1,0 +1,251 @@
+#include "areabench/tl/jacobian.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "areabench/pe/tangent.hpp"
+
+namespace areabench::tl {
+
+const char* to_string(Field f) { return f == Field::Tlr ? "tlr" : "tl"; }
+const char* to_string(Method m) { return m == Method::Tangent ? "tangent" : "fd"; }
+
+Field parse_field(const std::string& s) {
+  if (s == "tlr") return Field::Tlr;
+  if (s == "tl") return Field::Tl;
+  throw std::invalid_argument("field '" + s + "': expected \"tlr\" (range-averaged, Eq. 5.22) or \"tl\"");
+}
+
+Method parse_method(const std::string& s) {
+  if (s == "tangent") return Method::Tangent;
+  if (s == "fd") return Method::CentralDifference;
+  throw std::invalid_argument("method '" + s + "': expected \"tangent\" (forward-mode PE) or \"fd\" (central differences)");
+}
+
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  const unsigned h = std::thread::hardware_concurrency();
+  return h == 0 ? 1 : static_cast<int>(h);
+}
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Eigen::VectorXd field_of(const TlField& f, Field which) { return which == Field::Tlr ? f.tlr_db : f.tl_db; }
+
+Jacobian central_differences(const PeSetup& setup, const oa::OaModel& model, const JacobianOptions& opt) {
+  const int n = model.size(), q = setup.grid.size();
+  const auto& g0 = std::get<pe::SoundSpeedGrid>(setup.problem.environment.water_field);
+  Jacobian J;
+  J.A.resize(q, n);
+  {
+    pe::Solver s(setup.problem);
+    pe::Result r;
+    J.value0_db = field_of(solve_tl(s, setup, g0.c_mps, r), opt.field);
+  }
+  const int nt = std::min(resolve_threads(opt.threads), std::max(1, n));
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex fail_mu;
+  auto work = [&] {
+    try {
+      pe::Solver s(setup.problem);
+      pe::Result r;
+      std::vector<double> c = g0.c_mps;
+      for (int j = next++; j < n; j = next++) {
+        const int k = model.svp_grid_index(j);
+        const double h = opt.sigma_step ? model.sigma()[j] : opt.step_m_s;
+        if (!(h > 0)) {  // σ_j = 0: no uncertainty, the column does not matter
+          J.A.col(j).setZero();
+          continue;
+        }
+        c[k] = g0.c_mps[k] + h;
+        const Eigen::VectorXd fp = field_of(solve_tl(s, setup, c, r), opt.field);
+        c[k] = g0.c_mps[k] - h;
+        const Eigen::VectorXd fm = field_of(solve_tl(s, setup, c, r), opt.field);
+        c[k] = g0.c_mps[k];
+        J.A.col(j) = (fp - fm) / (2.0 * h);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lk(fail_mu);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nt; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return J;
+}
+
+Jacobian tangent(const PeSetup& setup, const oa::OaModel& model, const JacobianOptions& opt) {
+  pe::OutputRequest req = setup.request;
+  if (opt.field == Field::Tl) req.range_average_alpha = 0.0;
+  pe::TangentOptions to;
+  to.threads = resolve_threads(opt.threads);
+  const pe::TlJacobian tj = pe::tl_jacobian(setup.problem, req, to);
+  const TlGrid& G = setup.grid;
+  const int n = model.size(), q = G.size();
+  Jacobian J;
+  J.A.resize(q, n);
+  J.value0_db.resize(q);
+  for (int p = 0; p < q; ++p) {
+    const int row = G.rect_index(p);
+    J.value0_db[p] = tj.value_db(G.depth_index[p], G.range_index[p]);
+    for (int j = 0; j < n; ++j) J.A(p, j) = tj.d_value_dc(row, model.svp_grid_index(j));
+  }
+  return J;
+}
+
+// ---- disk format: magic, key length + key, q, n, value0 (q), A column-major (q·n), doubles LE.
+constexpr char kMagic[8] = {'A', 'B', 'T', 'L', 'J', 'A', 'C', '1'};
+
+bool read_cache(const std::string& path, const std::string& key, int q, int n, Jacobian& J) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  char magic[8];
+  std::uint64_t klen = 0;
+  if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0) return false;
+  if (!in.read(reinterpret_cast<char*>(&klen), sizeof klen) || klen != key.size()) return false;
+  std::string k(klen, '\0');
+  if (!in.read(k.data(), static_cast<std::streamsize>(klen)) || k != key) return false;
+  std::int32_t qq = 0, nn = 0;
+  double secs = 0;
+  if (!in.read(reinterpret_cast<char*>(&qq), 4) || !in.read(reinterpret_cast<char*>(&nn), 4) || qq != q || nn != n)
+    return false;
+  if (!in.read(reinterpret_cast<char*>(&secs), sizeof secs)) return false;
+  J.value0_db.resize(q);
+  J.A.resize(q, n);
+  if (!in.read(reinterpret_cast<char*>(J.value0_db.data()), static_cast<std::streamsize>(sizeof(double) * q)))
+    return false;
+  if (!in.read(reinterpret_cast<char*>(J.A.data()), static_cast<std::streamsize>(sizeof(double) * q * n)))
+    return false;
+  J.seconds = secs;
+  return true;
+}
+
+// Atomic: temporary in the same directory, then rename. Failures are not fatal (no cache).
+void write_cache(const std::string& dir, const std::string& path, const Jacobian& J) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  std::random_device rd;
+  const std::string tmp = path + ".tmp." + std::to_string(rd()) + std::to_string(rd());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return;
+    const std::uint64_t klen = J.key.size();
+    const std::int32_t q = static_cast<std::int32_t>(J.A.rows()), n = static_cast<std::int32_t>(J.A.cols());
+    out.write(kMagic, 8);
+    out.write(reinterpret_cast<const char*>(&klen), sizeof klen);
+    out.write(J.key.data(), static_cast<std::streamsize>(klen));
+    out.write(reinterpret_cast<const char*>(&q), 4);
+    out.write(reinterpret_cast<const char*>(&n), 4);
+    out.write(reinterpret_cast<const char*>(&J.seconds), sizeof J.seconds);
+    out.write(reinterpret_cast<const char*>(J.value0_db.data()), static_cast<std::streamsize>(sizeof(double) * q));
+    out.write(reinterpret_cast<const char*>(J.A.data()), static_cast<std::streamsize>(sizeof(double) * q * n));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::filesystem::remove(tmp, ec);
+      return;
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) std::filesystem::remove(tmp, ec);
+}
+
+}  // namespace
+
+Jacobian compute_jacobian(const Instance& inst, const PeSetup& setup, const oa::OaModel& model,
+                          const JacobianOptions& opt) {
+  if (opt.method == Method::CentralDifference && !opt.sigma_step && !(opt.step_m_s > 0))
+    throw std::invalid_argument("finite-difference step " + std::to_string(opt.step_m_s) + " m/s: expected > 0");
+  const double t0 = now_s();
+  Jacobian J = opt.method == Method::Tangent ? tangent(setup, model, opt) : central_differences(setup, model, opt);
+  J.seconds = now_s() - t0;
+  J.key = jacobian_key(inst, setup, opt);
+  J.source = "computed";
+  return J;
+}
+
+std::string jacobian_key(const Instance& inst, const PeSetup& setup, const JacobianOptions& opt) {
+  char step[64];
+  std::snprintf(step, sizeof step, "%.17g", opt.step_m_s);
+  std::string k = std::string(kCodeVersion) + "|instance=" + inst.content_hash + "|" + setup.describe() +
+                  "|field=" + to_string(opt.field) + "|method=" + to_string(opt.method);
+  if (opt.method == Method::CentralDifference) k += opt.sigma_step ? "|step=sigma" : std::string("|step=") + step;
+  return k;
+}
+
+std::string key_hash(const std::string& key) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : key) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string cache_directory(const JacobianOptions& opt) {
+  if (!opt.cache_dir.empty()) return opt.cache_dir;
+  if (const char* e = std::getenv("AREABENCH_CACHE_DIR"); e != nullptr && *e != '\0') return e;
+  return "results/cache";
+}
+
+std::shared_ptr<const Jacobian> jacobian(const Instance& inst, const PeSetup& setup, const oa::OaModel& model,
+                                         const JacobianOptions& opt) {
+  if (!opt.use_cache) return std::make_shared<const Jacobian>(compute_jacobian(inst, setup, model, opt));
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<const Jacobian>> memory;
+  // One computation per key at a time; distinct keys may compute concurrently.
+  static std::map<std::string, std::shared_ptr<std::mutex>> computing;
+  const std::string key = jacobian_key(inst, setup, opt);
+  const std::string dir = cache_directory(opt);
+  const std::string path = dir + "/A-" + key_hash(key) + ".bin";
+  const std::string mkey = path + "|" + key;
+  std::shared_ptr<std::mutex> km;
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    if (auto it = memory.find(mkey); it != memory.end()) return it->second;
+    auto& slot = computing[mkey];
+    if (!slot) slot = std::make_shared<std::mutex>();
+    km = slot;
+  }
+  std::lock_guard<std::mutex> klk(*km);
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    if (auto it = memory.find(mkey); it != memory.end()) return it->second;
+  }
+  auto J = std::make_shared<Jacobian>();
+  if (read_cache(path, key, setup.grid.size(), model.size(), *J)) {
+    J->key = key;
+    J->source = "disk";
+  } else {
+    *J = compute_jacobian(inst, setup, model, opt);
+    write_cache(dir, path, *J);
+  }
+  std::shared_ptr<const Jacobian> out = J;
+  std::lock_guard<std::mutex> lk(mu);
+  memory[mkey] = out;
+  return out;
+}
+
+}  // namespace areabench::tl

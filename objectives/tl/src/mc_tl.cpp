@@ -1,0 +1,355 @@
+#include "areabench/tl/mc_tl.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+#include "areabench/registry.hpp"
+#include "areabench/tl/linear_tl.hpp"
+
+namespace areabench::tl {
+
+namespace {
+
+// Sorted union of two increasing coordinate lists, merging values closer than 1e-9 m.
+std::vector<double> merge_axes(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> u(a);
+  u.insert(u.end(), b.begin(), b.end());
+  std::sort(u.begin(), u.end());
+  std::vector<double> out;
+  for (double v : u)
+    if (out.empty() || v - out.back() > 1e-9) out.push_back(v);
+  return out;
+}
+
+int index_of(const std::vector<double>& axis, double v) {
+  const auto it = std::lower_bound(axis.begin(), axis.end(), v - 1e-9);
+  return static_cast<int>(it - axis.begin());
+}
+
+// Symmetric square root of the Gaussian correlation matrix on `x` (length L).
+Eigen::MatrixXd corr_sqrt(const std::vector<double>& x, double L) {
+  const int n = static_cast<int>(x.size());
+  Eigen::MatrixXd R(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double d = (x[i] - x[j]) / L;
+      R(i, j) = std::exp(-0.5 * d * d);
+    }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(R);
+  const Eigen::VectorXd s = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return es.eigenvectors() * s.asDiagonal() * es.eigenvectors().transpose();
+}
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// Stream for (seed, truth, realization, purpose): purpose 0 = truth, 1 = realization.
+std::mt19937_64 stream(std::uint64_t seed, int truth, int realization, int purpose) {
+  std::uint64_t h = splitmix(seed);
+  h = splitmix(h ^ static_cast<std::uint64_t>(truth + 1));
+  h = splitmix(h ^ (static_cast<std::uint64_t>(realization + 1) << 20));
+  h = splitmix(h ^ static_cast<std::uint64_t>(purpose + 7));
+  std::seed_seq seq{static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
+  return std::mt19937_64(seq);
+}
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Weighted sum of per-point sample variances of rows 0..count-1 of S (count x q).
+double weighted_variance(const Eigen::MatrixXd& S, const Eigen::VectorXd& w, int count) {
+  const auto top = S.topRows(count);
+  const Eigen::RowVectorXd mean = top.colwise().mean();
+  const Eigen::RowVectorXd var = (top.rowwise() - mean).colwise().squaredNorm() / (count - 1);
+  return var.dot(w.transpose());
+}
+
+}  // namespace
+
+PriorSampler::PriorSampler(const oa::OaModel& model) : model_(model) {
+  const Instance& inst = model.instance();
+  const oa::OaGrid& g = model.grid();
+  std::vector<double> oa_r(g.nr()), oa_z(g.nz());
+  for (int i = 0; i < g.nr(); ++i) oa_r[i] = i * g.dr();
+  for (int j = 0; j < g.nz(); ++j) oa_z[j] = j * g.dz();
+  const std::vector<double> ur = merge_axes(inst.svp.sigma_m_s.r.x, oa_r);
+  const std::vector<double> uz = merge_axes(inst.svp.sigma_m_s.z.x, oa_z);
+  Sr_ = corr_sqrt(ur, inst.svp.Lr_m);
+  Sz_ = corr_sqrt(uz, inst.svp.Lz_m);
+  for (int i = 0; i < model.size(); ++i) {
+    svp_r_.push_back(index_of(ur, model.svp_range(i)));
+    svp_z_.push_back(index_of(uz, model.svp_depth(i)));
+  }
+  for (double r : oa_r) oa_r_.push_back(index_of(ur, r));
+  for (double z : oa_z) oa_z_.push_back(index_of(uz, z));
+}
+
+void PriorSampler::sample(std::mt19937_64& rng, Eigen::MatrixXd& X) const {
+  std::normal_distribution<double> nd;
+  Eigen::MatrixXd Z(Sr_.rows(), Sz_.rows());
+  for (Eigen::Index j = 0; j < Z.cols(); ++j)
+    for (Eigen::Index i = 0; i < Z.rows(); ++i) Z(i, j) = nd(rng);
+  X.noalias() = Sr_ * Z * Sz_.transpose();
+}
+
+double PriorSampler::node(const Eigen::MatrixXd& X, int node) const {
+  const oa::OaGrid& g = model_.grid();
+  return model_.node_sigma(node) * X(oa_r_[g.ir(node)], oa_z_[g.iz(node)]);
+}
+
+McEstimate mc_estimate(const McResult& r, const Eigen::VectorXd& w, int count) {
+  McEstimate e;
+  const int T = static_cast<int>(r.samples.size());
+  if (T == 0) throw std::invalid_argument("mc_estimate: the result kept no samples (keep_samples = false)");
+  count = std::min<int>(count, static_cast<int>(r.samples[0].rows()));
+  if (count < 2) throw std::invalid_argument("mc_estimate: expected at least 2 realizations");
+  e.realizations = count;
+  std::vector<double> v(T);
+  for (int t = 0; t < T; ++t) v[t] = weighted_variance(r.samples[t], w, count);
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= T;
+  e.value = mean;
+  if (T >= 2) {
+    double ss = 0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    e.std_error = std::sqrt(ss / (T - 1) / T);
+  } else {
+    // Jackknife over realizations (leave one out) of the single truth.
+    const auto S = r.samples[0].topRows(count);
+    const Eigen::RowVectorXd s1 = S.colwise().sum(), s2 = S.cwiseAbs2().colwise().sum();
+    std::vector<double> loo(count);
+    double lm = 0;
+    const int m = count - 1;
+    for (int k = 0; k < count; ++k) {
+      const Eigen::RowVectorXd a = s1 - S.row(k), b = s2 - S.row(k).cwiseAbs2();
+      const Eigen::RowVectorXd var = ((b - a.cwiseAbs2() / m) / (m - 1)).cwiseMax(0.0);
+      loo[k] = m >= 2 ? var.dot(w.transpose()) : 0.0;
+      lm += loo[k];
+    }
+    lm /= count;
+    double ss = 0;
+    for (double x : loo) ss += (x - lm) * (x - lm);
+    e.std_error = std::sqrt(ss * (count - 1) / count);
+  }
+  return e;
+}
+
+MonteCarloTl::MonteCarloTl(const Instance& inst, McOptions opt)
+    : inst_(std::make_shared<const Instance>(inst)),
+      model_(std::make_shared<const oa::OaModel>(*inst_)),
+      setup_(make_pe_setup(*inst_)),
+      sampler_(*model_),
+      opt_(opt) {
+  if (opt_.truths < 1) throw std::invalid_argument("mc_tl: truths = " + std::to_string(opt_.truths) + ": expected >= 1");
+  if (opt_.realizations < 2)
+    throw std::invalid_argument("mc_tl: realizations = " + std::to_string(opt_.realizations) + ": expected >= 2");
+}
+
+McResult MonteCarloTl::posterior(const std::vector<double>& depths_m, Field field, bool keep) const {
+  return run(prepare(&depths_m, opt_.truths, opt_.unresolved), opt_.realizations, field, keep, nullptr, nullptr);
+}
+
+McResult MonteCarloTl::prior(int realizations, Field field, bool keep, Eigen::VectorXd* tl_map,
+                             Eigen::VectorXd* tlr_map) const {
+  if (realizations < 2) throw std::invalid_argument("mc_tl prior: expected at least 2 realizations");
+  return run(prepare(nullptr, 1, false), realizations, field, keep, tl_map, tlr_map);
+}
+
+McPrepared MonteCarloTl::prepare(const std::vector<double>* depths, int T, bool unresolved) const {
+  const oa::OaModel& M = *model_;
+  McPrepared p;
+  p.unresolved_sd = unresolved ? std::sqrt(inst_->svp.unresolved_variance) : 0.0;
+  p.cplus.assign(T, M.prior_mean());
+  if (depths == nullptr) return p;
+  p.data = oa::project_path(*inst_, M.grid(), *depths);
+  const oa::DataSet& d = p.data;
+  const int m = static_cast<int>(d.size());
+  if (m == 0) return p;
+
+  // OA gain (step 4): K = G Cov(d',d')⁻¹.
+  Eigen::MatrixXd Kd = M.data_cov(d);
+  oa::checked_cholesky(Kd, "Cov(d', d') (Eq. 5.15)");
+  p.gain = M.cross_cov(d).transpose();
+  auto L = Kd.triangularView<Eigen::Lower>();
+  L.solveInPlace(p.gain);
+  L.transpose().solveInPlace(p.gain);
+  p.gain.transposeInPlace();
+  p.noise_sd.resize(m);
+  for (int a = 0; a < m; ++a) p.noise_sd[a] = std::sqrt(M.noise_variance(d[a]));
+
+  // Steps 1-3: truths, simulated CTD data (noise per raw sample), posterior means.
+  std::unordered_map<int, int> where;
+  for (int a = 0; a < m; ++a) where[d[a].node] = a;
+  const auto samples = oa::sample_path(*inst_, *depths);
+  const double rw_sd = std::sqrt(inst_->svp.noise_variance);
+  for (int t = 0; t < T; ++t) {
+    auto rng = stream(opt_.seed, t, -1, 0);
+    std::normal_distribution<double> nd;
+    Eigen::MatrixXd X;
+    sampler_.sample(rng, X);
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(m), cnt = Eigen::VectorXd::Zero(m);
+    for (const auto& s : samples) {
+      const auto it = where.find(M.grid().nearest(s.x(), s.y()));
+      if (it == where.end()) throw std::logic_error("mc_tl: a raw CTD sample maps to no datum of project_path");
+      sum[it->second] += rw_sd * nd(rng);
+      cnt[it->second] += 1;
+    }
+    Eigen::VectorXd data(m);
+    for (int a = 0; a < m; ++a) {
+      const int node = d[a].node;
+      data[a] = M.node_mean(node) + sampler_.node(X, node) + sum[a] / cnt[a];
+    }
+    p.cplus[t] = M.posterior_mean(d, data);
+  }
+  return p;
+}
+
+void MonteCarloTl::realization(const McPrepared& p, int t, int k, Eigen::VectorXd& ck, Eigen::MatrixXd& X) const {
+  const int n = model_->size(), m = static_cast<int>(p.data.size());
+  auto rng = stream(opt_.seed, t, k, 1);
+  std::normal_distribution<double> nd;
+  sampler_.sample(rng, X);
+  ck.resize(n);
+  for (int i = 0; i < n; ++i) ck[i] = p.cplus[t][i] + sampler_.svp(X, i);
+  if (p.unresolved_sd > 0)
+    for (int i = 0; i < n; ++i) ck[i] += p.unresolved_sd * nd(rng);
+  if (m > 0) {
+    Eigen::VectorXd xd(m);
+    for (int a = 0; a < m; ++a) xd[a] = sampler_.node(X, p.data[a].node) + p.noise_sd[a] * nd(rng);
+    ck.noalias() -= p.gain * xd;
+  }
+}
+
+McResult MonteCarloTl::run(const McPrepared& p, int R, Field field, bool keep, Eigen::VectorXd* tl_map,
+                           Eigen::VectorXd* tlr_map) const {
+  const double t0 = now_s();
+  const oa::OaModel& M = *model_;
+  const int n = M.size(), q = setup_.grid.size(), T = static_cast<int>(p.cplus.size());
+
+  // Steps 5-6: realizations and PE runs, over threads.
+  McResult out;
+  out.per_truth.assign(T, 0.0);
+  std::vector<Eigen::MatrixXd> S(T, Eigen::MatrixXd(R, q));
+  std::vector<Eigen::MatrixXd> S_other;  // the other field, for the a-priori maps
+  const bool both = tl_map != nullptr || tlr_map != nullptr;
+  if (both) S_other.assign(T, Eigen::MatrixXd(R, q));
+  const auto& g0 = std::get<pe::SoundSpeedGrid>(setup_.problem.environment.water_field);
+  const int jobs = T * R;
+  const int nt = std::min(resolve_threads(opt_.threads), jobs);
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex fail_mu;
+  auto work = [&] {
+    try {
+      pe::Solver solver(setup_.problem);
+      pe::Result res;
+      std::vector<double> c = g0.c_mps;
+      Eigen::MatrixXd X;
+      Eigen::VectorXd ck(n);
+      for (int job = next++; job < jobs; job = next++) {
+        const int t = job / R, k = job % R;
+        realization(p, t, k, ck, X);
+        for (int i = 0; i < n; ++i) c[M.svp_grid_index(i)] = ck[i];
+        const TlField f = solve_tl(solver, setup_, c, res);
+        S[t].row(k) = (field == Field::Tlr ? f.tlr_db : f.tl_db).transpose();
+        if (both) S_other[t].row(k) = (field == Field::Tlr ? f.tl_db : f.tlr_db).transpose();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lk(fail_mu);
+      if (!failure) failure = std::current_exception();
+      next = jobs;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < nt; ++i) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
+
+  // Step 7.
+  const Eigen::VectorXd& w = setup_.grid.weights;
+  out.samples = std::move(S);
+  const McEstimate e = mc_estimate(out, w, R);
+  out.value = e.value;
+  out.std_error = e.std_error;
+  auto var_map = [&](const std::vector<Eigen::MatrixXd>& SS) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(q);
+    for (const auto& s : SS) {
+      const Eigen::RowVectorXd mean = s.colwise().mean();
+      v += ((s.rowwise() - mean).colwise().squaredNorm() / (R - 1)).transpose();
+    }
+    return Eigen::VectorXd(v / static_cast<double>(SS.size()));
+  };
+  for (int t = 0; t < T; ++t) out.per_truth[t] = weighted_variance(out.samples[t], w, R);
+  out.variance_map = var_map(out.samples);
+  if (both) {
+    const Eigen::VectorXd other = var_map(S_other);
+    if (tl_map) *tl_map = field == Field::Tl ? out.variance_map : other;
+    if (tlr_map) *tlr_map = field == Field::Tlr ? out.variance_map : other;
+  }
+  if (!keep) out.samples.clear();
+  out.pe_runs = jobs;
+  out.seconds = now_s() - t0;
+  return out;
+}
+
+McTlObjective::McTlObjective(const Instance& inst, McOptions opt, Field field)
+    : mc_(inst, opt), field_(field), unit_(tl_variance_unit(inst)) {}
+
+std::vector<ObjectiveValue> McTlObjective::details(const Solution& s) const {
+  const McResult r = mc_.posterior(s.depths_m, field_);
+  return {
+      {"mc_tl.posterior", r.value, unit_},
+      {"mc_tl.std_error", r.std_error, unit_},
+      {"mc_tl.pe_runs", static_cast<double>(r.pe_runs), ""},
+  };
+}
+
+std::vector<ParamSpec> mc_param_specs() {
+  return {
+      {"truths", ParamType::Int, "4", "simulated true oceans T (Eq. 5.23 expectation)"},
+      {"realizations", ParamType::Int, "50", "posterior realizations R per truth (PE runs = T*R)"},
+      {"seed", ParamType::Int, "1", "seed of the common random numbers (same truths and noise for every path)"},
+      {"threads", ParamType::Int, "0", "worker threads over realizations (0: all cores)"},
+      {"unresolved", ParamType::Bool, "true", "add the unresolved variance Lambda_c2 to posterior realizations"},
+      {"field", ParamType::String, "tlr", "tlr (Eq. 5.22) or tl"},
+  };
+}
+
+McOptions mc_options(const Params& p) {
+  McOptions o;
+  o.truths = static_cast<int>(p.get_int("truths"));
+  o.realizations = static_cast<int>(p.get_int("realizations"));
+  o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+  o.threads = static_cast<int>(p.get_int("threads"));
+  o.unresolved = p.get_bool("unresolved");
+  if (o.threads < 0) throw std::invalid_argument("mc_tl: threads: expected >= 0");
+  return o;
+}
+
+ObjectiveInfo mc_tl_info() {
+  return {"mc_tl", "dB^2*m^2",
+          "Monte-Carlo expected posterior TLr variance E[tr(W var(TLr))] (Eq. 5.23, Ch. 5.3.2); only on request "
+          "(areabench evaluate --objective mc_tl)",
+          mc_param_specs(),
+          [](const Instance&) { return false; },
+          [](const Instance& inst, const Params& p) -> std::unique_ptr<Objective> {
+            return std::make_unique<McTlObjective>(inst, mc_options(p), parse_field(p.get_string("field")));
+          }};
+}
+
+}  // namespace areabench::tl
