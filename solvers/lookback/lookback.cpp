@@ -155,6 +155,13 @@ class WindowEval {
   virtual ~WindowEval() = default;
   virtual double push(int seg) = 0;
   virtual void pop() = 0;
+  // Increments of each segment pushed alone on the current stack (stack unchanged).
+  virtual void leaf_gains(const int* segs, int count, double* gains) {
+    for (int i = 0; i < count; ++i) {
+      gains[i] = push(segs[i]);
+      pop();
+    }
+  }
 };
 
 class GenericEval : public WindowEval {
@@ -185,6 +192,12 @@ class FastEval : public WindowEval {
     return w_.push(s);
   }
   void pop() override { w_.pop(); }
+  void leaf_gains(const int* segs, int count, double* gains) override {
+    obj_.count_segment(count);
+    for (int i = 0; i < count; ++i)
+      if (ends_path_[segs[i]]) obj_.count_evaluation();
+    w_.child_gains(segs, count, gains);
+  }
 
  private:
   Objective& obj_;
@@ -304,22 +317,37 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
       else ev = std::make_unique<GenericEval>(obj, segs);
       for (size_t s = 0; s < prior.size(); ++s) ev->push(static_cast<int>(s));
       std::vector<int> win(n + 2);
+      std::vector<double> leaf;
       long long pushes = 0;
       while (!stop) {
         const size_t k = next.fetch_add(1);
         if (k >= units.size()) break;
         const Unit un = units[k];
         auto& out = records[k];
-        auto visit = [&](auto&& self, int d, double gain) -> void {
-          // win[0..d] holds the window; the segment win[d-1] -> win[d] was just pushed.
+        auto record = [&](int d, double gain) {
+          // win[0..d] holds the window; gain is that of the segment win[d-1] -> win[d].
           if (un.t0 == 0 || d == n + 1) {
             const int from_lo = std::max(0, un.t0 + d - 1 - n) - un.t0, to_lo = std::max(0, un.t0 + d - n) - un.t0;
             out.push_back({key(win, from_lo, d - 1), key(win, to_lo, d), gain});
           }
+        };
+        auto visit = [&](auto&& self, int d, double gain) -> void {
+          record(d, gain);
           if ((++pushes & 255) == 0 && ctx.out_of_budget()) stop = true;
           if (d == n + 1 || un.t0 + d == N || stop) return;
           const int u = win[d];
-          for (size_t i = 0; i < L.succ[u].size() && !stop; ++i) {
+          const int cnt = static_cast<int>(L.succ[u].size());
+          if (d + 1 == n + 1 || un.t0 + d + 1 == N) {  // the children are leaves: one batched call
+            leaf.resize(cnt);
+            ev->leaf_gains(arc_seg[u].data(), cnt, leaf.data());
+            for (int i = 0; i < cnt; ++i) {
+              win[d + 1] = L.succ[u][i];
+              record(d + 1, sign * leaf[i]);
+            }
+            pushes += cnt;
+            return;
+          }
+          for (int i = 0; i < cnt && !stop; ++i) {
             win[d + 1] = L.succ[u][i];
             const double g = sign * ev->push(arc_seg[u][i]);
             self(self, d + 1, g);

@@ -57,6 +57,10 @@ class BlockWindow {
   explicit BlockWindow(const SegmentBlockSet& set);
   double push(int block);  // throws NotPositiveDefinite
   void pop();
+  // Increments of each of `count` blocks pushed alone on the current stack (the stack is left
+  // unchanged): the leaf step of a window DFS, batched so that the triangular solve with the
+  // prefix factor and the product with its whitened rows are done once for all children.
+  void child_gains(const int* blocks, int count, double* gains);
   void clear();
   int depth() const { return static_cast<int>(stack_.size()); }
   double value() const { return stack_.empty() ? 0.0 : stack_.back().value; }
@@ -71,8 +75,12 @@ class BlockWindow {
   int m_ = 0, c0_ = 0, c1_ = 0;
   std::vector<int> ir_, iz_;
   std::vector<double> sig_;
-  Eigen::MatrixXd L_, Y_;
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::MatrixXd L_;
+  RowMatrix Y_;  // whitened rows L⁻¹ (G Bᵀ)ᵀ, one row per datum (row-major for the AVX2 kernel)
   std::vector<Level> stack_;
+  Eigen::MatrixXd A_, S_;  // child_gains scratch
+  RowMatrix M_;
 };
 
 }  // namespace areabench::oa
