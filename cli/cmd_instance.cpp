@@ -11,6 +11,10 @@
 
 namespace areabench::cli {
 
+// A-priori TL / TLr variance maps of `areabench evaluate --tl-maps` (cmd_tl.cpp).
+json tl_prior_maps_json(const Instance& inst, int mc_realizations);
+void print_tl_map_totals(const json& maps);
+
 namespace {
 
 json graph_json(const PathGraph& g) {
@@ -83,6 +87,15 @@ void add_evaluate(CLI::App& app) {
   c->add_option("--path", *path, "waypoint depths z0,z1,...,zN in metres (one per stage, z0 = start depth)")->required();
   c->add_flag("--json", *as_json, "JSON output");
   c->add_flag("--maps", *with_maps, "include prior and posterior sigma maps (m/s) on the SVP points");
+  auto objective_specs = std::make_shared<std::vector<std::string>>();
+  auto tl_maps = std::make_shared<bool>(false);
+  auto tl_maps_mc = std::make_shared<int>(100);
+  c->add_option("--objective", *objective_specs,
+                "also evaluate NAME[:k=v,...] (repeatable; e.g. mc_tl:truths=4,realizations=50, which is never run "
+                "by default; a default objective given here runs with these parameters instead)");
+  c->add_flag("--tl-maps", *tl_maps, "include the a-priori var(TL) / var(TLr) maps (dB^2) on the TL points (linear + MC)");
+  c->add_option("--tl-maps-mc", *tl_maps_mc, "prior realizations for the MC maps of --tl-maps (0: linear only)")
+      ->check(CLI::NonNegativeNumber);
   c->callback([=] {
     const Instance inst = load_instance(*file);
     const std::vector<double> z = parse_depths(*path);
@@ -91,9 +104,15 @@ void add_evaluate(CLI::App& app) {
     s.depths_m = z;
     std::vector<ObjectiveValue> all;
     json maps = json::object();
+    std::vector<std::string> specs;
     for (const auto& info : objective_registry().all()) {
-      if (!info.applicable(inst)) continue;
-      auto obj = info.make(inst, Params(info.name, info.params, {}));
+      bool given = false;
+      for (const auto& o : *objective_specs) given |= parse_spec(o).name == info.name;
+      if (!given && info.applicable(inst)) specs.push_back(info.name);
+    }
+    specs.insert(specs.end(), objective_specs->begin(), objective_specs->end());
+    for (const auto& spec : specs) {
+      auto obj = make_objective(spec, inst);
       auto d = obj->details(s);
       all.insert(all.end(), d.begin(), d.end());
     }
@@ -110,10 +129,12 @@ void add_evaluate(CLI::App& app) {
     if (*as_json) {
       json j = {{"instance", inst.name}, {"file", *file}, {"path_m", z}, {"objectives", objectives_json(all)}};
       if (*with_maps) j["maps"] = maps;
+      if (*tl_maps) j["tl_maps"] = tl_prior_maps_json(inst, *tl_maps_mc);
       print_json(j);
       return;
     }
     for (const auto& o : all) std::cout << o.name << " = " << format_value(o.value) << " " << o.unit << "\n";
+    if (*tl_maps) print_tl_map_totals(tl_prior_maps_json(inst, *tl_maps_mc));
   });
 }
 
