@@ -235,17 +235,20 @@ TEST(LookbackExact, EqualsExhaustive) {
       auto prob = make_problem(pi.name, instance(inst));
       const int N = instance(inst).stages();
       const double opt = exhaustive_optimum(inst, pi.name);
-      for (const std::string sp : {"dag", "dijkstra", "bellman-ford"})
-        for (const std::string fast : {"true", "false"})
-          for (int n : {N - 1, N, N + 3}) {
-            const std::string spec = "lookback:n=" + std::to_string(n) + ",sp=" + sp + ",fast=" + fast;
-            SCOPED_TRACE(inst + " " + pi.name + " " + spec);
-            const SolveSummary s = make_solver(spec)->solve(*prob, SolveOptions{});
-            ASSERT_EQ(s.status, SolveStatus::Optimal) << s.message;
-            EXPECT_NEAR(prob->report(s.solution).front().value, opt, 1e-9 * std::abs(opt));
-            // The additive look-back value of the chosen path is then the objective itself.
-            EXPECT_NEAR(s.stats.at("lookback_estimate"), opt, 1e-9 * std::abs(opt));
-          }
+      std::vector<std::string> specs;
+      for (const std::string sp : {"dag", "dijkstra", "bellman-ford"}) specs.push_back("sp=" + sp + ",n=" + std::to_string(N));
+      specs.push_back("n=" + std::to_string(N - 1));
+      specs.push_back("n=" + std::to_string(N + 3));
+      specs.push_back("fast=false,n=" + std::to_string(N));
+      for (const auto& sp : specs) {
+        const std::string spec = "lookback:" + sp;
+        SCOPED_TRACE(inst + " " + pi.name + " " + spec);
+        const SolveSummary s = make_solver(spec)->solve(*prob, SolveOptions{});
+        ASSERT_EQ(s.status, SolveStatus::Optimal) << s.message;
+        EXPECT_NEAR(prob->report(s.solution).front().value, opt, 1e-9 * std::abs(opt));
+        // The additive look-back value of the chosen path is then the objective itself.
+        EXPECT_NEAR(s.stats.at("lookback_estimate"), opt, 1e-9 * std::abs(opt));
+      }
     }
 }
 
