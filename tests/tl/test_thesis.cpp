@@ -1,1 +1,105 @@
+// Thesis findings on the MB06-like instance (Ch. 5.4.2, Fig. 5-9e / 9-15), with reduced Monte-Carlo
+// counts (and, for the path study, a coarser PE grid); bench_tl --tl_study runs the full study.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "areabench/graph.hpp"
+#include "areabench/tl/linear_tl.hpp"
+#include "areabench/tl/mc_tl.hpp"
+#include "tl_helpers.hpp"
+
+namespace areabench::tl {
+namespace {
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<int> idx(v.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return v[i] < v[j]; });
+    std::vector<double> r(v.size());
+    for (size_t k = 0; k < idx.size(); ++k) r[idx[k]] = static_cast<double>(k);
+    return r;
+  };
+  const auto ra = ranks(a), rb = ranks(b);
+  const double m = (static_cast<double>(a.size()) - 1) / 2;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    sab += (ra[i] - m) * (rb[i] - m);
+    saa += (ra[i] - m) * (ra[i] - m);
+    sbb += (rb[i] - m) * (rb[i] - m);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
+TEST(Spearman, KnownValues) {
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
+  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {2, 1, 4, 3, 5}), 0.8, 1e-12);
+}
+
+// Ch. 5.4.2: against Monte Carlo, the linear approximation (Eq. 5.29) of the a-priori
+// tr(W var) is far off for TL (nulls; thesis: 125 %) and within a few tens of per cent for TLr
+// with α = 0.1 at 100 Hz (thesis: 0.5 % and 14 %).
+TEST(Thesis, LinearErrorMuchSmallerForTlrThanTl) {
+  const Instance inst = test::bundled("mb06-b5.json");
+  ASSERT_DOUBLE_EQ(inst.acoustics.frequency_hz, 100.0);
+  ASSERT_DOUBLE_EQ(inst.acoustics.alpha, 0.1);
+  JacobianOptions o;
+  o.field = Field::Tl;
+  const LinearTlObjective lin_tl(inst, o);
+  o.field = Field::Tlr;
+  const LinearTlObjective lin_tlr(inst, o);
+  const MonteCarloTl mc(inst, McOptions{});
+  Eigen::VectorXd var_tl, var_tlr;
+  mc.prior(100, Field::Tlr, false, &var_tl, &var_tlr);
+  const Eigen::VectorXd& w = lin_tlr.setup().grid.weights;
+  const double mc_tl = w.dot(var_tl), mc_tlr = w.dot(var_tlr);
+  const double e_tl = std::abs(lin_tl.prior_total() - mc_tl) / mc_tl;
+  const double e_tlr = std::abs(lin_tlr.prior_total() - mc_tlr) / mc_tlr;
+  std::printf("a-priori tr(W var): TL linear %.4g MC %.4g (%.1f%%), TLr linear %.4g MC %.4g (%.1f%%)\n",
+              lin_tl.prior_total(), mc_tl, 100 * e_tl, lin_tlr.prior_total(), mc_tlr, 100 * e_tlr);
+  EXPECT_LT(e_tlr, 0.3);
+  EXPECT_GT(e_tl, 3 * e_tlr);
+  EXPECT_GT(e_tl, 0.5);
+}
+
+// Fig. 5-9e / 9-15: over 20 random paths the linear and MC posterior values rank paths alike.
+// Coarser PE grid (dr 20 m, dz 1 m, 4 Padé terms) and T = 2 truths x R = 20 realizations per path.
+TEST(Thesis, LinearAndMonteCarloRankPathsAlike) {
+  Instance inst = test::bundled("mb06-b5.json");
+  inst.acoustics.pe.dr_m = 20;
+  inst.acoustics.pe.dz_m = 1;
+  inst.acoustics.pe.pade_terms = 4;
+  const LinearTlObjective lin(inst, JacobianOptions{});
+  McOptions mo;
+  mo.truths = 2;
+  mo.realizations = 20;
+  const MonteCarloTl mc(inst, mo);
+  const PathGraph g(inst);
+  std::mt19937_64 rng(5);
+  std::vector<double> a, b;
+  for (int p = 0; p < 20; ++p) {
+    std::vector<int> nodes{g.start()};
+    for (;;) {
+      std::vector<int> next;
+      for (int x : g.successors(nodes.back()))
+        if (x != g.end()) next.push_back(x);
+      if (next.empty()) break;
+      nodes.push_back(next[std::uniform_int_distribution<size_t>(0, next.size() - 1)(rng)]);
+    }
+    Solution s;
+    s.depths_m = g.depths_of(nodes);
+    a.push_back(lin.details(s)[2].value);  // linear posterior total
+    b.push_back(mc.posterior(s.depths_m).value);
+  }
+  const double rho = spearman(a, b);
+  std::printf("Spearman(linear, MC) over 20 paths = %.3f\n", rho);
+  EXPECT_GE(rho, 0.8);
+}
+
+}  // namespace
+}  // namespace areabench::tl
