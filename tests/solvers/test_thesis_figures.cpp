@@ -34,9 +34,9 @@ double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.
 
 // Fig. 9-13 (Lr = 1 km): thesis 2-step 2.3295e10 >= yoyo 2.3284e10 >= 1-step 2.3078e10 >>
 // predetermined 1.4338e10 (62 % of the best). Measured here: 1-step 3.300e5, 2-step 3.321e5,
-// yoyo 3.389e5, predetermined 1.939e5 (57 % of the best). The synthetic field reproduces
-// "2-step >= 1-step" and "all far above predetermined", but the yoyo edges out the look-back
-// (see the issue-3 report); that ordering is therefore not asserted.
+// yoyo 3.389e5, 3-step 3.389e5 (= the yoyo path), predetermined 1.939e5 (57 % of the best). The
+// synthetic field reproduces "2-step >= 1-step" and "all far above predetermined"; the yoyo is
+// only matched at n = 3 (ThreeStepReachesTheYoyo), so "2-step >= yoyo" is not asserted.
 TEST(ThesisFig913, LookbackAndYoyoFarAbovePredetermined) {
   auto p = make_problem("svp_path", load("mb06-b5"));
   const Result one = solve_with(*p, "lookback:n=1"), two = solve_with(*p, "lookback:n=2"), yoyo = solve_with(*p, "yoyo"),
@@ -50,6 +50,15 @@ TEST(ThesisFig913, LookbackAndYoyoFarAbovePredetermined) {
   RecordProperty("lookback2", std::to_string(two.value));
   RecordProperty("yoyo", std::to_string(yoyo.value));
   RecordProperty("predetermined", std::to_string(pre.value));
+}
+
+// Longer history closes the gap: the 3-step look-back picks the yoyo itself (about 20 CPU-s).
+TEST(ThesisFig913, ThreeStepReachesTheYoyo) {
+  auto p = make_problem("svp_path", load("mb06-b5"));
+  const Result two = solve_with(*p, "lookback:n=2"), three = solve_with(*p, "lookback:n=3"), yoyo = solve_with(*p, "yoyo");
+  EXPECT_GE(three.value, two.value);
+  EXPECT_NEAR(three.value, yoyo.value, 1e-9 * yoyo.value);
+  EXPECT_EQ(three.path, yoyo.path);
 }
 
 // Fig. 9-16 (Lr = 400 m): thesis 1-step 1.378e10 > yoyo 1.240e10 (+11 %) > predetermined
