@@ -81,7 +81,8 @@ RunResult result_from_json(const std::string& text) {
 }
 
 RunResult execute_run(const Instance& inst, const std::string& problem_spec, const std::string& solver_spec,
-                      const Budget& budget, std::uint64_t seed, const ProgressHook& live, bool thread_cpu) {
+                      const Budget& budget, std::uint64_t seed, const ProgressHook& live, bool thread_cpu,
+                      const std::function<void()>& on_solve_start) {
   RunResult r;
   r.started = now_utc_iso();
   try {
@@ -112,6 +113,7 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
       if (r.progress.size() < 20000 || e.elapsed_s - r.progress.back().elapsed_s >= 1e-3) r.progress.push_back(e);
       if (live) live(e);
     };
+    if (on_solve_start) on_solve_start();
     const double c0 = cpu_now(thread_cpu);
     const auto t0 = std::chrono::steady_clock::now();
     SolveSummary s;

@@ -109,7 +109,9 @@ Suite parse_suite(const std::string& text, const std::string& file) {
         const std::string full = fs::path(pat).is_absolute() ? pat : (dir / pat).lexically_normal().string();
         std::vector<std::string> files;
         if (pat.find_first_of("*?[") != std::string::npos) {
-          files = glob_files(full);
+          // A glob skips JSON Schema files (instances/instance.schema.json sits beside the instances).
+          for (auto& f : glob_files(full))
+            if (f.size() < 12 || f.compare(f.size() - 12, 12, ".schema.json") != 0) files.push_back(f);
           if (files.empty()) e.fail("expected a glob matching at least one instance file (relative to the suite file), '" + full + "' matches none");
         } else {
           if (!fs::is_regular_file(full)) e.fail("expected an instance file (relative to the suite file); '" + full + "' does not exist");

@@ -29,6 +29,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
 
+// Wall time a run may spend building its problem and solver before solve() starts, s.
+constexpr double kSetupLimitS = 1800;
+
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Finished {
@@ -109,7 +112,9 @@ class ForkPool : public Pool {
     for (size_t i = 0; i < children_.size();) {
       Child& c = children_[i];
       const bool eof = drain(c);
-      const bool over = c.hard_limit_s > 0 && since(c.t0) > c.hard_limit_s;
+      // The hard limit counts from the start of solve(): problem set-up (e.g. the TL Jacobian,
+      // Eq. 5.30) may take long once and is then cached; it has its own, generous limit.
+      const bool over = c.solving ? (c.hard_limit_s > 0 && since(c.t_solve) > c.hard_limit_s) : since(c.t0) > kSetupLimitS;
       if (!eof && !over) {
         ++i;
         continue;
@@ -130,7 +135,8 @@ class ForkPool : public Pool {
   struct Child {
     pid_t pid = 0;
     int fd = -1, index = 0;
-    Clock::time_point t0;
+    Clock::time_point t0, t_solve;
+    bool solving = false;
     double hard_limit_s = 0;
     std::string buf, result;
     std::vector<ProgressEvent> progress;
@@ -154,7 +160,8 @@ class ForkPool : public Pool {
       std::snprintf(line, sizeof line, "P %.17g %lld %.17g\n", e.elapsed_s, e.evaluations, e.best_value);
       write_all(fd, line);
     };
-    RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, live, false);
+    RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, live, false,
+                                [fd] { write_all(fd, "S\n"); });
     res.rank = job_.rank;
     res.progress.clear();  // streamed already
     write_all(fd, "R " + result_to_json(res) + "\n");
@@ -178,6 +185,9 @@ class ForkPool : public Pool {
             if (std::sscanf(line.c_str() + 2, "%lf %lld %lf", &e.elapsed_s, &e.evaluations, &e.best_value) == 3 &&
                 (c.progress.size() < 20000 || e.elapsed_s - c.progress.back().elapsed_s >= 1e-3))
               c.progress.push_back(e);
+          } else if (line == "S") {
+            c.solving = true;
+            c.t_solve = Clock::now();
           } else if (line.rfind("R ", 0) == 0) {
             c.result = line.substr(2);
           }
@@ -202,7 +212,7 @@ class ForkPool : public Pool {
         r.message = e.what();
       }
     }
-    r.wall_s = since(c.t0);
+    r.wall_s = since(c.solving ? c.t_solve : c.t0);
     r.cpu_s = cpu;
     r.rank = job_.rank;
     r.progress = std::move(c.progress);
@@ -211,8 +221,11 @@ class ForkPool : public Pool {
     char msg[160];
     if (killed) {
       r.status = to_string(SolveStatus::Timeout);
-      std::snprintf(msg, sizeof msg, "killed at the hard limit of %.0f s (the solver overran its time budget); no solution kept",
-                    c.hard_limit_s);
+      if (c.solving)
+        std::snprintf(msg, sizeof msg, "killed at the hard limit of %.0f s (the solver overran its time budget); no solution kept",
+                      c.hard_limit_s);
+      else
+        std::snprintf(msg, sizeof msg, "killed after %.0f s of problem set-up (the solve never started)", kSetupLimitS);
     } else if (WIFSIGNALED(st)) {
       r.status = to_string(SolveStatus::Error);
       std::snprintf(msg, sizeof msg, "run process died of signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));

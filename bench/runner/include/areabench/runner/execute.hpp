@@ -2,6 +2,7 @@
 // One run: build the problem and the solver from their specs, solve under the budget, and
 // recompute every reported figure with the shared objective code (problem->report()).
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -38,7 +39,9 @@ RunResult result_from_json(const std::string& text);  // throws std::runtime_err
 // becomes status "error", a pair the solver or problem refuses becomes "unsupported", a solution
 // that fails the problem's check becomes "invalid". `live` (may be empty) sees every progress event.
 // thread_cpu: measure CPU time of the calling thread instead of the whole process.
+// on_solve_start (may be empty) is called once the problem and solver are built, just before solve().
 RunResult execute_run(const Instance& inst, const std::string& problem_spec, const std::string& solver_spec,
-                      const Budget& budget, std::uint64_t seed, const ProgressHook& live, bool thread_cpu);
+                      const Budget& budget, std::uint64_t seed, const ProgressHook& live, bool thread_cpu,
+                      const std::function<void()>& on_solve_start = {});
 
 }  // namespace areabench::runner
