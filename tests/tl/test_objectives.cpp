@@ -128,6 +128,22 @@ TEST(LinearTlPath, ExhaustiveAndLookbackFindTheBruteForceOptimum) {
   bool has_svp = false;
   for (const auto& v : rep) has_svp |= v.name == "svp_variance.reduction";
   EXPECT_TRUE(has_svp);
+  for (const auto& v : rep) EXPECT_NE(v.name, "mc_tl.posterior");  // MC only on request
+  // mc=true: report() adds the Monte-Carlo value, which the same seed reproduces.
+  auto mcp = make_problem("linear_tl_path:mc=true,mc_truths=2,mc_realizations=4", inst);
+  const auto rep_mc = mcp->report(s);
+  McOptions mo;
+  mo.truths = 2;
+  mo.realizations = 4;
+  const double direct = MonteCarloTl(inst, mo).posterior(s.depths_m).value;
+  bool has_mc = false;
+  for (const auto& v : rep_mc)
+    if (v.name == "mc_tl.posterior") {
+      has_mc = true;
+      EXPECT_DOUBLE_EQ(v.value, direct);
+    }
+  EXPECT_TRUE(has_mc);
+  EXPECT_THROW(make_problem("linear_tl_path:field=tlx", inst), std::invalid_argument);
 }
 
 // The Kronecker prior sampler reproduces ρ between SVP points and OA nodes (Eq. 5.16).
