@@ -92,7 +92,8 @@ void add_evaluate(CLI::App& app) {
   auto tl_maps_mc = std::make_shared<int>(100);
   c->add_option("--objective", *objective_specs,
                 "also evaluate NAME[:k=v,...] (repeatable; e.g. mc_tl:truths=4,realizations=50, which is never run "
-                "by default; a default objective given here runs with these parameters instead)");
+                "by default; a default objective given here runs with these parameters instead)")
+      ->allow_extra_args(false);
   c->add_flag("--tl-maps", *tl_maps, "include the a-priori var(TL) / var(TLr) maps (dB^2) on the TL points (linear + MC)");
   c->add_option("--tl-maps-mc", *tl_maps_mc, "prior realizations for the MC maps of --tl-maps (0: linear only)")
       ->check(CLI::NonNegativeNumber);
