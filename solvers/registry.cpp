@@ -11,6 +11,7 @@ SolverInfo greedy_info();
 SolverInfo local_info();
 SolverInfo ga_info();
 SolverInfo nlopt_info();
+SolverInfo ompl_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -24,6 +25,7 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::local_info());
   r.add(solvers::ga_info());
   r.add(solvers::nlopt_info());
+  r.add(solvers::ompl_info());
 }
 
 }  // namespace areabench
