@@ -312,7 +312,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     // Anytime curves: gap of the best-so-far against time, repetition 0 of each solver.
     if (G.has_reference) {
       std::ostringstream b;
-      b << "set logscale x\nset xlabel 'time since the solve started (s)'\nset ylabel 'gap to the reference (%)'\n";
+      b << "set logscale x\nset format x '10^{%L}'\nset xlabel 'time since the solve started (s)'\nset ylabel 'gap to the reference (%)'\n";
       b << "set title \"" << gq(G.instance + ": anytime best-so-far gap (repetition 0)") << "\"\nset key outside right top noenhanced\nset grid\nset yrange [0:*]\n";
       std::string plot;
       for (const auto& s : C.solvers) {
@@ -346,7 +346,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       for (const auto& p : c.points) xmax = std::max(xmax, p.first);
     xmax = logx ? xmax * 2 : 1 + (xmax - 1) * 1.1 + 1e-3;
     std::ostringstream b;
-    b << (logx ? "set logscale x\n" : "") << "set xlabel '" << xlabel << "'\nset ylabel 'share of problems ρ(τ)'\n";
+    b << (logx ? "set logscale x\nset format x '10^{%L}'\n" : "") << "set xlabel '" << xlabel << "'\nset ylabel 'share of problems ρ(τ)'\n";
     b << "set yrange [0:1.05]\nset xrange [1:" << xmax << "]\nset grid\nset key outside right top noenhanced\n";
     b << "set title '" << title << "'\n";
     std::string plot;
@@ -371,29 +371,30 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
               true, tcap);
   {
     std::ostringstream b;
-    b << "set logscale x\nset xlabel 'time (s)'\nset ylabel 'share of (run, target) pairs reached'\nset yrange [0:1.05]\nset grid\n";
+    b << "set logscale x\nset format x '10^{%L}'\nset xlabel 'time (s)'\nset ylabel 'share of (run, target) pairs reached'\nset yrange [0:1.05]\nset grid\n";
     b << "set key outside right top noenhanced\nset title 'ECDF of runtime to reach the target gaps'\n";
-    double tmax = 1e-3;
+    double tmax = 1e-3, tmin = 1e9;
     for (const auto& c : C.ecdf)
-      for (const auto& p : c.points) tmax = std::max(tmax, p.first);
+      for (const auto& p : c.points) tmax = std::max(tmax, p.first), tmin = std::min(tmin, p.first);
+    tmin = std::max(1e-6, std::min(tmin, tmax) / 2);
     std::string plot;
     for (const auto& c : C.ecdf) {
       std::ostringstream d;
-      d << 1e-6 << " 0\n";
-      for (const auto& [x, y] : c.points) d << std::max(1e-6, x) << " " << y << "\n";
+      d << tmin << " 0\n";
+      for (const auto& [x, y] : c.points) d << std::max(tmin, x) << " " << y << "\n";
       d << tmax * 2 << " " << (c.points.empty() ? 0.0 : c.points.back().second) << "\n";
       const std::string f = P.data("ecdf-" + slug(c.solver) + ".dat", d.str());
       plot += std::string(plot.empty() ? "plot " : ", ") + "'" + f + "' u 1:2 w steps lw 2 lc rgb '" + color(solver_color[c.solver]) +
               "' title \"" + gq(c.solver) + "\"";
     }
-    P.render("ecdf", 900, 480, b.str() + "set xrange [1e-6:" + std::to_string(tmax * 2) + "]\n" + plot + "\n");
+    P.render("ecdf", 900, 480, b.str() + "set xrange [" + std::to_string(tmin) + ":" + std::to_string(tmax * 2) + "]\n" + plot + "\n");
     std::string targets;
     for (double g : o.compare.target_gaps) targets += (targets.empty() ? "" : ", ") + std::to_string(100 * g).substr(0, 5) + "%";
     summary.push_back({"ecdf", "Runtime ECDF", "Share of (run, target gap) pairs whose best-so-far reached the target by time t, targets " + targets + "."});
   }
   {
     std::ostringstream b;
-    b << "set logscale xy\nset xlabel 'start-end paths in the graph'\nset ylabel 'mean wall time (s)'\nset grid\n";
+    b << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset xlabel 'start-end paths in the graph'\nset ylabel 'mean wall time (s)'\nset grid\n";
     b << "set key outside right top noenhanced\nset title 'Wall time against problem size'\n";
     std::string plot;
     for (const auto& s : C.solvers) {

@@ -14,7 +14,7 @@
 // - quality profile: per group and solver the mean value m_s; ratio r = 1 + |m_best - m_s|/|m_best|;
 //   time profile: mean wall time t_s of a solver whose mean gap <= solved_gap, else infinite;
 //   ratio r = t_s / min t. rho_s(tau) = share of groups with r <= tau.
-// - ECDF: over each run of a solver and each target gap g, the first time (progress table) at
+// - ECDF: over each run of a solver (unsupported runs excluded) and each target gap g, the first time (progress table) at
 //   which the best-so-far gap <= g; ECDF(t) = share of (run, target) pairs reached by t.
 #include <limits>
 #include <map>
