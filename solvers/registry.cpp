@@ -12,6 +12,7 @@ SolverInfo local_info();
 SolverInfo ga_info();
 SolverInfo nlopt_info();
 SolverInfo ompl_info();
+SolverInfo ipopt_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -26,6 +27,7 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::ga_info());
   r.add(solvers::nlopt_info());
   r.add(solvers::ompl_info());
+  r.add(solvers::ipopt_info());
 }
 
 }  // namespace areabench

@@ -1,0 +1,245 @@
+// Ipopt (3.11, interior point, MUMPS) on the continuous relaxation of the SVP-variance path.
+//
+// Variables z1..zN (z0 fixed); bounds UB <= zk <= min(LB, zb(rk) - clearance); linear
+// inequalities for the pitch limit and the clearance at bathymetry vertices inside segments
+// (solvers/common/continuous_path.hpp), with their constant Jacobian. The objective is the smooth
+// surrogate of solvers/ipopt/surrogate.hpp (the shared objective is piecewise constant in z), with
+// its analytic gradient; the Hessian is Ipopt's limited-memory quasi-Newton approximation.
+// Ipopt minimizes -f/f_start (scaled to about 1).
+// Multistart, in this order: the warm start (if feasible), the yoyo and predetermined baselines
+// (solvers/baselines), and the `lookback:n=1` path when that solver is registered. Each start and
+// each Ipopt result (clamped onto the feasible set to remove Ipopt's bound relaxation) is scored
+// by the shared objective, never by the surrogate; the best is returned. The surrogate value of
+// the returned path is in stats["surrogate_value"] (objective units). Deterministic.
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "../baselines/baselines.hpp"
+#include "../common/continuous_path.hpp"
+#include "../common/path_solver.hpp"
+#include "areabench/registry.hpp"
+#include "surrogate.hpp"
+
+namespace areabench::solvers {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class PathNlp : public Ipopt::TNLP {
+ public:
+  PathNlp(const PathGeometry& geo, const SvpSurrogate& sur, std::vector<double> start, double scale,
+          SolveContext& ctx)
+      : geo_(geo), sur_(sur), start_(std::move(start)), scale_(scale), ctx_(ctx), best_(start_) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = geo_.stages();
+    m = static_cast<Index>(geo_.constraints().size());
+    nnz_jac = 0;
+    for (const auto& c : geo_.constraints()) nnz_jac += c.k > 0 ? 2 : 1;
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (Index i = 0; i < n; ++i) {
+      xl[i] = geo_.lower(i + 1);
+      xu[i] = std::max(geo_.lower(i + 1), geo_.upper(i + 1));
+    }
+    for (Index j = 0; j < m; ++j) {
+      const auto& c = geo_.constraints()[j];
+      gl[j] = -2e19;
+      gu[j] = c.b - (c.k == 0 ? c.a0 * geo_.z0() : 0.0);
+    }
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x)
+      for (Index i = 0; i < n; ++i) x[i] = start_[i + 1];
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = -sur_.value(path(n, x)) / scale_;
+    ++evals_;
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    std::vector<double> grad;
+    sur_.value(path(n, x), &grad);
+    for (Index i = 0; i < n; ++i) g[i] = -grad[i + 1] / scale_;
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    for (Index j = 0; j < m; ++j) {
+      const auto& c = geo_.constraints()[j];
+      g[j] = (c.k > 0 ? c.a0 * x[c.k - 1] : 0.0) + c.a1 * x[c.k];
+    }
+    return true;
+  }
+  bool eval_jac_g(Index, const Number*, bool, Index m, Index, Index* row, Index* col, Number* val) override {
+    Index e = 0;
+    for (Index j = 0; j < m; ++j) {
+      const auto& c = geo_.constraints()[j];
+      if (c.k > 0) {
+        if (val) val[e] = c.a0;
+        else row[e] = j, col[e] = c.k - 1;
+        ++e;
+      }
+      if (val) val[e] = c.a1;
+      else row[e] = j, col[e] = c.k;
+      ++e;
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    best_ = path(n, x);
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
+                             Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    return !ctx_.out_of_budget();  // false stops Ipopt (time or evaluation budget spent)
+  }
+
+  const std::vector<double>& result() const { return best_; }
+  Ipopt::SolverReturn status() const { return status_; }
+  Index iterations() const { return iterations_; }
+  long long surrogate_evaluations() const { return evals_; }
+
+ private:
+  std::vector<double> path(Index n, const Number* x) const {
+    std::vector<double> z(n + 1);
+    z[0] = geo_.z0();
+    for (Index i = 0; i < n; ++i) z[i + 1] = x[i];
+    return z;
+  }
+  const PathGeometry& geo_;
+  const SvpSurrogate& sur_;
+  std::vector<double> start_;
+  double scale_;
+  SolveContext& ctx_;
+  std::vector<double> best_;
+  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
+  Index iterations_ = 0;
+  long long evals_ = 0;
+};
+
+class IpoptSolver : public Solver {
+ public:
+  explicit IpoptSolver(const Params& p)
+      : max_iter_(p.get_int("max_iter")), groups_(p.get_int("groups")), tol_(p.get_real("tol")),
+        lookback_(p.get_bool("lookback")) {
+    if (max_iter_ < 1) throw std::invalid_argument("ipopt: max_iter must be >= 1");
+    if (groups_ < 0) throw std::invalid_argument("ipopt: groups must be >= 0 (0: automatic)");
+    if (!(tol_ > 0)) throw std::invalid_argument("ipopt: tol must be > 0");
+  }
+  std::string name() const override { return "ipopt"; }
+  // The surrogate models the SVP-variance objective only.
+  bool supports(const Problem& p) const override {
+    const PathProblem* pp = as_path_problem(p, DecisionSpace::ContinuousDepths);
+    // objective() is non-const only because evaluate() counts; name() does not change it.
+    return pp && const_cast<PathProblem*>(pp)->objective().name() == "svp_variance";
+  }
+
+  SolveSummary solve(Problem& p, const SolveOptions& o) override {
+    if (!supports(p))
+      return unsupported(p, o, "ipopt needs a continuous-depth path problem with the svp_variance objective");
+    PathProblem* pp = as_path_problem(p, DecisionSpace::ContinuousDepths);
+    return guarded(p, o, [&](SolveContext& ctx) {
+      const PathGraph& g = pp->graph();
+      const PathGeometry geo(pp->instance());
+      const SvpSurrogate sur(pp->instance(), static_cast<int>(groups_));
+      // Starts.
+      std::vector<std::pair<std::string, std::vector<double>>> starts;
+      std::string lookback_note;
+      if (geo.feasible(o.initial.depths_m)) starts.emplace_back("initial", o.initial.depths_m);
+      starts.emplace_back("yoyo", yoyo_path(g));
+      starts.emplace_back("predetermined", predetermined_path(g, pp->instance()));
+      if (lookback_ && solver_registry().find("lookback") && !ctx.out_of_budget()) {
+        SolveOptions sub;
+        sub.seed = o.seed;
+        sub.budget.time_limit_s = std::max(0.0, o.budget.time_limit_s - ctx.elapsed_s());
+        if (o.budget.max_evaluations >= 0)
+          sub.budget.max_evaluations = std::max(0LL, o.budget.max_evaluations - ctx.evaluations());
+        const SolveSummary lb = make_solver("lookback:n=1")->solve(p, sub);
+        std::string why;
+        if (!lb.solution.depths_m.empty() && geo.feasible(lb.solution.depths_m, &why))
+          starts.emplace_back("lookback:n=1", lb.solution.depths_m);
+        else
+          lookback_note = "; lookback:n=1 start unavailable (" + std::string(to_string(lb.status)) + ": " + lb.message +
+                          (why.empty() ? "" : ", " + why) + ")";
+      }
+      Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+      app->Options()->SetIntegerValue("print_level", 0);
+      app->Options()->SetStringValue("sb", "yes");
+      app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+      app->Options()->SetIntegerValue("max_iter", static_cast<Index>(max_iter_));
+      app->Options()->SetNumericValue("tol", tol_);
+      if (app->Initialize() != Ipopt::Solve_Succeeded) return ctx.finish(SolveStatus::Error, "Ipopt failed to initialize");
+
+      long long iterations = 0, sur_evals = 0, improved = 0, runs = 0;
+      std::string best_from;
+      for (const auto& [label, z0] : starts) {
+        if (ctx.out_of_budget()) break;
+        Solution s0;
+        s0.depths_m = z0;
+        const double v0 = p.objective().evaluate(s0);
+        if (ctx.offer(s0, v0)) best_from = label;
+        if (ctx.out_of_budget()) break;
+        const double scale = std::max(std::abs(sur.value(z0)), 1e-12);
+        Ipopt::SmartPtr<PathNlp> nlp = new PathNlp(geo, sur, z0, scale, ctx);
+        app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
+        ++runs;
+        iterations += nlp->iterations();
+        sur_evals += nlp->surrogate_evaluations();
+        std::vector<double> z = nlp->result();
+        geo.repair(z);
+        if (!geo.feasible(z) || ctx.out_of_budget()) continue;
+        Solution s;
+        s.depths_m = z;
+        const double v = p.objective().evaluate(s);
+        if (ctx.better(v, v0)) ++improved;
+        if (ctx.offer(s, v)) best_from = "ipopt from " + label;
+      }
+      const bool timed_out = ctx.out_of_budget();
+      SolveSummary s = ctx.finish(timed_out ? SolveStatus::Timeout : SolveStatus::Feasible,
+                                  std::to_string(runs) + " Ipopt runs from " + std::to_string(starts.size()) +
+                                      " starts; best: " + (best_from.empty() ? "none" : best_from) + lookback_note);
+      if (!s.solution.depths_m.empty()) s.stats["surrogate_value"] = sur.value(s.solution.depths_m);
+      s.stats["surrogate_groups"] = sur.groups();
+      s.stats["ipopt_iterations"] = static_cast<double>(iterations);
+      s.stats["surrogate_evaluations"] = static_cast<double>(sur_evals);
+      s.stats["starts"] = static_cast<double>(starts.size());
+      s.stats["starts_improved"] = static_cast<double>(improved);
+      s.stats["returned_ipopt_result"] = best_from.rfind("ipopt", 0) == 0 ? 1.0 : 0.0;
+      return s;
+    });
+  }
+
+ private:
+  long long max_iter_, groups_;
+  double tol_;
+  bool lookback_;
+};
+
+}  // namespace
+
+SolverInfo ipopt_info() {
+  return {"ipopt",
+          "Ipopt on a smooth SVP-variance surrogate (super-observations at true positions), multistart from the "
+          "baselines and lookback:n=1; scored by the shared objective",
+          {DecisionSpace::ContinuousDepths},
+          {{"max_iter", ParamType::Int, "200", "Ipopt iterations per start"},
+           {"tol", ParamType::Real, "1e-7", "Ipopt convergence tolerance (scaled objective)"},
+           {"groups", ParamType::Int, "0", "super-observations per segment (0: 2 x ceil(stage spacing / OA range step))"},
+           {"lookback", ParamType::Bool, "true", "also start from the lookback:n=1 path when lookback is registered"}},
+          [](const Params& p) { return std::make_unique<IpoptSolver>(p); }};
+}
+
+}  // namespace areabench::solvers
