@@ -307,7 +307,8 @@ class Progress {
   void finished(int done_total, const std::string& what, const RunResult& r) {
     done_total_ = done_total;
     ++done_now_;
-    if (bar_) {
+    const bool failed = r.status == "error" || r.status == "invalid";
+    if (bar_ && !failed) {
       draw();
       return;
     }
@@ -317,7 +318,9 @@ class Progress {
     std::snprintf(line, sizeof line, "[%*d/%d] %s: %s%s, %.3f s, %lld evaluations%s%s", width(), done_total_, total_,
                   what.c_str(), r.status.c_str(), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ",
                   r.message.substr(0, 160).c_str());
-    out_ << line << "\n" << std::flush;
+    if (bar_) out_ << "\r" << line << "\033[K\n";  // failures stay visible above the bar
+    else out_ << line << "\n" << std::flush;
+    if (bar_) draw();
   }
   void tick() {
     if (bar_ && since(last_) > 0.5) draw();
