@@ -25,7 +25,10 @@
 // from SolveOptions::seed, the planners run single-threaded to a sample/batch count (PRM* grows
 // its roadmap by a fixed number of milestones), and the returned path is extracted from the
 // planner's roadmap or tree by a deterministic dynamic program (best Σ R over stage-ordered
-// edges). Same seed and same counts give the same path, unless the time limit stops the planner
+// edges). Nearest neighbours are brute force (NearestNeighborsLinear) for PRM*, LazyPRM* and FMT*:
+// OMPL's default GNAT picks pivots with the global RNG, which made FMT*'s tree differ between
+// runs with the same seed (BIT* keeps GNAT; its results repeated in the tests).
+// Same seed and same counts give the same path, unless the time limit stops the planner
 // first (stats["stopped_by_time"] = 1). The path is then resampled at r = k·Δr (linear in r),
 // repaired to feasibility if needed, and scored by the shared objective. The yoyo graph path is
 // scored first, so a feasible incumbent exists under any budget; the roadmap path is returned only
@@ -40,7 +43,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
-#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
 #include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/util/Console.h>
@@ -225,11 +228,26 @@ class MaxRangeGoal : public ob::GoalSampleableRegion {
   const Model& m_;
 };
 
-// PRM* whose roadmap can be grown by a fixed number of milestones from outside.
+// PRM* whose roadmap can be grown by a fixed number of milestones from outside, with brute-force
+// neighbours (setNearestNeighbors<> would leave the distance function unset in setup()).
 class GrowablePrmStar : public og::PRM {
  public:
-  explicit GrowablePrmStar(const ob::SpaceInformationPtr& si) : og::PRM(si, true) { setName("PRMstar"); }
+  explicit GrowablePrmStar(const ob::SpaceInformationPtr& si) : og::PRM(si, true) {
+    setName("PRMstar");
+    nn_ = std::make_shared<ompl::NearestNeighborsLinear<Vertex>>();
+    nn_->setDistanceFunction([this](const Vertex a, const Vertex b) { return distanceFunction(a, b); });
+  }
   void add_start(const ob::State* s) { addMilestone(si_->cloneState(s)); }
+};
+
+// LazyPRM* (LazyPRM with the k* connection rule) with brute-force neighbours.
+class LinearLazyPrmStar : public og::LazyPRM {
+ public:
+  explicit LinearLazyPrmStar(const ob::SpaceInformationPtr& si) : og::LazyPRM(si, true) {
+    setName("LazyPRMstar");
+    nn_ = std::make_shared<ompl::NearestNeighborsLinear<Vertex>>();
+    nn_->setDistanceFunction([this](const Vertex a, const Vertex b) { return distanceFunction(a, b); });
+  }
 };
 
 // FMT* whose destructor frees each state once: OMPL 1.5.2's FMT::freeMemory frees every entry
@@ -238,6 +256,7 @@ class GrowablePrmStar : public og::PRM {
 class SafeFmt : public og::FMT {
  public:
   using og::FMT::FMT;
+  void use_linear_neighbours() { nn_ = std::make_shared<ompl::NearestNeighborsLinear<Motion*>>(); }
   ~SafeFmt() override {
     if (!nn_) return;
     std::vector<Motion*> all;
@@ -415,7 +434,7 @@ class OmplSolver : public Solver {
       pd.decoupleFromPlanner();  // the planner (and its states) dies with this block
       note = std::to_string(pl->milestoneCount()) + " milestones";
     } else if (planner_ == "LazyPRMstar") {
-      auto pl = std::make_shared<og::LazyPRMstar>(si);
+      auto pl = std::make_shared<LinearLazyPrmStar>(si);
       pl->setProblemDefinition(pdef);
       pl->setup();
       const unsigned long target = static_cast<unsigned long>(samples_) + 1;
@@ -424,7 +443,7 @@ class OmplSolver : public Solver {
       pd.decoupleFromPlanner();  // the planner (and its states) dies with this block
       note = std::to_string(pl->milestoneCount()) + " milestones";
     } else if (planner_ == "BITstar") {
-      auto pl = std::make_shared<og::BITstar>(si);
+      auto pl = std::make_shared<og::BITstar>(si);  // keeps GNAT: libompl exports no other choice for BIT*
       pl->setSamplesPerBatch(static_cast<unsigned>(samples_));
       pl->setProblemDefinition(pdef);
       pl->setup();
@@ -435,6 +454,7 @@ class OmplSolver : public Solver {
       note = std::to_string(pl->numBatches()) + " batches, " + std::to_string(pl->numIterations()) + " iterations";
     } else {
       auto pl = std::make_shared<SafeFmt>(si);
+      pl->use_linear_neighbours();
       pl->setNumSamples(static_cast<unsigned>(samples_));
       // FMT* joins x only to open-set states in x's own k-nearest list, which on this stage
       // lattice (a stage's states compete with both neighbouring stages) rarely holds the start

@@ -12,3 +12,4 @@ target_link_libraries(test_thesis_figures PRIVATE areabench_all GTest::gtest_mai
 target_compile_definitions(test_thesis_figures PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
 areabench_warnings(test_thesis_figures)
 gtest_discover_tests(test_thesis_figures DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+include(${CMAKE_CURRENT_SOURCE_DIR}/continuous.cmake OPTIONAL)
