@@ -6,7 +6,8 @@
 //   BM_LinearTlEvaluate   one linear_tl evaluation of a path (A cached)
 // Study mode (not timed): `bench_tl --tl_study[=quick]` prints
 //   1. a-priori linear vs MC tr(W var) for TL and TLr (thesis Ch. 5.4.2) with relative errors,
-//   2. the MC convergence table (estimate ± standard error vs realizations, Fig. 5-8c),
+//   2. MC convergence tables (estimate ± standard error vs realizations, Fig. 5-8c), a priori and
+//      posterior for one path,
 //   3. Spearman rank correlation of linear vs MC posterior over 24 random paths (Fig. 5-9e, 9-15).
 #include <benchmark/benchmark.h>
 
@@ -149,7 +150,7 @@ void study(bool quick) {
   const tl::MonteCarloTl mc(inst, mo);
   double t0 = now_s();
   Eigen::VectorXd mc_tl, mc_tlr;
-  const tl::McResult prior = mc.prior(R_prior, tl::Field::Tlr, true, &mc_tl, &mc_tlr);
+  const tl::McResult prior = mc.prior(R_prior, tl::Field::Tlr, true, &mc_tl, &mc_tlr);  // samples: TLr
   const double mtl = w.dot(mc_tl), mtlr = w.dot(mc_tlr);
   std::printf("\n1. a-priori tr(W var) (%s), %d MC realizations (%.1f s)\n", lin_tlr.unit().c_str(), R_prior, now_s() - t0);
   std::printf("   %-5s %14s %14s %10s\n", "field", "linear", "MC", "rel.err");
@@ -157,7 +158,15 @@ void study(bool quick) {
   std::printf("   %-5s %14.6g %14.6g %9.1f%%\n", "TLr", lin_tlr.prior_total(), mtlr,
               100 * (lin_tlr.prior_total() - mtlr) / mtlr);
 
-  // 2. Convergence of the posterior MC estimate for one path (one truth, R realizations).
+  std::printf("   a-priori TLr convergence (jackknife standard error):\n   %12s %14s %14s %8s\n", "realizations",
+              "estimate", "std.error", "rel.SE");
+  for (int R : {10, 20, 50, 100, 200, 400}) {
+    if (R > R_prior) break;
+    const tl::McEstimate e = tl::mc_estimate(prior, w, R);
+    std::printf("   %12d %14.6g %14.6g %7.1f%%\n", R, e.value, e.std_error, 100 * e.std_error / e.value);
+  }
+
+  // 2. Convergence of the posterior MC estimate for one path (T truths, R realizations each).
   const areabench::PathGraph g(inst);
   std::mt19937_64 rng(11);
   const auto z0 = random_path(g, rng);
