@@ -95,7 +95,10 @@ TEST(Cli, EvaluateAndSolveAgree) {
   EXPECT_GT(js["evaluations"].get<long long>(), 4000);
   EXPECT_GE(js["wall_s"].get<double>(), 0);
   std::string path;
-  for (const auto& z : js["path_m"]) path += (path.empty() ? "" : ",") + std::to_string(z.get<double>());
+  for (const auto& z : js["path_m"]) {
+    if (!path.empty()) path += ',';
+    path += std::to_string(z.get<double>());
+  }
   const Result e = run("evaluate " + inst("small.json") + " --path " + path + " --json", false);
   ASSERT_EQ(e.code, 0) << e.out;
   const auto je = nlohmann::json::parse(e.out);
