@@ -151,5 +151,27 @@ TEST(Compare, HandMadeDatabase) {
   EXPECT_EQ(test::cli("compare --db '" + dir + "/none.sqlite'").code, 2);
 }
 
+TEST(Compare, RunBeyondTheOptimumBecomesTheReference) {
+  const std::string dir = test::temp_dir("compare-beyond");
+  Database db(dir + "/db.sqlite");
+  Suite suite;
+  const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
+  SuiteInstance A;
+  A.instance.name = "A";
+  A.instance.content_hash = "hashA";
+  A.instance.raw_json = "{}";
+  const long long a = db.ensure_instance(A);
+  const long long graph = db.ensure_solver("graph"), cont = db.ensure_solver("continuous");
+  Maker m{db, {exp, 0, 0}};
+  m.run(a, graph, 0, "optimal", 50, true, 1);   // the graph optimum
+  m.run(a, cont, 0, "feasible", 55, true, 1);   // off-graph depths do better
+  const Comparison C = compare(load_runs(db));
+  ASSERT_EQ(C.groups.size(), 1u);
+  EXPECT_DOUBLE_EQ(C.groups[0].reference, 55);
+  EXPECT_EQ(C.groups[0].reference_source, "best run (beats the optimal run)");
+  EXPECT_NEAR(C.cells[C.groups[0].cells[0]].gap_mean, 5.0 / 55, 1e-12);
+  EXPECT_DOUBLE_EQ(C.cells[C.groups[0].cells[1]].gap_mean, 0);
+}
+
 }  // namespace
 }  // namespace areabench::runner

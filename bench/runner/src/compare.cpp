@@ -170,7 +170,6 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
       G.has_reference = true;
       G.reference = bk;
       G.reference_source = "best_known";
-      if (any && better(best_run, bk, G.sense)) G.reference = best_run, G.reference_source = "best run (beats best_known)";
     } else if (any_opt) {
       G.has_reference = true;
       G.reference = best_opt;
@@ -179,6 +178,12 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
       G.has_reference = true;
       G.reference = best_run;
       G.reference_source = "best run";
+    }
+    // A run beyond the reference (e.g. continuous depths beating the graph optimum) becomes it,
+    // so gaps stay >= 0.
+    if (G.has_reference && any && better(best_run, G.reference, G.sense) && !tie(best_run, G.reference)) {
+      G.reference = best_run;
+      G.reference_source = "best run (beats the " + G.reference_source + ")";
     }
 
     // Cells per solver.

@@ -4,7 +4,8 @@
 // Definitions (also in bench/runner/README.md):
 // - group: (instance, problem); its primary objective, unit and sense come from the runs.
 // - reference value of a group: the instance's best_known for the objective; else the best run
-//   with status optimal; else the best run. A run better than best_known becomes the reference.
+//   with status optimal; else the best run. A run better than that becomes the reference (e.g. a
+//   continuous-depth solution beating the graph optimum), so every gap is >= 0.
 // - gap of a value v (fraction): (ref - v)/|ref| when maximizing, (v - ref)/|ref| when minimizing
 //   (|ref| replaced by 1 when ref = 0); 0 is the reference, larger is worse.
 // - a run "has a value" when problem->report() accepted its solution; other runs only count in
