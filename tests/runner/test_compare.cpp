@@ -165,7 +165,10 @@ TEST(Compare, RunBeyondTheOptimumBecomesTheReference) {
   Maker m{db, {exp, 0, 0}};
   m.run(a, graph, 0, "optimal", 50, true, 1);   // the graph optimum
   m.run(a, cont, 0, "feasible", 55, true, 1);   // off-graph depths do better
+  m.run(a, cont, 1, "unsupported", 0, false, 0);  // no contest: not counted in win rates
   const Comparison C = compare(load_runs(db));
+  ASSERT_EQ(C.win_rates.size(), 2u);
+  for (const auto& w : C.win_rates) EXPECT_EQ(w.wins + w.losses + w.ties, 1) << w.a;
   ASSERT_EQ(C.groups.size(), 1u);
   EXPECT_DOUBLE_EQ(C.groups[0].reference, 55);
   EXPECT_EQ(C.groups[0].reference_source, "best run (beats the optimal run)");

@@ -254,6 +254,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
         for (const auto* ra : by_solver[a])
           for (const auto* rb : by_solver[b]) {
             if (!ra->has_value && !rb->has_value) continue;
+            if (ra->status == "unsupported" || rb->status == "unsupported") continue;  // no contest
             if (ra->has_value && !rb->has_value) ++w.wins;
             else if (!ra->has_value) ++w.losses;
             else if (tie(ra->value, rb->value)) ++w.ties;

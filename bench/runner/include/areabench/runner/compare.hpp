@@ -11,7 +11,8 @@
 // - a run "has a value" when problem->report() accepted its solution; other runs only count in
 //   the status columns.
 // - win rate of A over B: over every pair (run of A, run of B) in the same group, wins + ties/2
-//   over pairs (a valued run beats one without value; ties within 1e-9 relative).
+//   over pairs (a valued run beats one without value, e.g. an error; pairs with an unsupported
+//   run are skipped; ties within 1e-9 relative).
 // - quality profile: per group and solver the mean value m_s; ratio r = 1 + |m_best - m_s|/|m_best|;
 //   time profile: mean wall time t_s of a solver whose mean gap <= solved_gap, else infinite;
 //   ratio r = t_s / min t. rho_s(tau) = share of groups with r <= tau.
