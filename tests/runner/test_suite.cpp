@@ -67,6 +67,18 @@ TEST(Suite, ParsesFilesGlobsGeneratedWildcardAndOverrides) {
   EXPECT_EQ(keys.size(), runs.size());
 }
 
+TEST(Suite, BundledSuitesParse) {
+  const Suite d = load_suite(kInstances + "/suites/default.json");
+  size_t bundled = 0;  // instance files beside the suites folder; the schema file is skipped
+  for (const auto& e : std::filesystem::directory_iterator(kInstances))
+    bundled += e.path().extension() == ".json" && e.path().filename().string().find(".schema.") == std::string::npos;
+  EXPECT_GE(bundled, 5u);
+  EXPECT_EQ(d.instances.size(), bundled);
+  EXPECT_EQ(d.problems, (std::vector<std::string>{"svp_path", "linear_tl_path"}));
+  EXPECT_GE(d.solvers.size(), solver_registry().all().size());
+  for (const char* f : {"smoke.json", "generated.json"}) EXPECT_FALSE(expand_runs(load_suite(kInstances + "/suites/" + f)).empty()) << f;
+}
+
 TEST(Suite, SeedsDependOnEveryPart) {
   const auto a = run_seed(1, "abc", "ga", 0);
   EXPECT_EQ(a, run_seed(1, "abc", "ga", 0));
