@@ -241,7 +241,7 @@ double OaModel::trace_reduction(const DataSet& d, const Eigen::VectorXd& b_diag,
   if (d.empty()) return 0.0;
   Eigen::MatrixXd K = data_cov(d);
   checked_cholesky(K, "Cov(d', d') (Eq. 5.15)");
-  Eigen::MatrixXd H;  // (G Bᵀ)ᵀ... as m x q
+  Eigen::MatrixXd H;  // (G Bᵀ)ᵀ, m x q
   if (B_dense.size() == 0) {
     H = (cross_cov(d).array().colwise() * b_diag.array()).matrix().transpose();
   } else {
@@ -298,7 +298,6 @@ double IncrementalOa::push_data(const DataSet& b) {
     return 0.0;
   }
   reserve(ma + mb);
-  const OaGrid& g = model_.grid();
   // Cross block K_ab (ma x mb) -> L21ᵀ = L11⁻¹ K_ab.
   auto L21t = L_.block(0, ma, ma, mb);  // upper-right storage used as scratch for L21ᵀ
   for (int j = 0; j < mb; ++j) {
@@ -342,7 +341,6 @@ double IncrementalOa::push_data(const DataSet& b) {
   m_ = ma + mb;
   const double inc = Yb.squaredNorm();
   values_.push_back(before + inc);
-  (void)g;
   return inc;
 }
 
