@@ -35,6 +35,7 @@ json summary_json(const SolveSummary& s) {
   j["status"] = to_string(s.status);
   j["message"] = s.message;
   j["path_m"] = s.solution.depths_m;
+  if (!s.solution.return_depths_m.empty()) j["return_path_m"] = s.solution.return_depths_m;
   if (!s.solution.params.empty()) j["params"] = s.solution.params;
   j["wall_s"] = s.wall_s;
   j["evaluations"] = s.evaluations;
