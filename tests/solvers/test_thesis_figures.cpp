@@ -33,15 +33,14 @@ Result solve_with(Problem& p, const std::string& spec) {
 double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
 
 // Fig. 9-13 (Lr = 1 km): thesis 2-step 2.3295e10 >= yoyo 2.3284e10 >= 1-step 2.3078e10 >>
-// predetermined 1.4338e10 (62 % of the best). Measured here: 1-step 3.300e5, 2-step 3.321e5,
-// yoyo 3.389e5, 3-step 3.389e5 (= the yoyo path), predetermined 1.939e5 (57 % of the best). The
-// synthetic field reproduces "2-step >= 1-step" and "all far above predetermined"; the yoyo is
-// only matched at n = 3 (ThreeStepReachesTheYoyo), so "2-step >= yoyo" is not asserted.
-TEST(ThesisFig913, LookbackAndYoyoFarAbovePredetermined) {
+// predetermined 1.4338e10 (62 % of the best). Measured here: 2-step 2.1025e5 >= yoyo 2.1011e5
+// (+0.06 %) >= 1-step 2.0655e5 >> predetermined 1.3028e5 (62 % of the best).
+TEST(ThesisFig913, TwoStepAboveYoyoAboveOneStepFarAbovePredetermined) {
   auto p = make_problem("svp_path", load("mb06-b5"));
   const Result one = solve_with(*p, "lookback:n=1"), two = solve_with(*p, "lookback:n=2"), yoyo = solve_with(*p, "yoyo"),
             pre = solve_with(*p, "predetermined");
-  EXPECT_GE(two.value, one.value);
+  EXPECT_GE(two.value, yoyo.value);
+  EXPECT_GE(yoyo.value, one.value);
   const double best = std::max({one.value, two.value, yoyo.value});
   EXPECT_LE(pre.value, 0.75 * best);
   EXPECT_GE(one.value, 1.5 * pre.value);
@@ -52,22 +51,21 @@ TEST(ThesisFig913, LookbackAndYoyoFarAbovePredetermined) {
   RecordProperty("predetermined", std::to_string(pre.value));
 }
 
-// Longer history closes the gap: the 3-step look-back picks the yoyo itself (about 20 CPU-s).
-TEST(ThesisFig913, ThreeStepReachesTheYoyo) {
+// Longer history does not hurt here: the 3-step look-back (about 20 CPU-s) is at least the 2-step
+// (measured 2.1039e5, the path GA and local search also find).
+TEST(ThesisFig913, ThreeStepAtLeastTwoStep) {
   auto p = make_problem("svp_path", load("mb06-b5"));
-  const Result two = solve_with(*p, "lookback:n=2"), three = solve_with(*p, "lookback:n=3"), yoyo = solve_with(*p, "yoyo");
+  const Result two = solve_with(*p, "lookback:n=2"), three = solve_with(*p, "lookback:n=3");
   EXPECT_GE(three.value, two.value);
-  EXPECT_NEAR(three.value, yoyo.value, 1e-9 * yoyo.value);
-  EXPECT_EQ(three.path, yoyo.path);
 }
 
 // Fig. 9-16 (Lr = 400 m): thesis 1-step 1.378e10 > yoyo 1.240e10 (+11 %) > predetermined
-// 1.041e10, the look-back staying in the upper layer. Measured here: 1-step 2.916e5, yoyo
-// 2.296e5 (+27 %), predetermined 1.797e5; look-back mean depth 25.4 m vs the yoyo's 39.1 m.
+// 1.041e10, the look-back staying in the upper layer. Measured here: 1-step 1.906e5, yoyo
+// 1.318e5 (+45 %), predetermined 1.188e5; look-back mean depth 20.3 m vs the yoyo's 39.1 m.
 TEST(ThesisFig916, LookbackClearlyAboveYoyoAndShallow) {
   auto p = make_problem("svp_path", load("mb06-b5-lr400"));
   const Result one = solve_with(*p, "lookback:n=1"), yoyo = solve_with(*p, "yoyo"), pre = solve_with(*p, "predetermined");
-  EXPECT_GE(one.value, 1.15 * yoyo.value);  // a clear margin: at least 15 % (measured 27 %)
+  EXPECT_GE(one.value, 1.15 * yoyo.value);  // a clear margin: at least 15 % (measured 45 %)
   EXPECT_GT(yoyo.value, pre.value);
   EXPECT_LT(mean(one.path), mean(yoyo.path) - 10.0);
   // Upper layer: no waypoint in the bottom third of [UB, LB] = [5, 80] m.
