@@ -52,8 +52,8 @@ void add_sweep(CLI::App& app) {
             const auto v = problem->report(s.solution);
             r.value = v.front().value;
             r.has = true;
-          } catch (const std::exception& e) {
-            r.status = "invalid";
+          } catch (const std::exception&) {
+            r.status = "invalid";  // the solver returned an infeasible solution
           }
         }
         table.push_back(r);
