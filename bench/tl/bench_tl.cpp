@@ -20,6 +20,7 @@
 #include <random>
 #include <string>
 
+#include "areabench/stats.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
@@ -109,25 +110,6 @@ BENCHMARK_CAPTURE(BM_Jacobian, central_differences, tl::Method::CentralDifferenc
 BENCHMARK(BM_McRealizations)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_LinearTlEvaluate)->Unit(benchmark::kMillisecond);
 
-double spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  auto ranks = [](const std::vector<double>& v) {
-    std::vector<int> idx(v.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return v[i] < v[j]; });
-    std::vector<double> r(v.size());
-    for (size_t k = 0; k < idx.size(); ++k) r[idx[k]] = static_cast<double>(k);
-    return r;
-  };
-  const auto ra = ranks(a), rb = ranks(b);
-  const double n = static_cast<double>(a.size()), m = (n - 1) / 2;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sab += (ra[i] - m) * (rb[i] - m);
-    saa += (ra[i] - m) * (ra[i] - m);
-    sbb += (rb[i] - m) * (rb[i] - m);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -204,7 +186,7 @@ void study(bool quick) {
     mcv.push_back(r.value);
     std::printf("   path %2d: linear %12.6g  MC %12.6g ± %.3g\n", p, l, r.value, r.std_error);
   }
-  std::printf("   Spearman(linear, MC) = %.3f over %d paths (%.1f s)\n", spearman(lin, mcv), paths, now_s() - t0);
+  std::printf("   Spearman(linear, MC) = %.3f over %d paths (%.1f s)\n", areabench::spearman_rank_correlation(lin, mcv), paths, now_s() - t0);
 }
 
 }  // namespace

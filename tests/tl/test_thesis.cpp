@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "areabench/stats.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
@@ -15,30 +16,11 @@
 namespace areabench::tl {
 namespace {
 
-double spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  auto ranks = [](const std::vector<double>& v) {
-    std::vector<int> idx(v.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return v[i] < v[j]; });
-    std::vector<double> r(v.size());
-    for (size_t k = 0; k < idx.size(); ++k) r[idx[k]] = static_cast<double>(k);
-    return r;
-  };
-  const auto ra = ranks(a), rb = ranks(b);
-  const double m = (static_cast<double>(a.size()) - 1) / 2;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sab += (ra[i] - m) * (rb[i] - m);
-    saa += (ra[i] - m) * (ra[i] - m);
-    sbb += (rb[i] - m) * (rb[i] - m);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
 
 TEST(Spearman, KnownValues) {
-  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
-  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
-  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {2, 1, 4, 3, 5}), 0.8, 1e-12);
+  EXPECT_DOUBLE_EQ(spearman_rank_correlation({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
+  EXPECT_DOUBLE_EQ(spearman_rank_correlation({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
+  EXPECT_NEAR(spearman_rank_correlation({1, 2, 3, 4, 5}, {2, 1, 4, 3, 5}), 0.8, 1e-12);
 }
 
 // Ch. 5.4.2: against Monte Carlo, the linear approximation (Eq. 5.29) of the a-priori
@@ -97,7 +79,7 @@ TEST(Thesis, LinearAndMonteCarloRankPathsAlike) {
     a.push_back(lin.details(s)[2].value);  // linear posterior total
     b.push_back(mc.posterior(s.depths_m).value);
   }
-  const double rho = spearman(a, b);
+  const double rho = spearman_rank_correlation(a, b);
   std::printf("Spearman(linear, MC) over 20 paths = %.3f\n", rho);
   EXPECT_GE(rho, 0.8);
 }

@@ -1,6 +1,7 @@
 #include "areabench/tl/jacobian.hpp"
 
-#include <atomic>
+#include "areabench/parallel.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +13,6 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include "areabench/pe/tangent.hpp"
 
@@ -33,11 +33,7 @@ Method parse_method(const std::string& s) {
   throw std::invalid_argument("method '" + s + "': expected \"tangent\" (forward-mode PE) or \"fd\" (central differences)");
 }
 
-int resolve_threads(int threads) {
-  if (threads > 0) return threads;
-  const unsigned h = std::thread::hardware_concurrency();
-  return h == 0 ? 1 : static_cast<int>(h);
-}
+int resolve_threads(int threads) { return resolve_thread_count(threads); }
 
 namespace {
 
@@ -57,40 +53,28 @@ Jacobian central_differences(const PeSetup& setup, const oa::OaModel& model, con
     pe::Result r;
     J.value0_db = field_of(solve_tl(s, setup, g0.c_mps, r), opt.field);
   }
-  const int nt = std::min(resolve_threads(opt.threads), std::max(1, n));
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex fail_mu;
-  auto work = [&] {
-    try {
-      pe::Solver s(setup.problem);
-      pe::Result r;
-      std::vector<double> c = g0.c_mps;
-      for (int j = next++; j < n; j = next++) {
+  // One PE solver and one perturbed copy of the field per thread; a job is one column j.
+  struct Worker {
+    pe::Solver s;
+    pe::Result r;
+    std::vector<double> c;
+  };
+  parallel_jobs(
+      n, resolve_threads(opt.threads), [&] { return Worker{pe::Solver(setup.problem), pe::Result{}, g0.c_mps}; },
+      [&](Worker& w, int j) {
         const int k = model.svp_grid_index(j);
         const double h = opt.sigma_step ? model.sigma()[j] : opt.step_m_s;
         if (!(h > 0)) {  // σ_j = 0: no uncertainty, the column does not matter
           J.A.col(j).setZero();
-          continue;
+          return;
         }
-        c[k] = g0.c_mps[k] + h;
-        const Eigen::VectorXd fp = field_of(solve_tl(s, setup, c, r), opt.field);
-        c[k] = g0.c_mps[k] - h;
-        const Eigen::VectorXd fm = field_of(solve_tl(s, setup, c, r), opt.field);
-        c[k] = g0.c_mps[k];
+        w.c[k] = g0.c_mps[k] + h;
+        const Eigen::VectorXd fp = field_of(solve_tl(w.s, setup, w.c, w.r), opt.field);
+        w.c[k] = g0.c_mps[k] - h;
+        const Eigen::VectorXd fm = field_of(solve_tl(w.s, setup, w.c, w.r), opt.field);
+        w.c[k] = g0.c_mps[k];
         J.A.col(j) = (fp - fm) / (2.0 * h);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lk(fail_mu);
-      if (!failure) failure = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+      });
   return J;
 }
 

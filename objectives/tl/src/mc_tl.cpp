@@ -1,14 +1,13 @@
 #include "areabench/tl/mc_tl.hpp"
 
+#include "areabench/parallel.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <unordered_map>
 
 #include "areabench/registry.hpp"
@@ -249,36 +248,25 @@ McResult MonteCarloTl::run(const McPrepared& p, int R, Field field, bool keep, E
   if (both) S_other.assign(T, Eigen::MatrixXd(R, q));
   const auto& g0 = std::get<pe::SoundSpeedGrid>(setup_.problem.environment.water_field);
   const int jobs = T * R;
-  const int nt = std::min(resolve_threads(opt_.threads), jobs);
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex fail_mu;
-  auto work = [&] {
-    try {
-      pe::Solver solver(setup_.problem);
-      pe::Result res;
-      std::vector<double> c = g0.c_mps;
-      Eigen::MatrixXd X;
-      Eigen::VectorXd ck(n);
-      for (int job = next++; job < jobs; job = next++) {
+  // One PE solver, field copy and realization buffers per thread; a job is one (truth, realization).
+  struct Worker {
+    pe::Solver solver;
+    pe::Result res;
+    std::vector<double> c;
+    Eigen::MatrixXd X;
+    Eigen::VectorXd ck;
+  };
+  parallel_jobs(
+      jobs, resolve_threads(opt_.threads),
+      [&] { return Worker{pe::Solver(setup_.problem), pe::Result{}, g0.c_mps, Eigen::MatrixXd(), Eigen::VectorXd(n)}; },
+      [&](Worker& w, int job) {
         const int t = job / R, k = job % R;
-        realization(p, t, k, ck, X);
-        for (int i = 0; i < n; ++i) c[M.svp_grid_index(i)] = ck[i];
-        const TlField f = solve_tl(solver, setup_, c, res);
+        realization(p, t, k, w.ck, w.X);
+        for (int i = 0; i < n; ++i) w.c[M.svp_grid_index(i)] = w.ck[i];
+        const TlField f = solve_tl(w.solver, setup_, w.c, w.res);
         S[t].row(k) = (field == Field::Tlr ? f.tlr_db : f.tl_db).transpose();
         if (both) S_other[t].row(k) = (field == Field::Tlr ? f.tl_db : f.tlr_db).transpose();
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lk(fail_mu);
-      if (!failure) failure = std::current_exception();
-      next = jobs;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nt; ++i) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+      });
 
   // Step 7.
   const Eigen::VectorXd& w = setup_.grid.weights;
