@@ -1,5 +1,7 @@
 #include "areabench/runner/report.hpp"
 
+#include "report_stats.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -702,10 +704,13 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       files.figures.push_back(f.name);
     }
   }
+  const StatsSection stats = significance_section(C, runs, gp, dir);  // report_stats.cpp
+  md << stats.markdown;
+  files.figures.insert(files.figures.end(), stats.figures.begin(), stats.figures.end());
   toc << "<li><a href=\"#tables\">Tables</a><ul>\n";
   for (const auto& [id, title] : table_toc) toc << "<li><a href=\"#" << id << "\">" << inline_md(title) << "</a></li>\n";
   toc << "</ul></li></ul></nav>\n";
-  html << toc.str() << body.str() << "<h2 id=\"tables\">Tables</h2>\n" << tables_html
+  html << toc.str() << body.str() << stats.html << "<h2 id=\"tables\">Tables</h2>\n" << tables_html
        << "<p><a href=\"#top\">Back to the top</a></p></body></html>\n";
   md << md_tables;
   files.html = (fs::path(dir) / "index.html").string();
