@@ -47,6 +47,18 @@ void write_atomic(const std::string& path, const std::string& text) {
 }
 
 void run_ram(const std::string& ram_in, const std::string& line_out, const std::string& grid_out) {
+  // Output folders are checked before the PE runs (bad input, not a failure after the work).
+  for (const auto& [opt, out] : {std::pair<const char*, const std::string*>{"--line", &line_out}, {"--grid", &grid_out}}) {
+    if (out->empty()) continue;
+    const std::filesystem::path p(*out);
+    const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw Exit{kExitBadInput, std::string(opt) + " " + *out + ": expected a file in an existing folder; '" + dir.string() +
+                                    "' is not a folder"};
+    if (std::filesystem::is_directory(p, ec))
+      throw Exit{kExitBadInput, std::string(opt) + " " + *out + ": expected a file name, got a folder"};
+  }
   pe::RamRun run;
   try {
     run = pe::run_ram_file(ram_in);
@@ -65,6 +77,8 @@ void run_ram(const std::string& ram_in, const std::string& line_out, const std::
 
 void run_instance(const std::string& file, bool as_json, const std::string& out) {
   const Instance inst = load_instance(file);
+  if (!tl::has_acoustics(inst))
+    throw InputError(file, "acoustics", "an acoustic set-up (the instance has no \"acoustics\" block; no defaults are made up)");
   const tl::PeSetup setup = tl::make_pe_setup(inst);
   const auto t0 = std::chrono::steady_clock::now();
   pe::Solver solver(setup.problem);

@@ -1,9 +1,7 @@
 #include "areabench/runner/report.hpp"
 
+#include "gnuplot_run.hpp"
 #include "report_stats.hpp"
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -57,10 +55,15 @@ std::string typeset_unit(const std::string& s) {
 }
 
 // A string inside a gnuplot double-quoted literal with enhanced text on: its markup characters
-// are escaped so that they print as themselves.
+// are escaped so that they print as themselves. gnuplot substitutes `backquoted` shell commands
+// inside double quotes, so a backquote becomes an apostrophe; a control character (a newline
+// would end the command) becomes a space.
 std::string gnuplot_quote(const std::string& s) {
   std::string o;
   for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) c = ' ';
+    if (c == '`') c = '\'';
     if (c == '"' || c == '\\') o += '\\';
     if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') o += "\\\\";
     o += c;
@@ -80,6 +83,15 @@ std::string slug(const std::string& s) {
   return o;
 }
 std::string gq(const std::string& s) { return gnuplot_quote(s); }
+// Text in a gnuplot data file column: double-quoted there, so no quotes or control characters.
+std::string data_text(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    o += (u < 0x20 || u == 0x7f || c == '"') ? ' ' : c;
+  }
+  return o;
+}
 
 // Inline markdown of our tables: `code` spans; units typeset outside code.
 std::string inline_md(const std::string& s) {
@@ -167,12 +179,12 @@ class Plotter : public ReportPlotter {
     s << "set output '" << name << ".svg'\n" << body << "\nunset multiplot\nset output\nreset\n";
     s << "set terminal pngcairo size " << w << "," << h << " enhanced font 'Helvetica,10' background '#ffffff'\n";
     s << "set output '" << name << ".png'\n" << body << "\nunset multiplot\nset output\n";
-    const std::string script = data(name + ".gp", s.str());
-    const std::string cmd = "cd '" + dir_ + "' && '" + gnuplot_ + "' '" + script + "' > 'data/" + name + ".log' 2>&1";
-    const int rc = std::system(cmd.c_str());
+    const std::string script = data(name + ".gp", s.str());  // kept for re-plotting by hand
+    const std::string log = (fs::path(dir_) / "data" / (name + ".log")).string();
+    const int rc = run_gnuplot(gnuplot_, dir_, s.str(), log);
     if (rc != 0 || !fs::exists(fs::path(dir_) / (name + ".svg")) || !fs::exists(fs::path(dir_) / (name + ".png")))
-      throw std::runtime_error("gnuplot failed on figure '" + name + "' (script " + dir_ + "/" + script + ", log " + dir_ +
-                               "/data/" + name + ".log)");
+      throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
+                               dir_ + "/" + script + ", log " + log + ")");
   }
 
  private:
@@ -261,6 +273,19 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   std::map<std::string, size_t> solver_color;
   for (size_t i = 0; i < C.solvers.size(); ++i) solver_color[C.solvers[i]] = i;
   auto color = [&](const std::string& s) { return color_at(solver_color.count(s) ? solver_color[s] : 0); };
+  // File names from names and specs: one slug per distinct string, never shared (a figure of one
+  // instance must not overwrite another's: "a b" and "a_b" both slug to a_b).
+  std::map<std::string, std::string> slug_of;
+  std::set<std::string> slug_used;
+  auto uslug = [&](const std::string& key, const std::string& readable) {
+    auto it = slug_of.find(key);
+    if (it != slug_of.end()) return it->second;
+    std::string b = slug(readable), u = b;
+    for (int k = 2; slug_used.count(u); ++k) u = b + "-" + std::to_string(k);
+    slug_used.insert(u);
+    return slug_of[key] = u;
+  };
+  auto sslug = [&](const std::string& solver) { return uslug("solver\n" + solver, solver); };
 
   std::vector<Section> sections;
 
@@ -299,11 +324,11 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     const CompareGroup& G = C.groups[gi];
     std::vector<const StoredRun*> M;
     for (const auto& r : runs)
-      if (r.instance == G.instance && r.problem == G.problem) M.push_back(&r);
+      if (r.instance_hash == G.instance_hash && r.problem == G.problem) M.push_back(&r);
     if (M.empty()) continue;
-    Section sec{"g-" + slug(G.instance + "-" + G.problem), G.instance + " / " + G.problem, "", {}};
+    const std::string base = uslug("group\n" + G.instance_hash + "\n" + G.problem, G.instance + "-" + G.problem);
+    Section sec{"g-" + base, G.instance + " / " + G.problem, "", {}};
     std::vector<ReportFigure>& figs = sec.figures;
-    const std::string base = slug(G.instance + "-" + G.problem);
     const std::string unit = typeset_unit(G.unit);
     // Best run with a path per solver.
     std::map<std::string, const StoredRun*> best;
@@ -319,15 +344,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
         break;
       }
 
-    std::unique_ptr<Instance> inst;
-    try {
-      inst = std::make_unique<Instance>(parse_instance(M.front()->instance_json, M.front()->instance_source));
-    } catch (const std::exception&) {
-      try {
-        inst = std::make_unique<Instance>(load_instance(M.front()->instance_source));
-      } catch (const std::exception&) {
-      }
-    }
+    const Instance* inst = M.front()->parsed.get();  // parsed once by load_runs(); null only for hand-made runs
     std::ostringstream bathy;
     if (inst)
       for (const auto& [r, z] : inst->section.bathymetry_m.pts)
@@ -339,7 +356,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       for (const auto& [s, r] : best) {
         std::ostringstream d;
         for (size_t k = 0; k < r->path_m.size(); ++k) d << k * dr << " " << r->path_m[k] << "\n";
-        pfile[s] = P.data(base + "-path-" + slug(s) + ".dat", d.str());
+        pfile[s] = P.data(base + "-path-" + sslug(s) + ".dat", d.str());
       }
     }
     // Multi-panel map: the prior, then the posterior after each solver's best path.
@@ -364,7 +381,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
         b << ", '" << f << "' u 1:2 w linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color(s) << "' title \"" << gq(s) << "\"";
       b << "\n";
       for (const auto& [s, r] : best) {
-        const std::string post = panel_data(name + "-post-" + slug(s) + ".dat", r);
+        const std::string post = panel_data(name + "-post-" + sslug(s) + ".dat", r);
         if (post.empty()) continue;
         b << "set title \"" << gq("posterior " + what + " after " + s + " (" + primary + " = " + num(r->value) + " " + unit + ")")
           << "\"\n";
@@ -444,7 +461,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       for (int ci : G.cells) {
         const auto& c = C.cells[ci];
         if (!std::isfinite(c.gap_mean)) continue;
-        d << '"' << c.solver << "\" " << gap_pct_for_log(c.gap_mean) << " " << gap_pct_for_log(c.gap_best) << " "
+        d << '"' << data_text(c.solver) << "\" " << gap_pct_for_log(c.gap_mean) << " " << gap_pct_for_log(c.gap_best) << " "
           << std::stol(color(c.solver).substr(1), nullptr, 16) << " \"" << num(100 * c.gap_mean, 3) << " %\"\n";
         ++n;
       }
@@ -502,8 +519,8 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
             if (std::isfinite(q3)) band << t << " " << gap_pct_for_log(q1) << " " << gap_pct_for_log(q3) << "\n";
             if (std::isfinite(q2)) med << t << " " << gap_pct_for_log(q2) << "\n";
           }
-          const std::string fb = P.data(base + "-anytime-band-" + slug(s) + ".dat", band.str());
-          const std::string fm = P.data(base + "-anytime-median-" + slug(s) + ".dat", med.str());
+          const std::string fb = P.data(base + "-anytime-band-" + sslug(s) + ".dat", band.str());
+          const std::string fm = P.data(base + "-anytime-median-" + sslug(s) + ".dat", med.str());
           if (!band.str().empty())
             plot += std::string(plot.empty() ? "plot " : ", ") + "'" + fb + "' u 1:2:3 w filledcurves fc rgb '" + color(s) +
                     "' fs transparent solid 0.2 notitle";
@@ -529,7 +546,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     }
     // yoyo_params: f over the (p, gamma) grid and flown tracks (report_yoyo.cpp).
     for (const auto& f : yoyo_figures(
-             M, inst.get(), base, [&](const std::string& n, const std::string& c) { return P.data(n, c); },
+             M, inst, base, [&](const std::string& n, const std::string& c) { return P.data(n, c); },
              [&](const std::string& n, int w, int h, const std::string& b) { P.render(n, w, h, b); }))
       figs.push_back({f.name, f.title, f.caption});
     group_sections.push_back(std::move(sec));
@@ -544,7 +561,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       d << x0 << " " << 0 << "\n";
       for (const auto& [x, y] : c.points) d << std::max(x0, x) << " " << y << "\n";
       d << x1 << " " << (c.points.empty() ? 0.0 : c.points.back().second) << "\n";
-      const std::string f = P.data(name + "-" + slug(c.solver) + ".dat", d.str());
+      const std::string f = P.data(name + "-" + sslug(c.solver) + ".dat", d.str());
       plot += std::string(plot.empty() ? "plot " : ", ") + "'" + f + "' u 1:2 w steps lw 2 lc rgb '" + color(c.solver) +
               "' title \"" + gq(c.solver) + "\"";
     }
@@ -652,7 +669,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       std::sort(pts.begin(), pts.end());
       std::ostringstream d;
       for (const auto& [x, y] : pts) d << x << " " << y << "\n";
-      const std::string f = P.data("timing-" + slug(s) + ".dat", d.str());
+      const std::string f = P.data("timing-" + sslug(s) + ".dat", d.str());
       plot += std::string(plot.empty() ? "plot " : ", ") + "'" + f + "' u 1:2 w linespoints lw 1.5 pt 7 lc rgb '" + color(s) +
               "' title \"" + gq(s) + "\"";
     }

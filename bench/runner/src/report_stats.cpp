@@ -1,8 +1,6 @@
 #include "report_stats.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
+#include "gnuplot_run.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +9,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-extern char** environ;
 
 namespace areabench::runner {
 
@@ -41,36 +37,12 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-// Inside a gnuplot double-quoted string.
-std::string gq(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '\\' || c == '"') o += '\\';
-    o += c;
-  }
-  return o;
-}
+std::string gq(const std::string& s) { return gnuplot_plain_quote(s); }
 
 std::string slug(const std::string& s) {
   std::string o;
   for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
   return o;
-}
-
-// gnuplot SCRIPT with stdout and stderr to LOG, no shell (paths may hold any character).
-void run_gnuplot(const std::string& gnuplot, const std::string& script, const std::string& log, const std::string& figure) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv{const_cast<char*>(gnuplot.c_str()), const_cast<char*>(script.c_str()), nullptr};
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, gnuplot.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  int status = 0;
-  if (err == 0) waitpid(pid, &status, 0);
-  if (err != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("gnuplot failed on figure '" + figure + "' (script " + script + ", log " + log + ")");
 }
 
 // Pairs (i < j in rank order) whose mean ranks differ by more than the CD.
@@ -225,13 +197,17 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
     const std::string d = fs::absolute(dir).string();
     std::ostringstream s;
     s << "set encoding utf8\nset terminal svg size 900," << height
-      << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\nset output \"" << gq(d + "/" + name + ".svg") << "\"\n"
+      << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\nset output '" << name << ".svg'\n"
       << b.str() << "set output\n";
-    s << "set terminal pngcairo size 900," << height << " enhanced font 'Helvetica,10' background '#ffffff'\nset output \""
-      << gq(d + "/" + name + ".png") << "\"\nreplot\nset output\n";
-    const std::string script = d + "/data/" + name + ".gp";
+    s << "set terminal pngcairo size 900," << height << " enhanced font 'Helvetica,10' background '#ffffff'\nset output '"
+      << name << ".png'\nreplot\nset output\n";
+    const std::string script = d + "/data/" + name + ".gp";  // kept for re-plotting by hand
     std::ofstream(script) << s.str();
-    run_gnuplot(gnuplot, script, d + "/data/" + name + ".log", name);
+    const std::string log = d + "/data/" + name + ".log";
+    const int rc = run_gnuplot(gnuplot, d, s.str(), log);
+    if (rc != 0)
+      throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
+                               script + ", log " + log + ")");
     if (!fs::exists(d + "/" + name + ".svg") || !fs::exists(d + "/" + name + ".png"))
       throw std::runtime_error("gnuplot wrote no " + name + ".svg/.png (script " + script + ")");
     out.figures.push_back(name);

@@ -63,6 +63,7 @@ std::string format_params(const std::string& problem_spec, const std::vector<dou
 
 struct CompareGroup {
   std::string instance, problem, objective, unit, sense;
+  std::string instance_hash;     // the group key with problem (names may repeat)
   bool has_reference = false;
   double reference = 0;
   std::string reference_source;  // "best_known", "optimal run", "best run"

@@ -1,0 +1,64 @@
+#include "gnuplot_run.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+namespace areabench::runner {
+
+int run_gnuplot(const std::string& gnuplot, const std::string& dir, const std::string& script, const std::string& log) {
+  int in[2];
+  if (pipe2(in, O_CLOEXEC) != 0) return -1;
+  const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (out < 0) {
+    ::close(in[0]);
+    ::close(in[1]);
+    return -1;
+  }
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (dup2(in[0], 0) < 0 || dup2(out, 1) < 0 || dup2(out, 2) < 0 || chdir(dir.c_str()) != 0) _exit(127);
+    execl(gnuplot.c_str(), gnuplot.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ::close(in[0]);
+  ::close(out);
+  if (pid < 0) {
+    ::close(in[1]);
+    return -1;
+  }
+  // A gnuplot that stops reading early must not kill us with SIGPIPE.
+  struct sigaction ign {}, old {};
+  ign.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ign, &old);
+  size_t off = 0;
+  while (off < script.size()) {
+    const ssize_t w = ::write(in[1], script.data() + off, script.size() - off);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) break;
+    off += static_cast<size_t>(w);
+  }
+  ::close(in[1]);
+  sigaction(SIGPIPE, &old, nullptr);
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+}
+
+std::string gnuplot_plain_quote(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) c = ' ';
+    if (c == '`') c = '\'';
+    if (c == '\\' || c == '"') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+}  // namespace areabench::runner
