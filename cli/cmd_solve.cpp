@@ -1,8 +1,10 @@
 // areabench solve | list
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "areabench/instance.hpp"
+#include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "common.hpp"
 
@@ -34,55 +36,44 @@ void add_solve(CLI::App& app) {
   auto* c = app.add_subcommand("solve", "Run one solver on an instance; the result is re-scored by the shared objectives");
   struct Opts {
     std::string file, solver, problem = "svp_path", init;
-    double time_limit = 0;
-    long long max_evals = -1;
-    std::uint64_t seed = 1;
+    std::string time_limit = "0", max_evals = "-1", seed = "1";  // parsed strictly in the callback
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   c->add_option("FILE", o->file, "instance file")->required();
   c->add_option("--solver", o->solver, "solver spec NAME[:key=value,...] (see `areabench list solvers`)")->required();
   c->add_option("--problem", o->problem, "problem spec (default svp_path)");
-  c->add_option("--time-limit", o->time_limit, "wall-time budget in seconds (0: none)");
-  c->add_option("--max-evals", o->max_evals, "objective-evaluation budget (-1: none)");
-  c->add_option("--seed", o->seed, "random seed");
+  c->add_option("--time-limit", o->time_limit, "wall-time budget in seconds, finite, >= 0 (0: none)");
+  c->add_option("--max-evals", o->max_evals, "objective-evaluation budget, >= 1 (-1: none)");
+  c->add_option("--seed", o->seed, "random seed, an integer in [0, 2^63-1]");
   c->add_option("--init", o->init, "initial path z0,...,zN in metres for solvers that take one");
   c->add_flag("--json", o->json, "JSON output");
   c->callback([=] {
-    const Instance inst = load_instance(o->file);
-    auto problem = make_problem(o->problem, inst);
-    auto solver = make_solver(o->solver);
+    // Every option first: bad input ends here with exit 2, before any work.
     SolveOptions so;
-    if (o->time_limit > 0) so.budget.time_limit_s = o->time_limit;
-    so.budget.max_evaluations = o->max_evals;
-    so.seed = o->seed;
-    if (!o->init.empty()) {
-      so.initial.depths_m = parse_depths(o->init);
-      problem->check(so.initial);
-    }
-    SolveSummary s;
-    if (!solver->supports(*problem)) {
-      SolveContext ctx(*problem, so);
-      s = ctx.finish(SolveStatus::Unsupported, solver->name() + " does not handle problem " + problem->name());
-    } else {
-      s = solver->solve(*problem, so);
-    }
-    std::vector<ObjectiveValue> values;
-    if (!s.solution.empty()) {
-      try {
-        values = problem->report(s.solution);  // recomputed by the shared objective code
-      } catch (const std::exception& e) {
-        s.status = SolveStatus::Invalid;
-        s.message = std::string("solver returned an infeasible solution: ") + e.what();
-      }
-    }
+    const double time_limit = parse_seconds_option("--time-limit", o->time_limit);
+    if (time_limit > 0) so.budget.time_limit_s = time_limit;
+    so.budget.max_evaluations =
+        parse_int_option("--max-evals", o->max_evals, -1, std::numeric_limits<long long>::max(), "-1: no limit");
+    if (so.budget.max_evaluations == 0)
+      throw Exit{kExitBadInput, "--max-evals = '0': expected an evaluation budget >= 1, or -1 for none"};
+    so.seed = parse_seed_option("--seed", o->seed);
+    if (!o->init.empty()) so.initial.depths_m = parse_depths(o->init, "--init");
+    const Instance inst = load_instance(o->file);
+    // The run protocol (core/include/areabench/protocol.hpp): applicability, problem, solver,
+    // solve with exceptions caught, re-scoring by the shared objective.
+    auto problem = make_applicable_problem(o->problem, inst);
+    auto solver = make_solver(o->solver);
+    if (!o->init.empty()) problem->check(so.initial);
+    const RunOutcome run = run_solver(*problem, *solver, so);
+    const SolveSummary& s = run.summary;
     if (o->json) {
       json j = summary_json(s);
       j["solver"] = o->solver;
       j["problem"] = problem->name();
       j["instance"] = inst.name;
-      j["seed"] = o->seed;
-      j["objectives"] = objectives_json(values);
+      j["seed"] = so.seed;
+      j["objectives"] = objectives_json(run.objectives);
       print_json(j);
     } else {
       std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";
@@ -91,9 +82,11 @@ void add_solve(CLI::App& app) {
         for (double z : s.solution.depths_m) std::cout << " " << format_value(z);
         std::cout << "\n";
       }
-      for (const auto& v : values) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+      for (const auto& v : run.objectives) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
       std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
     }
+    // Not the user's input: the solver threw or failed numerically (every other status is a
+    // result, exit 0, the status in the output).
     if (s.status == SolveStatus::Error) throw Exit{kExitFailure, "solver error: " + s.message};
   });
 }

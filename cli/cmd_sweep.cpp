@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "areabench/instance.hpp"
+#include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "common.hpp"
 
@@ -16,24 +17,39 @@ void add_sweep(CLI::App& app) {
   struct Opts {
     std::vector<std::string> files;
     std::string problem = "svp_path";
-    double time_limit = 60;
-    std::uint64_t seed = 1;
+    std::string time_limit = "60", seed = "1";  // parsed strictly in the callback
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   c->add_option("FILES", o->files, "instance files")->required();
   c->add_option("--problem", o->problem, "problem spec (default svp_path)");
-  c->add_option("--time-limit", o->time_limit, "per-run wall-time budget, seconds (default 60)");
-  c->add_option("--seed", o->seed, "random seed");
+  c->add_option("--time-limit", o->time_limit, "per-run wall-time budget, seconds, finite, >= 0 (default 60; 0: none)");
+  c->add_option("--seed", o->seed, "random seed, an integer in [0, 2^63-1]");
   c->add_flag("--json", o->json, "JSON output (one record per run)");
   c->callback([=] {
+    SolveOptions so;
+    const double time_limit = parse_seconds_option("--time-limit", o->time_limit);
+    if (time_limit > 0) so.budget.time_limit_s = time_limit;
+    so.seed = parse_seed_option("--seed", o->seed);
+    parse_spec(o->problem);  // a malformed spec is bad input before any work
     json rows = json::array();
     for (const auto& f : o->files) {
       const Instance inst = load_instance(f);
+      // The run protocol (core/include/areabench/protocol.hpp), as `solve` and the runner.
+      const std::string why = not_applicable(o->problem, inst);
+      if (!why.empty()) {
+        if (o->json)
+          rows.push_back({{"instance", inst.name}, {"file", f}, {"status", to_string(SolveStatus::Unsupported)}, {"message", why}});
+        else
+          std::cout << "\n" << inst.name << "  (" << f << ")  skipped: " << why << "\n";
+        continue;
+      }
       auto problem = make_problem(o->problem, inst);
       const std::string unit = problem->objective().unit();
+      const Sense sense = problem->objective().sense();
       struct Row {
-        std::string solver, status;
+        std::string solver;
+        SolveStatus status;
         double value, wall;
         long long evals;
         bool has;
@@ -42,40 +58,33 @@ void add_sweep(CLI::App& app) {
       for (const auto& info : solver_registry().all()) {
         auto solver = info.make(Params(info.name, info.params, {}));
         if (!solver->supports(*problem)) continue;
-        SolveOptions so;
-        so.budget.time_limit_s = o->time_limit;
-        so.seed = o->seed;
-        SolveSummary s = solver->solve(*problem, so);
-        Row r{info.name, to_string(s.status), 0, s.wall_s, s.evaluations, false};
-        if (!s.solution.empty()) {
-          try {
-            const auto v = problem->report(s.solution);
-            r.value = v.front().value;
-            r.has = true;
-          } catch (const std::exception&) {
-            r.status = "invalid";  // the solver returned an infeasible solution
-          }
-        }
+        const RunOutcome run = run_solver(*problem, *solver, so);
+        const SolveSummary& s = run.summary;
+        Row r{info.name, s.status, run.value(), s.wall_s, s.evaluations, run.has_value()};
         table.push_back(r);
-        rows.push_back({{"instance", inst.name}, {"solver", r.solver}, {"status", r.status},
-                        {"objective", problem->objective().name()}, {"value", r.has ? json(r.value) : json(nullptr)},
-                        {"unit", unit}, {"wall_s", r.wall}, {"evaluations", r.evals}});
+        rows.push_back({{"instance", inst.name}, {"solver", r.solver}, {"status", to_string(r.status)},
+                        {"message", s.message}, {"objective", problem->objective().name()},
+                        {"value", r.has ? json(r.value) : json(nullptr)}, {"unit", unit},
+                        {"sense", sense == Sense::Maximize ? "max" : "min"}, {"wall_s", r.wall},
+                        {"evaluations", r.evals}});
       }
       if (o->json) continue;
       double best = 0;
       bool any = false;
       for (const auto& r : table)
-        if (r.has && (!any || r.value > best)) best = r.value, any = true;
+        if (r.has && (!any || (sense == Sense::Maximize ? r.value > best : r.value < best))) best = r.value, any = true;
       std::cout << "\n" << inst.name << "  (" << f << ")  objective " << problem->objective().name() << " [" << unit
-                << "], maximized\n";
+                << "], " << (sense == Sense::Maximize ? "maximized" : "minimized") << "\n";
       std::printf("  %-16s %-12s %16s %9s %10s %12s\n", "solver", "status", "value", "of best", "wall_s", "evaluations");
       for (const auto& r : table) {
         char v[32] = "-", pct[32] = "-";
         if (r.has) {
           std::snprintf(v, sizeof v, "%.6g", r.value);
-          if (best > 0) std::snprintf(pct, sizeof pct, "%.2f%%", 100.0 * r.value / best);
+          // Share of the best: value/best when maximizing, best/value when minimizing (both <= 100%).
+          const double share = sense == Sense::Maximize ? (best > 0 ? r.value / best : -1.0) : (r.value > 0 ? best / r.value : -1.0);
+          if (share >= 0) std::snprintf(pct, sizeof pct, "%.2f%%", 100.0 * share);
         }
-        std::printf("  %-16s %-12s %16s %9s %10.3f %12lld\n", r.solver.c_str(), r.status.c_str(), v, pct, r.wall, r.evals);
+        std::printf("  %-16s %-12s %16s %9s %10.3f %12lld\n", r.solver.c_str(), to_string(r.status), v, pct, r.wall, r.evals);
       }
     }
     if (o->json) print_json(rows);

@@ -1,27 +1,52 @@
 #include "common.hpp"
 
+#include "areabench/params.hpp"
+
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 namespace areabench::cli {
 
-std::vector<double> parse_depths(const std::string& text) {
+std::vector<double> parse_depths(const std::string& text, const std::string& option) {
   std::vector<double> z;
-  std::stringstream ss(text);
-  std::string item;
-  int i = 0;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v))
-      throw Exit{kExitBadInput, "--path: waypoint " + std::to_string(i) + ": expected a depth in metres, got '" + item + "'"};
-    z.push_back(v);
-    ++i;
+  if (text.empty()) throw Exit{kExitBadInput, option + ": expected comma-separated depths z0,z1,...,zN in metres"};
+  size_t pos = 0;
+  for (int i = 0;; ++i) {
+    const size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const auto v = parse_number(item);  // decimal only: no hex, no spaces, no inf/nan
+    if (!v)
+      throw Exit{kExitBadInput, option + ": waypoint " + std::to_string(i) + ": expected a depth in metres (a decimal number), got '" +
+                                    item + "'" + (item.empty() ? " (empty: a stray comma?)" : "")};
+    z.push_back(*v);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
   }
-  if (z.empty()) throw Exit{kExitBadInput, "--path: expected comma-separated depths z0,z1,...,zN in metres"};
   return z;
+}
+
+double parse_seconds_option(const std::string& option, const std::string& text) {
+  const auto v = parse_number(text);
+  if (!v || *v < 0)
+    throw Exit{kExitBadInput, option + " = '" + text + "': expected a finite number of seconds >= 0 (0: no limit)"};
+  return *v;
+}
+
+long long parse_int_option(const std::string& option, const std::string& text, long long lo, long long hi,
+                           const std::string& meaning) {
+  const auto v = parse_integer(text);
+  if (!v || *v < lo || *v > hi)
+    throw Exit{kExitBadInput, option + " = '" + text + "': expected an integer in [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "]" + (meaning.empty() ? "" : " (" + meaning + ")")};
+  return *v;
+}
+
+std::uint64_t parse_seed_option(const std::string& option, const std::string& text) {
+  return static_cast<std::uint64_t>(
+      parse_int_option(option, text, 0, std::numeric_limits<long long>::max(), "a random seed"));
 }
 
 json objectives_json(const std::vector<ObjectiveValue>& v) {

@@ -7,6 +7,6 @@ target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json:
 areabench_warnings(areabench_core)
 
 # The registry accessors call every component's registration function; link this last.
-add_library(areabench_registry STATIC src/registry_access.cpp)
+add_library(areabench_registry STATIC src/registry_access.cpp src/protocol.cpp)
 target_link_libraries(areabench_registry PUBLIC areabench_core areabench_solvers areabench_problems areabench_objectives)
 areabench_warnings(areabench_registry)

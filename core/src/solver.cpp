@@ -33,6 +33,14 @@ SolveStatus status_from_string(const std::string& s) {
   throw std::invalid_argument("unknown solve status '" + s + "'");
 }
 
+const char* to_string(Sense s) { return s == Sense::Maximize ? "max" : "min"; }
+
+Sense sense_from_string(const std::string& s) {
+  if (s == "max") return Sense::Maximize;
+  if (s == "min") return Sense::Minimize;
+  throw std::invalid_argument("unknown objective sense '" + s + "': expected max or min");
+}
+
 bool Problem::has_space(DecisionSpace s) const {
   for (auto x : spaces())
     if (x == s) return true;

@@ -38,24 +38,35 @@ class LinearTlPathProblem : public ObjectivePathProblem {
 
 }  // namespace
 
+namespace {
+struct LinearTlPathOptions {
+  tl::JacobianOptions jac;
+  bool mc = false;
+  tl::McOptions mc_opt;
+};
+const ParamSet<LinearTlPathOptions>& linear_tl_path_params() {
+  static const ParamSet<LinearTlPathOptions> ps = [] {
+    ParamSet<LinearTlPathOptions> s("linear_tl_path");
+    s.include(tl::jacobian_params(), [](LinearTlPathOptions& o) -> tl::JacobianOptions& { return o.jac; });
+    s.add("mc", &LinearTlPathOptions::mc, "report() adds the Monte-Carlo TL objective (mc_tl, expensive)");
+    s.include(tl::mc_params(), [](LinearTlPathOptions& o) -> tl::McOptions& { return o.mc_opt; }, "mc_");
+    return s;
+  }();
+  return ps;
+}
+}  // namespace
+
 ProblemInfo linear_tl_path_info() {
-  std::vector<ParamSpec> params = tl::jacobian_param_specs();
-  params.push_back({"mc", ParamType::Bool, "false", "report() adds the Monte-Carlo TL objective (mc_tl, expensive)"});
-  params.push_back({"mc_truths", ParamType::Int, "4", "mc_tl truths T"});
-  params.push_back({"mc_realizations", ParamType::Int, "50", "mc_tl realizations R per truth"});
-  params.push_back({"mc_seed", ParamType::Int, "1", "mc_tl seed (common random numbers)"});
   return {"linear_tl_path",
           "AUV path maximizing the linearised TLr variance reduction tr(W_TL A UR A^T) (Eq. 5.44), graph or "
-          "continuous depths; mc=true also reports the Monte-Carlo value (Eq. 5.23)",
-          params,
+          "continuous depths; mc=true also reports the Monte-Carlo value (Eq. 5.23, mc_* its parameters)",
+          linear_tl_path_params().specs(),
           [](const Instance& inst) { return tl::has_acoustics(inst); },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {
-            tl::McOptions mo;
-            mo.truths = static_cast<int>(p.get_int("mc_truths"));
-            mo.realizations = static_cast<int>(p.get_int("mc_realizations"));
-            mo.seed = static_cast<std::uint64_t>(p.get_int("mc_seed"));
-            return std::make_unique<LinearTlPathProblem>(inst, tl::jacobian_options(p), p.get_bool("mc"), mo);
-          }};
+            const LinearTlPathOptions o = linear_tl_path_params().read(p);
+            return std::make_unique<LinearTlPathProblem>(inst, o.jac, o.mc, o.mc_opt);
+          },
+          "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)"};
 }
 
 }  // namespace areabench

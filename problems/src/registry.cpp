@@ -14,7 +14,8 @@ void register_builtin_problems(Registry<ProblemInfo>& r) {
            return std::make_unique<ObjectivePathProblem>("svp_path", inst, [](const Instance& i) {
              return std::make_unique<oa::SvpVarianceObjective>(i);
            });
-         }});
+         },
+         ""});
   r.add(linear_tl_path_info());
 }
 

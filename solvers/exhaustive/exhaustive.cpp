@@ -10,9 +10,22 @@
 namespace areabench::solvers {
 namespace {
 
+struct ExhaustiveOptions {
+  double max_paths = 1e7;
+};
+
+const ParamSet<ExhaustiveOptions>& exhaustive_params() {
+  static const ParamSet<ExhaustiveOptions> ps = [] {
+    ParamSet<ExhaustiveOptions> s("exhaustive");
+    s.add("max_paths", &ExhaustiveOptions::max_paths, "refuse graphs with more start-end paths than this").range(1, 1e18);
+    return s;
+  }();
+  return ps;
+}
+
 class Exhaustive : public Solver {
  public:
-  explicit Exhaustive(const Params& p) : max_paths_(p.get_real("max_paths")) {}
+  explicit Exhaustive(const ExhaustiveOptions& o) : max_paths_(o.max_paths) {}
   std::string name() const override { return "exhaustive"; }
   bool supports(const Problem& p) const override { return as_path_problem(p) != nullptr; }
 
@@ -79,8 +92,8 @@ SolverInfo exhaustive_info() {
   return {"exhaustive",
           "every start-end path of the graph, depth-first with incremental factorization (exact)",
           {DecisionSpace::GraphPath},
-          {{"max_paths", ParamType::Real, "1e7", "refuse graphs with more start-end paths than this"}},
-          [](const Params& p) { return std::make_unique<Exhaustive>(p); }};
+          exhaustive_params().specs(),
+          [](const Params& p) { return std::make_unique<Exhaustive>(exhaustive_params().read(p)); }};
 }
 
 }  // namespace areabench::solvers

@@ -40,8 +40,10 @@ struct GaState {
       t[k + 1] = lv[std::clamp(static_cast<int>(std::lround(x[k])), 0, static_cast<int>(lv.size()) - 1)];
     return nearest_graph_nodes(*g, t);
   }
-  // Fitness (pagmo minimizes); +max when the budget is exhausted (such individuals never win).
+  // Fitness (pagmo minimizes); +max when the budget is exhausted (such individuals never win, and
+  // cost no repair: a large population stops within one fitness call of the limit).
   double fitness(const pagmo::vector_double& x) {
+    if (stop) return std::numeric_limits<double>::max();
     const std::vector<int> ids = repair(x);
     if (ids.empty()) return std::numeric_limits<double>::max();
     for (size_t k = 0; k < x.size(); ++k)
@@ -85,19 +87,51 @@ pagmo::vector_double levels_of(const PathGraph& g, const std::vector<double>& de
   return x;
 }
 
+struct GaOptions {
+  int pop = 40, gens = 60;
+  double cr = 0.9, m = 0.15, eta_c = 1, param_m = 1;
+  int tournament = 2;
+  std::string crossover = "single", mutation = "uniform";
+  bool lamarck = true, baselines = true;
+};
+
+const ParamSet<GaOptions>& ga_params() {
+  static const ParamSet<GaOptions> ps = [] {
+    ParamSet<GaOptions> s("ga");
+    s.add("pop", &GaOptions::pop, "population size (every individual is evaluated each generation)")
+        .range(2, 100000)
+        .limit_env("AREABENCH_GA_MAX_POP");
+    s.add("gens", &GaOptions::gens, "generations (the time and evaluation budgets also stop the run)").range(0, 100000000);
+    s.add("cr", &GaOptions::cr, "crossover probability").range(0, 1);
+    s.add("m", &GaOptions::m, "mutation probability per gene").range(0, 1);
+    s.add("crossover", &GaOptions::crossover, "sga crossover").choices({"exponential", "binomial", "single", "sbx"});
+    s.add("mutation", &GaOptions::mutation, "sga mutation").choices({"uniform", "gaussian", "polynomial"});
+    s.add("eta_c", &GaOptions::eta_c, "sbx distribution index (crossover=sbx only)").range(1, 100);
+    s.add("param_m", &GaOptions::param_m, "polynomial index in [1, 100] or gaussian width in [0, 1]").range(0, 100);
+    s.add("tournament", &GaOptions::tournament, "tournament size of the selection, at most pop").range(1, 100000);
+    s.add("lamarck", &GaOptions::lamarck, "write repaired levels back into the population");
+    s.add("baselines", &GaOptions::baselines, "seed the population with the yoyo and predetermined paths");
+    s.check([](const GaOptions& o) {
+      return o.tournament > o.pop ? "tournament = " + std::to_string(o.tournament) + " exceeds pop = " + std::to_string(o.pop)
+                                  : std::string();
+    });
+    s.check([](const GaOptions& o) {
+      if (o.mutation == "polynomial" && o.param_m < 1)
+        return "param_m = " + format_number(o.param_m) + ": the polynomial index must be in [1, 100]";
+      if (o.mutation == "gaussian" && o.param_m > 1)
+        return "param_m = " + format_number(o.param_m) + ": the gaussian width must be in [0, 1]";
+      return std::string();
+    });
+    return s;
+  }();
+  return ps;
+}
+
 class Ga : public Solver {
  public:
-  explicit Ga(const Params& p)
-      : pop_(p.get_int("pop")), gens_(p.get_int("gens")), cr_(p.get_real("cr")), m_(p.get_real("m")),
-        eta_c_(p.get_real("eta_c")), param_m_(p.get_real("param_m")), tournament_(p.get_int("tournament")),
-        crossover_(p.get_string("crossover")), mutation_(p.get_string("mutation")), lamarck_(p.get_bool("lamarck")),
-        baselines_(p.get_bool("baselines")) {
-    if (pop_ < 2) throw std::invalid_argument("ga: pop must be >= 2 (got " + std::to_string(pop_) + ")");
-    if (gens_ < 0) throw std::invalid_argument("ga: gens must be >= 0");
-    if (tournament_ < 1) throw std::invalid_argument("ga: tournament must be >= 1");
-    // Let pagmo validate the remaining knobs now rather than inside solve().
-    pagmo::sga(1u, cr_, eta_c_, m_, param_m_, static_cast<unsigned>(tournament_), crossover_, mutation_, "tournament", 1u);
-  }
+  explicit Ga(const GaOptions& o)
+      : pop_(o.pop), gens_(o.gens), cr_(o.cr), m_(o.m), eta_c_(o.eta_c), param_m_(o.param_m), tournament_(o.tournament),
+        crossover_(o.crossover), mutation_(o.mutation), lamarck_(o.lamarck), baselines_(o.baselines) {}
   std::string name() const override { return "ga"; }
   bool supports(const Problem& p) const override { return as_path_problem(p) != nullptr; }
 
@@ -128,13 +162,21 @@ class Ga : public Solver {
       pagmo::population pop(prob, 0u, seed32);
       for (const auto& x : starts)
         if (static_cast<long long>(pop.size()) < pop_ && !x.empty()) pop.push_back(x);
-      while (static_cast<long long>(pop.size()) < pop_) pop.push_back(pop.random_decision_vector());
+      // Each push evaluates the individual: stop filling when the budget runs out.
+      while (static_cast<long long>(pop.size()) < pop_ && !st.stop && !ctx.out_of_budget())
+        pop.push_back(pop.random_decision_vector());
+      if (static_cast<long long>(pop.size()) < std::max<long long>(tournament_, 2)) {
+        SolveSummary s = ctx.finish(SolveStatus::Timeout, "budget exhausted while building the initial population (" +
+                                                              std::to_string(pop.size()) + " of " + std::to_string(pop_) + ")");
+        s.stats["generations"] = 0;
+        return s;
+      }
       pagmo::sga algo(1u, cr_, eta_c_, m_, param_m_, static_cast<unsigned>(tournament_), crossover_, mutation_,
                       "tournament", seed32);
       long long gens_run = 0;
       for (; gens_run < gens_ && !st.stop && !ctx.out_of_budget(); ++gens_run) {
         pop = algo.evolve(pop);
-        if (lamarck_) write_back(st, pop);
+        if (lamarck_ && !st.stop) write_back(st, pop);
       }
       const bool timed_out = st.stop || (gens_run < gens_ && ctx.out_of_budget());
       SolveSummary s = ctx.finish(timed_out ? SolveStatus::Timeout : SolveStatus::Feasible,
@@ -174,18 +216,8 @@ SolverInfo ga_info() {
   return {"ga",
           "genetic algorithm (pagmo2 sga) on depth levels per stage, repaired to the nearest feasible graph path",
           {DecisionSpace::GraphPath},
-          {{"pop", ParamType::Int, "40", "population size"},
-           {"gens", ParamType::Int, "60", "generations"},
-           {"cr", ParamType::Real, "0.9", "crossover probability"},
-           {"m", ParamType::Real, "0.15", "mutation probability per gene"},
-           {"crossover", ParamType::String, "single", "sga crossover: exponential | binomial | single | sbx"},
-           {"mutation", ParamType::String, "uniform", "sga mutation: uniform | gaussian | polynomial"},
-           {"eta_c", ParamType::Real, "1", "sbx distribution index (crossover=sbx only), in [1, 100]"},
-           {"param_m", ParamType::Real, "1", "polynomial index in [1, 100] or gaussian width in [0, 1]"},
-           {"tournament", ParamType::Int, "2", "tournament size of the selection"},
-           {"lamarck", ParamType::Bool, "true", "write repaired levels back into the population"},
-           {"baselines", ParamType::Bool, "true", "seed the population with the yoyo and predetermined paths"}},
-          [](const Params& p) { return std::make_unique<Ga>(p); }};
+          ga_params().specs(),
+          [](const Params& p) { return std::make_unique<Ga>(ga_params().read(p)); }};
 }
 
 }  // namespace areabench::solvers

@@ -130,15 +130,32 @@ class PathNlp : public Ipopt::TNLP {
   long long evals_ = 0;
 };
 
+struct IpoptOptions {
+  int max_iter = 200, groups = 0;
+  double tol = 1e-7;
+  bool lookback = true;
+};
+
+const ParamSet<IpoptOptions>& ipopt_params() {
+  static const ParamSet<IpoptOptions> ps = [] {
+    ParamSet<IpoptOptions> s("ipopt");
+    s.add("max_iter", &IpoptOptions::max_iter, "Ipopt iterations per start").range(1, 1000000);
+    s.add("tol", &IpoptOptions::tol, "Ipopt convergence tolerance (scaled objective)").above(0).max(1);
+    // The surrogate factors an (groups x N + 1)^2 covariance per evaluation: 100 groups on 20
+    // stages is 32 MB and ~3e9 flops.
+    s.add("groups", &IpoptOptions::groups, "super-observations per segment (0: 2 x ceil(stage spacing / OA range step))")
+        .range(0, 100)
+        .limit_env("AREABENCH_IPOPT_MAX_GROUPS");
+    s.add("lookback", &IpoptOptions::lookback, "also start from the lookback:n=1 path when lookback is registered");
+    return s;
+  }();
+  return ps;
+}
+
 class IpoptSolver : public Solver {
  public:
-  explicit IpoptSolver(const Params& p)
-      : max_iter_(p.get_int("max_iter")), groups_(p.get_int("groups")), tol_(p.get_real("tol")),
-        lookback_(p.get_bool("lookback")) {
-    if (max_iter_ < 1) throw std::invalid_argument("ipopt: max_iter must be >= 1");
-    if (groups_ < 0) throw std::invalid_argument("ipopt: groups must be >= 0 (0: automatic)");
-    if (!(tol_ > 0)) throw std::invalid_argument("ipopt: tol must be > 0");
-  }
+  explicit IpoptSolver(const IpoptOptions& o)
+      : max_iter_(o.max_iter), groups_(o.groups), tol_(o.tol), lookback_(o.lookback) {}
   std::string name() const override { return "ipopt"; }
   // The surrogate models the SVP-variance objective only.
   bool supports(const Problem& p) const override {
@@ -235,11 +252,8 @@ SolverInfo ipopt_info() {
           "Ipopt on a smooth SVP-variance surrogate (super-observations at true positions), multistart from the "
           "baselines and lookback:n=1; scored by the shared objective",
           {DecisionSpace::ContinuousDepths},
-          {{"max_iter", ParamType::Int, "200", "Ipopt iterations per start"},
-           {"tol", ParamType::Real, "1e-7", "Ipopt convergence tolerance (scaled objective)"},
-           {"groups", ParamType::Int, "0", "super-observations per segment (0: 2 x ceil(stage spacing / OA range step))"},
-           {"lookback", ParamType::Bool, "true", "also start from the lookback:n=1 path when lookback is registered"}},
-          [](const Params& p) { return std::make_unique<IpoptSolver>(p); }};
+          ipopt_params().specs(),
+          [](const Params& p) { return std::make_unique<IpoptSolver>(ipopt_params().read(p)); }};
 }
 
 }  // namespace areabench::solvers

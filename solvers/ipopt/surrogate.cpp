@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "areabench/errors.hpp"
+#include "areabench/oa/correlation.hpp"
 
 namespace areabench::solvers {
 
@@ -66,17 +67,11 @@ double SvpSurrogate::value(const std::vector<double>& z, std::vector<double>* gr
   Eigen::MatrixXd E(m, n);  // E_ai = σ_i ρ_ai, so G_ai = σ_a E_ai
   for (int i = 0; i < n; ++i) {
     const double rr = model_.svp_range(i), zz = model_.svp_depth(i);
-    for (int a = 0; a < m; ++a) {
-      const double x = (ra[a] - rr) / Lr, y = (za[a] - zz) / Lz;
-      E(a, i) = si[i] * std::exp(-0.5 * (x * x + y * y));
-    }
+    for (int a = 0; a < m; ++a) E(a, i) = si[i] * oa::prior_correlation(ra[a] - rr, za[a] - zz, Lr, Lz);
   }
   Eigen::MatrixXd Rho(m, m);
   for (int b = 0; b < m; ++b)
-    for (int a = 0; a < m; ++a) {
-      const double x = (ra[a] - ra[b]) / Lr, y = (za[a] - za[b]) / Lz;
-      Rho(a, b) = std::exp(-0.5 * (x * x + y * y));
-    }
+    for (int a = 0; a < m; ++a) Rho(a, b) = oa::prior_correlation(ra[a] - ra[b], za[a] - za[b], Lr, Lz);
   Eigen::MatrixXd Kd = sa.asDiagonal() * Rho * sa.asDiagonal();
   for (int a = 0; a < m; ++a) Kd(a, a) += Rw / na[a];
   Eigen::LLT<Eigen::MatrixXd> llt(Kd);

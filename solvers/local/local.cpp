@@ -24,22 +24,27 @@ struct LocalOptions {
   double t0 = 0.01, t1 = 1e-5;  // anneal temperatures relative to |f(init)|
 };
 
+const ParamSet<LocalOptions>& local_params() {
+  static const ParamSet<LocalOptions> ps = [] {
+    ParamSet<LocalOptions> s("local");
+    s.add("method", &LocalOptions::method, "steepest ascent or simulated annealing").choices({"steepest", "anneal"});
+    s.add("init", &LocalOptions::init, "start when no --init (lookback: n=1)")
+        .choices({"yoyo", "predetermined", "greedy", "lookback"});
+    s.add("iterations", &LocalOptions::iterations, "steepest: at most this many improving moves; anneal: proposals")
+        .range(0, 1000000000);
+    s.add("t0", &LocalOptions::t0, "anneal: initial temperature relative to |f(start)|").above(0).max(1e6);
+    s.add("t1", &LocalOptions::t1, "anneal: final temperature relative to |f(start)|, at most t0").above(0).max(1e6);
+    s.check([](const LocalOptions& o) {
+      return o.t1 > o.t0 ? "t1 = " + format_number(o.t1) + " exceeds t0 = " + format_number(o.t0) : std::string();
+    });
+    return s;
+  }();
+  return ps;
+}
+
 class Local : public Solver {
  public:
-  explicit Local(const Params& p) {
-    o_.method = p.get_string("method");
-    o_.init = p.get_string("init");
-    o_.iterations = p.get_int("iterations");
-    o_.t0 = p.get_real("t0");
-    o_.t1 = p.get_real("t1");
-    if (o_.method != "steepest" && o_.method != "anneal")
-      throw std::invalid_argument("local: method must be steepest or anneal, got '" + o_.method + "'");
-    if (o_.init != "yoyo" && o_.init != "predetermined" && o_.init != "greedy" && o_.init != "lookback")
-      throw std::invalid_argument("local: init must be yoyo, predetermined, greedy or lookback, got '" + o_.init + "'");
-    if (o_.iterations < 0) throw std::invalid_argument("local: iterations must be >= 0");
-    if (!(o_.t0 > 0 && o_.t1 > 0 && o_.t1 <= o_.t0))
-      throw std::invalid_argument("local: need 0 < t1 <= t0 (relative temperatures)");
-  }
+  explicit Local(const LocalOptions& o) : o_(o) {}
   std::string name() const override { return "local"; }
   bool supports(const Problem& p) const override { return as_path_problem(p) != nullptr; }
 
@@ -170,12 +175,8 @@ SolverInfo local_info() {
   return {"local",
           "local search over single-waypoint graph moves: steepest ascent or simulated annealing, from --init or a baseline",
           {DecisionSpace::GraphPath},
-          {{"method", ParamType::String, "steepest", "steepest | anneal"},
-           {"init", ParamType::String, "yoyo", "start when no --init: yoyo | predetermined | greedy | lookback (n=1)"},
-           {"iterations", ParamType::Int, "2000", "steepest: at most this many improving moves; anneal: proposals"},
-           {"t0", ParamType::Real, "0.01", "anneal: initial temperature relative to |f(start)|"},
-           {"t1", ParamType::Real, "1e-5", "anneal: final temperature relative to |f(start)|"}},
-          [](const Params& p) { return std::make_unique<Local>(p); }};
+          local_params().specs(),
+          [](const Params& p) { return std::make_unique<Local>(local_params().read(p)); }};
 }
 
 }  // namespace areabench::solvers

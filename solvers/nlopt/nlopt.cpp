@@ -127,26 +127,52 @@ double linear_constraint(const std::vector<double>& x, std::vector<double>& grad
   return (c.k > 0 ? c.a0 * x[c.k - 1] : 0.0) + c.a1 * x[c.k] - c.b;
 }
 
+struct NloptOptions {
+  std::string algo = "GN_ISRES", constraints = "auto", output = "continuous";
+  int maxeval = 2000, refine_maxeval = 400, population = 0;
+  bool refine = true;
+  double fd_step = 2.5;  // m
+};
+
+const ParamSet<NloptOptions>& nlopt_params() {
+  static const ParamSet<NloptOptions> ps = [] {
+    ParamSet<NloptOptions> s("nlopt");
+    s.add("algo", &NloptOptions::algo,
+          "NLopt algorithm name without NLOPT_, e.g. GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L, LN_COBYLA");
+    s.add("maxeval", &NloptOptions::maxeval, "evaluations of the (global) algorithm").range(1, 1000000000);
+    s.add("refine", &NloptOptions::refine, "run LN_COBYLA from the best point afterwards");
+    s.add("refine_maxeval", &NloptOptions::refine_maxeval, "evaluations of the LN_COBYLA refinement").range(1, 1000000000);
+    s.add("constraints", &NloptOptions::constraints, "pitch and clearance as NLopt constraints, a feasible "
+          "reparametrisation, a penalty, or auto (constraints where the algorithm takes them)")
+        .choices({"auto", "inequality", "reparam", "penalty"});
+    s.add("population", &NloptOptions::population, "population of GN_ISRES / GN_ESCH / GN_CRS2_LM (0: NLopt's default)")
+        .range(0, 1000000);
+    s.add("fd_step", &NloptOptions::fd_step, "forward-difference step (m) for gradient-based LD_/GD_ algorithms")
+        .above(0)
+        .max(10000);
+    s.add("output", &NloptOptions::output, "continuous: return the continuous path; snapped: its nearest graph path")
+        .choices({"continuous", "snapped"});
+    s.check([](const NloptOptions& o) {
+      return nlopt_algorithm_from_string(o.algo.c_str()) < 0
+                 ? "unknown algorithm '" + o.algo + "' (NLopt names without the NLOPT_ prefix, e.g. GN_ISRES, GN_ESCH, "
+                                                   "GN_CRS2_LM, GN_DIRECT_L, LN_COBYLA)"
+                 : std::string();
+    });
+    s.check([](const NloptOptions& o) {
+      return o.constraints == "inequality" && !takes_constraints(o.algo)
+                 ? o.algo + " does not take nonlinear inequality constraints; use constraints=reparam or constraints=penalty"
+                 : std::string();
+    });
+    return s;
+  }();
+  return ps;
+}
+
 class NloptSolver : public Solver {
  public:
-  explicit NloptSolver(const Params& p)
-      : algo_(p.get_string("algo")), mode_(p.get_string("constraints")), output_(p.get_string("output")),
-        maxeval_(p.get_int("maxeval")), refine_maxeval_(p.get_int("refine_maxeval")),
-        refine_(p.get_bool("refine")), fd_step_(p.get_real("fd_step")), pop_(p.get_int("population")) {
-    if (nlopt_algorithm_from_string(algo_.c_str()) < 0)
-      throw std::invalid_argument("nlopt: unknown algorithm '" + algo_ +
-                                  "' (NLopt names without the NLOPT_ prefix, e.g. GN_ISRES, GN_ESCH, GN_CRS2_LM, "
-                                  "GN_DIRECT_L, LN_COBYLA)");
-    if (mode_ != "auto" && mode_ != "inequality" && mode_ != "reparam" && mode_ != "penalty")
-      throw std::invalid_argument("nlopt: constraints must be auto | inequality | reparam | penalty (got '" + mode_ + "')");
-    if (mode_ == "inequality" && !takes_constraints(algo_))
-      throw std::invalid_argument("nlopt: " + algo_ + " does not take nonlinear inequality constraints; use "
-                                  "constraints=reparam or constraints=penalty");
-    if (output_ != "continuous" && output_ != "snapped")
-      throw std::invalid_argument("nlopt: output must be continuous | snapped (got '" + output_ + "')");
-    if (maxeval_ < 1) throw std::invalid_argument("nlopt: maxeval must be >= 1");
-    if (!(fd_step_ > 0)) throw std::invalid_argument("nlopt: fd_step must be > 0 m");
-  }
+  explicit NloptSolver(const NloptOptions& o)
+      : algo_(o.algo), mode_(o.constraints), output_(o.output), maxeval_(o.maxeval), refine_maxeval_(o.refine_maxeval),
+        refine_(o.refine), fd_step_(o.fd_step), pop_(o.population) {}
   std::string name() const override { return "nlopt"; }
   bool supports(const Problem& p) const override { return as_path_problem(p, DecisionSpace::ContinuousDepths) != nullptr; }
 
@@ -285,15 +311,8 @@ SolverInfo nlopt_info() {
           "NLopt on continuous depths z1..zN (pitch/clearance as linear inequalities or a feasible "
           "reparametrisation); reports the graph-snapped score too",
           {DecisionSpace::ContinuousDepths},
-          {{"algo", ParamType::String, "GN_ISRES", "NLopt algorithm name, e.g. GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L, LN_COBYLA"},
-           {"maxeval", ParamType::Int, "2000", "evaluations of the (global) algorithm"},
-           {"refine", ParamType::Bool, "true", "run LN_COBYLA from the best point afterwards"},
-           {"refine_maxeval", ParamType::Int, "400", "evaluations of the LN_COBYLA refinement"},
-           {"constraints", ParamType::String, "auto", "auto | inequality | reparam | penalty"},
-           {"population", ParamType::Int, "0", "population of GN_ISRES / GN_ESCH / GN_CRS2_LM (0: NLopt's default)"},
-           {"fd_step", ParamType::Real, "2.5", "forward-difference step (m) for gradient-based LD_/GD_ algorithms"},
-           {"output", ParamType::String, "continuous", "continuous: return the continuous path; snapped: its nearest graph path"}},
-          [](const Params& p) { return std::make_unique<NloptSolver>(p); }};
+          nlopt_params().specs(),
+          [](const Params& p) { return std::make_unique<NloptSolver>(nlopt_params().read(p)); }};
 }
 
 }  // namespace areabench::solvers

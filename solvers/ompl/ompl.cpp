@@ -342,19 +342,33 @@ std::vector<double> resample(std::vector<std::pair<double, double>> pts, const P
 
 std::once_flag g_seed_once;
 
+struct OmplOptions {
+  std::string planner = "PRMstar";
+  int samples = 150, batches = 3;
+  double time = 5, shift_factor = 2, fmt_radius = 2;
+};
+
+const ParamSet<OmplOptions>& ompl_params() {
+  static const ParamSet<OmplOptions> ps = [] {
+    ParamSet<OmplOptions> s("ompl");
+    s.add("planner", &OmplOptions::planner, "OMPL planner").choices({"PRMstar", "LazyPRMstar", "BITstar", "FMT"});
+    s.add("samples", &OmplOptions::samples, "states to sample (PRM*/LazyPRM* milestones, FMT* samples, BIT* per batch)")
+        .range(1, 1000000)
+        .limit_env("AREABENCH_OMPL_MAX_SAMPLES");
+    s.add("batches", &OmplOptions::batches, "BIT* batches").range(1, 100000);
+    s.add("time", &OmplOptions::time, "planner time limit, s (also capped by the budget)").above(0).max(1e6);
+    s.add("shift_factor", &OmplOptions::shift_factor, "C = shift_factor x the largest probe segment reduction").range(1, 1e6);
+    s.add("fmt_radius", &OmplOptions::fmt_radius, "FMT* radius multiplier (sets its k-nearest count)").above(0).max(100);
+    return s;
+  }();
+  return ps;
+}
+
 class OmplSolver : public Solver {
  public:
-  explicit OmplSolver(const Params& p)
-      : planner_(p.get_string("planner")), samples_(p.get_int("samples")), batches_(p.get_int("batches")),
-        time_s_(p.get_real("time")), shift_factor_(p.get_real("shift_factor")),
-        fmt_radius_(p.get_real("fmt_radius")) {
-    if (planner_ != "PRMstar" && planner_ != "LazyPRMstar" && planner_ != "BITstar" && planner_ != "FMT")
-      throw std::invalid_argument("ompl: planner must be PRMstar | LazyPRMstar | BITstar | FMT (got '" + planner_ + "')");
-    if (samples_ < 1) throw std::invalid_argument("ompl: samples must be >= 1");
-    if (batches_ < 1) throw std::invalid_argument("ompl: batches must be >= 1");
-    if (!(time_s_ > 0)) throw std::invalid_argument("ompl: time must be > 0 s");
-    if (!(shift_factor_ >= 1)) throw std::invalid_argument("ompl: shift_factor must be >= 1");
-  }
+  explicit OmplSolver(const OmplOptions& o)
+      : planner_(o.planner), samples_(o.samples), batches_(o.batches), time_s_(o.time), shift_factor_(o.shift_factor),
+        fmt_radius_(o.fmt_radius) {}
   std::string name() const override { return "ompl"; }
   bool supports(const Problem& p) const override { return as_path_problem(p, DecisionSpace::ContinuousDepths) != nullptr; }
 
@@ -512,13 +526,8 @@ SolverInfo ompl_info() {
           "OMPL PRM* / LazyPRM* / BIT* / FMT* on (r, z) states at the waypoint ranges; motion cost = shift minus the "
           "segment's isolated reduction",
           {DecisionSpace::ContinuousDepths},
-          {{"planner", ParamType::String, "PRMstar", "PRMstar | LazyPRMstar | BITstar | FMT"},
-           {"samples", ParamType::Int, "150", "states to sample (PRM*/LazyPRM* milestones, FMT* samples, BIT* per batch)"},
-           {"batches", ParamType::Int, "3", "BIT* batches"},
-           {"time", ParamType::Real, "5", "planner time limit, s (also capped by the budget)"},
-           {"shift_factor", ParamType::Real, "2", "C = shift_factor x the largest probe segment reduction"},
-           {"fmt_radius", ParamType::Real, "2", "FMT* radius multiplier (sets its k-nearest count)"}},
-          [](const Params& p) { return std::make_unique<OmplSolver>(p); }};
+          ompl_params().specs(),
+          [](const Params& p) { return std::make_unique<OmplSolver>(ompl_params().read(p)); }};
 }
 
 }  // namespace areabench::solvers

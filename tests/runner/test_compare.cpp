@@ -24,13 +24,13 @@ struct Maker {
     spec.key = "run" + std::to_string(n++);
     SuiteSolver sv;
     RunResult r;
-    r.status = status;
+    r.status = areabench::status_from_string(status);
     r.wall_s = wall;
     r.cpu_s = wall;
     r.evaluations = 10;
     r.objective = "svp_variance";
     r.unit = "(m/s)^2*m^2";
-    r.sense = "max";
+    r.sense = areabench::Sense::Maximize;
     if (has_value) {
       r.objectives = {{"svp_variance.reduction", value, "(m/s)^2*m^2"}, {"svp_variance.reduction_percent", value / 2, "%"}};
       r.path_m = {5, 15};

@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool better(double a, double b, const std::string& sense) { return sense == "min" ? a < b : a > b; }
+bool better(double a, double b, Sense sense) { return sense == Sense::Minimize ? a < b : a > b; }
 
 bool tie(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
 
@@ -110,9 +110,9 @@ double Curve1D::at(double x) const {
   return y;
 }
 
-double relative_gap(double v, double ref, const std::string& sense) {
+double relative_gap(double v, double ref, Sense sense) {
   const double scale = ref != 0 ? std::abs(ref) : 1.0;
-  return (sense == "min" ? v - ref : ref - v) / scale;
+  return (sense == Sense::Minimize ? v - ref : ref - v) / scale;
 }
 
 Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) {
@@ -163,7 +163,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
     for (const auto* r : M) {
       if (!r->has_value) continue;
       if (!any || better(r->value, best_run, G.sense)) best_run = r->value, any = true;
-      if (r->status == "optimal" && (!any_opt || better(r->value, best_opt, G.sense))) best_opt = r->value, any_opt = true;
+      if (r->status == SolveStatus::Optimal && (!any_opt || better(r->value, best_opt, G.sense))) best_opt = r->value, any_opt = true;
     }
     double bk = 0;
     if (best_known(M.front()->instance_json, G.objective, bk)) {
@@ -203,7 +203,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
       std::vector<std::string> order;  // report order, primary first
       for (const auto* r : it->second) {
         ++cell.runs;
-        ++cell.statuses[r->status];
+        ++cell.statuses[to_string(r->status)];
         walls.push_back(r->wall_s);
         cpus.push_back(r->cpu_s);
         evals.push_back(static_cast<double>(r->evaluations));
@@ -254,7 +254,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
         for (const auto* ra : by_solver[a])
           for (const auto* rb : by_solver[b]) {
             if (!ra->has_value && !rb->has_value) continue;
-            if (ra->status == "unsupported" || rb->status == "unsupported") continue;  // no contest
+            if (ra->status == SolveStatus::Unsupported || rb->status == SolveStatus::Unsupported) continue;  // no contest
             if (ra->has_value && !rb->has_value) ++w.wins;
             else if (!ra->has_value) ++w.losses;
             else if (tie(ra->value, rb->value)) ++w.ties;
@@ -280,7 +280,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
 
     // Hitting times for the ECDF.
     for (const auto* r : M) {
-      if (r->status == "unsupported") continue;
+      if (r->status == SolveStatus::Unsupported) continue;
       for (double target : o.target_gaps) {
         double hit = kInf;
         if (G.has_reference) {
@@ -323,7 +323,7 @@ std::string format_markdown(const Comparison& C) {
      << "(best_known, else the best optimal run, else the best run); 0% is the reference, larger is worse.\n";
   for (const auto& G : C.groups) {
     md << "\n## " << G.instance << " / " << G.problem << "\n\n";
-    md << "Objective `" << G.objective << "` [" << G.unit << "], " << (G.sense == "min" ? "minimized" : "maximized")
+    md << "Objective `" << G.objective << "` [" << G.unit << "], " << (G.sense == Sense::Minimize ? "minimized" : "maximized")
        << "; graph " << G.nodes << " nodes, " << G.stages << " stages, " << G.levels << " levels, " << G.paths << " paths; reference "
        << (G.has_reference ? num(G.reference) + " (" + G.reference_source + ")" : std::string("none")) << ".\n\n";
     md << "| solver | runs | status | " << G.objective << " mean ± sd [" << G.unit << "] | gap mean ± sd | best gap | wall s mean ± sd | CPU s | evaluations |\n";
@@ -439,7 +439,7 @@ std::string format_json(const Comparison& C) {
   j["groups"] = json::array();
   for (const auto& G : C.groups) {
     json g = {{"instance", G.instance}, {"problem", G.problem}, {"objective", G.objective}, {"unit", G.unit},
-              {"sense", G.sense}, {"reference", G.has_reference ? json(G.reference) : json(nullptr)},
+              {"sense", to_string(G.sense)}, {"reference", G.has_reference ? json(G.reference) : json(nullptr)},
               {"reference_source", G.reference_source}, {"nodes", G.nodes}, {"stages", G.stages}, {"levels", G.levels},
               {"paths", G.paths}, {"solvers", json::array()}};
     for (int ci : G.cells) {

@@ -232,7 +232,7 @@ void Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSol
               " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   q.bind(1, spec.key).bind(2, ids.experiment).bind(3, ids.instance).bind(4, spec.problem).bind(5, ids.solver)
       .bind(6, spec.repetition).bind(7, static_cast<long long>(spec.seed)).bind(8, sv.budget.time_limit_s)
-      .bind(9, sv.budget.max_evaluations).bind(10, r.status).bind(11, r.message).bind(12, r.wall_s).bind(13, r.cpu_s)
+      .bind(9, sv.budget.max_evaluations).bind(10, std::string(to_string(r.status))).bind(11, r.message).bind(12, r.wall_s).bind(13, r.cpu_s)
       .bind(14, r.evaluations).bind(15, r.segment_evaluations);
   if (r.path_m.empty()) q.null(16);
   else q.bind(16, json(r.path_m).dump());
@@ -241,7 +241,7 @@ void Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSol
   q.bind(18, json(r.stats).dump()).bind(19, r.objective);
   if (r.has_value()) q.bind(20, r.value());
   else q.null(20);
-  q.bind(21, r.unit).bind(22, r.sense).bind(23, r.started).bind(24, r.finished).bind(25, r.rank);
+  q.bind(21, r.unit).bind(22, std::string(to_string(r.sense))).bind(23, r.started).bind(24, r.finished).bind(25, r.rank);
   q.step();
   const long long run_id = sqlite3_last_insert_rowid(db_);
   Stmt ov(db_, "INSERT OR REPLACE INTO objective_values(run_id, objective, value, unit) VALUES (?,?,?,?)");
@@ -282,7 +282,7 @@ std::vector<StoredRun> load_runs(Database& db) {
       s.solver = q.text(7);
       s.repetition = static_cast<int>(q.i64(8));
       s.seed = q.i64(9);
-      s.status = q.text(10);
+      s.status = status_from_string(q.text(10));
       s.message = q.text(11);
       s.wall_s = q.dbl(12);
       s.cpu_s = q.dbl(13);
@@ -290,7 +290,7 @@ std::vector<StoredRun> load_runs(Database& db) {
       if (!q.is_null(15)) s.path_m = json::parse(q.text(15)).get<std::vector<double>>();
       s.objective = q.text(16);
       s.unit = q.text(17);
-      s.sense = q.text(18);
+      s.sense = sense_from_string(q.text(18));
       s.has_value = !q.is_null(19);
       s.value = q.dbl(19);
       s.nodes = q.i64(20);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "areabench/errors.hpp"
+#include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/runner/context.hpp"
 
@@ -27,7 +28,7 @@ double get_num(const json& j) { return j.is_number() ? j.get<double>() : std::na
 
 std::string result_to_json(const RunResult& r) {
   json j;
-  j["status"] = r.status;
+  j["status"] = to_string(r.status);
   j["message"] = r.message;
   j["wall_s"] = num(r.wall_s);
   j["cpu_s"] = num(r.cpu_s);
@@ -46,7 +47,7 @@ std::string result_to_json(const RunResult& r) {
   j["progress"] = pg;
   j["objective"] = r.objective;
   j["unit"] = r.unit;
-  j["sense"] = r.sense;
+  j["sense"] = to_string(r.sense);
   j["started"] = r.started;
   j["finished"] = r.finished;
   j["rank"] = r.rank;
@@ -57,7 +58,7 @@ RunResult result_from_json(const std::string& text) {
   try {
     const json j = json::parse(text);
     RunResult r;
-    r.status = j.at("status").get<std::string>();
+    r.status = status_from_string(j.at("status").get<std::string>());
     r.message = j.at("message").get<std::string>();
     r.wall_s = get_num(j.at("wall_s"));
     r.cpu_s = get_num(j.at("cpu_s"));
@@ -70,12 +71,12 @@ RunResult result_from_json(const std::string& text) {
     for (const auto& e : j.at("progress")) r.progress.push_back({get_num(e[0]), e[1].get<long long>(), get_num(e[2])});
     r.objective = j.at("objective").get<std::string>();
     r.unit = j.at("unit").get<std::string>();
-    r.sense = j.at("sense").get<std::string>();
+    r.sense = sense_from_string(j.at("sense").get<std::string>());
     r.started = j.at("started").get<std::string>();
     r.finished = j.at("finished").get<std::string>();
     r.rank = j.at("rank").get<int>();
     return r;
-  } catch (const json::exception& e) {
+  } catch (const std::exception& e) {  // json::exception, or an unknown status / sense
     throw std::runtime_error(std::string("malformed run result: ") + e.what());
   }
 }
@@ -86,25 +87,19 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
   RunResult r;
   r.started = now_utc_iso();
   try {
-    const Spec ps = parse_spec(problem_spec);
-    const ProblemInfo& pinfo = problem_registry().get(ps.name);
-    if (pinfo.applicable && !pinfo.applicable(inst)) {
-      r.status = to_string(SolveStatus::Unsupported);
-      r.message = "problem '" + problem_spec + "' is not applicable to instance '" + inst.name + "'";
+    // The run protocol (core/include/areabench/protocol.hpp), as `solve` and `sweep`.
+    const std::string why = not_applicable(problem_spec, inst);
+    if (!why.empty()) {
+      r.status = SolveStatus::Unsupported;
+      r.message = why;
       r.finished = now_utc_iso();
       return r;
     }
-    auto problem = pinfo.make(inst, Params(pinfo.name, pinfo.params, ps.values));
+    auto problem = make_problem(problem_spec, inst);
     r.objective = problem->objective().name();
     r.unit = problem->objective().unit();
-    r.sense = problem->objective().sense() == Sense::Maximize ? "max" : "min";
+    r.sense = problem->objective().sense();
     auto solver = make_solver(solver_spec);
-    if (!solver->supports(*problem)) {
-      r.status = to_string(SolveStatus::Unsupported);
-      r.message = "solver '" + solver_spec + "' does not support problem '" + problem_spec + "'";
-      r.finished = now_utc_iso();
-      return r;
-    }
     SolveOptions so;
     so.budget = budget;
     so.seed = seed;
@@ -115,17 +110,10 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
     };
     if (on_solve_start) on_solve_start();
     const double c0 = cpu_now(thread_cpu);
-    const auto t0 = std::chrono::steady_clock::now();
-    SolveSummary s;
-    try {
-      s = solver->solve(*problem, so);
-    } catch (const std::exception& e) {
-      s.status = SolveStatus::Error;
-      s.message = std::string("solver threw: ") + e.what();
-      s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
+    const RunOutcome run = run_solver(*problem, *solver, so);
     r.cpu_s = cpu_now(thread_cpu) - c0;
-    r.status = to_string(s.status);
+    const SolveSummary& s = run.summary;
+    r.status = s.status;
     r.message = s.message;
     r.wall_s = s.wall_s;
     r.evaluations = s.evaluations;
@@ -133,19 +121,9 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
     r.stats = s.stats;
     r.path_m = s.solution.depths_m;
     r.params = s.solution.params;
-    if (!s.solution.empty()) {
-      try {
-        r.objectives = problem->report(s.solution);
-      } catch (const InfeasibleSolution& e) {
-        r.status = to_string(SolveStatus::Invalid);
-        r.message = std::string("solution fails the problem's check: ") + e.what();
-      } catch (const std::exception& e) {
-        r.status = to_string(SolveStatus::Error);
-        r.message = std::string("report() failed: ") + e.what();
-      }
-    }
+    r.objectives = run.objectives;
   } catch (const std::exception& e) {
-    r.status = to_string(SolveStatus::Error);
+    r.status = SolveStatus::Error;
     r.message = e.what();
   }
   r.finished = now_utc_iso();

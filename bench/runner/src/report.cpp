@@ -198,7 +198,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     for (const auto* r : M) {
       if (!r->has_value || r->path_m.empty()) continue;
       auto& b = best[r->solver];
-      if (!b || (G.sense == "min" ? r->value < b->value : r->value > b->value)) b = r;
+      if (!b || (G.sense == Sense::Minimize ? r->value < b->value : r->value > b->value)) b = r;
     }
 
     std::unique_ptr<Instance> inst;

@@ -220,17 +220,17 @@ class ForkPool : public Pool {
     r.finished = now_utc_iso();
     char msg[160];
     if (killed) {
-      r.status = to_string(SolveStatus::Timeout);
+      r.status = SolveStatus::Timeout;
       if (c.solving)
         std::snprintf(msg, sizeof msg, "killed at the hard limit of %.0f s (the solver overran its time budget); no solution kept",
                       c.hard_limit_s);
       else
         std::snprintf(msg, sizeof msg, "killed after %.0f s of problem set-up (the solve never started)", kSetupLimitS);
     } else if (WIFSIGNALED(st)) {
-      r.status = to_string(SolveStatus::Error);
+      r.status = SolveStatus::Error;
       std::snprintf(msg, sizeof msg, "run process died of signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
     } else {
-      r.status = to_string(SolveStatus::Error);
+      r.status = SolveStatus::Error;
       std::snprintf(msg, sizeof msg, "run process exited with code %d without a result", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
     }
     r.message = msg + (r.message.empty() ? "" : ": " + r.message);
@@ -307,7 +307,7 @@ class Progress {
   void finished(int done_total, const std::string& what, const RunResult& r) {
     done_total_ = done_total;
     ++done_now_;
-    const bool failed = r.status == "error" || r.status == "invalid";
+    const bool failed = r.status == SolveStatus::Error || r.status == SolveStatus::Invalid;
     if (bar_ && !failed) {
       draw();
       return;
@@ -316,7 +316,7 @@ class Progress {
     if (r.has_value()) std::snprintf(v, sizeof v, " %.6g %s", r.value(), r.unit.c_str());
     char line[512];
     std::snprintf(line, sizeof line, "[%*d/%d] %s: %s%s, %.3f s, %lld evaluations%s%s", width(), done_total_, total_,
-                  what.c_str(), r.status.c_str(), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ",
+                  what.c_str(), to_string(r.status), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ",
                   r.message.substr(0, 160).c_str());
     if (bar_) out_ << "\r" << line << "\033[K\n";  // failures stay visible above the bar
     else out_ << line << "\n" << std::flush;
@@ -434,7 +434,7 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
   auto record = [&](int index, const RunResult& r) {
     db->insert_run(ids[index], runs[index], suite.solvers[runs[index].solver], r);
     ++sum.executed;
-    ++sum.statuses[r.status];
+    ++sum.statuses[to_string(r.status)];
     prog.finished(++done_total, describe(suite, runs[index]), r);
   };
   // Workers first get one run each; each result earns the next.

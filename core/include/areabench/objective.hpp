@@ -11,6 +11,8 @@
 namespace areabench {
 
 enum class Sense { Maximize, Minimize };
+const char* to_string(Sense s);                  // "max" | "min" (database and JSON text)
+Sense sense_from_string(const std::string& s);   // throws std::invalid_argument
 
 struct ObjectiveValue {
   std::string name;   // e.g. "svp_variance.reduction"

@@ -160,6 +160,36 @@ class ParamSet {
     static_assert(std::is_base_of_v<C, T>, "member of T or of a base of T");
     return add_via(std::move(name), [member](T& t) -> F& { return static_cast<C&>(t).*member; }, std::move(help));
   }
+  // A string parameter with fixed choices bound to an enum (or any comparable) member.
+  template <class F, class C>
+  Decl add_enum(std::string name, F C::*member, std::vector<std::pair<std::string, F>> names, std::string help) {
+    static_assert(std::is_base_of_v<C, T>, "member of T or of a base of T");
+    auto get = [member](T& t) -> F& { return static_cast<C&>(t).*member; };
+    for (const auto& s : specs_)
+      if (s.name == name) throw std::logic_error(owner_ + ": parameter '" + name + "' declared twice");
+    T defaults{};
+    ParamSpec s;
+    s.name = name;
+    s.type = ParamType::String;
+    s.help = std::move(help);
+    for (const auto& [text, value] : names) {
+      s.choices.push_back(text);
+      if (value == get(defaults)) s.default_value = text;
+    }
+    specs_.push_back(std::move(s));
+    readers_.push_back([get, name, names](T& t, const Params& p) {
+      for (const auto& [text, value] : names)
+        if (text == p.get_string(name)) get(t) = value;
+    });
+    const size_t i = specs_.size() - 1;
+    validators_.push_back([get, i, names](const ParamSet& self, const T& t) {
+      T copy = t;
+      for (const auto& [text, value] : names)
+        if (value == get(copy)) return;
+      throw std::invalid_argument(self.owner_ + ":" + self.specs_[i].name + ": a value outside " + self.specs_[i].range_text());
+    });
+    return Decl(this, specs_.size() - 1);
+  }
   // A parameter bound through an accessor T& -> F& (nested members).
   template <class Get>
   Decl add_via(std::string name, Get get, std::string help) {

@@ -25,6 +25,9 @@ struct ProblemInfo {
   // Whether the instance carries what the problem needs (e.g. an acoustic set-up).
   std::function<bool(const Instance&)> applicable;
   std::function<std::unique_ptr<Problem>(const Instance&, const Params&)> make;
+  // What `applicable` requires, completing "problem 'x' does not apply to instance 'y': it needs ..."
+  // (core/include/areabench/protocol.hpp).
+  std::string needs;
 };
 
 struct ObjectiveInfo {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "areabench/errors.hpp"
+#include "areabench/oa/correlation.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -14,7 +15,7 @@
 namespace areabench::oa {
 
 namespace {
-double gauss(double d, double L) { return std::exp(-0.5 * (d / L) * (d / L)); }
+double gauss(double d, double L) { return prior_correlation_1d(d, L); }  // Eq. 5.16, one axis
 
 // Hand-written AVX2/FMA kernels for the two hot loops of child_gains, selected at run time (the
 // build targets baseline x86-64, where Eigen uses SSE2 only). Raw pointers, no Eigen inside, so

@@ -7,11 +7,12 @@
 #include <unordered_map>
 
 #include "areabench/errors.hpp"
+#include "areabench/oa/correlation.hpp"
 
 namespace areabench::oa {
 
 namespace {
-double gauss(double d, double L) { return std::exp(-0.5 * (d / L) * (d / L)); }
+double gauss(double d, double L) { return prior_correlation_1d(d, L); }  // Eq. 5.16, one axis
 }  // namespace
 
 OaGrid::OaGrid(const Instance& inst) : dr_(inst.oa.range_step_m), dz_(inst.oa.depth_step_m) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "areabench/registry.hpp"
+#include "areabench/oa/correlation.hpp"
 
 namespace areabench::tl {
 
@@ -13,8 +14,8 @@ Eigen::MatrixXd prior_covariance(const oa::OaModel& M) {
   Eigen::MatrixXd C(n, n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      const double dr = (M.svp_range(i) - M.svp_range(j)) / Lr, dz = (M.svp_depth(i) - M.svp_depth(j)) / Lz;
-      C(i, j) = M.sigma()[i] * M.sigma()[j] * std::exp(-0.5 * (dr * dr + dz * dz));
+      C(i, j) = M.sigma()[i] * M.sigma()[j] *
+                oa::prior_correlation(M.svp_range(i) - M.svp_range(j), M.svp_depth(i) - M.svp_depth(j), Lr, Lz);
     }
   return C;
 }
@@ -82,27 +83,23 @@ Eigen::VectorXd LinearTlObjective::posterior_variance_map(const oa::DataSet& d) 
   return (J_->A * post).cwiseProduct(J_->A).rowwise().sum();
 }
 
-std::vector<ParamSpec> jacobian_param_specs() {
-  return {
-      {"field", ParamType::String, "tlr", "tlr (range-averaged TL, Eq. 5.22) or tl"},
-      {"method", ParamType::String, "tangent", "A by tangent (forward-mode PE) or fd (central differences, Eq. 5.30)"},
-      {"step", ParamType::Real, "0.001", "finite-difference step h, m/s (method=fd)"},
-      {"sigma_step", ParamType::Bool, "false", "finite differences with h_j = sigma_j as in the thesis (a secant)"},
-      {"cache", ParamType::Bool, "true", "reuse A from memory / disk ($AREABENCH_CACHE_DIR or results/cache)"},
-  };
+const ParamSet<JacobianOptions>& jacobian_params() {
+  static const ParamSet<JacobianOptions> ps = [] {
+    ParamSet<JacobianOptions> s("linear_tl");
+    s.add_enum("field", &JacobianOptions::field, {{"tlr", Field::Tlr}, {"tl", Field::Tl}},
+               "tlr (range-averaged TL, Eq. 5.22) or tl");
+    s.add_enum("method", &JacobianOptions::method, {{"tangent", Method::Tangent}, {"fd", Method::CentralDifference}},
+               "A by tangent (forward-mode PE) or fd (central differences, Eq. 5.30)");
+    s.add("step", &JacobianOptions::step_m_s, "finite-difference step h, m/s (method=fd)").above(0).max(100);
+    s.add("sigma_step", &JacobianOptions::sigma_step, "finite differences with h_j = sigma_j as in the thesis (a secant)");
+    s.add("cache", &JacobianOptions::use_cache, "reuse A from memory / disk ($AREABENCH_CACHE_DIR or results/cache)");
+    return s;
+  }();
+  return ps;
 }
 
-JacobianOptions jacobian_options(const Params& p) {
-  JacobianOptions o;
-  o.field = parse_field(p.get_string("field"));
-  o.method = parse_method(p.get_string("method"));
-  o.step_m_s = p.get_real("step");
-  o.sigma_step = p.get_bool("sigma_step");
-  o.use_cache = p.get_bool("cache");
-  if (o.method == Method::CentralDifference && !o.sigma_step && !(o.step_m_s > 0))
-    throw std::invalid_argument("linear_tl: step = " + p.get_string("step") + ": expected a step > 0 m/s");
-  return o;
-}
+std::vector<ParamSpec> jacobian_param_specs() { return jacobian_params().specs(); }
+JacobianOptions jacobian_options(const Params& p) { return jacobian_params().read(p); }
 
 ObjectiveInfo linear_tl_info() {
   return {"linear_tl", "dB^2*m^2",

@@ -12,6 +12,7 @@
 
 #include "areabench/registry.hpp"
 #include "areabench/tl/linear_tl.hpp"
+#include "areabench/oa/correlation.hpp"
 
 namespace areabench::tl {
 
@@ -68,10 +69,7 @@ Eigen::MatrixXd gaussian_corr_sqrt(const std::vector<double>& x, double L) {
   const int n = static_cast<int>(x.size());
   Eigen::MatrixXd R(n, n);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double d = (x[i] - x[j]) / L;
-      R(i, j) = std::exp(-0.5 * d * d);
-    }
+    for (int j = 0; j < n; ++j) R(i, j) = oa::prior_correlation_1d(x[i] - x[j], L);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(R);
   const Eigen::VectorXd s = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
   return es.eigenvectors() * s.asDiagonal() * es.eigenvectors().transpose();
@@ -81,10 +79,7 @@ Eigen::MatrixXd gaussian_corr_factor(const std::vector<double>& x, double L, dou
   const int n = static_cast<int>(x.size());
   Eigen::MatrixXd R(n, n);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double d = (x[i] - x[j]) / L;
-      R(i, j) = std::exp(-0.5 * d * d);
-    }
+    for (int j = 0; j < n; ++j) R(i, j) = oa::prior_correlation_1d(x[i] - x[j], L);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(R);  // eigenvalues ascending
   const Eigen::VectorXd& lam = es.eigenvalues();
   const double cut = rel_tol * lam[n - 1];
@@ -364,36 +359,54 @@ std::vector<ObjectiveValue> McTlObjective::details(const Solution& s) const {
   };
 }
 
-std::vector<ParamSpec> mc_param_specs() {
-  return {
-      {"truths", ParamType::Int, "4", "simulated true oceans T (Eq. 5.23 expectation)"},
-      {"realizations", ParamType::Int, "50", "posterior realizations R per truth (PE runs = T*R)"},
-      {"seed", ParamType::Int, "1", "seed of the common random numbers (same truths and noise for every path)"},
-      {"threads", ParamType::Int, "0", "worker threads over realizations (0: all cores)"},
-      {"unresolved", ParamType::Bool, "true", "add the unresolved variance Lambda_c2 to posterior realizations"},
-      {"field", ParamType::String, "tlr", "tlr (Eq. 5.22) or tl"},
-  };
+const ParamSet<McOptions>& mc_params() {
+  static const ParamSet<McOptions> ps = [] {
+    ParamSet<McOptions> s("mc_tl");
+    // Memory: truths x realizations x TL points doubles of samples; time: truths x realizations PE runs.
+    s.add("truths", &McOptions::truths, "simulated true oceans T (Eq. 5.23 expectation)")
+        .range(1, 1000)
+        .limit_env("AREABENCH_MC_MAX_TRUTHS");
+    s.add("realizations", &McOptions::realizations, "posterior realizations R per truth (PE runs = T*R)")
+        .range(2, 10000)
+        .limit_env("AREABENCH_MC_MAX_REALIZATIONS");
+    s.add("seed", &McOptions::seed, "seed of the common random numbers (same truths and noise for every path)");
+    s.add("threads", &McOptions::threads, "worker threads over realizations (0: all cores)")
+        .range(0, 256)
+        .limit_env("AREABENCH_MAX_THREADS");
+    s.add("unresolved", &McOptions::unresolved, "add the unresolved variance Lambda_c2 to posterior realizations");
+    return s;
+  }();
+  return ps;
 }
 
-McOptions mc_options(const Params& p) {
-  McOptions o;
-  o.truths = static_cast<int>(p.get_int("truths"));
-  o.realizations = static_cast<int>(p.get_int("realizations"));
-  o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
-  o.threads = static_cast<int>(p.get_int("threads"));
-  o.unresolved = p.get_bool("unresolved");
-  if (o.threads < 0) throw std::invalid_argument("mc_tl: threads: expected >= 0");
-  return o;
+namespace {
+struct McObjectiveOptions {
+  McOptions mc;
+  Field field = Field::Tlr;
+};
+const ParamSet<McObjectiveOptions>& mc_objective_params() {
+  static const ParamSet<McObjectiveOptions> ps = [] {
+    ParamSet<McObjectiveOptions> s("mc_tl");
+    s.include(mc_params(), [](McObjectiveOptions& o) -> McOptions& { return o.mc; });
+    s.add_enum("field", &McObjectiveOptions::field, {{"tlr", Field::Tlr}, {"tl", Field::Tl}}, "tlr (Eq. 5.22) or tl");
+    return s;
+  }();
+  return ps;
 }
+}  // namespace
+
+std::vector<ParamSpec> mc_param_specs() { return mc_objective_params().specs(); }
+McOptions mc_options(const Params& p) { return mc_params().read(p); }
 
 ObjectiveInfo mc_tl_info() {
   return {"mc_tl", "dB^2*m^2",
           "Monte-Carlo expected posterior TLr variance E[tr(W var(TLr))] (Eq. 5.23, Ch. 5.3.2); only on request "
           "(areabench evaluate --objective mc_tl)",
-          mc_param_specs(),
+          mc_objective_params().specs(),
           [](const Instance&) { return false; },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Objective> {
-            return std::make_unique<McTlObjective>(inst, mc_options(p), parse_field(p.get_string("field")));
+            const McObjectiveOptions o = mc_objective_params().read(p);
+            return std::make_unique<McTlObjective>(inst, o.mc, o.field);
           }};
 }
 

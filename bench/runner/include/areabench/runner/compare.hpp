@@ -48,7 +48,8 @@ struct CompareCell {
 };
 
 struct CompareGroup {
-  std::string instance, problem, objective, unit, sense;
+  std::string instance, problem, objective, unit;
+  Sense sense = Sense::Maximize;
   bool has_reference = false;
   double reference = 0;
   std::string reference_source;  // "best_known", "optimal run", "best run"
@@ -82,8 +83,8 @@ struct Comparison {
 
 Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o = {});
 
-// Gap (fraction) of v against ref for the sense ("max"/"min").
-double relative_gap(double v, double ref, const std::string& sense);
+// Gap (fraction) of v against ref for the sense.
+double relative_gap(double v, double ref, Sense sense);
 
 std::string format_markdown(const Comparison& c);
 std::string format_csv(const Comparison& c);   // one row per (instance, problem, solver, objective)

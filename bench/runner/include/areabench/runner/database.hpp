@@ -55,11 +55,13 @@ struct StoredRun {
   std::string problem, solver;
   int repetition = 0;
   long long seed = 0;
-  std::string status, message;
+  SolveStatus status = SolveStatus::Error;
+  std::string message;
   double wall_s = 0, cpu_s = 0;
   long long evaluations = 0;
   std::vector<double> path_m;
-  std::string objective, unit, sense;  // primary
+  std::string objective, unit;  // primary
+  Sense sense = Sense::Maximize;
   bool has_value = false;
   double value = 0;                    // primary objective value
   std::vector<ObjectiveValue> objectives;  // as problem->report() gave them, primary first

@@ -75,7 +75,9 @@ class LinearTlObjective : public Objective {
   std::shared_ptr<oa::DataSetCache<double>> cache_ = std::make_shared<oa::DataSetCache<double>>(64);
 };
 
-// Parameters shared by the TL objectives and problems: field, method, step, sigma_step, cache.
+// Parameters shared by the TL objectives and problems: field, method, step, sigma_step, cache
+// (declared once in jacobian_params(); the two functions below are its specs() and read()).
+const ParamSet<JacobianOptions>& jacobian_params();
 std::vector<ParamSpec> jacobian_param_specs();
 JacobianOptions jacobian_options(const Params& p);
 

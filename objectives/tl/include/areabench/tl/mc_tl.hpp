@@ -180,8 +180,10 @@ class McTlObjective : public Objective {
   std::string unit_;
 };
 
-std::vector<ParamSpec> mc_param_specs();  // truths, realizations, seed, threads, unresolved, field
-McOptions mc_options(const Params& p);
+// McOptions as parameters (truths, realizations, seed, threads, unresolved), declared once.
+const ParamSet<McOptions>& mc_params();
+std::vector<ParamSpec> mc_param_specs();  // mc_tl's: mc_params() and field
+McOptions mc_options(const Params& p);    // mc_params().read(p): p may hold more keys (field)
 ObjectiveInfo mc_tl_info();
 
 }  // namespace areabench::tl
