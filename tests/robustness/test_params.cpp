@@ -163,4 +163,20 @@ TEST(Params, IncludeWithPrefixBindsANestedSet) {
   EXPECT_NE(error_of([&] { s.parse({{"d_n", "40"}}); }).find("outer:d_n = 40 is out of range"), std::string::npos);
 }
 
+// Every registered parameter has a type, help, a default inside its own range, and integers and
+// reals a declared range.
+TEST(Params, EveryRegisteredDefaultIsValid) {
+  auto check = [](const std::string& owner, const std::vector<ParamSpec>& specs) {
+    for (const auto& p : specs) {
+      EXPECT_FALSE(p.help.empty()) << owner << ":" << p.name;
+      EXPECT_NO_THROW(check_param_value(owner, p, p.default_value)) << owner << ":" << p.name;
+      if (p.type == ParamType::Int || p.type == ParamType::Real)
+        EXPECT_TRUE(p.min.has_value() || p.max.has_value()) << owner << ":" << p.name << " has no declared range";
+    }
+  };
+  for (const auto& s : solver_registry().all()) check(s.name, s.params);
+  for (const auto& p : problem_registry().all()) check(p.name, p.params);
+  for (const auto& o : objective_registry().all()) check(o.name, o.params);
+}
+
 }  // namespace

@@ -190,10 +190,10 @@ areabench::runner::StoredRun make_run(int inst, const std::string& solver, int r
   r.problem = "svp_path";
   r.solver = solver;
   r.repetition = rep;
-  r.status = "feasible";
+  r.status = areabench::SolveStatus::Feasible;
   r.objective = "svp_variance";
   r.unit = "(m/s)^2*m^2";
-  r.sense = "max";
+  r.sense = areabench::Sense::Maximize;
   r.has_value = true;
   r.value = value;
   r.objectives = {{"svp_variance.reduction", value, r.unit}};

@@ -16,10 +16,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool minimizing(const std::string& sense) { return sense == "min" || sense == "minimize"; }
+bool minimizing(Sense sense) { return sense == Sense::Minimize; }
 
 // +1 when a is better than b for the sense, -1 when worse, 0 on a tie (1e-12 relative).
-int compare_values(double a, double b, const std::string& sense) {
+int compare_values(double a, double b, Sense sense) {
   if (std::abs(a - b) <= 1e-12 * std::max({1.0, std::abs(a), std::abs(b)})) return 0;
   return (minimizing(sense) ? a < b : a > b) ? 1 : -1;
 }
@@ -52,7 +52,7 @@ constexpr Claim kClaims[] = {
     {"yoyo", "predetermined", ">"},        // Fig. 9-16
 };
 
-bool claim_holds(double a, double b, const std::string& kind, const std::string& sense) {
+bool claim_holds(double a, double b, const std::string& kind, Sense sense) {
   const int c = compare_values(a, b, sense);
   if (std::string(kind) == ">=") return c >= 0;
   if (std::string(kind) == ">") return c > 0;
@@ -78,7 +78,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
   S.options = o;
   std::map<Key, std::vector<double>> values;
   std::map<std::string, std::string> name_of, family_of;  // by instance hash
-  std::map<std::pair<std::string, std::string>, std::string> sense_of;  // (hash, problem)
+  std::map<std::pair<std::string, std::string>, Sense> sense_of;  // (hash, problem)
   for (const auto& r : runs) {
     name_of[r.instance_hash] = r.instance;
     family_of[r.instance_hash] = instance_family(r);
@@ -86,7 +86,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
     values[{r.instance_hash, r.problem, r.solver}].push_back(r.value);
     sense_of[{r.instance_hash, r.problem}] = r.sense;
   }
-  auto reference = [&](const std::string& inst, const std::string& problem, double& ref, std::string& sense) {
+  auto reference = [&](const std::string& inst, const std::string& problem, double& ref, Sense& sense) {
     for (const auto& g : c.groups)
       if (g.instance == inst && g.problem == problem && g.has_reference) {
         ref = g.reference;
@@ -108,7 +108,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
     cs.ci_lo = ci.lo;
     cs.ci_hi = ci.hi;
     double ref = 0;
-    std::string sense;
+    Sense sense = Sense::Maximize;
     if (reference(cs.instance, k.problem, ref, sense)) {
       std::vector<double> gaps;
       for (double x : v) gaps.push_back(std::max(0.0, relative_gap(x, ref, sense)));
@@ -126,7 +126,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
   std::map<std::pair<std::string, std::string>, std::vector<std::string>> group_solvers;
   for (const auto& [k, v] : values) group_solvers[{k.hash, k.problem}].push_back(k.solver);
   for (const auto& [g, solvers] : group_solvers) {
-    const std::string& sense = sense_of[g];
+    const Sense sense = sense_of[g];
     std::vector<PairTest> tests;
     for (size_t i = 0; i < solvers.size(); ++i)
       for (size_t j = i + 1; j < solvers.size(); ++j) {
@@ -181,7 +181,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
   for (const auto& [k, v] : values) fam_instances[{family_of[k.hash], k.problem}].insert(k.hash);
   for (const auto& [fp, hashes] : fam_instances) {
     const std::string& problem = fp.second;
-    const std::string sense = sense_of[{*hashes.begin(), problem}];
+    const Sense sense = sense_of[{*hashes.begin(), problem}];
     std::set<std::string> all_solvers;
     for (const auto& h : hashes)
       for (const auto& s : group_solvers[{h, problem}]) all_solvers.insert(s);

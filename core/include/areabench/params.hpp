@@ -23,6 +23,7 @@
 // value strictly (decimal integers only, finite decimal reals, true/false/1/0), checks the range
 // and the choices and names the owner, the key and the expectation when it refuses; read() fills
 // the Options struct and runs the cross-parameter checks. Nothing else parses a parameter.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
