@@ -1,9 +1,11 @@
 // areabench solve | list
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "areabench/budget.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "cmd_yoyo.hpp"
 #include "common.hpp"
@@ -37,58 +39,48 @@ void add_solve(CLI::App& app) {
                                "Exit 3 when the solver does not handle the problem (status unsupported)");
   struct Opts {
     std::string file, solver, problem = "svp_path", init;
-    double time_limit = 0;
-    long long max_evals = -1;
-    std::uint64_t seed = 1;
+    std::string time_limit = "0", max_evals = "-1", seed = "1";  // parsed strictly in the callback
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   c->add_option("FILE", o->file, "instance file")->required();
   c->add_option("--solver", o->solver, "solver spec NAME[:key=value,...] (see `areabench list solvers`)")->required();
   c->add_option("--problem", o->problem, "problem spec (default svp_path)");
-  c->add_option("--time-limit", o->time_limit, "wall-time budget in seconds (0: none)");
-  c->add_option("--max-evals", o->max_evals, "objective-evaluation budget (-1: none)");
-  c->add_option("--seed", o->seed, "random seed");
+  c->add_option("--time-limit", o->time_limit, "wall-time budget in seconds, finite, >= 0 (0: none)");
+  c->add_option("--max-evals", o->max_evals, "objective-evaluation budget, >= 1 (-1: none)");
+  c->add_option("--seed", o->seed, "random seed, an integer in [0, 2^63-1]");
   c->add_option("--init", o->init, "initial path z0,...,zN in metres for solvers that take one (parameter problems: p=20,gamma=0.5)");
   c->add_flag("--json", o->json, "JSON output");
   c->callback([=] {
-    const Instance inst = load_instance(o->file);
-    auto problem = make_problem(o->problem, inst);
-    auto solver = make_solver(o->solver);
+    // Every option first: bad input ends here with exit 2, before any work.
     SolveOptions so;
-    if (o->time_limit > 0) so.budget.time_limit_s = o->time_limit;
-    so.budget.max_evaluations = o->max_evals;
-    so.seed = o->seed;
+    const double time_limit = parse_seconds_option("--time-limit", o->time_limit);
+    if (time_limit > 0) so.budget.time_limit_s = time_limit;
+    so.budget.max_evaluations =
+        parse_int_option("--max-evals", o->max_evals, -1, std::numeric_limits<long long>::max(), "-1: no limit");
+    if (so.budget.max_evaluations == 0)
+      throw Exit{kExitBadInput, "--max-evals = '0': expected an evaluation budget >= 1, or -1 for none"};
+    so.seed = parse_seed_option("--seed", o->seed);
+    const Instance inst = load_instance(o->file);
+    // The run protocol (core/include/areabench/protocol.hpp): applicability, problem, solver,
+    // solve with exceptions caught, re-scoring by the shared objective.
+    auto problem = make_applicable_problem(o->problem, inst);
+    auto solver = make_solver(o->solver);
     auto* param_problem = dynamic_cast<ParamProblem*>(problem.get());
     if (!o->init.empty()) {
       if (param_problem) so.initial.params = parse_param_values(*param_problem, o->init, "--init");
-      else so.initial.depths_m = parse_depths(o->init);
+      else so.initial.depths_m = parse_depths(o->init, "--init");
       problem->check(so.initial);
     }
-    SolveSummary s;
-    if (!solver->supports(*problem)) {
-      SolveContext ctx(*problem, so);
-      s = ctx.finish(SolveStatus::Unsupported, solver->name() + " does not handle problem " + problem->name());
-    } else {
-      s = solver->solve(*problem, so);
-    }
-    note_time_limit_overrun(s, so.budget);
-    std::vector<ObjectiveValue> values;
-    if (!s.solution.empty()) {
-      try {
-        values = problem->report(s.solution);  // recomputed by the shared objective code
-      } catch (const std::exception& e) {
-        s.status = SolveStatus::Invalid;
-        s.message = std::string("solver returned an infeasible solution: ") + e.what();
-      }
-    }
+    const RunOutcome run = run_solver(*problem, *solver, so);
+    const SolveSummary& s = run.summary;
     if (o->json) {
       json j = summary_json(s);
       j["solver"] = o->solver;
       j["problem"] = problem->name();
       j["instance"] = inst.name;
-      j["seed"] = o->seed;
-      j["objectives"] = objectives_json(values);
+      j["seed"] = so.seed;
+      j["objectives"] = objectives_json(run.objectives);
       if (param_problem) j["params"] = params_object(*param_problem, s.solution.params);
       print_json(j);
     } else {
@@ -100,10 +92,13 @@ void add_solve(CLI::App& app) {
       }
       if (param_problem && !s.solution.params.empty())
         std::cout << "params     " << params_object(*param_problem, s.solution.params).dump() << "\n";
-      for (const auto& v : values) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+      for (const auto& v : run.objectives) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
       std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
     }
+    // Not the user's input: the solver threw or failed numerically (every other status is a
+    // result, exit 0, the status in the output).
     if (s.status == SolveStatus::Error) throw Exit{kExitFailure, "solver error: " + s.message};
+    if (s.status == SolveStatus::Invalid) throw Exit{kExitFailure, "the solver's solution is invalid: " + s.message};
     if (s.status == SolveStatus::Unsupported) throw Exit{kExitUnsupported, ""};  // the result above says why
   });
 }

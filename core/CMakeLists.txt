@@ -18,6 +18,6 @@ target_sources(areabench_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
 add_dependencies(areabench_core areabench_build_info)
 
 # The registry accessors call every component's registration function; link this last.
-add_library(areabench_registry STATIC src/registry_access.cpp)
+add_library(areabench_registry STATIC src/registry_access.cpp src/protocol.cpp)
 target_link_libraries(areabench_registry PUBLIC areabench_core areabench_solvers areabench_problems areabench_objectives)
 areabench_warnings(areabench_registry)

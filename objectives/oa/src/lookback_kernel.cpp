@@ -6,13 +6,14 @@
 #include <stdexcept>
 
 #include "areabench/errors.hpp"
+#include "areabench/oa/correlation.hpp"
 
 #include "dense_kernels.hpp"
 
 namespace areabench::oa {
 
 namespace {
-double gauss(double d, double L) { return std::exp(-0.5 * (d / L) * (d / L)); }
+double gauss(double d, double L) { return prior_correlation_1d(d, L); }  // Eq. 5.16, one axis
 
 }  // namespace
 

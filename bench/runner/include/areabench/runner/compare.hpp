@@ -62,7 +62,8 @@ std::vector<std::string> param_names(const std::string& problem_spec);
 std::string format_params(const std::string& problem_spec, const std::vector<double>& params);
 
 struct CompareGroup {
-  std::string instance, problem, objective, unit, sense;
+  std::string instance, problem, objective, unit;
+  Sense sense = Sense::Maximize;
   std::string instance_hash;     // the group key with problem (names may repeat)
   bool has_reference = false;
   double reference = 0;
@@ -98,8 +99,8 @@ struct Comparison {
 
 Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o = {});
 
-// Gap (fraction) of v against ref for the sense ("max"/"min").
-double relative_gap(double v, double ref, const std::string& sense);
+// Gap (fraction) of v against ref for the sense.
+double relative_gap(double v, double ref, Sense sense);
 
 std::string format_markdown(const Comparison& c);
 std::string format_csv(const Comparison& c);   // one row per (instance, problem, solver, objective), full precision

@@ -72,14 +72,16 @@ struct StoredRun {
   long long max_evaluations = -1;
   int repetition = 0;
   long long seed = 0;
-  std::string status, message;
+  SolveStatus status = SolveStatus::Error;
+  std::string message;
   double wall_s = 0, cpu_s = 0;
   long long evaluations = 0;
   std::vector<double> path_m;
   std::vector<double> params;              // IntegerReal solutions (yoyo_params: {p, gamma})
   std::map<std::string, double> stats;     // solver-specific figures (grid: "f(p=..,gamma=..)")
   std::string solution_json;           // runs.solution_json ("" for none or a version-1 database)
-  std::string objective, unit, sense;  // primary
+  std::string objective, unit;  // primary
+  Sense sense = Sense::Maximize;
   bool has_value = false;
   double value = 0;                    // primary objective value
   std::vector<ObjectiveValue> objectives;  // as problem->report() gave them, primary first
