@@ -150,7 +150,8 @@ SolverInfo ga_mixed_info() {
           "genetic algorithm (pagmo2 sga) on an IntegerReal problem, integers (yoyo: p) as integer genes (get_nix)",
           {DecisionSpace::IntegerReal},
           ga_mixed_params().specs(),
-          [](const Params& p) { return std::make_unique<GaMixed>(ga_mixed_params().read(p)); }};
+          [](const Params& p) { return std::make_unique<GaMixed>(ga_mixed_params().read(p)); },
+          /*stochastic=*/true};
 }
 
 }  // namespace areabench::solvers

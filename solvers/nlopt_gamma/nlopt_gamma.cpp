@@ -181,7 +181,8 @@ SolverInfo nlopt_gamma_info() {
           "enumerated over the grid or relaxed and rounded",
           {DecisionSpace::IntegerReal},
           nlopt_gamma_params().specs(),
-          [](const Params& p) { return std::make_unique<NloptGamma>(nlopt_gamma_params().read(p)); }};
+          [](const Params& p) { return std::make_unique<NloptGamma>(nlopt_gamma_params().read(p)); },
+          /*stochastic=*/true};
 }
 
 }  // namespace areabench::solvers
