@@ -1,5 +1,12 @@
 # Problems: instance + decision space + primary objective. Register new ones in src/registry.cpp.
-add_library(areabench_problems STATIC src/path_problem.cpp src/linear_tl_path.cpp src/registry.cpp)
+# areabench_route: the on-board routing policy (routing/): no PE, no OA, so it can fly on a vehicle.
+add_library(areabench_route STATIC routing/src/policy.cpp)
+target_include_directories(areabench_route PUBLIC routing/include)
+target_link_libraries(areabench_route PUBLIC areabench_core PRIVATE nlohmann_json::nlohmann_json)
+areabench_warnings(areabench_route)
+
+add_library(areabench_problems STATIC src/path_problem.cpp src/linear_tl_path.cpp src/adaptive_routing.cpp src/registry.cpp)
 target_include_directories(areabench_problems PUBLIC include)
-target_link_libraries(areabench_problems PUBLIC areabench_core areabench_objectives)
+target_link_libraries(areabench_problems PUBLIC areabench_core areabench_objectives areabench_route areabench_sim
+                      PRIVATE nlohmann_json::nlohmann_json)
 areabench_warnings(areabench_problems)

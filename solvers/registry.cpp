@@ -13,6 +13,10 @@ SolverInfo ga_info();
 SolverInfo nlopt_info();
 SolverInfo ompl_info();
 SolverInfo ipopt_info();
+SolverInfo kernel_q_info();
+SolverInfo knn_info();
+SolverInfo static_route_info();
+SolverInfo oracle_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -28,6 +32,10 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::nlopt_info());
   r.add(solvers::ompl_info());
   r.add(solvers::ipopt_info());
+  r.add(solvers::kernel_q_info());
+  r.add(solvers::knn_info());
+  r.add(solvers::static_route_info());
+  r.add(solvers::oracle_info());
 }
 
 }  // namespace areabench

@@ -186,6 +186,66 @@ Eigen::MatrixXd read_values(const JNode& n, int nr, int nz, const std::string& d
   return v;
 }
 
+// Integer member (optionally inside [lo, hi]); a null is an error, not a default.
+int read_int(const JNode& n, long long lo, long long hi) {
+  const long long v = n.integer();
+  if (v < lo || v > hi) n.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
+void no_nulls(const JNode& n) {
+  for (auto it = n.raw().begin(); it != n.raw().end(); ++it)
+    if (it->is_null()) throw InputError(n.file(), n.path() + "." + it.key(), "expected a value, got null (omit the field for its default)");
+}
+
+RoutingSpec read_routing(const JNode& n, const Instance& I) {
+  if (!n.is_object()) n.fail("expected an object");
+  n.only({"base_path_m", "branches", "decision_stages", "offset_levels", "length_stages", "truth_regimes"});
+  no_nulls(n);
+  RoutingSpec R;
+  const int N = I.stages();
+  if (auto b = n.opt("base_path_m")) {
+    R.base_path_m = b->numbers();
+    if (static_cast<int>(R.base_path_m.size()) != N + 1) b->fail("expected " + std::to_string(N + 1) + " depths z0..zN (metres)");
+  }
+  if (auto b = n.opt("branches")) {
+    if (!b->is_array()) b->fail("expected an array of {\"stage\", \"depths_m\"}");
+    for (size_t i = 0; i < b->size(); ++i) {
+      JNode e = (*b)[i];
+      if (!e.is_object()) e.fail("expected {\"stage\", \"depths_m\"}");
+      e.only({"stage", "depths_m"});
+      no_nulls(e);
+      RoutingBranch br;
+      br.stage = read_int(e.at("stage"), 0, N - 1);
+      br.depths_m = e.at("depths_m").numbers();
+      if (br.depths_m.empty() || static_cast<int>(br.depths_m.size()) > N - br.stage)
+        e.at("depths_m").fail("expected 1.." + std::to_string(N - br.stage) + " depths (waypoints stage+1 onwards, metres)");
+      R.branches.push_back(std::move(br));
+    }
+  }
+  if (auto d = n.opt("decision_stages")) {
+    if (!d->is_array() || d->size() == 0) d->fail("expected a non-empty array of waypoint indices");
+    for (size_t i = 0; i < d->size(); ++i) R.decision_stages.push_back(read_int((*d)[i], 1, N - 1));
+  }
+  if (auto o = n.opt("offset_levels")) {
+    if (!o->is_array() || o->size() == 0) o->fail("expected a non-empty array of non-zero level offsets");
+    for (size_t i = 0; i < o->size(); ++i) {
+      const int v = read_int((*o)[i], -10000, 10000);
+      if (v == 0) (*o)[i].fail("expected a non-zero level offset");
+      R.offset_levels.push_back(v);
+    }
+  }
+  if (auto l = n.opt("length_stages")) R.length_stages = read_int(*l, 1, N);
+  if (auto t = n.opt("truth_regimes")) {
+    if (!t->is_object()) t->fail("expected {\"thermocline_shift_m\": [...]}");
+    t->only({"thermocline_shift_m"});
+    no_nulls(*t);
+    R.regime_shift_m = t->at("thermocline_shift_m").numbers();
+    if (R.regime_shift_m.size() < 2) t->at("thermocline_shift_m").fail("expected at least two shifts (metres)");
+  }
+  return R;
+}
+
 std::string hex64(std::uint64_t h) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
@@ -372,6 +432,11 @@ Instance parse_instance(const std::string& text, const std::string& file) {
       k.solver = e.string_or("solver", "");
       I.best_known.push_back(std::move(k));
     }
+  }
+
+  if (root.has("routing")) {
+    if (root.raw().at("routing").is_null()) root.at("routing").fail("expected an object (omit the block for the defaults), got null");
+    I.routing = read_routing(root.at("routing"), I);
   }
 
   I.raw_json = doc.dump();

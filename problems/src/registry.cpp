@@ -1,5 +1,6 @@
 // Problem registrations: one add() per problem.
 #include "areabench/oa/svp_variance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/problems/path_problem.hpp"
 #include "areabench/registry.hpp"
 #include "linear_tl_path.hpp"
@@ -16,6 +17,7 @@ void register_builtin_problems(Registry<ProblemInfo>& r) {
            });
          }});
   r.add(linear_tl_path_info());
+  r.add(adaptive_routing_info());
 }
 
 }  // namespace areabench

@@ -79,6 +79,23 @@ struct BestKnown {
   std::string solver;
 };
 
+// Optional `routing` block (adaptive_routing problem, thesis Ch. 7.4, Fig. 7-15): the candidate
+// tree (base path and branches) and, optionally, two-regime truths. instances/README.md.
+struct RoutingBranch {
+  int stage = 1;                 // leaves the base path after waypoint `stage` (1..N-1)
+  std::vector<double> depths_m;  // z_{stage+1}, ... of the branch; then it rejoins the base path
+};
+struct RoutingSpec {
+  std::vector<double> base_path_m;     // z0..zN; empty: the solver's look-back path
+  std::vector<RoutingBranch> branches; // explicit branches; empty: generated from the fields below
+  std::vector<int> decision_stages;    // generated branches leave the base at these waypoints (empty: solver default)
+  std::vector<int> offset_levels;      // ... this many graph levels off the base (empty: solver default)
+  int length_stages = 0;               // ... for this many segments before rejoining (0: solver default)
+  // Truths whose principal estimate is displaced vertically by one of these shifts (m, positive
+  // down), each with equal probability: c_true(r, z) = c̄(r, z - shift) + c1(r, z). Empty: c̄ + c1.
+  std::vector<double> regime_shift_m;
+};
+
 struct Instance {
   std::string name, description;
   std::string file;          // where it was loaded from ("" if built in code)
@@ -92,6 +109,7 @@ struct Instance {
   std::string svp_weights = "cell_area";  // "cell_area" (m²) or "uniform"
   Acoustics acoustics;
   std::vector<BestKnown> best_known;
+  std::optional<RoutingSpec> routing;  // the `routing` block when present
 
   int stages() const;  // N = max_range / Δr
   const BestKnown* best_for(const std::string& objective) const;

@@ -1,0 +1,110 @@
+#pragma once
+// The adaptive on-board routing problem (thesis Ch. 6.1-6.2, 7.4, Eq. 6.1-6.7): decision = a
+// routing policy (Solution.policy_json, the policy file of areabench/routing/policy.hpp) over a
+// candidate tree; objective = mean terminal cost g_N = tr{var(TLr|data) ∘ W} (Eq. 6.4) over
+// held-out test truths, dB²·m² (or dB² with uniform TL weights), minimised.
+//
+// Terminal cost (per truth and candidate): the Monte-Carlo posterior TLr variance given that
+// truth's CTD data (tl::MonteCarloTl::posterior_given_data: c(+) from the data, `realizations`
+// posterior draws through the PE). The linearised cost with A at the principal estimate would
+// make every policy static (the posterior covariance does not depend on the data), so it is not
+// offered; TL re-linearised at c(+) is not implemented (one Jacobian per truth and candidate).
+//
+// Simulation (shared by training in the solvers and evaluation here): truths from sim::TruthSet
+// (test truths t = 0..T_test-1, training truths from t = kTrainTruthBase on: disjoint seeds of
+// one stream), each flown on every candidate; samples of a segment are measured once per truth
+// and shared by every candidate flying it (noise keyed by sample position, sim/truth.hpp), the
+// OA gain is cached per candidate data set, and the MC realizations of truth t use one stream
+// for every candidate (common random numbers).
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "areabench/problem.hpp"
+#include "areabench/registry.hpp"
+
+namespace areabench {
+
+namespace routing {
+struct Policy;
+}
+
+inline constexpr int kTrainTruthBase = 1000000;  // training truth t = kTrainTruthBase + i
+
+struct RoutingSimOptions {
+  int realizations = 20;       // MC posterior realizations per (truth, candidate), >= 2
+  std::uint64_t seed = 1;      // truth and realization streams
+  int threads = 0;             // MC threads (0: hardware concurrency)
+};
+
+// Features and terminal costs of a set of truths flown on every candidate of a tree.
+struct RoutingSimulation {
+  int truths = 0, candidates = 0, groups = 0;
+  std::vector<int> truth_ids;
+  std::vector<double> cost;      // truths x candidates, terminal-cost unit
+  std::vector<double> cost_se;   // jackknife SE over the realizations, same layout
+  // Distinct segments of the tree: (stage s, z_{s-1}, z_s); raw group features per truth.
+  struct Segment {
+    int stage = 0;
+    double z_from = 0, z_to = 0;
+  };
+  std::vector<Segment> segments;
+  std::vector<double> features;  // truths x segments x groups, m/s
+  std::vector<int> regime;       // per truth: index into routing.truth_regimes (-1: none)
+  long long pe_runs = 0;
+  double seconds = 0;
+  double c(int t, int cand) const { return cost[static_cast<size_t>(t) * candidates + cand]; }
+  int segment_index(int stage, double z_from, double z_to) const;  // -1 if absent
+  const double* segment_features(int t, int seg) const {
+    return features.data() + (static_cast<size_t>(t) * segments.size() + seg) * groups;
+  }
+};
+
+// Per-test-truth outcome of a policy and the summary figures (all costs in unit()).
+struct RoutingEvaluation {
+  std::vector<int> chosen;          // candidate flown per test truth
+  std::vector<double> policy_cost, base_cost, oracle_cost;
+  double policy_mean = 0, policy_se = 0, base_mean = 0, base_se = 0, oracle_mean = 0, oracle_se = 0;
+  double diff_mean = 0, diff_se = 0;   // paired policy - base
+  double left_base_fraction = 0;       // share of test truths not flown on the base path
+  double oracle_gap_closed = 0;        // (base - policy) / (base - oracle); 0 when base == oracle
+};
+
+class AdaptiveRoutingProblem : public Problem {
+ public:
+  AdaptiveRoutingProblem(const Instance& inst, RoutingSimOptions sim, int test_truths);
+  ~AdaptiveRoutingProblem() override;
+  std::string name() const override { return "adaptive_routing"; }
+  std::vector<DecisionSpace> spaces() const override { return {DecisionSpace::Policy}; }
+  const Instance& instance() const override;
+  Objective& objective() override;
+  // Parses the policy and checks its tree against the instance (graph levels, arcs, start).
+  void check(const Solution& s) const override;
+  std::vector<ObjectiveValue> report(const Solution& s) override;
+
+  // Candidates must be graph paths (PathGraph::nodes_of); throws InfeasibleSolution otherwise.
+  void check_candidates(const std::vector<std::vector<double>>& candidates) const;
+  // Flies truths [first, first + count) of the truth stream on every candidate. progress(done,
+  // total) after each truth (may be empty). Thread-safe w.r.t. other const calls.
+  RoutingSimulation simulate(const std::vector<std::vector<double>>& candidates, int groups, int first, int count,
+                             const std::function<void(int, int)>& progress = {}) const;
+  // The test-truth evaluation of a policy (test simulation cached per tree and group count).
+  RoutingEvaluation evaluate_policy(const routing::Policy& p);
+  const RoutingSimulation& test_simulation(const routing::Policy& p);
+  int test_truths() const { return test_truths_; }
+  const RoutingSimOptions& sim_options() const { return sim_; }
+  std::string unit() const;
+  std::string terminal_cost_kind() const { return "mc_tl"; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  RoutingSimOptions sim_;
+  int test_truths_;
+};
+
+ProblemInfo adaptive_routing_info();
+
+}  // namespace areabench

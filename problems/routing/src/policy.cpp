@@ -1,0 +1,562 @@
+#include "areabench/routing/policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "areabench/errors.hpp"
+
+namespace areabench::routing {
+
+using json = nlohmann::json;
+
+const char* to_string(Rule r) {
+  switch (r) {
+    case Rule::KernelQ: return "kernel_q";
+    case Rule::Knn: return "knn";
+    case Rule::Static: return "static";
+    case Rule::Oracle: return "oracle";
+  }
+  return "?";
+}
+
+Rule parse_rule(const std::string& s) {
+  if (s == "kernel_q") return Rule::KernelQ;
+  if (s == "knn") return Rule::Knn;
+  if (s == "static") return Rule::Static;
+  if (s == "oracle") return Rule::Oracle;
+  throw std::invalid_argument("unknown routing rule '" + s + "'; known: kernel_q, knn, static, oracle");
+}
+
+namespace {
+
+bool same_depth(double a, double b) { return std::abs(a - b) <= 1e-6; }
+
+bool same_prefix(const std::vector<double>& c, const std::vector<double>& prefix) {
+  if (c.size() < prefix.size()) return false;
+  for (size_t i = 0; i < prefix.size(); ++i)
+    if (!same_depth(c[i], prefix[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<DecisionNode> tree_nodes(const std::vector<std::vector<double>>& cands, int window) {
+  if (cands.empty()) throw std::invalid_argument("candidate tree: expected at least one candidate (the base path)");
+  const size_t len = cands[0].size();
+  if (len < 2) throw std::invalid_argument("candidate tree: expected paths z0..zN with N >= 1");
+  for (size_t c = 0; c < cands.size(); ++c) {
+    if (cands[c].size() != len)
+      throw std::invalid_argument("candidate tree: candidate " + std::to_string(c) + " has " +
+                                  std::to_string(cands[c].size()) + " waypoints, expected " + std::to_string(len));
+    if (!same_depth(cands[c][0], cands[0][0]))
+      throw std::invalid_argument("candidate tree: candidate " + std::to_string(c) + " does not start at z0 of the base path");
+    for (size_t d = 0; d < c; ++d)
+      if (same_prefix(cands[c], cands[d]))
+        throw std::invalid_argument("candidate tree: candidates " + std::to_string(d) + " and " + std::to_string(c) + " are the same path");
+  }
+  const int N = static_cast<int>(len) - 1;
+  std::vector<DecisionNode> nodes;
+  // Groups of candidates sharing z0..zk, stage by stage; a group splits into children by z_{k+1}.
+  std::vector<std::vector<int>> groups{{}};
+  for (size_t c = 0; c < cands.size(); ++c) groups[0].push_back(static_cast<int>(c));
+  for (int k = 0; k < N; ++k) {
+    std::vector<std::vector<int>> next;
+    for (const auto& g : groups) {
+      std::vector<double> children;
+      std::vector<std::vector<int>> members;
+      for (int c : g) {
+        const double z = cands[c][k + 1];
+        size_t j = 0;
+        while (j < children.size() && !same_depth(children[j], z)) ++j;
+        if (j == children.size()) {
+          children.push_back(z);
+          members.emplace_back();
+        }
+        members[j].push_back(c);
+      }
+      if (children.size() > 1) {
+        DecisionNode n;
+        n.stage = k;
+        n.prefix_m.assign(cands[g[0]].begin(), cands[g[0]].begin() + k + 1);
+        n.children_m = children;
+        n.child_candidates = members;
+        // Reference: the child of the lowest-index candidate through this node (the base path's on it).
+        int best = 0;
+        for (size_t j = 0; j < members.size(); ++j)
+          if (*std::min_element(members[j].begin(), members[j].end()) <
+              *std::min_element(members[best].begin(), members[best].end()))
+            best = static_cast<int>(j);
+        n.reference = best;
+        n.first_segment = window > 0 ? std::max(1, k - window + 1) : 1;
+        nodes.push_back(std::move(n));
+      }
+      for (auto& m : members) next.push_back(std::move(m));
+    }
+    groups = std::move(next);
+  }
+  return nodes;
+}
+
+void segment_features(const CtdSample* s, int n, int groups, double* out) {
+  if (n <= 0) {
+    for (int j = 0; j < groups; ++j) out[j] = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  if (n < groups) {  // too few samples: each group takes one sample, the last repeats
+    for (int j = 0; j < groups; ++j) out[j] = s[std::min(j, n - 1)].c_m_s;
+    return;
+  }
+  const int base = n / groups, extra = n % groups;
+  int i = 0;
+  for (int j = 0; j < groups; ++j) {
+    const int len = base + (j < extra ? 1 : 0);
+    double sum = 0;
+    for (int e = i + len; i < e; ++i) sum += s[i].c_m_s;
+    out[j] = sum / len;
+  }
+}
+
+Choice decide(const Policy& p, const DecisionNode& n, const double* raw, double* scratch) {
+  Choice ch;
+  const int nc = n.child_count();
+  ch.child = n.reference;
+  if (p.rule == Rule::Static) return ch;
+  if (p.rule == Rule::Oracle) throw std::logic_error("an oracle policy cannot decide from data (it needs the future)");
+  const int d = n.dims(), T = n.train_count;
+  double* x = scratch;           // d
+  double* dist = scratch + d;    // T
+  for (int j = 0; j < d; ++j) x[j] = (raw[j] - n.feature_mean[j]) / n.feature_sd[j];
+  double dmin = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < T; ++i) {
+    const double* xi = n.train_x.data() + static_cast<size_t>(i) * d;
+    double s = 0;
+    for (int j = 0; j < d; ++j) {
+      const double e = x[j] - xi[j];
+      s += e * e;
+    }
+    dist[i] = s;
+    dmin = std::min(dmin, s);
+  }
+  const double penalty = p.h * n.q_scale;
+  ch.score.assign(nc, 0.0);
+  if (p.rule == Rule::KernelQ) {
+    // Normalised weights; shifting by the nearest distance changes no ratio and avoids underflow.
+    double wsum = 0;
+    for (int i = 0; i < T; ++i) {
+      const double w = std::exp(-(dist[i] - dmin) / n.L);
+      wsum += w;
+      const double* q = n.train_q.data() + static_cast<size_t>(i) * nc;
+      for (int u = 0; u < nc; ++u) ch.score[u] += w * q[u];
+    }
+    for (int u = 0; u < nc; ++u) ch.score[u] = ch.score[u] / wsum + (u == n.reference ? 0.0 : penalty);
+    for (int u = 0; u < nc; ++u)
+      if (ch.score[u] < ch.score[ch.child]) ch.child = u;
+    return ch;
+  }
+  // knn: k smallest distances (partial selection on indices), then votes.
+  const int k = std::min(n.k, T);
+  std::vector<int> idx(T);
+  for (int i = 0; i < T; ++i) idx[i] = i;
+  std::nth_element(idx.begin(), idx.begin() + (k - 1), idx.end(),
+                   [&](int a, int b) { return dist[a] < dist[b] || (dist[a] == dist[b] && a < b); });
+  for (int r = 0; r < k; ++r) {
+    const double* q = n.train_q.data() + static_cast<size_t>(idx[r]) * nc;
+    int best = n.reference;
+    for (int u = 0; u < nc; ++u)
+      if (u != n.reference && q[u] + penalty < q[best] + (best == n.reference ? 0.0 : penalty)) best = u;
+    ch.score[best] += 1;
+  }
+  for (int u = 0; u < nc; ++u)
+    if (ch.score[u] > ch.score[ch.child]) ch.child = u;
+  return ch;
+}
+
+namespace {
+
+int find_node(const Policy& p, int stage, const std::vector<double>& prefix) {
+  for (size_t i = 0; i < p.nodes.size(); ++i) {
+    const auto& n = p.nodes[i];
+    if (n.stage != stage) continue;
+    bool same = true;
+    for (int j = 0; j <= stage && same; ++j) same = same_depth(n.prefix_m[j], prefix[j]);
+    if (same) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+// The unique z_{k+1} of the candidates through prefix z0..zk (no decision node there).
+double only_continuation(const Policy& p, const std::vector<double>& prefix) {
+  for (const auto& c : p.candidates)
+    if (same_prefix(c, prefix)) return c[prefix.size()];
+  throw std::logic_error("routing policy: no candidate continues the flown prefix (corrupt tree)");
+}
+
+}  // namespace
+
+std::vector<double> walk(const Policy& p, const FeatureSource& src, int stages, int* candidate,
+                         std::vector<std::pair<int, int>>* decisions) {
+  std::vector<double> path{p.candidates.at(0)[0]};
+  thread_local std::vector<double> feats, scratch;
+  for (int k = 0; k < stages; ++k) {
+    const int ni = find_node(p, k, path);
+    if (ni < 0) {
+      path.push_back(only_continuation(p, path));
+      continue;
+    }
+    const DecisionNode& n = p.nodes[ni];
+    feats.resize(n.dims());
+    for (int s = n.first_segment, o = 0; s <= k; ++s, o += p.groups) {
+      const double* f = src.segment(s, path[s - 1], path[s]);
+      std::copy(f, f + p.groups, feats.begin() + o);
+    }
+    scratch.resize(n.dims() + n.train_count + 1);
+    const Choice ch = decide(p, n, feats.data(), scratch.data());
+    if (decisions) decisions->emplace_back(ni, ch.child);
+    path.push_back(n.children_m[ch.child]);
+  }
+  if (candidate) {
+    *candidate = -1;
+    if (stages == p.stages())
+      for (size_t c = 0; c < p.candidates.size(); ++c)
+        if (same_prefix(p.candidates[c], path)) *candidate = static_cast<int>(c);
+  }
+  return path;
+}
+
+namespace {
+
+int segment_of(double r, double dr, int N) {
+  const int s = static_cast<int>(std::floor(r / dr + 1e-9)) + 1;
+  return std::clamp(s, 1, N);
+}
+
+class SampleSource : public FeatureSource {
+ public:
+  SampleSource(const Policy& p, const std::vector<CtdSample>& samples, int upto) : g_(p.groups) {
+    const int N = p.stages();
+    begin_.assign(N + 2, 0);
+    // Samples are in flight order, so each segment is one contiguous run.
+    std::vector<int> count(N + 1, 0);
+    for (const auto& s : samples) ++count[segment_of(s.r_m, p.stage_spacing_m, N)];
+    for (int s = 1; s <= N; ++s) begin_[s + 1] = begin_[s] + count[s];
+    feats_.assign(static_cast<size_t>(N + 1) * g_, 0.0);
+    for (int s = 1; s <= upto; ++s)
+      segment_features(samples.data() + begin_[s], count[s], g_, feats_.data() + static_cast<size_t>(s) * g_);
+  }
+  const double* segment(int s, double, double) const override { return feats_.data() + static_cast<size_t>(s) * g_; }
+
+ private:
+  int g_;
+  std::vector<int> begin_;
+  std::vector<double> feats_;
+};
+
+}  // namespace
+
+RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
+  if (p.rule == Rule::Oracle)
+    throw std::invalid_argument("an oracle policy cannot be flown: it picks the best candidate in hindsight");
+  const int N = p.stages();
+  const double dr = p.stage_spacing_m;
+  RouteResult res;
+  int k = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const auto& s = samples[i];
+    if (!std::isfinite(s.r_m) || !std::isfinite(s.z_m) || !std::isfinite(s.c_m_s))
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": expected finite r_m, z_m, c_m_s");
+    if (i > 0 && s.r_m < samples[i - 1].r_m - 1e-9)
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": expected samples in flight order (range not decreasing)");
+    if (s.r_m < -1e-9 || s.r_m > N * dr + 1e-6)
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": range " + std::to_string(s.r_m) +
+                                  " m is outside the section [0, " + std::to_string(N * dr) + "] m");
+  }
+  if (!samples.empty()) {
+    const double r = samples.back().r_m;
+    const int s = segment_of(r, dr, N);
+    // Segment s is complete when its last sample lies within one sample spacing of its end.
+    k = (r + p.sample_spacing_m * (1 + 1e-6) >= s * dr) ? s : s - 1;
+  }
+  // Segments may be incomplete only at the end; complete ones must have samples.
+  SampleSource src(p, samples, k);
+  std::vector<std::pair<int, int>> dec;
+  res.path_m = walk(p, src, k, nullptr, &dec);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const auto& s = samples[i];
+    const int seg = segment_of(s.r_m, dr, N);
+    double zp;
+    if (seg <= k) {
+      const double t = (s.r_m - (seg - 1) * dr) / dr;
+      zp = res.path_m[seg - 1] + t * (res.path_m[seg] - res.path_m[seg - 1]);
+    } else {
+      zp = res.path_m[k];  // the first sample of the next segment sits at waypoint k
+    }
+    if (std::abs(s.z_m - zp) > p.depth_tolerance_m)
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + " at r = " + std::to_string(s.r_m) +
+                                  " m: depth " + std::to_string(s.z_m) + " m is " + std::to_string(std::abs(s.z_m - zp)) +
+                                  " m off the policy's path (tolerance " + std::to_string(p.depth_tolerance_m) +
+                                  " m); the data do not follow this policy");
+  }
+  res.stage = k;
+  if (k >= N) {
+    res.finished = true;
+    return res;
+  }
+  // The decision at waypoint k itself.
+  const int ni = find_node(p, k, res.path_m);
+  double next;
+  if (ni < 0) {
+    next = only_continuation(p, res.path_m);
+  } else {
+    const DecisionNode& n = p.nodes[ni];
+    std::vector<double> feats(n.dims()), scratch(n.dims() + n.train_count + 1);
+    for (int s = n.first_segment, o = 0; s <= k; ++s, o += p.groups) {
+      const double* f = src.segment(s, 0, 0);
+      std::copy(f, f + p.groups, feats.begin() + o);
+    }
+    for (double v : feats)
+      if (!std::isfinite(v)) throw std::invalid_argument("CTD data: a completed segment has no samples");
+    res.choice = decide(p, n, feats.data(), scratch.data());
+    res.node = ni;
+    next = n.children_m[res.choice.child];
+  }
+  res.path_m.push_back(next);
+  res.next_range_m = (k + 1) * dr;
+  res.next_depth_m = next;
+  return res;
+}
+
+// ---- policy file ----
+
+namespace {
+
+[[noreturn]] void bad(const std::string& file, const std::string& field, const std::string& what) {
+  throw InputError(file, field, what);
+}
+
+const json& member(const json& o, const char* key, const std::string& file, const std::string& path) {
+  if (!o.is_object() || !o.contains(key)) bad(file, path.empty() ? key : path + "." + key, "expected this field");
+  const json& v = o.at(key);
+  if (v.is_null()) bad(file, path.empty() ? key : path + "." + key, "expected a value, got null");
+  return v;
+}
+
+double number(const json& o, const char* key, const std::string& file, const std::string& path) {
+  const json& v = member(o, key, file, path);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(file, path + "." + key, "expected a finite number");
+  return v.get<double>();
+}
+
+long long integer(const json& o, const char* key, const std::string& file, const std::string& path) {
+  const json& v = member(o, key, file, path);
+  if (!v.is_number_integer()) bad(file, path + "." + key, "expected an integer");
+  return v.get<long long>();
+}
+
+std::vector<double> numbers(const json& v, const std::string& file, const std::string& path) {
+  if (!v.is_array()) bad(file, path, "expected an array of numbers");
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) bad(file, path + "[" + std::to_string(i) + "]", "expected a finite number");
+    out.push_back(v[i].get<double>());
+  }
+  return out;
+}
+
+json rows(const std::vector<double>& flat, int cols) {
+  json a = json::array();
+  if (cols == 0) return a;
+  for (size_t i = 0; i < flat.size(); i += cols) a.push_back(std::vector<double>(flat.begin() + i, flat.begin() + i + cols));
+  return a;
+}
+
+std::vector<double> flat_rows(const json& v, int nrows, int cols, const std::string& file, const std::string& path) {
+  if (!v.is_array() || static_cast<int>(v.size()) != nrows)
+    bad(file, path, "expected " + std::to_string(nrows) + " rows");
+  std::vector<double> out;
+  out.reserve(static_cast<size_t>(nrows) * cols);
+  for (int i = 0; i < nrows; ++i) {
+    const auto r = numbers(v[i], file, path + "[" + std::to_string(i) + "]");
+    if (static_cast<int>(r.size()) != cols) bad(file, path + "[" + std::to_string(i) + "]", "expected " + std::to_string(cols) + " values");
+    out.insert(out.end(), r.begin(), r.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string policy_to_json(const Policy& p) {
+  json j;
+  j["format"] = kPolicyFormat;
+  j["version"] = kPolicyVersion;
+  j["rule"] = to_string(p.rule);
+  j["stage_spacing_m"] = p.stage_spacing_m;
+  j["sample_spacing_m"] = p.sample_spacing_m;
+  j["depth_tolerance_m"] = p.depth_tolerance_m;
+  j["features"] = {{"kind", "segment_group_mean_sound_speed"},
+                   {"unit", "m/s"},
+                   {"groups", p.groups},
+                   {"window", p.window},
+                   {"standardised", "(x - feature_mean) / feature_sd, training statistics per node"}};
+  j["h"] = p.h;
+  j["candidates"] = p.candidates;
+  json nodes = json::array();
+  for (const auto& n : p.nodes) {
+    json o;
+    o["stage"] = n.stage;
+    o["prefix_m"] = n.prefix_m;
+    o["children_m"] = n.children_m;
+    o["reference"] = n.reference;
+    o["child_candidates"] = n.child_candidates;
+    o["first_segment"] = n.first_segment;
+    o["L"] = n.L;
+    o["k"] = n.k;
+    o["q_scale"] = n.q_scale;
+    o["feature_mean"] = n.feature_mean;
+    o["feature_sd"] = n.feature_sd;
+    o["train_x"] = rows(n.train_x, n.dims());
+    o["train_q"] = rows(n.train_q, n.child_count());
+    nodes.push_back(std::move(o));
+  }
+  j["nodes"] = std::move(nodes);
+  json meta = json::parse(p.meta_json, nullptr, false);
+  j["meta"] = meta.is_discarded() ? json::object() : meta;
+  return j.dump(1);
+}
+
+Policy parse_policy(const std::string& text, const std::string& file) {
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) bad(file, "(document)", "expected a JSON policy file");
+  if (!j.is_object()) bad(file, "(document)", "expected a JSON object");
+  if (!j.contains("format") || j["format"] != kPolicyFormat) bad(file, "format", std::string("expected \"") + kPolicyFormat + "\"");
+  const long long ver = integer(j, "version", file, "");
+  if (ver != kPolicyVersion) bad(file, "version", "expected " + std::to_string(kPolicyVersion) + " (this build reads version 1), got " + std::to_string(ver));
+  Policy p;
+  const json& rule = member(j, "rule", file, "");
+  if (!rule.is_string()) bad(file, "rule", "expected a string");
+  try {
+    p.rule = parse_rule(rule.get<std::string>());
+  } catch (const std::invalid_argument& e) {
+    bad(file, "rule", e.what());
+  }
+  p.stage_spacing_m = number(j, "stage_spacing_m", file, "");
+  p.sample_spacing_m = number(j, "sample_spacing_m", file, "");
+  p.depth_tolerance_m = number(j, "depth_tolerance_m", file, "");
+  if (!(p.stage_spacing_m > 0) || !(p.sample_spacing_m > 0) || !(p.depth_tolerance_m >= 0))
+    bad(file, "stage_spacing_m", "expected positive spacings and a non-negative tolerance");
+  const json& f = member(j, "features", file, "");
+  p.groups = static_cast<int>(integer(f, "groups", file, "features"));
+  p.window = static_cast<int>(integer(f, "window", file, "features"));
+  if (p.groups < 1) bad(file, "features.groups", "expected an integer >= 1");
+  if (p.window < 0) bad(file, "features.window", "expected an integer >= 0");
+  p.h = number(j, "h", file, "");
+  const json& cj = member(j, "candidates", file, "");
+  if (!cj.is_array() || cj.empty()) bad(file, "candidates", "expected a non-empty array of paths");
+  for (size_t c = 0; c < cj.size(); ++c) p.candidates.push_back(numbers(cj[c], file, "candidates[" + std::to_string(c) + "]"));
+  std::vector<DecisionNode> expect;
+  try {
+    expect = tree_nodes(p.candidates, p.window);
+  } catch (const std::invalid_argument& e) {
+    bad(file, "candidates", e.what());
+  }
+  const json& nj = member(j, "nodes", file, "");
+  if (!nj.is_array() || nj.size() != expect.size())
+    bad(file, "nodes", "expected " + std::to_string(expect.size()) + " decision nodes (one per branching prefix of the candidates)");
+  const bool trained = p.rule == Rule::KernelQ || p.rule == Rule::Knn;
+  for (size_t i = 0; i < nj.size(); ++i) {
+    const std::string path = "nodes[" + std::to_string(i) + "]";
+    const json& o = nj[i];
+    DecisionNode n = expect[i];
+    if (integer(o, "stage", file, path) != n.stage) bad(file, path + ".stage", "expected " + std::to_string(n.stage) + " (tree order)");
+    const auto ch = numbers(member(o, "children_m", file, path), file, path + ".children_m");
+    if (ch.size() != n.children_m.size()) bad(file, path + ".children_m", "expected the children of the candidate tree");
+    for (size_t u = 0; u < ch.size(); ++u)
+      if (!same_depth(ch[u], n.children_m[u])) bad(file, path + ".children_m", "expected the children of the candidate tree");
+    n.L = number(o, "L", file, path);
+    n.k = static_cast<int>(integer(o, "k", file, path));
+    n.q_scale = number(o, "q_scale", file, path);
+    if (!(n.L > 0)) bad(file, path + ".L", "expected L > 0");
+    if (n.k < 1) bad(file, path + ".k", "expected k >= 1");
+    n.feature_mean = numbers(member(o, "feature_mean", file, path), file, path + ".feature_mean");
+    n.feature_sd = numbers(member(o, "feature_sd", file, path), file, path + ".feature_sd");
+    const int dims = (n.stage - n.first_segment + 1) * p.groups;
+    if (static_cast<int>(n.feature_mean.size()) != dims || n.feature_sd.size() != n.feature_mean.size())
+      bad(file, path + ".feature_mean", "expected " + std::to_string(dims) + " values (segments " + std::to_string(n.first_segment) + ".." +
+                                            std::to_string(n.stage) + " x groups)");
+    for (double s : n.feature_sd)
+      if (!(s > 0)) bad(file, path + ".feature_sd", "expected standard deviations > 0");
+    const json& tx = member(o, "train_x", file, path);
+    if (!tx.is_array()) bad(file, path + ".train_x", "expected an array of rows");
+    n.train_count = static_cast<int>(tx.size());
+    if (trained && n.train_count < 1) bad(file, path + ".train_x", "expected at least one training point");
+    n.train_x = flat_rows(tx, n.train_count, dims, file, path + ".train_x");
+    n.train_q = flat_rows(member(o, "train_q", file, path), n.train_count, n.child_count(), file, path + ".train_q");
+    p.nodes.push_back(std::move(n));
+  }
+  if (j.contains("meta")) p.meta_json = j["meta"].dump();
+  return p;
+}
+
+Policy load_policy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "(file)", "expected a readable policy file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_policy(ss.str(), path);
+}
+
+std::vector<CtdSample> read_ctd_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "(file)", "expected a readable CSV file of CTD samples");
+  std::string line;
+  int lineno = 0, ir = -1, iz = -1, ic = -1, ncol = 0;
+  std::vector<CtdSample> out;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ls(l);
+    while (std::getline(ls, cell, ',')) {
+      const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    }
+    return cells;
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = split(line);
+    if (ir < 0) {
+      for (int c = 0; c < static_cast<int>(cells.size()); ++c) {
+        if (cells[c] == "r_m") ir = c;
+        if (cells[c] == "z_m") iz = c;
+        if (cells[c] == "c_m_s") ic = c;
+      }
+      if (ir < 0 || iz < 0 || ic < 0) throw InputError(path, "line " + std::to_string(lineno), "expected a header naming the columns r_m, z_m, c_m_s");
+      ncol = static_cast<int>(cells.size());
+      continue;
+    }
+    if (static_cast<int>(cells.size()) < ncol) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(ncol) + " columns");
+    CtdSample s;
+    const int cols[3] = {ir, iz, ic};
+    double* dst[3] = {&s.r_m, &s.z_m, &s.c_m_s};
+    for (int q = 0; q < 3; ++q) {
+      char* end = nullptr;
+      const double v = std::strtod(cells[cols[q]].c_str(), &end);
+      if (end == cells[cols[q]].c_str() || *end != '\0' || !std::isfinite(v))
+        throw InputError(path, "line " + std::to_string(lineno) + " column " + std::to_string(cols[q] + 1),
+                         "expected a finite number, got '" + cells[cols[q]] + "'");
+      *dst[q] = v;
+    }
+    out.push_back(s);
+  }
+  if (ir < 0) throw InputError(path, "(header)", "expected a header naming the columns r_m, z_m, c_m_s");
+  return out;
+}
+
+}  // namespace areabench::routing

@@ -1,0 +1,351 @@
+#include "areabench/problems/adaptive_routing.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "areabench/errors.hpp"
+#include "areabench/graph.hpp"
+#include "areabench/routing/policy.hpp"
+#include "areabench/sim/track.hpp"
+#include "areabench/sim/truth.hpp"
+#include "areabench/tl/linear_tl.hpp"
+#include "areabench/tl/mc_tl.hpp"
+#include "areabench/tl/setup.hpp"
+
+namespace areabench {
+
+namespace {
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+int segment_of(double r, double dr, int N) {
+  const int s = static_cast<int>(std::floor(r / dr + 1e-9)) + 1;
+  return std::clamp(s, 1, N);
+}
+
+void mean_se(const std::vector<double>& v, double& mean, double& se) {
+  const int n = static_cast<int>(v.size());
+  mean = 0;
+  for (double x : v) mean += x;
+  mean /= std::max(1, n);
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  se = n >= 2 ? std::sqrt(ss / (n - 1) / n) : 0.0;
+}
+
+class SimSource : public routing::FeatureSource {
+ public:
+  SimSource(const RoutingSimulation& s, int t) : s_(s), t_(t) {}
+  const double* segment(int stage, double zf, double zt) const override {
+    const int i = s_.segment_index(stage, zf, zt);
+    if (i < 0) throw std::logic_error("routing evaluation: a segment of the policy's tree was not simulated");
+    return s_.segment_features(t_, i);
+  }
+
+ private:
+  const RoutingSimulation& s_;
+  int t_;
+};
+
+}  // namespace
+
+int RoutingSimulation::segment_index(int stage, double zf, double zt) const {
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const auto& g = segments[i];
+    if (g.stage == stage && std::abs(g.z_from - zf) <= 1e-6 && std::abs(g.z_to - zt) <= 1e-6) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+class RoutingObjective : public Objective {
+ public:
+  explicit RoutingObjective(AdaptiveRoutingProblem& p) : p_(p) {}
+  std::string name() const override { return "routing_mc_tl"; }
+  std::string unit() const override { return p_.unit(); }
+  Sense sense() const override { return Sense::Minimize; }
+  std::vector<ObjectiveValue> details(const Solution& s) const override;
+
+ protected:
+  double do_evaluate(const Solution& s) override {
+    const routing::Policy pol = routing::parse_policy(s.policy_json, "(policy)");
+    return p_.evaluate_policy(pol).policy_mean;
+  }
+
+ private:
+  AdaptiveRoutingProblem& p_;
+};
+
+struct AdaptiveRoutingProblem::Impl {
+  Instance inst;
+  std::unique_ptr<PathGraph> graph;
+  std::unique_ptr<tl::MonteCarloTl> mc;
+  std::unique_ptr<sim::TruthSet> truths;
+  std::unique_ptr<RoutingObjective> objective;
+  std::string unit;
+  std::mutex cache_mu;
+  std::map<std::string, std::shared_ptr<const RoutingSimulation>> test_cache;
+};
+
+AdaptiveRoutingProblem::AdaptiveRoutingProblem(const Instance& inst, RoutingSimOptions sim, int test_truths)
+    : impl_(std::make_unique<Impl>()), sim_(sim), test_truths_(test_truths) {
+  if (sim_.realizations < 2) throw std::invalid_argument("adaptive_routing: realizations must be >= 2");
+  if (test_truths_ < 1) throw std::invalid_argument("adaptive_routing: test_truths must be >= 1");
+  impl_->inst = inst;
+  impl_->graph = std::make_unique<PathGraph>(impl_->inst);
+  tl::McOptions mo;
+  mo.truths = 1;
+  mo.realizations = sim_.realizations;
+  mo.seed = sim_.seed;
+  mo.threads = sim_.threads;
+  impl_->mc = std::make_unique<tl::MonteCarloTl>(impl_->inst, mo);
+  sim::TruthOptions to;
+  to.seed = sim_.seed;
+  impl_->truths = std::make_unique<sim::TruthSet>(impl_->mc->model(), to);
+  impl_->unit = tl::tl_variance_unit(impl_->inst);
+  impl_->objective = std::make_unique<RoutingObjective>(*this);
+}
+
+AdaptiveRoutingProblem::~AdaptiveRoutingProblem() = default;
+
+const Instance& AdaptiveRoutingProblem::instance() const { return impl_->inst; }
+Objective& AdaptiveRoutingProblem::objective() { return *impl_->objective; }
+std::string AdaptiveRoutingProblem::unit() const { return impl_->unit; }
+
+void AdaptiveRoutingProblem::check_candidates(const std::vector<std::vector<double>>& cands) const {
+  if (cands.empty()) throw InfeasibleSolution("routing policy: no candidate path");
+  for (size_t c = 0; c < cands.size(); ++c) {
+    try {
+      impl_->graph->nodes_of(cands[c]);
+    } catch (const InfeasibleSolution& e) {
+      throw InfeasibleSolution("routing candidate " + std::to_string(c) + ": " + e.what());
+    }
+  }
+  try {
+    routing::tree_nodes(cands, 0);
+  } catch (const std::invalid_argument& e) {
+    throw InfeasibleSolution(e.what());
+  }
+}
+
+void AdaptiveRoutingProblem::check(const Solution& s) const {
+  if (s.policy_json.empty()) throw InfeasibleSolution("adaptive_routing: the solution has no policy");
+  routing::Policy p;
+  try {
+    p = routing::parse_policy(s.policy_json, "(policy)");
+  } catch (const InputError& e) {
+    throw InfeasibleSolution(std::string("routing policy: ") + e.what());
+  }
+  if (std::abs(p.stage_spacing_m - impl_->inst.graph.stage_spacing_m) > 1e-9)
+    throw InfeasibleSolution("routing policy: stage_spacing_m differs from the instance's graph.stage_spacing_m");
+  check_candidates(p.candidates);
+}
+
+RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector<double>>& cands, int groups, int first,
+                                                   int count, const std::function<void(int, int)>& progress) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_candidates(cands);
+  if (groups < 1) throw std::invalid_argument("adaptive_routing: feature groups must be >= 1");
+  const Instance& I = impl_->inst;
+  const oa::OaGrid& grid = impl_->mc->model().grid();
+  const int N = I.stages();
+  const double dr = I.graph.stage_spacing_m;
+  const int C = static_cast<int>(cands.size());
+  RoutingSimulation out;
+  out.truths = count;
+  out.candidates = C;
+  out.groups = groups;
+  // Tracks (positions only), their data sets (truth-independent), and the distinct segments.
+  std::vector<sim::Track> tracks(C);
+  std::vector<oa::DataSet> data(C);
+  std::vector<std::vector<int>> seg_of_sample(C);  // per candidate sample: distinct-segment index
+  std::vector<std::vector<int>> seg_first(C);      // per candidate and stage: first sample index
+  std::vector<std::vector<sim::TrackSample>> seg_samples;  // distinct segment -> sample positions
+  for (int c = 0; c < C; ++c) {
+    tracks[c] = sim::path_track(I, cands[c]);
+    data[c] = sim::project_track(grid, tracks[c]);
+    const auto& S = tracks[c].samples;
+    seg_of_sample[c].resize(S.size());
+    for (size_t i = 0; i < S.size(); ++i) {
+      const int s = segment_of(S[i].r_m, dr, N);
+      int id = out.segment_index(s, cands[c][s - 1], cands[c][s]);
+      if (id < 0) {
+        id = static_cast<int>(out.segments.size());
+        out.segments.push_back({s, cands[c][s - 1], cands[c][s]});
+        seg_samples.emplace_back();
+      }
+      // The first candidate flying a segment defines its samples; the others index into them.
+      seg_of_sample[c][i] = id;
+    }
+  }
+  // Sample lists per distinct segment (from the first candidate that flies it), and per
+  // candidate sample its index within its segment.
+  std::vector<std::vector<int>> pos_in_seg(C);
+  std::vector<char> filled(out.segments.size(), 0);
+  for (int c = 0; c < C; ++c) {
+    const auto& S = tracks[c].samples;
+    pos_in_seg[c].resize(S.size());
+    std::vector<int> next(out.segments.size(), 0);
+    std::vector<char> mine(out.segments.size(), 0);
+    for (size_t i = 0; i < S.size(); ++i) {
+      const int id = seg_of_sample[c][i];
+      if (!filled[id]) {
+        mine[id] = 1;
+        seg_samples[id].push_back(S[i]);
+      }
+      pos_in_seg[c][i] = next[id]++;
+    }
+    for (size_t id = 0; id < mine.size(); ++id)
+      if (mine[id]) filled[id] = 1;
+  }
+  const int G = static_cast<int>(out.segments.size());
+  out.cost.assign(static_cast<size_t>(count) * C, 0.0);
+  out.cost_se.assign(out.cost.size(), 0.0);
+  out.features.assign(static_cast<size_t>(count) * G * groups, 0.0);
+  out.truth_ids.resize(count);
+  out.regime.assign(count, -1);
+  const auto& shifts = I.routing ? I.routing->regime_shift_m : std::vector<double>{};
+  std::vector<std::vector<sim::TrackSample>> measured(G);
+  std::vector<routing::CtdSample> buf;
+  for (int ti = 0; ti < count; ++ti) {
+    const int t = first + ti;
+    out.truth_ids[ti] = t;
+    const sim::TruthField field = impl_->truths->truth(t);
+    double shift = 0;
+    if (!shifts.empty()) {
+      out.regime[ti] = static_cast<int>(splitmix(sim_.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
+      shift = shifts[out.regime[ti]];
+    }
+    for (int g = 0; g < G; ++g) {
+      measured[g] = seg_samples[g];
+      buf.resize(measured[g].size());
+      for (size_t i = 0; i < measured[g].size(); ++i) {
+        auto& s = measured[g][i];
+        const double truth = shifts.empty() ? field.c(s.r_m, s.z_m) : field.mean(s.r_m, std::max(0.0, s.z_m - shift)) + field.c1(s.r_m, s.z_m);
+        s.c_m_s = truth + impl_->truths->noise_at(t, s.r_m, s.z_m);
+        buf[i] = {s.r_m, s.z_m, s.c_m_s};
+      }
+      routing::segment_features(buf.data(), static_cast<int>(buf.size()), groups,
+                                out.features.data() + (static_cast<size_t>(ti) * G + g) * groups);
+    }
+    const std::uint64_t stream = splitmix(sim_.seed ^ splitmix(static_cast<std::uint64_t>(t) + 0x51ed));
+    for (int c = 0; c < C; ++c) {
+      sim::Track tr = tracks[c];
+      for (size_t i = 0; i < tr.samples.size(); ++i) tr.samples[i].c_m_s = measured[seg_of_sample[c][i]][pos_in_seg[c][i]].c_m_s;
+      const Eigen::VectorXd vals = sim::datum_values(grid, tr, data[c]);
+      const auto r = impl_->mc->posterior_given_data(data[c], vals, sim_.realizations, stream, tl::Field::Tlr);
+      out.cost[static_cast<size_t>(ti) * C + c] = r.value;
+      out.cost_se[static_cast<size_t>(ti) * C + c] = r.std_error;
+      out.pe_runs += r.pe_runs;
+    }
+    if (progress) progress(ti + 1, count);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+const RoutingSimulation& AdaptiveRoutingProblem::test_simulation(const routing::Policy& p) {
+  const std::string key = nlohmann::json(p.candidates).dump() + "|" + std::to_string(p.groups);
+  {
+    std::lock_guard<std::mutex> lk(impl_->cache_mu);
+    auto it = impl_->test_cache.find(key);
+    if (it != impl_->test_cache.end()) return *it->second;
+  }
+  auto sim = std::make_shared<const RoutingSimulation>(simulate(p.candidates, p.groups, 0, test_truths_));
+  std::lock_guard<std::mutex> lk(impl_->cache_mu);
+  auto& slot = impl_->test_cache[key];
+  if (!slot) slot = sim;
+  return *slot;
+}
+
+RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy& p) {
+  const RoutingSimulation& s = test_simulation(p);
+  RoutingEvaluation e;
+  const int T = s.truths;
+  int left = 0;
+  std::vector<double> diff(T);
+  for (int t = 0; t < T; ++t) {
+    int chosen = 0;
+    if (p.rule == routing::Rule::Oracle) {
+      for (int c = 1; c < s.candidates; ++c)
+        if (s.c(t, c) < s.c(t, chosen)) chosen = c;
+    } else {
+      SimSource src(s, t);
+      routing::walk(p, src, p.stages(), &chosen);
+      if (chosen < 0) throw std::logic_error("routing evaluation: the policy's walk did not end on a candidate");
+    }
+    double best = s.c(t, 0);
+    for (int c = 1; c < s.candidates; ++c) best = std::min(best, s.c(t, c));
+    e.chosen.push_back(chosen);
+    e.policy_cost.push_back(s.c(t, chosen));
+    e.base_cost.push_back(s.c(t, 0));
+    e.oracle_cost.push_back(best);
+    diff[t] = s.c(t, chosen) - s.c(t, 0);
+    if (chosen != 0) ++left;
+  }
+  mean_se(e.policy_cost, e.policy_mean, e.policy_se);
+  mean_se(e.base_cost, e.base_mean, e.base_se);
+  mean_se(e.oracle_cost, e.oracle_mean, e.oracle_se);
+  mean_se(diff, e.diff_mean, e.diff_se);
+  e.left_base_fraction = T ? static_cast<double>(left) / T : 0.0;
+  const double gap = e.base_mean - e.oracle_mean;
+  e.oracle_gap_closed = gap > 0 ? (e.base_mean - e.policy_mean) / gap : 0.0;
+  return e;
+}
+
+std::vector<ObjectiveValue> RoutingObjective::details(const Solution& s) const {
+  const routing::Policy pol = routing::parse_policy(s.policy_json, "(policy)");
+  const RoutingEvaluation e = p_.evaluate_policy(pol);
+  const RoutingSimulation& sim = p_.test_simulation(pol);
+  const std::string u = p_.unit();
+  return {{"routing_mc_tl.policy", e.policy_mean, u},
+          {"routing_mc_tl.policy_se", e.policy_se, u},
+          {"routing_mc_tl.base", e.base_mean, u},
+          {"routing_mc_tl.base_se", e.base_se, u},
+          {"routing_mc_tl.oracle", e.oracle_mean, u},
+          {"routing_mc_tl.oracle_se", e.oracle_se, u},
+          {"routing_mc_tl.diff_vs_base", e.diff_mean, u},
+          {"routing_mc_tl.diff_vs_base_se", e.diff_se, u},
+          {"routing_mc_tl.left_base_fraction", e.left_base_fraction, ""},
+          {"routing_mc_tl.oracle_gap_closed", e.oracle_gap_closed, ""},
+          {"routing_mc_tl.test_truths", static_cast<double>(sim.truths), ""},
+          {"routing_mc_tl.realizations", static_cast<double>(p_.sim_options().realizations), ""},
+          {"routing_mc_tl.candidates", static_cast<double>(sim.candidates), ""}};
+}
+
+std::vector<ObjectiveValue> AdaptiveRoutingProblem::report(const Solution& s) {
+  check(s);
+  return impl_->objective->details(s);
+}
+
+ProblemInfo adaptive_routing_info() {
+  std::vector<ParamSpec> params{
+      {"test_truths", ParamType::Int, "40", "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)"},
+      {"realizations", ParamType::Int, "20", "MC posterior realizations R per (truth, candidate), >= 2"},
+      {"seed", ParamType::Int, "1", "truth, noise and realization streams (common random numbers across candidates)"},
+      {"threads", ParamType::Int, "0", "MC threads (0: hardware concurrency)"},
+  };
+  return {"adaptive_routing",
+          "adaptive on-board routing (Ch. 6.1, 7.4): a policy over a candidate tree, scored by the mean MC posterior "
+          "TLr variance over held-out test truths (Eq. 6.6)",
+          params,
+          [](const Instance& inst) { return tl::has_acoustics(inst); },
+          [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {
+            RoutingSimOptions so;
+            so.realizations = static_cast<int>(p.get_int("realizations"));
+            so.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+            so.threads = static_cast<int>(p.get_int("threads"));
+            return std::make_unique<AdaptiveRoutingProblem>(inst, so, static_cast<int>(p.get_int("test_truths")));
+          }};
+}
+
+}  // namespace areabench

@@ -1,0 +1,425 @@
+#include "routing_train.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <stdexcept>
+
+#include "../lookback/lookback.hpp"
+#include "areabench/errors.hpp"
+#include "areabench/graph.hpp"
+#include "areabench/registry.hpp"
+#include "path_solver.hpp"
+
+namespace areabench::solvers {
+
+using json = nlohmann::json;
+
+std::vector<ParamSpec> routing_param_specs(routing::Rule rule) {
+  std::vector<ParamSpec> v{
+      {"candidates", ParamType::Int, "6", "generated tree: base path + candidates-1 branches (thesis Fig. 9-15: 6); the instance's routing block overrides"},
+      {"offset", ParamType::Int, "1", "generated branches: graph levels off the base path"},
+      {"length", ParamType::Int, "2", "generated branches: segments flown off the base before rejoining it"},
+      {"lookback_n", ParamType::Int, "2", "base path: n-step look-back on linear_tl_path (routing.base_path_m overrides)"},
+  };
+  if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
+    v.push_back({"T_train", ParamType::Int, "100", "training truths (t = 1000000 + i, disjoint from the test truths)"});
+    v.push_back({"g", ParamType::Int, "4", "feature groups per flown segment (CTD samples averaged per group)"});
+    v.push_back({"window", ParamType::Int, "0", "segments of history in the features (0: every flown segment)"});
+    v.push_back({"h", ParamType::Real, "0.002", "conservatism: added to every non-base child, relative to the base child's mean training Q"});
+  }
+  if (rule == routing::Rule::KernelQ)
+    v.push_back({"L", ParamType::Real, "0", "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node"});
+  if (rule == routing::Rule::Knn)
+    v.push_back({"k", ParamType::Int, "0", "nearest neighbours voting; 0: leave-one-out choice per node"});
+  return v;
+}
+
+RoutingTrainOptions routing_options(routing::Rule rule, const Params& p) {
+  RoutingTrainOptions o;
+  o.rule = rule;
+  auto pos = [](long long v, const char* name, long long lo) {
+    if (v < lo) throw std::invalid_argument(std::string("routing solver parameter ") + name + ": expected an integer >= " + std::to_string(lo));
+    return static_cast<int>(v);
+  };
+  o.candidates = pos(p.get_int("candidates"), "candidates", 1);
+  o.offset_levels = pos(p.get_int("offset"), "offset", 1);
+  o.length_stages = pos(p.get_int("length"), "length", 1);
+  o.lookback_n = pos(p.get_int("lookback_n"), "lookback_n", 0);
+  if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
+    o.train_truths = pos(p.get_int("T_train"), "T_train", 2);
+    o.groups = pos(p.get_int("g"), "g", 1);
+    o.window = pos(p.get_int("window"), "window", 0);
+    o.h = p.get_real("h");
+    if (!(o.h >= 0)) throw std::invalid_argument("routing solver parameter h: expected a number >= 0");
+  }
+  if (rule == routing::Rule::KernelQ) {
+    o.L = p.get_real("L");
+    if (!(o.L >= 0)) throw std::invalid_argument("routing solver parameter L: expected a number >= 0");
+  }
+  if (rule == routing::Rule::Knn) o.k = pos(p.get_int("k"), "k", 0);
+  return o;
+}
+
+std::vector<std::vector<double>> generate_branches(const Instance& inst, const std::vector<double>& base,
+                                                   const std::vector<int>& stages, const std::vector<int>& offsets,
+                                                   int length, int max_count) {
+  const PathGraph g(inst);
+  const auto& lv = g.levels_m();
+  const int N = g.stages(), nl = static_cast<int>(lv.size());
+  std::vector<std::vector<double>> out;
+  auto level_of = [&](double z) {
+    int best = 0;
+    for (int j = 1; j < nl; ++j)
+      if (std::abs(lv[j] - z) < std::abs(lv[best] - z)) best = j;
+    return best;
+  };
+  auto feasible = [&](const std::vector<double>& z) {
+    try {
+      g.nodes_of(z);
+      return true;
+    } catch (const InfeasibleSolution&) {
+      return false;
+    }
+  };
+  for (int s : stages)
+    for (int off : offsets) {
+      if (static_cast<int>(out.size()) >= max_count) return out;
+      std::vector<double> z = base;
+      for (int j = s + 1; j <= std::min(N, s + length); ++j) z[j] = lv[std::clamp(level_of(base[j]) + off, 0, nl - 1)];
+      if (z == base || std::find(out.begin(), out.end(), z) != out.end() || !feasible(z)) continue;
+      out.push_back(std::move(z));
+    }
+  return out;
+}
+
+RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const RoutingTrainOptions& o) {
+  const Instance& inst = p.instance();
+  const int N = inst.stages();
+  RoutingTree t;
+  const RoutingSpec spec = inst.routing.value_or(RoutingSpec{});
+  std::vector<double> base = spec.base_path_m;
+  if (!base.empty()) {
+    t.base_source = "instance";
+  } else {
+    auto sub = make_problem("linear_tl_path", inst);
+    auto* pp = as_path_problem(*sub);
+    SolveOptions so;
+    so.budget = ctx.options().budget;
+    SolveContext sctx(*sub, so);
+    LookbackOptions lo;
+    lo.n = o.lookback_n;
+    const LookbackResult r = lookback_path(sctx, *pp, lo);
+    if (!r.complete) throw std::runtime_error("routing base path: the look-back ran out of budget");
+    base = r.depths_m;
+    t.base_source = "lookback:n=" + std::to_string(o.lookback_n);
+  }
+  t.candidates.push_back(base);
+  try {
+    p.check_candidates({base});
+  } catch (const InfeasibleSolution& e) {
+    throw InputError(inst.file, "routing.base_path_m", std::string("expected a path on the graph: ") + e.what());
+  }
+  if (!spec.branches.empty()) {
+    for (size_t i = 0; i < spec.branches.size(); ++i) {
+      const auto& b = spec.branches[i];
+      std::vector<double> z = base;
+      for (size_t j = 0; j < b.depths_m.size(); ++j) z[b.stage + 1 + j] = b.depths_m[j];
+      try {
+        p.check_candidates({z});
+      } catch (const InfeasibleSolution& e) {
+        throw InputError(inst.file, "routing.branches[" + std::to_string(i) + "]",
+                         std::string("expected a branch that stays on the graph and rejoins the base path: ") + e.what());
+      }
+      if (std::find(t.candidates.begin(), t.candidates.end(), z) != t.candidates.end())
+        throw InputError(inst.file, "routing.branches[" + std::to_string(i) + "]", "expected a branch that differs from the base path and the other branches");
+      t.candidates.push_back(std::move(z));
+    }
+    return t;
+  }
+  const bool user = !spec.decision_stages.empty() || !spec.offset_levels.empty() || spec.length_stages > 0;
+  const int len = spec.length_stages > 0 ? spec.length_stages : o.length_stages;
+  std::vector<int> offsets = spec.offset_levels;
+  if (offsets.empty()) offsets = {o.offset_levels, -o.offset_levels};
+  std::vector<int> stages = spec.decision_stages;
+  int cap = user ? std::numeric_limits<int>::max() : o.candidates - 1;
+  if (stages.empty()) {
+    // candidates-1 branches at evenly spaced waypoints 1..N-1, offsets alternating, so each
+    // decision node has one branch; a blocked offset falls back to the other sign, then to 2x.
+    const int nb = std::max(0, o.candidates - 1);
+    std::vector<std::vector<double>> extra;
+    for (int b = 0; b < nb; ++b) {
+      const int s = N <= 2 ? 1 : 1 + static_cast<int>(std::lround(static_cast<double>(b) * (N - 2) / std::max(1, nb - 1)));
+      const int sign = b % 2 == 0 ? 1 : -1;
+      for (int off : {sign * o.offset_levels, -sign * o.offset_levels, 2 * sign * o.offset_levels, -2 * sign * o.offset_levels}) {
+        auto br = generate_branches(inst, base, {std::min(s, N - 1)}, {off}, len, 1);
+        if (!br.empty() && std::find(t.candidates.begin(), t.candidates.end(), br[0]) == t.candidates.end() &&
+            std::find(extra.begin(), extra.end(), br[0]) == extra.end()) {
+          extra.push_back(br[0]);
+          break;
+        }
+      }
+    }
+    for (auto& e : extra) t.candidates.push_back(std::move(e));
+    return t;
+  }
+  for (auto& e : generate_branches(inst, base, stages, offsets, len, cap)) t.candidates.push_back(std::move(e));
+  return t;
+}
+
+namespace {
+
+// LOO loss of one node's rule at one setting: mean over training truths of Q^i(chosen without i).
+struct NodeData {
+  int T = 0, d = 0, C = 0, ref = 0;
+  std::vector<double> x;   // T x d standardised
+  std::vector<double> q;   // T x C
+  std::vector<double> D;   // T x T squared distances
+  double penalty = 0;
+};
+
+int kernel_choice(const NodeData& n, int i, double L) {
+  double dmin = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n.T; ++j)
+    if (j != i) dmin = std::min(dmin, n.D[static_cast<size_t>(i) * n.T + j]);
+  std::vector<double> s(n.C, 0.0);
+  double ws = 0;
+  for (int j = 0; j < n.T; ++j) {
+    if (j == i) continue;
+    const double w = std::exp(-(n.D[static_cast<size_t>(i) * n.T + j] - dmin) / L);
+    ws += w;
+    for (int u = 0; u < n.C; ++u) s[u] += w * n.q[static_cast<size_t>(j) * n.C + u];
+  }
+  int best = n.ref;
+  for (int u = 0; u < n.C; ++u) {
+    s[u] = s[u] / ws + (u == n.ref ? 0.0 : n.penalty);
+    if (s[u] < s[best]) best = u;
+  }
+  return best;
+}
+
+int knn_choice(const NodeData& n, int i, int k, const std::vector<int>& order) {
+  std::vector<double> votes(n.C, 0.0);
+  for (int r = 0; r < k && r < static_cast<int>(order.size()); ++r) {
+    const double* q = n.q.data() + static_cast<size_t>(order[r]) * n.C;
+    int best = n.ref;
+    for (int u = 0; u < n.C; ++u)
+      if (u != n.ref && q[u] + n.penalty < q[best] + (best == n.ref ? 0.0 : n.penalty)) best = u;
+    votes[best] += 1;
+  }
+  (void)i;
+  int c = n.ref;
+  for (int u = 0; u < n.C; ++u)
+    if (votes[u] > votes[c]) c = u;
+  return c;
+}
+
+}  // namespace
+
+routing::Policy train_policy(const RoutingSimulation& sim, const std::vector<std::vector<double>>& cands,
+                             const Instance& inst, const RoutingTrainOptions& o) {
+  routing::Policy p;
+  p.rule = o.rule;
+  p.groups = o.groups;
+  p.window = o.window;
+  p.h = o.h;
+  p.stage_spacing_m = inst.graph.stage_spacing_m;
+  p.sample_spacing_m = inst.auv.sample_spacing_m();
+  p.depth_tolerance_m = std::max(0.5, 0.25 * inst.graph.level_spacing_m);
+  p.candidates = cands;
+  p.nodes = routing::tree_nodes(cands, o.window);
+  const int T = sim.truths, g = o.groups;
+  json cv = json::array();
+  for (auto& node : p.nodes) {
+    NodeData nd;
+    nd.T = T;
+    nd.C = node.child_count();
+    nd.ref = node.reference;
+    nd.d = (node.stage - node.first_segment + 1) * g;
+    // Raw features along the node's prefix, then training mean and sd per feature.
+    std::vector<double> raw(static_cast<size_t>(T) * nd.d);
+    for (int t = 0; t < T; ++t)
+      for (int s = node.first_segment, off = 0; s <= node.stage; ++s, off += g) {
+        const int si = sim.segment_index(s, node.prefix_m[s - 1], node.prefix_m[s]);
+        if (si < 0) throw std::logic_error("routing training: a prefix segment was not simulated");
+        const double* f = sim.segment_features(t, si);
+        std::copy(f, f + g, raw.begin() + static_cast<size_t>(t) * nd.d + off);
+      }
+    node.feature_mean.assign(nd.d, 0.0);
+    node.feature_sd.assign(nd.d, 0.0);
+    for (int j = 0; j < nd.d; ++j) {
+      double m = 0, ss = 0;
+      for (int t = 0; t < T; ++t) m += raw[static_cast<size_t>(t) * nd.d + j];
+      m /= T;
+      for (int t = 0; t < T; ++t) ss += std::pow(raw[static_cast<size_t>(t) * nd.d + j] - m, 2);
+      node.feature_mean[j] = m;
+      // A feature that never varies carries no information: sd 1 keeps it harmless.
+      const double sd = std::sqrt(ss / std::max(1, T - 1));
+      node.feature_sd[j] = sd > 1e-9 * (1 + std::abs(m)) ? sd : 1.0;
+    }
+    nd.x.resize(raw.size());
+    for (int t = 0; t < T; ++t)
+      for (int j = 0; j < nd.d; ++j)
+        nd.x[static_cast<size_t>(t) * nd.d + j] = (raw[static_cast<size_t>(t) * nd.d + j] - node.feature_mean[j]) / node.feature_sd[j];
+    // Q factors with one sample per truth (Eq. 7.2): Q_{N-1} = g_N of the candidate (Eq. 7.6),
+    // Q_k(u) = min over continuations (Eq. 7.7) = min over the candidates through child u.
+    nd.q.assign(static_cast<size_t>(T) * nd.C, 0.0);
+    double qs = 0;
+    for (int t = 0; t < T; ++t) {
+      for (int u = 0; u < nd.C; ++u) {
+        double m = std::numeric_limits<double>::infinity();
+        for (int c : node.child_candidates[u]) m = std::min(m, sim.c(t, c));
+        nd.q[static_cast<size_t>(t) * nd.C + u] = m;
+      }
+      qs += nd.q[static_cast<size_t>(t) * nd.C + nd.ref];
+    }
+    node.q_scale = qs / T;
+    nd.penalty = o.h * node.q_scale;
+    nd.D.assign(static_cast<size_t>(T) * T, 0.0);
+    for (int a = 0; a < T; ++a)
+      for (int b = a + 1; b < T; ++b) {
+        double s = 0;
+        for (int j = 0; j < nd.d; ++j) s += std::pow(nd.x[static_cast<size_t>(a) * nd.d + j] - nd.x[static_cast<size_t>(b) * nd.d + j], 2);
+        nd.D[static_cast<size_t>(a) * T + b] = nd.D[static_cast<size_t>(b) * T + a] = s;
+      }
+    json cvn = {{"stage", node.stage}};
+    node.L = o.L > 0 ? o.L : std::max(1, nd.d);
+    node.k = o.k > 0 ? o.k : std::min(5, T - 1);
+    if (o.rule == routing::Rule::KernelQ && o.L == 0 && T >= 3) {
+      // Leave-one-out over L = d x {0.02 .. 1000}: the realised Q of the held-out truth.
+      double best = std::numeric_limits<double>::infinity();
+      json tried = json::array();
+      for (double f : {0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 1000.0}) {
+        const double L = f * std::max(1, nd.d);
+        double loss = 0;
+        for (int i = 0; i < T; ++i) loss += nd.q[static_cast<size_t>(i) * nd.C + kernel_choice(nd, i, L)];
+        loss /= T;
+        tried.push_back({{"L", L}, {"loo_q", loss}});
+        // The smallest loss wins; an equal loss goes to the larger (smoother) L.
+        if (loss <= best * (1 + 1e-12)) {
+          best = std::min(best, loss);
+          node.L = L;
+        }
+      }
+      cvn["kernel_loo"] = tried;
+    }
+    if (o.rule == routing::Rule::Knn && o.k == 0 && T >= 3) {
+      double best = std::numeric_limits<double>::infinity();
+      json tried = json::array();
+      std::vector<std::vector<int>> order(T);
+      for (int i = 0; i < T; ++i) {
+        for (int j = 0; j < T; ++j)
+          if (j != i) order[i].push_back(j);
+        std::stable_sort(order[i].begin(), order[i].end(), [&](int a, int b) {
+          return nd.D[static_cast<size_t>(i) * T + a] < nd.D[static_cast<size_t>(i) * T + b];
+        });
+      }
+      for (int k : {1, 3, 5, 7, 9, 15, 25}) {
+        if (k > T - 1) break;
+        double loss = 0;
+        for (int i = 0; i < T; ++i) loss += nd.q[static_cast<size_t>(i) * nd.C + knn_choice(nd, i, k, order[i])];
+        loss /= T;
+        tried.push_back({{"k", k}, {"loo_q", loss}});
+        if (loss < best * (1 - 1e-12)) {
+          best = loss;
+          node.k = k;
+        }
+      }
+      cvn["knn_loo"] = tried;
+    }
+    cvn["L"] = node.L;
+    cvn["k"] = node.k;
+    cv.push_back(cvn);
+    node.train_count = T;
+    node.train_x = std::move(nd.x);
+    node.train_q = std::move(nd.q);
+  }
+  json meta = {{"selection", cv}};
+  p.meta_json = meta.dump();
+  return p;
+}
+
+namespace {
+
+struct OutOfBudget {};
+
+routing::Policy untrained_policy(const std::vector<std::vector<double>>& cands, const Instance& inst, routing::Rule rule) {
+  routing::Policy p;
+  p.rule = rule;
+  p.groups = 1;
+  p.stage_spacing_m = inst.graph.stage_spacing_m;
+  p.sample_spacing_m = inst.auv.sample_spacing_m();
+  p.depth_tolerance_m = std::max(0.5, 0.25 * inst.graph.level_spacing_m);
+  p.candidates = cands;
+  p.nodes = routing::tree_nodes(cands, 0);
+  for (auto& n : p.nodes) {
+    n.feature_mean.assign(n.stage, 0.0);
+    n.feature_sd.assign(n.stage, 1.0);
+  }
+  return p;
+}
+
+}  // namespace
+
+SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingTrainOptions& o) {
+  auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(&prob);
+  if (!rp) return unsupported(prob, so, "routing solvers handle the adaptive_routing problem (a policy), not path problems");
+  SolveContext ctx(prob, so);
+  try {
+    const RoutingTree tree = build_tree(ctx, *rp, o);
+    routing::Policy pol;
+    json train_meta = json::object();
+    double train_s = 0;
+    long long train_pe = 0;
+    if (o.rule == routing::Rule::KernelQ || o.rule == routing::Rule::Knn) {
+      const RoutingSimulation sim = rp->simulate(tree.candidates, o.groups, kTrainTruthBase, o.train_truths, [&](int, int) {
+        if (ctx.out_of_budget()) throw OutOfBudget{};
+      });
+      pol = train_policy(sim, tree.candidates, rp->instance(), o);
+      train_s = sim.seconds;
+      train_pe = sim.pe_runs;
+      json sel = json::parse(pol.meta_json);
+      train_meta = {{"truths", o.train_truths},
+                    {"first_truth", kTrainTruthBase},
+                    {"seconds", sim.seconds},
+                    {"pe_runs", sim.pe_runs},
+                    {"backup", "min over continuations (Eq. 7.7)"},
+                    {"selection", sel["selection"]}};
+    } else {
+      pol = untrained_policy(tree.candidates, rp->instance(), o.rule);
+    }
+    const Instance& inst = rp->instance();
+    json meta = {{"instance", {{"name", inst.name}, {"content_hash", inst.content_hash}, {"file", inst.file}}},
+                 {"base_path", tree.base_source},
+                 {"terminal_cost",
+                  {{"kind", rp->terminal_cost_kind()},
+                   {"what", "Monte-Carlo posterior tr{var(TLr) o W} given the truth's CTD data (Eq. 6.4)"},
+                   {"unit", rp->unit()},
+                   {"realizations", rp->sim_options().realizations},
+                   {"seed", rp->sim_options().seed}}},
+                 {"training", train_meta},
+                 {"kernel", "f(d) = exp(-d^2/L), weights normalised to sum 1; h relative to the reference child's mean training Q"}};
+    pol.meta_json = meta.dump();
+    Solution s;
+    s.policy_json = routing::policy_to_json(pol);
+    const double v = prob.objective().evaluate(s);
+    ctx.offer(s, v);
+    SolveSummary out = ctx.finish(SolveStatus::Feasible);
+    out.stats["candidates"] = static_cast<double>(tree.candidates.size());
+    out.stats["decision_nodes"] = static_cast<double>(pol.nodes.size());
+    out.stats["train_truths"] = (o.rule == routing::Rule::KernelQ || o.rule == routing::Rule::Knn) ? o.train_truths : 0;
+    out.stats["train_s"] = train_s;
+    out.stats["train_pe_runs"] = static_cast<double>(train_pe);
+    return out;
+  } catch (const OutOfBudget&) {
+    return ctx.finish(SolveStatus::Timeout, "budget ran out during the training simulation");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    return ctx.finish(SolveStatus::Error, e.what());
+  }
+}
+
+}  // namespace areabench::solvers

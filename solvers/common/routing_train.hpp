@@ -1,0 +1,55 @@
+#pragma once
+// Shared by the adaptive_routing solvers (kernel_q, knn, static, oracle; thesis Ch. 7.4): the
+// candidate tree (base path + branches, Fig. 7-15), offline training on simulated truths (Q
+// factors by backward recursion, Eq. 7.6-7.7) and the policy file. Each solver is a thin
+// SolverInfo around solve_routing() with its rule.
+#include <string>
+#include <vector>
+
+#include "areabench/params.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/routing/policy.hpp"
+#include "areabench/solver.hpp"
+
+namespace areabench::solvers {
+
+struct RoutingTrainOptions {
+  routing::Rule rule = routing::Rule::KernelQ;
+  // Tree (used when the instance's routing block does not say).
+  int candidates = 6;       // generated tree: base + candidates-1 branches (thesis Fig. 9-15: 6)
+  int offset_levels = 1;    // generated branches: graph levels off the base path
+  int length_stages = 2;    // generated branches: segments before rejoining the base
+  int lookback_n = 2;       // base path: n-step look-back on linear_tl_path (routing.base_path_m overrides)
+  // Training.
+  int train_truths = 100;   // T_train
+  int groups = 4;           // g: feature groups per segment
+  int window = 0;           // feature history in segments (0: all flown segments)
+  double L = 0;             // kernel width, standardised units²; 0: leave-one-out choice per node
+  double h = 0.002;         // conservatism relative to the reference child's mean Q
+  int k = 0;                // knn neighbours; 0: leave-one-out choice per node
+};
+
+std::vector<ParamSpec> routing_param_specs(routing::Rule rule);
+RoutingTrainOptions routing_options(routing::Rule rule, const Params& p);
+
+struct RoutingTree {
+  std::vector<std::vector<double>> candidates;  // [0] = base path
+  std::string base_source;                      // "instance" or "lookback:n=<n>"
+};
+// Base path and branches. Throws InputError naming routing.branches[i] for an infeasible branch.
+RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const RoutingTrainOptions& o);
+// Branches of a base path on the graph: `stages` x `offsets`, each `length` segments long
+// (clamped to the levels; infeasible, duplicate or base-equal ones dropped); at most max_count.
+std::vector<std::vector<double>> generate_branches(const Instance& inst, const std::vector<double>& base,
+                                                   const std::vector<int>& stages, const std::vector<int>& offsets,
+                                                   int length, int max_count);
+
+// Training features and Q factors on a simulation of training truths; L / k chosen by
+// leave-one-out when 0. meta_json is stored verbatim in the policy.
+routing::Policy train_policy(const RoutingSimulation& train, const std::vector<std::vector<double>>& candidates,
+                             const Instance& inst, const RoutingTrainOptions& o);
+
+// The whole solve: tree, training simulation (kernel_q, knn), policy, test evaluation.
+SolveSummary solve_routing(Problem& p, const SolveOptions& so, const RoutingTrainOptions& o);
+
+}  // namespace areabench::solvers

@@ -1,0 +1,12 @@
+# Adaptive routing: the on-board policy (no PE/OA) and the training / problem side.
+include(GoogleTest)
+add_executable(test_routing_policy test_policy.cpp)
+target_link_libraries(test_routing_policy PRIVATE areabench_route GTest::gtest_main)
+areabench_warnings(test_routing_policy)
+gtest_discover_tests(test_routing_policy DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+add_executable(test_routing_training test_training.cpp)
+target_link_libraries(test_routing_training PRIVATE areabench_all GTest::gtest_main)
+target_compile_definitions(test_routing_training PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
+areabench_warnings(test_routing_training)
+gtest_discover_tests(test_routing_training DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
