@@ -2,7 +2,7 @@
 # built: the CLI links it).
 add_subdirectory(runner)
 if(AREABENCH_BUILD_BENCH)
-  foreach(sub micro pe lookback tl)
+  foreach(sub micro pe lookback tl routing)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
       add_subdirectory(${sub})
     endif()

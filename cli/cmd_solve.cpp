@@ -3,7 +3,9 @@
 #include <memory>
 
 #include "areabench/instance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/routing/policy.hpp"
 #include "common.hpp"
 
 namespace areabench::cli {
@@ -28,7 +30,7 @@ json params_json(const std::vector<ParamSpec>& ps) {
 void add_solve(CLI::App& app) {
   auto* c = app.add_subcommand("solve", "Run one solver on an instance; the result is re-scored by the shared objectives");
   struct Opts {
-    std::string file, solver, problem = "svp_path", init;
+    std::string file, solver, problem = "svp_path", init, policy_out;
     double time_limit = 0;
     long long max_evals = -1;
     std::uint64_t seed = 1;
@@ -43,6 +45,7 @@ void add_solve(CLI::App& app) {
   c->add_option("--seed", o->seed, "random seed");
   c->add_option("--init", o->init, "initial path z0,...,zN in metres for solvers that take one");
   c->add_flag("--json", o->json, "JSON output");
+  c->add_option("--policy-out", o->policy_out, "adaptive_routing: write the policy file (JSON) here");
   c->callback([=] {
     const Instance inst = load_instance(o->file);
     auto problem = make_problem(o->problem, inst);
@@ -71,6 +74,29 @@ void add_solve(CLI::App& app) {
         s.message = std::string("solver returned an infeasible solution: ") + e.what();
       }
     }
+    // adaptive_routing: the policy file and the per-test-truth outcome.
+    json routing_json;
+    if (auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(problem.get()); rp && !s.solution.policy_json.empty() &&
+                                                                         s.status != SolveStatus::Invalid) {
+      if (!o->policy_out.empty()) write_file_atomic(o->policy_out, s.solution.policy_json, "--policy-out");
+      const routing::Policy pol = routing::parse_policy(s.solution.policy_json, "(policy)");
+      const RoutingEvaluation e = rp->evaluate_policy(pol);
+      const RoutingSimulation& sim = rp->test_simulation(pol);
+      routing_json = {{"rule", routing::to_string(pol.rule)},
+                      {"policy_file", o->policy_out.empty() ? json(nullptr) : json(o->policy_out)},
+                      {"terminal_cost", rp->terminal_cost_kind()},
+                      {"unit", rp->unit()},
+                      {"candidates_m", pol.candidates},
+                      {"test_truths", sim.truth_ids},
+                      {"regime", sim.regime},
+                      {"chosen", e.chosen},
+                      {"policy_cost", e.policy_cost},
+                      {"base_cost", e.base_cost},
+                      {"oracle_cost", e.oracle_cost},
+                      {"left_base_fraction", e.left_base_fraction}};
+    } else if (!o->policy_out.empty()) {
+      throw Exit{kExitBadInput, "--policy-out: only the adaptive_routing problem produces a policy"};
+    }
     if (o->json) {
       json j = summary_json(s);
       j["solver"] = o->solver;
@@ -78,6 +104,7 @@ void add_solve(CLI::App& app) {
       j["instance"] = inst.name;
       j["seed"] = o->seed;
       j["objectives"] = objectives_json(values);
+      if (!routing_json.is_null()) j["routing"] = routing_json;
       print_json(j);
     } else {
       std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";
@@ -87,6 +114,7 @@ void add_solve(CLI::App& app) {
         std::cout << "\n";
       }
       for (const auto& v : values) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+      if (!routing_json.is_null() && !o->policy_out.empty()) std::cout << "policy     " << o->policy_out << "\n";
       std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
     }
     if (s.status == SolveStatus::Error) throw Exit{kExitFailure, "solver error: " + s.message};

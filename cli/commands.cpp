@@ -13,9 +13,10 @@ void add_generate(CLI::App&);
 void add_compare(CLI::App&);
 void add_report(CLI::App&);
 void add_tl(CLI::App&);
+void add_route(CLI::App&);
 
 std::vector<CommandAdder> commands() {
-  return {add_validate, add_graph, add_evaluate, add_solve, add_list, add_sweep, add_run, add_generate, add_compare, add_report, add_tl};
+  return {add_validate, add_graph, add_evaluate, add_solve, add_list, add_sweep, add_run, add_generate, add_compare, add_report, add_tl, add_route};
 }
 
 }  // namespace areabench::cli

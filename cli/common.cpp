@@ -2,10 +2,34 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <random>
 #include <sstream>
 
 namespace areabench::cli {
+
+void write_file_atomic(const std::string& path, const std::string& text, const std::string& option) {
+  std::random_device rd;
+  const std::string tmp = path + ".tmp." + std::to_string(rd());
+  {
+    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Exit{kExitBadInput, option + " " + path + ": cannot write the file"};
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Exit{kExitBadInput, option + " " + path + ": cannot rename the temporary file into place"};
+  }
+}
 
 std::vector<double> parse_depths(const std::string& text) {
   std::vector<double> z;

@@ -28,6 +28,9 @@ std::vector<double> parse_depths(const std::string& text);  // "z0,z1,..." metre
 json objectives_json(const std::vector<ObjectiveValue>& v);   // {"name": {"value": x, "unit": u}}
 json summary_json(const SolveSummary& s);
 std::string format_value(double v);  // 6 significant digits
+// Writes text to path through a temporary and a rename (a reader sees the old or the new file,
+// never half of one); failures throw Exit{2} naming `option` and the path.
+void write_file_atomic(const std::string& path, const std::string& text, const std::string& option);
 // Prints JSON to stdout with a trailing newline.
 void print_json(const json& j);
 

@@ -207,10 +207,10 @@ TEST(RoutingPolicyFile, ErrorsNameTheField) {
     EXPECT_NE(at, std::string::npos) << from;
     return t.replace(at, from.size(), to);
   };
-  expect_field(with("\"version\": 1", "\"version\": 2"), "version");
-  expect_field(with("\"rule\": \"kernel_q\"", "\"rule\": \"magic\""), "rule");
-  expect_field(with("\"L\": 2.0", "\"L\": -1.0"), "nodes[0].L");
-  expect_field(with("\"h\": 0.0", "\"h\": null"), "h");
+  expect_field(with("\"version\":1", "\"version\":2"), "version");
+  expect_field(with("\"rule\":\"kernel_q\"", "\"rule\":\"magic\""), "rule");
+  expect_field(with("\"L\":2.0", "\"L\":-1.0"), "nodes[0].L");
+  expect_field(with("\"h\":0.0", "\"h\":null"), "h");
   expect_field("[1,2]", "(document)");
 }
 

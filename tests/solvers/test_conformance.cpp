@@ -92,6 +92,10 @@ TEST_P(Conformance, FeasibleReportedAndBoundedByExhaustive) {
   const ProblemInfo& pi = problem_registry().get(c.problem);
   if (!pi.applicable(inst)) GTEST_SKIP() << c.problem << " is not applicable to " << c.instance;
   auto prob = make_problem(c.problem, inst);
+  // Policy problems (adaptive_routing) have their own suite (tests/routing): training is not a
+  // conformance-sized run.
+  if (!prob->has_space(DecisionSpace::GraphPath) && !prob->has_space(DecisionSpace::ContinuousDepths))
+    GTEST_SKIP() << c.problem << " is not a path problem";
   auto solver = make_solver(c.solver);
   SolveOptions so;
   so.budget = suite_budget();
@@ -233,6 +237,7 @@ TEST(LookbackExact, EqualsExhaustive) {
     for (const auto& pi : problem_registry().all()) {
       if (!pi.applicable(instance(inst))) continue;
       auto prob = make_problem(pi.name, instance(inst));
+      if (!prob->has_space(DecisionSpace::GraphPath)) continue;
       const int N = instance(inst).stages();
       const double opt = exhaustive_optimum(inst, pi.name);
       std::vector<std::string> specs;

@@ -1,6 +1,8 @@
 #include "areabench/routing/policy.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -369,10 +371,23 @@ std::vector<double> numbers(const json& v, const std::string& file, const std::s
   return out;
 }
 
+// Training rows are written with 7 significant digits (far below the noise of a feature or a Q
+// sample): the file is a third of the size and loads within the on-board budget. Everything that
+// decides reads the policy through the file text, so trainer, evaluation and vehicle agree.
+double round7(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.7g", v);
+  return std::strtod(buf, nullptr);
+}
+
 json rows(const std::vector<double>& flat, int cols) {
   json a = json::array();
   if (cols == 0) return a;
-  for (size_t i = 0; i < flat.size(); i += cols) a.push_back(std::vector<double>(flat.begin() + i, flat.begin() + i + cols));
+  for (size_t i = 0; i < flat.size(); i += cols) {
+    json r = json::array();
+    for (size_t j = i; j < i + cols; ++j) r.push_back(round7(flat[j]));
+    a.push_back(std::move(r));
+  }
   return a;
 }
 
@@ -427,7 +442,7 @@ std::string policy_to_json(const Policy& p) {
   j["nodes"] = std::move(nodes);
   json meta = json::parse(p.meta_json, nullptr, false);
   j["meta"] = meta.is_discarded() ? json::object() : meta;
-  return j.dump(1);
+  return j.dump() + "\n";  // compact: whitespace would double the load time
 }
 
 Policy parse_policy(const std::string& text, const std::string& file) {

@@ -1,0 +1,7 @@
+# bench_route: the on-board policy (issue 10 targets: decision <= 10 us, load <= 5 ms); links only
+# areabench_route (no PE, no OA).
+add_executable(bench_route bench_route.cpp)
+target_link_libraries(bench_route PRIVATE areabench_route benchmark::benchmark)
+areabench_warnings(bench_route)
+add_executable(routing_proto /tmp/proto/proto.cpp)
+target_link_libraries(routing_proto PRIVATE areabench_tl areabench_core)
