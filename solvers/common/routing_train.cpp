@@ -22,7 +22,8 @@ std::vector<ParamSpec> routing_param_specs(routing::Rule rule) {
       {"candidates", ParamType::Int, "6", "generated tree: base path + candidates-1 branches (thesis Fig. 9-15: 6); the instance's routing block overrides"},
       {"offset", ParamType::Int, "1", "generated branches: graph levels off the base path"},
       {"length", ParamType::Int, "2", "generated branches: segments flown off the base before rejoining it"},
-      {"lookback_n", ParamType::Int, "2", "base path: n-step look-back on linear_tl_path (routing.base_path_m overrides)"},
+      {"lookback_n", ParamType::Int, "2", "base path: n-step look-back on linear_tl_path"},
+      {"base", ParamType::String, "auto", "base path: auto (the instance's routing.base_path_m, else the look-back) | lookback | yoyo | predetermined (the path baselines, for the Fig. 9-15 bars)"},
   };
   if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
     v.push_back({"T_train", ParamType::Int, "100", "training truths (t = 1000000 + i, disjoint from the test truths)"});
@@ -48,6 +49,9 @@ RoutingTrainOptions routing_options(routing::Rule rule, const Params& p) {
   o.offset_levels = pos(p.get_int("offset"), "offset", 1);
   o.length_stages = pos(p.get_int("length"), "length", 1);
   o.lookback_n = pos(p.get_int("lookback_n"), "lookback_n", 0);
+  o.base = p.get_string("base");
+  if (o.base != "auto" && o.base != "lookback" && o.base != "yoyo" && o.base != "predetermined")
+    throw std::invalid_argument("routing solver parameter base: expected auto, lookback, yoyo or predetermined, got '" + o.base + "'");
   if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
     o.train_truths = pos(p.get_int("T_train"), "T_train", 2);
     o.groups = pos(p.get_int("g"), "g", 1);
@@ -100,9 +104,16 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
   const int N = inst.stages();
   RoutingTree t;
   const RoutingSpec spec = inst.routing.value_or(RoutingSpec{});
-  std::vector<double> base = spec.base_path_m;
-  if (!base.empty()) {
+  std::vector<double> base;
+  if (o.base == "auto" && !spec.base_path_m.empty()) {
+    base = spec.base_path_m;
     t.base_source = "instance";
+  } else if (o.base == "yoyo" || o.base == "predetermined") {
+    auto sub = make_problem("linear_tl_path", inst);
+    const SolveSummary s = make_solver(o.base)->solve(*sub, SolveOptions{});
+    if (s.solution.depths_m.empty()) throw std::runtime_error("routing base path: the " + o.base + " baseline failed: " + s.message);
+    base = s.solution.depths_m;
+    t.base_source = o.base;
   } else {
     auto sub = make_problem("linear_tl_path", inst);
     auto* pp = as_path_problem(*sub);

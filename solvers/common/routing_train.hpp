@@ -19,7 +19,8 @@ struct RoutingTrainOptions {
   int candidates = 6;       // generated tree: base + candidates-1 branches (thesis Fig. 9-15: 6)
   int offset_levels = 1;    // generated branches: graph levels off the base path
   int length_stages = 2;    // generated branches: segments before rejoining the base
-  int lookback_n = 2;       // base path: n-step look-back on linear_tl_path (routing.base_path_m overrides)
+  int lookback_n = 2;       // base path: n-step look-back on linear_tl_path
+  std::string base = "auto";  // auto (routing.base_path_m, else look-back) | lookback | yoyo | predetermined
   // Training.
   int train_truths = 100;   // T_train
   int groups = 4;           // g: feature groups per segment
