@@ -93,6 +93,7 @@ void add_solve(CLI::App& app) {
                       {"policy_cost", e.policy_cost},
                       {"base_cost", e.base_cost},
                       {"oracle_cost", e.oracle_cost},
+                      {"candidate_mean_cost", e.candidate_mean},
                       {"left_base_fraction", e.left_base_fraction}};
     } else if (!o->policy_out.empty()) {
       throw Exit{kExitBadInput, "--policy-out: only the adaptive_routing problem produces a policy"};

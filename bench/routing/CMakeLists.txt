@@ -3,5 +3,3 @@
 add_executable(bench_route bench_route.cpp)
 target_link_libraries(bench_route PRIVATE areabench_route benchmark::benchmark)
 areabench_warnings(bench_route)
-add_executable(routing_proto /tmp/proto/proto.cpp)
-target_link_libraries(routing_proto PRIVATE areabench_tl areabench_core)

@@ -283,9 +283,12 @@ RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy&
       routing::walk(p, src, p.stages(), &chosen);
       if (chosen < 0) throw std::logic_error("routing evaluation: the policy's walk did not end on a candidate");
     }
-    double best = s.c(t, 0);
-    for (int c = 1; c < s.candidates; ++c) best = std::min(best, s.c(t, c));
+    int oc = 0;
+    for (int c = 1; c < s.candidates; ++c)
+      if (s.c(t, c) < s.c(t, oc)) oc = c;
+    const double best = s.c(t, oc);
     e.chosen.push_back(chosen);
+    e.oracle_chosen.push_back(oc);
     e.policy_cost.push_back(s.c(t, chosen));
     e.base_cost.push_back(s.c(t, 0));
     e.oracle_cost.push_back(best);
@@ -297,6 +300,20 @@ RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy&
   mean_se(e.oracle_cost, e.oracle_mean, e.oracle_se);
   mean_se(diff, e.diff_mean, e.diff_se);
   e.left_base_fraction = T ? static_cast<double>(left) / T : 0.0;
+  e.candidate_mean.assign(s.candidates, 0.0);
+  for (int c = 0; c < s.candidates; ++c) {
+    for (int t = 0; t < T; ++t) e.candidate_mean[c] += s.c(t, c) / T;
+    if (e.candidate_mean[c] < e.candidate_mean[e.best_static]) e.best_static = c;
+  }
+  {
+    std::vector<double> bs(T), d(T);
+    for (int t = 0; t < T; ++t) {
+      bs[t] = s.c(t, e.best_static);
+      d[t] = e.policy_cost[t] - bs[t];
+    }
+    mean_se(bs, e.best_static_mean, e.best_static_se);
+    mean_se(d, e.diff_vs_best_static, e.diff_vs_best_static_se);
+  }
   const double gap = e.base_mean - e.oracle_mean;
   e.oracle_gap_closed = gap > 0 ? (e.base_mean - e.policy_mean) / gap : 0.0;
   return e;
@@ -315,6 +332,11 @@ std::vector<ObjectiveValue> RoutingObjective::details(const Solution& s) const {
           {"routing_mc_tl.oracle_se", e.oracle_se, u},
           {"routing_mc_tl.diff_vs_base", e.diff_mean, u},
           {"routing_mc_tl.diff_vs_base_se", e.diff_se, u},
+          {"routing_mc_tl.best_static", e.best_static_mean, u},
+          {"routing_mc_tl.best_static_se", e.best_static_se, u},
+          {"routing_mc_tl.diff_vs_best_static", e.diff_vs_best_static, u},
+          {"routing_mc_tl.diff_vs_best_static_se", e.diff_vs_best_static_se, u},
+          {"routing_mc_tl.best_static_candidate", static_cast<double>(e.best_static), ""},
           {"routing_mc_tl.left_base_fraction", e.left_base_fraction, ""},
           {"routing_mc_tl.oracle_gap_closed", e.oracle_gap_closed, ""},
           {"routing_mc_tl.test_truths", static_cast<double>(sim.truths), ""},

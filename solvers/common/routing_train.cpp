@@ -416,6 +416,22 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
     Solution s;
     s.policy_json = routing::policy_to_json(pol);
     const double v = prob.objective().evaluate(s);
+    // The test outcome (the problem's own evaluation, cached) travels with the policy for reports.
+    {
+      const routing::Policy back = routing::parse_policy(s.policy_json, "(policy)");
+      const RoutingEvaluation e = rp->evaluate_policy(back);
+      const RoutingSimulation& ts = rp->test_simulation(back);
+      meta["evaluation"] = {{"test_truths", ts.truth_ids},
+                            {"regime", ts.regime},
+                            {"chosen", e.chosen},
+                            {"oracle_chosen", e.oracle_chosen},
+                            {"policy_cost", e.policy_cost},
+                            {"base_cost", e.base_cost},
+                            {"oracle_cost", e.oracle_cost},
+                            {"unit", rp->unit()}};
+      pol.meta_json = meta.dump();
+      s.policy_json = routing::policy_to_json(pol);
+    }
     ctx.offer(s, v);
     SolveSummary out = ctx.finish(SolveStatus::Feasible);
     out.stats["candidates"] = static_cast<double>(tree.candidates.size());

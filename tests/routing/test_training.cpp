@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
+#include "areabench/errors.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/registry.hpp"
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/routing/policy.hpp"
 #include "common/routing_train.hpp"
@@ -68,4 +71,118 @@ TEST(RoutingTraining, QFactorsByBackwardRecursionAndLooKernel) {
   src.f[2] = 1.0;  // in cluster B, odd truths (feature 1) have candidate 1 better
   walk(p, src, 3, &cand);
   EXPECT_EQ(cand, 1);
+}
+
+namespace {
+
+Instance bundled(const std::string& name) { return load_instance(std::string(AREABENCH_INSTANCES) + "/" + name + ".json"); }
+
+std::vector<std::vector<double>> regime_tree(const Instance& inst) {
+  std::vector<std::vector<double>> c{inst.routing->base_path_m};
+  for (const auto& b : inst.routing->branches) {
+    auto z = c[0];
+    for (size_t j = 0; j < b.depths_m.size(); ++j) z[b.stage + 1 + j] = b.depths_m[j];
+    c.push_back(z);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(RoutingInstance, RoutingBlockParsedAndNullRejected) {
+  const Instance inst = bundled("thermocline-regimes");
+  ASSERT_TRUE(inst.routing.has_value());
+  EXPECT_EQ(inst.routing->base_path_m.size(), 7u);
+  EXPECT_EQ(inst.routing->branches.size(), 5u);
+  EXPECT_EQ(inst.routing->regime_shift_m, (std::vector<double>{-15, 15}));
+  const std::string text = inst.raw_json;
+  auto with_routing = [&](const std::string& r) {
+    auto j = text;
+    const auto at = j.find("\"routing\":");
+    return j.substr(0, at) + "\"routing\":" + r + "}";
+  };
+  auto field_of = [&](const std::string& r) {
+    try {
+      parse_instance(with_routing(r), "x.json");
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(field_of("null"), "routing");
+  EXPECT_EQ(field_of("{\"length_stages\":null}"), "routing.length_stages");
+  EXPECT_EQ(field_of("{\"base_path_m\":[5,25]}"), "routing.base_path_m");
+  EXPECT_EQ(field_of("{\"branches\":[{\"stage\":9,\"depths_m\":[5]}]}"), "routing.branches[0].stage");
+  EXPECT_EQ(field_of("{\"offset_levels\":[0]}"), "routing.offset_levels[0]");
+  EXPECT_EQ(field_of("{\"truth_regimes\":{\"thermocline_shift_m\":[3]}}"), "routing.truth_regimes.thermocline_shift_m");
+  EXPECT_EQ(field_of("{\"decision_stages\":[2]}"), "(none)");
+}
+
+// Segment sharing is exact: a candidate simulated alone gives the same features and cost as in
+// the whole tree (same truth, same noise at the same sample position, same MC stream).
+TEST(RoutingSimulation, SharedSegmentsEqualSeparateFlightsAndCrn) {
+  const Instance inst = bundled("thermocline-regimes");
+  RoutingSimOptions so;
+  so.realizations = 4;
+  AdaptiveRoutingProblem p(inst, so, 4);
+  const auto tree = regime_tree(inst);
+  const RoutingSimulation all = p.simulate(tree, 3, 0, 3);
+  ASSERT_EQ(all.candidates, 6);
+  for (int c : {0, 2, 5}) {
+    const RoutingSimulation one = p.simulate({tree[c]}, 3, 0, 3);
+    for (int t = 0; t < 3; ++t) {
+      EXPECT_EQ(one.c(t, 0), all.c(t, c)) << "candidate " << c << " truth " << t;
+      for (int s = 1; s <= 6; ++s) {
+        const int a = all.segment_index(s, tree[c][s - 1], tree[c][s]), b = one.segment_index(s, tree[c][s - 1], tree[c][s]);
+        ASSERT_GE(a, 0);
+        ASSERT_GE(b, 0);
+        for (int g = 0; g < 3; ++g) EXPECT_EQ(one.segment_features(t, b)[g], all.segment_features(t, a)[g]);
+      }
+    }
+  }
+  // Both regimes occur, and the first segment's last group separates them (cold below a
+  // shallow thermocline, warm above a deep one): features carry the regime.
+  int seen[2] = {0, 0};
+  const RoutingSimulation many = p.simulate({tree[0]}, 2, 0, 12);
+  const int s1 = many.segment_index(1, tree[0][0], tree[0][1]);
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (int t = 0; t < 12; ++t) {
+    const int r = many.regime[t];
+    ASSERT_TRUE(r == 0 || r == 1);
+    ++seen[r];
+    lo[r] = std::min(lo[r], many.segment_features(t, s1)[1]);
+    hi[r] = std::max(hi[r], many.segment_features(t, s1)[1]);
+  }
+  EXPECT_GT(seen[0], 0);
+  EXPECT_GT(seen[1], 0);
+  EXPECT_LT(hi[0], lo[1]);  // shift -15 m (thermocline at 20 m): colder at 12-25 m
+}
+
+// The four rules on the two-regime instance with a small budget: static = base path, the oracle
+// is the per-truth minimum, and the kernel policy is between them and leaves the base path.
+TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
+  const Instance inst = bundled("thermocline-regimes");
+  auto prob = make_problem("adaptive_routing:test_truths=16,realizations=6", inst);
+  auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
+  std::map<std::string, RoutingEvaluation> ev;
+  for (const std::string spec : {"static", "oracle", "kernel_q:T_train=24,g=2", "knn:T_train=24,g=2"}) {
+    const SolveSummary s = make_solver(spec)->solve(*prob, SolveOptions{});
+    ASSERT_EQ(s.status, SolveStatus::Feasible) << spec << ": " << s.message;
+    EXPECT_NO_THROW(prob->check(s.solution));
+    const Policy pol = parse_policy(s.solution.policy_json, spec);
+    ev[spec] = rp.evaluate_policy(pol);
+    const auto rep = prob->report(s.solution);
+    EXPECT_EQ(rep.front().name, "routing_mc_tl.policy");
+    EXPECT_DOUBLE_EQ(rep.front().value, ev[spec].policy_mean);
+  }
+  const auto& st = ev["static"];
+  EXPECT_DOUBLE_EQ(st.policy_mean, st.base_mean);
+  EXPECT_EQ(st.left_base_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(ev["oracle"].policy_mean, st.oracle_mean);
+  for (const auto& [spec, e] : ev) {
+    EXPECT_DOUBLE_EQ(e.base_mean, st.base_mean) << spec;  // common random numbers
+    EXPECT_LE(e.oracle_mean, e.policy_mean + 1e-9) << spec;
+    for (size_t t = 0; t < e.chosen.size(); ++t) EXPECT_LE(e.oracle_cost[t], e.policy_cost[t]) << spec;
+  }
+  EXPECT_GT(ev["kernel_q:T_train=24,g=2"].left_base_fraction, 0.0);
 }

@@ -1,5 +1,7 @@
 #include "areabench/runner/report.hpp"
 
+#include "report_routing.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -419,6 +421,14 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     }
   }
   sections.insert(sections.begin(), {"Summary", summary});
+  // Adaptive routing (report_routing.cpp).
+  for (auto& rs : routing_sections(
+           runs, [&](const std::string& n, const std::string& c) { return P.data(n, c); },
+           [&](const std::string& n, int w, int h, const std::string& b) { P.render(n, w, h, b); })) {
+    std::vector<Figure> figs;
+    for (auto& f : rs.figures) figs.push_back({f.name, f.title, f.caption});
+    sections.emplace_back(rs.title, figs);
+  }
 
   // HTML and Markdown.
   ReportFiles files;

@@ -65,11 +65,16 @@ struct RoutingSimulation {
 // Per-test-truth outcome of a policy and the summary figures (all costs in unit()).
 struct RoutingEvaluation {
   std::vector<int> chosen;          // candidate flown per test truth
+  std::vector<int> oracle_chosen;   // best candidate in hindsight per test truth
   std::vector<double> policy_cost, base_cost, oracle_cost;
   double policy_mean = 0, policy_se = 0, base_mean = 0, base_se = 0, oracle_mean = 0, oracle_se = 0;
   double diff_mean = 0, diff_se = 0;   // paired policy - base
   double left_base_fraction = 0;       // share of test truths not flown on the base path
   double oracle_gap_closed = 0;        // (base - policy) / (base - oracle); 0 when base == oracle
+  std::vector<double> candidate_mean;  // mean cost of each candidate flown statically
+  int best_static = 0;                 // the candidate with the smallest mean (hindsight on the test truths)
+  double best_static_mean = 0, best_static_se = 0;
+  double diff_vs_best_static = 0, diff_vs_best_static_se = 0;  // paired policy - best static
 };
 
 class AdaptiveRoutingProblem : public Problem {

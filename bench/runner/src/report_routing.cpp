@@ -1,0 +1,179 @@
+// Adaptive-routing part of `areabench report` (issue 10): per instance with adaptive_routing runs,
+// the thesis Fig. 9-15 / 9-17 bar chart (predetermined, yoyo, look-back = the static rule with
+// that base path, the routing policies, the oracle) with ±1 SE error bars, the candidate tree
+// over the prior σ map, and the per-test-truth choices. Everything plotted comes from the runs'
+// objectives (routing_mc_tl.*, recomputed by the problem) and the policy the run stored
+// (solution JSON: candidates and meta.evaluation).
+#include "report_routing.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "areabench/instance.hpp"
+#include "areabench/oa/oa.hpp"
+
+namespace areabench::runner {
+
+namespace {
+
+using json = nlohmann::json;
+
+// The run's stored solution JSON, when this build's StoredRun carries one.
+template <class R>
+auto solution_text(const R& r, int) -> decltype(r.solution_json, std::string()) {
+  return r.solution_json;
+}
+template <class R>
+std::string solution_text(const R&, long) {
+  return {};
+}
+
+double objective(const StoredRun& r, const std::string& name, bool* found = nullptr) {
+  for (const auto& o : r.objectives)
+    if (o.name == name) {
+      if (found) *found = true;
+      return o.value;
+    }
+  if (found) *found = false;
+  return std::nan("");
+}
+
+std::string label(const std::string& solver) {
+  if (solver == "static:base=predetermined") return "predetermined";
+  if (solver == "static:base=yoyo") return "yoyo";
+  if (solver == "static" || solver == "static:base=lookback") return "base path (static)";
+  return solver;
+}
+
+std::string slug(const std::string& s) {
+  std::string o;
+  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  return o;
+}
+
+// The policy object of a stored solution ({"policy": {...}}), or null.
+json policy_of(const StoredRun& r) {
+  const std::string text = solution_text(r, 0);
+  if (text.empty()) return nullptr;
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.contains("policy") || !j["policy"].is_object()) return nullptr;
+  return j["policy"];
+}
+
+}  // namespace
+
+std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs, const DataFn& data, const RenderFn& render) {
+  std::vector<RoutingSection> out;
+  std::map<std::string, std::vector<const StoredRun*>> by_instance;
+  for (const auto& r : runs)
+    if (r.problem.rfind("adaptive_routing", 0) == 0 && r.has_value) by_instance[r.instance + "|" + r.problem].push_back(&r);
+  for (const auto& [key, M] : by_instance) {
+    RoutingSection sec;
+    const std::string inst_name = M.front()->instance;
+    sec.title = inst_name + " / adaptive routing";
+    const std::string base = "routing-" + slug(key);
+    const std::string unit = M.front()->unit;
+    // Bars: one per solver (first run), in the thesis order, then the oracle bound.
+    std::vector<std::string> order{"static:base=predetermined", "static:base=yoyo", "static"};
+    std::map<std::string, const StoredRun*> first;
+    for (const auto* r : M)
+      if (!first.count(r->solver)) first[r->solver] = r;
+    for (const auto& [s, r] : first)
+      if (std::find(order.begin(), order.end(), s) == order.end() && s != "oracle") order.push_back(s);
+    order.push_back("oracle");
+    std::ostringstream d;
+    int n = 0;
+    const StoredRun* trained = nullptr;
+    for (const auto& s : order) {
+      auto it = first.find(s);
+      if (it == first.end()) continue;
+      const StoredRun& r = *it->second;
+      d << '"' << label(s) << "\" " << r.value << " " << objective(r, "routing_mc_tl.policy_se") << "\n";
+      ++n;
+      if (!trained && (s.rfind("kernel_q", 0) == 0 || s.rfind("knn", 0) == 0)) trained = &r;
+    }
+    if (n > 0) {
+      const std::string f = data(base + "-bars.dat", d.str());
+      std::ostringstream b;
+      b << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nset xtics rotate by -25 left noenhanced\n";
+      b << "set ylabel 'mean posterior tr{var(TLr) W} (" << unit << ")'\nset grid ytics\nset yrange [0:*]\nset offsets 0.5,0.5,0,0\n";
+      b << "set title \"" << inst_name << ": MC terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
+      b << "plot '" << f << "' u 0:2:(0.7) w boxes lc rgb '#4686fb' notitle, '' u 0:2:3:xtic(1) w yerrorbars lc rgb '#000000' pt 0 lw 1.5 title '± 1 SE'\n";
+      render(base + "-bars", 900, 520, b.str());
+      sec.figures.push_back({base + "-bars", "Fig. 9-15 / 9-17 style comparison",
+                             "Mean Monte-Carlo posterior TLr variance (Eq. 6.4) over the held-out test truths, ± 1 standard error, all "
+                             "on the same truths, noise and realization streams (common random numbers). predetermined / yoyo / base path: "
+                             "the static rule with that path; the routing policies; the oracle (best candidate in hindsight per truth)."});
+    }
+    // Tree over the σ map and per-truth choices, from the trained run's stored policy.
+    json pol = trained ? policy_of(*trained) : json(nullptr);
+    if (!pol.is_null() && pol.contains("candidates")) {
+      std::unique_ptr<Instance> inst;
+      try {
+        inst = std::make_unique<Instance>(parse_instance(trained->instance_json, trained->instance_source));
+      } catch (const std::exception&) {
+      }
+      const auto cands = pol["candidates"].get<std::vector<std::vector<double>>>();
+      const double dr = pol.value("stage_spacing_m", 1000.0);
+      std::vector<int> use(cands.size(), 0);
+      json ev = pol.contains("meta") && pol["meta"].contains("evaluation") ? pol["meta"]["evaluation"] : json(nullptr);
+      if (!ev.is_null())
+        for (int c : ev["chosen"].get<std::vector<int>>()) ++use[c];
+      if (inst) {
+        const Field2D& S = inst->svp.sigma_m_s;
+        std::ostringstream sg;
+        for (int ir = 0; ir < S.r.size(); ++ir)
+          for (int iz = 0; iz < S.z.size(); ++iz) {
+            if (S.z.x[iz] > inst->section.seabed_depth(S.r.x[ir])) continue;
+            sg << S.r.x[ir] << " " << S.z.x[iz] << " " << S.v(ir, iz) << "\n";
+          }
+        const std::string sf = data(base + "-sigma.dat", sg.str());
+        std::ostringstream b;
+        b << "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b5', 3 '#a4fc3c', 4 '#fbb938', 5 '#e4460a', 6 '#7a0403')\n";
+        b << "set xrange [0:" << inst->section.max_range_m << "]\nset yrange [" << std::min(S.z.x.back(), inst->auv.depth_max_m + 20)
+          << ":0]\nset xlabel 'range r (m)'\nset ylabel 'depth z (m)'\nset cblabel 'prior σ (m/s)'\n";
+        b << "set title \"" << inst_name << ": candidate tree (black: base path; width: how often the policy flew it)\" noenhanced\n";
+        b << "set key outside right top noenhanced\n";
+        b << "plot '" << sf << "' u 1:2:3 w points pt 5 ps 2.2 lc palette notitle";
+        for (size_t c = 0; c < cands.size(); ++c) {
+          std::ostringstream pd;
+          for (size_t k = 0; k < cands[c].size(); ++k) pd << k * dr << " " << cands[c][k] << "\n";
+          const std::string pf = data(base + "-cand" + std::to_string(c) + ".dat", pd.str());
+          b << ", '" << pf << "' u 1:2 w linespoints lw " << (1.5 + 6.0 * use[c] / std::max<size_t>(1, ev.is_null() ? 1 : ev["chosen"].size()))
+            << " pt 7 ps 0.6 lc rgb '" << (c == 0 ? "#000000" : "#e4460a") << "' title 'candidate " << c << " (" << use[c] << "x)'";
+        }
+        b << "\n";
+        render(base + "-tree", 1100, 480, b.str());
+        sec.figures.push_back({base + "-tree", "Candidate tree over the prior σ",
+                               "Base path (black) and branches (Fig. 7-15) over the prior σ of the SVP; the line width grows with the "
+                               "number of test truths on which " + trained->solver + " flew that candidate."});
+      }
+      if (!ev.is_null()) {
+        std::ostringstream cd;
+        const auto chosen = ev["chosen"].get<std::vector<int>>();
+        const auto oracle = ev["oracle_chosen"].get<std::vector<int>>();
+        const auto regime = ev["regime"].get<std::vector<int>>();
+        for (size_t t = 0; t < chosen.size(); ++t) cd << t << " " << chosen[t] << " " << oracle[t] << " " << regime[t] << "\n";
+        const std::string cf = data(base + "-choices.dat", cd.str());
+        std::ostringstream b;
+        b << "set xlabel 'test truth'\nset ylabel 'candidate'\nset ytics 1\nset yrange [-0.5:" << cands.size() - 0.5 << "]\nset grid\n";
+        b << "set title \"" << inst_name << ": per-truth choice of " << trained->solver << " and the best candidate in hindsight\" noenhanced\n";
+        b << "set key outside right top\n";
+        b << "plot '" << cf << "' u 1:3 w points pt 6 ps 1.6 lc rgb '#7a0403' title 'oracle', '' u 1:2:($4 < 0 ? 0 : $4) w points pt 7 ps 0.8 lc variable title 'policy (colour: truth regime)'\n";
+        render(base + "-choices", 1100, 380, b.str());
+        sec.figures.push_back({base + "-choices", "Per-truth choices",
+                               "Candidate flown by the policy on each test truth (dots, coloured by the truth regime when the instance "
+                               "has routing.truth_regimes) and the best candidate in hindsight (circles)."});
+      }
+    }
+    if (!sec.figures.empty()) out.push_back(std::move(sec));
+  }
+  return out;
+}
+
+}  // namespace areabench::runner
