@@ -351,10 +351,10 @@ std::vector<ObjectiveValue> AdaptiveRoutingProblem::report(const Solution& s) {
 
 ProblemInfo adaptive_routing_info() {
   std::vector<ParamSpec> params{
-      {"test_truths", ParamType::Int, "40", "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)"},
-      {"realizations", ParamType::Int, "20", "MC posterior realizations R per (truth, candidate), >= 2"},
-      {"seed", ParamType::Int, "1", "truth, noise and realization streams (common random numbers across candidates)"},
-      {"threads", ParamType::Int, "0", "MC threads (0: hardware concurrency)"},
+      {"test_truths", ParamType::Int, "40", "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)", 1, 999999},
+      {"realizations", ParamType::Int, "20", "MC posterior realizations R per (truth, candidate), >= 2", 2, 1e6},
+      {"seed", ParamType::Int, "1", "truth, noise and realization streams (common random numbers across candidates)", 0},
+      {"threads", ParamType::Int, "0", "MC threads (0: hardware concurrency)", 0, 1024},
   };
   return {"adaptive_routing",
           "adaptive on-board routing (Ch. 6.1, 7.4): a policy over a candidate tree, scored by the mean MC posterior "

@@ -19,22 +19,22 @@ using json = nlohmann::json;
 
 std::vector<ParamSpec> routing_param_specs(routing::Rule rule) {
   std::vector<ParamSpec> v{
-      {"candidates", ParamType::Int, "6", "generated tree: base path + candidates-1 branches (thesis Fig. 9-15: 6); the instance's routing block overrides"},
-      {"offset", ParamType::Int, "1", "generated branches: graph levels off the base path"},
-      {"length", ParamType::Int, "2", "generated branches: segments flown off the base before rejoining it"},
-      {"lookback_n", ParamType::Int, "2", "base path: n-step look-back on linear_tl_path"},
-      {"base", ParamType::String, "auto", "base path: auto (the instance's routing.base_path_m, else the look-back) | lookback | yoyo | predetermined (the path baselines, for the Fig. 9-15 bars)"},
+      {"candidates", ParamType::Int, "6", "generated tree: base path + candidates-1 branches (thesis Fig. 9-15: 6); the instance's routing block overrides", 1, 1000},
+      {"offset", ParamType::Int, "1", "generated branches: graph levels off the base path", 1, 1000},
+      {"length", ParamType::Int, "2", "generated branches: segments flown off the base before rejoining it", 1, 10000},
+      {"lookback_n", ParamType::Int, "2", "base path: n-step look-back on linear_tl_path", 0, 10000},
+      {"base", ParamType::String, "auto", "base path: auto (the instance's routing.base_path_m, else the look-back) | lookback | yoyo | predetermined (the path baselines, for the Fig. 9-15 bars)", {}, {}, false, false, {"auto", "lookback", "yoyo", "predetermined"}},
   };
   if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
-    v.push_back({"T_train", ParamType::Int, "100", "training truths (t = 1000000 + i, disjoint from the test truths)"});
-    v.push_back({"g", ParamType::Int, "4", "feature groups per flown segment (CTD samples averaged per group)"});
-    v.push_back({"window", ParamType::Int, "0", "segments of history in the features (0: every flown segment)"});
-    v.push_back({"h", ParamType::Real, "0.002", "conservatism: added to every non-base child, relative to the base child's mean training Q"});
+    v.push_back({"T_train", ParamType::Int, "100", "training truths (t = 1000000 + i, disjoint from the test truths)", 2, 1e6});
+    v.push_back({"g", ParamType::Int, "4", "feature groups per flown segment (CTD samples averaged per group)", 1, 10000});
+    v.push_back({"window", ParamType::Int, "0", "segments of history in the features (0: every flown segment)", 0, 10000});
+    v.push_back({"h", ParamType::Real, "0.002", "conservatism: added to every non-base child, relative to the base child's mean training Q", 0.0});
   }
   if (rule == routing::Rule::KernelQ)
-    v.push_back({"L", ParamType::Real, "0", "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node"});
+    v.push_back({"L", ParamType::Real, "0", "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node", 0.0});
   if (rule == routing::Rule::Knn)
-    v.push_back({"k", ParamType::Int, "0", "nearest neighbours voting; 0: leave-one-out choice per node"});
+    v.push_back({"k", ParamType::Int, "0", "nearest neighbours voting; 0: leave-one-out choice per node", 0, 1e6});
   return v;
 }
 
@@ -356,18 +356,21 @@ namespace {
 
 struct OutOfBudget {};
 
-routing::Policy untrained_policy(const std::vector<std::vector<double>>& cands, const Instance& inst, routing::Rule rule) {
+// static / oracle: the tree without training data (the group count only keys the test simulation,
+// so rules evaluated on one problem share it).
+routing::Policy untrained_policy(const std::vector<std::vector<double>>& cands, const Instance& inst, routing::Rule rule,
+                                 int groups) {
   routing::Policy p;
   p.rule = rule;
-  p.groups = 1;
+  p.groups = groups;
   p.stage_spacing_m = inst.graph.stage_spacing_m;
   p.sample_spacing_m = inst.auv.sample_spacing_m();
   p.depth_tolerance_m = std::max(0.5, 0.25 * inst.graph.level_spacing_m);
   p.candidates = cands;
   p.nodes = routing::tree_nodes(cands, 0);
   for (auto& n : p.nodes) {
-    n.feature_mean.assign(n.stage, 0.0);
-    n.feature_sd.assign(n.stage, 1.0);
+    n.feature_mean.assign(static_cast<size_t>(n.stage) * groups, 0.0);
+    n.feature_sd.assign(static_cast<size_t>(n.stage) * groups, 1.0);
   }
   return p;
 }
@@ -399,7 +402,7 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
                     {"backup", "min over continuations (Eq. 7.7)"},
                     {"selection", sel["selection"]}};
     } else {
-      pol = untrained_policy(tree.candidates, rp->instance(), o.rule);
+      pol = untrained_policy(tree.candidates, rp->instance(), o.rule, o.groups);
     }
     const Instance& inst = rp->instance();
     json meta = {{"instance", {{"name", inst.name}, {"content_hash", inst.content_hash}, {"file", inst.file}}},

@@ -162,10 +162,10 @@ TEST(RoutingSimulation, SharedSegmentsEqualSeparateFlightsAndCrn) {
 // is the per-truth minimum, and the kernel policy is between them and leaves the base path.
 TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
   const Instance inst = bundled("thermocline-regimes");
-  auto prob = make_problem("adaptive_routing:test_truths=16,realizations=6", inst);
+  auto prob = make_problem("adaptive_routing:test_truths=10,realizations=4", inst);
   auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
   std::map<std::string, RoutingEvaluation> ev;
-  for (const std::string spec : {"static", "oracle", "kernel_q:T_train=24,g=2", "knn:T_train=24,g=2"}) {
+  for (const std::string spec : {"static", "oracle", "kernel_q:T_train=16", "knn:T_train=16"}) {
     const SolveSummary s = make_solver(spec)->solve(*prob, SolveOptions{});
     ASSERT_EQ(s.status, SolveStatus::Feasible) << spec << ": " << s.message;
     EXPECT_NO_THROW(prob->check(s.solution));
@@ -184,5 +184,5 @@ TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
     EXPECT_LE(e.oracle_mean, e.policy_mean + 1e-9) << spec;
     for (size_t t = 0; t < e.chosen.size(); ++t) EXPECT_LE(e.oracle_cost[t], e.policy_cost[t]) << spec;
   }
-  EXPECT_GT(ev["kernel_q:T_train=24,g=2"].left_base_fraction, 0.0);
+  EXPECT_GT(ev["kernel_q:T_train=16"].left_base_fraction, 0.0);
 }

@@ -1,0 +1,54 @@
+// Offline training speed of adaptive routing (issue 10 target: mb06-b5, 6 candidates, 100
+// training truths, 20 realizations each, <= 5 min on 2 cores). Times the training simulation
+// (every truth flown on every candidate, MC posterior per truth and candidate: 12000 PE runs)
+// and the Q / feature / leave-one-out step separately; the base path (2-step look-back) and
+// the branches are built before the timer.
+//   nice build/bench/routing/bench_routing_train --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "areabench/instance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/registry.hpp"
+#include "common/routing_train.hpp"
+
+namespace areabench {
+namespace {
+
+void train(benchmark::State& state, const std::string& name, int truths, int realizations) {
+  const Instance inst = load_instance(std::string(AREABENCH_INSTANCES) + "/" + name + ".json");
+  RoutingSimOptions so;
+  so.realizations = realizations;
+  AdaptiveRoutingProblem p(inst, so, 1);
+  solvers::RoutingTrainOptions o;
+  o.train_truths = truths;
+  SolveOptions sopt;
+  SolveContext ctx(p, sopt);
+  const auto tree = solvers::build_tree(ctx, p, o);
+  RoutingSimulation sim;
+  double train_s = 0;
+  for (auto _ : state) {
+    sim = p.simulate(tree.candidates, o.groups, kTrainTruthBase, truths);
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(solvers::train_policy(sim, tree.candidates, inst, o));
+    train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  state.counters["candidates"] = static_cast<double>(tree.candidates.size());
+  state.counters["pe_runs"] = static_cast<double>(sim.pe_runs);
+  state.counters["simulate_s"] = sim.seconds;
+  state.counters["q_and_loo_s"] = train_s;
+  state.counters["pe_runs_per_s"] = sim.pe_runs / std::max(1e-9, sim.seconds);
+}
+
+void BM_TrainMb06(benchmark::State& state) { train(state, "mb06-b5", static_cast<int>(state.range(0)), 20); }
+BENCHMARK(BM_TrainMb06)->Arg(100)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+void BM_TrainRegimes(benchmark::State& state) { train(state, "thermocline-regimes", static_cast<int>(state.range(0)), 20); }
+BENCHMARK(BM_TrainRegimes)->Arg(100)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+}  // namespace areabench
+
+BENCHMARK_MAIN();
