@@ -349,24 +349,37 @@ std::vector<ObjectiveValue> AdaptiveRoutingProblem::report(const Solution& s) {
   return impl_->objective->details(s);
 }
 
+namespace {
+
+struct ProblemConfig : RoutingSimOptions {
+  int test_truths = 40;
+};
+
+const ParamSet<ProblemConfig>& problem_params() {
+  static const ParamSet<ProblemConfig> ps = [] {
+    ParamSet<ProblemConfig> s("adaptive_routing");
+    s.add("test_truths", &ProblemConfig::test_truths,
+          "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)")
+        .range(1, kTrainTruthBase - 1);
+    s.add("realizations", &ProblemConfig::realizations, "MC posterior realizations R per (truth, candidate)").range(2, 1000000);
+    s.add("seed", &ProblemConfig::seed, "truth, noise and realization streams (common random numbers across candidates)");
+    s.add("threads", &ProblemConfig::threads, "MC threads (0: hardware concurrency)").range(0, 1024).limit_env("AREABENCH_MAX_THREADS");
+    return s;
+  }();
+  return ps;
+}
+
+}  // namespace
+
 ProblemInfo adaptive_routing_info() {
-  std::vector<ParamSpec> params{
-      {"test_truths", ParamType::Int, "40", "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)", 1, 999999},
-      {"realizations", ParamType::Int, "20", "MC posterior realizations R per (truth, candidate), >= 2", 2, 1e6},
-      {"seed", ParamType::Int, "1", "truth, noise and realization streams (common random numbers across candidates)", 0},
-      {"threads", ParamType::Int, "0", "MC threads (0: hardware concurrency)", 0, 1024},
-  };
   return {"adaptive_routing",
           "adaptive on-board routing (Ch. 6.1, 7.4): a policy over a candidate tree, scored by the mean MC posterior "
           "TLr variance over held-out test truths (Eq. 6.6)",
-          params,
+          problem_params().specs(),
           [](const Instance& inst) { return tl::has_acoustics(inst); },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {
-            RoutingSimOptions so;
-            so.realizations = static_cast<int>(p.get_int("realizations"));
-            so.seed = static_cast<std::uint64_t>(p.get_int("seed"));
-            so.threads = static_cast<int>(p.get_int("threads"));
-            return std::make_unique<AdaptiveRoutingProblem>(inst, so, static_cast<int>(p.get_int("test_truths")));
+            const ProblemConfig c = problem_params().read(p);
+            return std::make_unique<AdaptiveRoutingProblem>(inst, c, c.test_truths);
           }};
 }
 

@@ -17,53 +17,53 @@ namespace areabench::solvers {
 
 using json = nlohmann::json;
 
-std::vector<ParamSpec> routing_param_specs(routing::Rule rule) {
-  std::vector<ParamSpec> v{
-      {"candidates", ParamType::Int, "6", "generated tree: base path + candidates-1 branches (thesis Fig. 9-15: 6); the instance's routing block overrides", 1, 1000},
-      {"offset", ParamType::Int, "1", "generated branches: graph levels off the base path", 1, 1000},
-      {"length", ParamType::Int, "2", "generated branches: segments flown off the base before rejoining it", 1, 10000},
-      {"lookback_n", ParamType::Int, "2", "base path: n-step look-back on linear_tl_path", 0, 10000},
-      {"base", ParamType::String, "auto", "base path: auto (the instance's routing.base_path_m, else the look-back) | lookback | yoyo | predetermined (the path baselines, for the Fig. 9-15 bars)", {}, {}, false, false, {"auto", "lookback", "yoyo", "predetermined"}},
-  };
+namespace {
+
+// One declaration per parameter (core/include/areabench/params.hpp), per rule: the training
+// parameters only where they mean something.
+ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
+  ParamSet<RoutingTrainOptions> s(routing::to_string(rule));
+  s.add("candidates", &RoutingTrainOptions::candidates,
+        "generated tree: base path + candidates-1 branches (thesis Fig. 9-15: 6); the instance's routing block overrides")
+      .range(1, 1000);
+  s.add("offset", &RoutingTrainOptions::offset_levels, "generated branches: graph levels off the base path").range(1, 1000);
+  s.add("length", &RoutingTrainOptions::length_stages, "generated branches: segments flown off the base before rejoining it")
+      .range(1, 10000);
+  s.add("lookback_n", &RoutingTrainOptions::lookback_n, "base path: n-step look-back on linear_tl_path").range(0, 10000);
+  s.add("base", &RoutingTrainOptions::base,
+        "base path: auto (the instance's routing.base_path_m, else the look-back) | lookback | yoyo | predetermined (the path "
+        "baselines, for the Fig. 9-15 bars)")
+      .choices({"auto", "lookback", "yoyo", "predetermined"});
   if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
-    v.push_back({"T_train", ParamType::Int, "100", "training truths (t = 1000000 + i, disjoint from the test truths)", 2, 1e6});
-    v.push_back({"g", ParamType::Int, "4", "feature groups per flown segment (CTD samples averaged per group)", 1, 10000});
-    v.push_back({"window", ParamType::Int, "0", "segments of history in the features (0: every flown segment)", 0, 10000});
-    v.push_back({"h", ParamType::Real, "0.002", "conservatism: added to every non-base child, relative to the base child's mean training Q", 0.0});
+    s.add("T_train", &RoutingTrainOptions::train_truths, "training truths (t = 1000000 + i, disjoint from the test truths)")
+        .range(2, 1000000);
+    s.add("g", &RoutingTrainOptions::groups, "feature groups per flown segment (CTD samples averaged per group)").range(1, 10000);
+    s.add("window", &RoutingTrainOptions::window, "segments of history in the features (0: every flown segment)").range(0, 10000);
+    s.add("h", &RoutingTrainOptions::h, "conservatism: added to every non-base child, relative to the base child's mean training Q")
+        .min(0);
   }
   if (rule == routing::Rule::KernelQ)
-    v.push_back({"L", ParamType::Real, "0", "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node", 0.0});
+    s.add("L", &RoutingTrainOptions::L,
+          "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node")
+        .min(0);
   if (rule == routing::Rule::Knn)
-    v.push_back({"k", ParamType::Int, "0", "nearest neighbours voting; 0: leave-one-out choice per node", 0, 1e6});
-  return v;
+    s.add("k", &RoutingTrainOptions::k, "nearest neighbours voting; 0: leave-one-out choice per node").range(0, 1000000);
+  return s;
 }
 
+const ParamSet<RoutingTrainOptions>& params_of(routing::Rule rule) {
+  static const ParamSet<RoutingTrainOptions> sets[] = {make_params(routing::Rule::KernelQ), make_params(routing::Rule::Knn),
+                                                       make_params(routing::Rule::Static), make_params(routing::Rule::Oracle)};
+  return sets[static_cast<int>(rule)];
+}
+
+}  // namespace
+
+std::vector<ParamSpec> routing_param_specs(routing::Rule rule) { return params_of(rule).specs(); }
+
 RoutingTrainOptions routing_options(routing::Rule rule, const Params& p) {
-  RoutingTrainOptions o;
+  RoutingTrainOptions o = params_of(rule).read(p);
   o.rule = rule;
-  auto pos = [](long long v, const char* name, long long lo) {
-    if (v < lo) throw std::invalid_argument(std::string("routing solver parameter ") + name + ": expected an integer >= " + std::to_string(lo));
-    return static_cast<int>(v);
-  };
-  o.candidates = pos(p.get_int("candidates"), "candidates", 1);
-  o.offset_levels = pos(p.get_int("offset"), "offset", 1);
-  o.length_stages = pos(p.get_int("length"), "length", 1);
-  o.lookback_n = pos(p.get_int("lookback_n"), "lookback_n", 0);
-  o.base = p.get_string("base");
-  if (o.base != "auto" && o.base != "lookback" && o.base != "yoyo" && o.base != "predetermined")
-    throw std::invalid_argument("routing solver parameter base: expected auto, lookback, yoyo or predetermined, got '" + o.base + "'");
-  if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
-    o.train_truths = pos(p.get_int("T_train"), "T_train", 2);
-    o.groups = pos(p.get_int("g"), "g", 1);
-    o.window = pos(p.get_int("window"), "window", 0);
-    o.h = p.get_real("h");
-    if (!(o.h >= 0)) throw std::invalid_argument("routing solver parameter h: expected a number >= 0");
-  }
-  if (rule == routing::Rule::KernelQ) {
-    o.L = p.get_real("L");
-    if (!(o.L >= 0)) throw std::invalid_argument("routing solver parameter L: expected a number >= 0");
-  }
-  if (rule == routing::Rule::Knn) o.k = pos(p.get_int("k"), "k", 0);
   return o;
 }
 
