@@ -6,7 +6,7 @@ areabench_warnings(test_routing_policy)
 gtest_discover_tests(test_routing_policy DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 add_executable(test_routing_training test_training.cpp)
-target_link_libraries(test_routing_training PRIVATE areabench_all GTest::gtest_main)
+target_link_libraries(test_routing_training PRIVATE areabench_all nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_routing_training PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
 areabench_warnings(test_routing_training)
 gtest_discover_tests(test_routing_training DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

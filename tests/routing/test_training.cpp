@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "areabench/errors.hpp"
 #include "areabench/instance.hpp"
@@ -96,10 +97,11 @@ TEST(RoutingInstance, RoutingBlockParsedAndNullRejected) {
   EXPECT_EQ(inst.routing->branches.size(), 5u);
   EXPECT_EQ(inst.routing->regime_shift_m, (std::vector<double>{-15, 15}));
   const std::string text = inst.raw_json;
+  // raw_json is the canonical dump (keys sorted): replace the routing member in the parsed document.
   auto with_routing = [&](const std::string& r) {
-    auto j = text;
-    const auto at = j.find("\"routing\":");
-    return j.substr(0, at) + "\"routing\":" + r + "}";
+    nlohmann::json j = nlohmann::json::parse(text);
+    j["routing"] = nlohmann::json::parse(r);
+    return j.dump();
   };
   auto field_of = [&](const std::string& r) {
     try {
