@@ -5,8 +5,10 @@
 
 #include "areabench/budget.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/routing/policy.hpp"
 #include "cmd_yoyo.hpp"
 #include "common.hpp"
 
@@ -38,7 +40,7 @@ void add_solve(CLI::App& app) {
   auto* c = app.add_subcommand("solve", "Run one solver on an instance; the result is re-scored by the shared objectives. "
                                "Exit 3 when the solver does not handle the problem (status unsupported)");
   struct Opts {
-    std::string file, solver, problem = "svp_path", init;
+    std::string file, solver, problem = "svp_path", init, policy_out;
     std::string time_limit = "0", max_evals = "-1", seed = "1";  // parsed strictly in the callback
     bool json = false;
   };
@@ -51,6 +53,7 @@ void add_solve(CLI::App& app) {
   c->add_option("--seed", o->seed, "random seed, an integer in [0, 2^63-1]");
   c->add_option("--init", o->init, "initial path z0,...,zN in metres for solvers that take one (parameter problems: p=20,gamma=0.5)");
   c->add_flag("--json", o->json, "JSON output");
+  c->add_option("--policy-out", o->policy_out, "adaptive_routing: write the policy file (JSON) here");
   c->callback([=] {
     // Every option first: bad input ends here with exit 2, before any work.
     SolveOptions so;
@@ -72,8 +75,32 @@ void add_solve(CLI::App& app) {
       else so.initial.depths_m = parse_depths(o->init, "--init");
       problem->check(so.initial);
     }
+    if (!o->policy_out.empty() && !dynamic_cast<AdaptiveRoutingProblem*>(problem.get()))
+      throw Exit{kExitBadInput, "--policy-out: only the adaptive_routing problem produces a policy"};
     const RunOutcome run = run_solver(*problem, *solver, so);
     const SolveSummary& s = run.summary;
+    // adaptive_routing: the policy file and the per-test-truth outcome.
+    json routing_json;
+    if (auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(problem.get()); rp && !s.solution.policy_json.empty() &&
+                                                                         s.status != SolveStatus::Invalid) {
+      if (!o->policy_out.empty()) write_file_atomic(o->policy_out, s.solution.policy_json, "--policy-out");
+      const routing::Policy pol = routing::parse_policy(s.solution.policy_json, "(policy)");
+      const RoutingEvaluation e = rp->evaluate_policy(pol);
+      const RoutingSimulation& sim = rp->test_simulation(pol);
+      routing_json = {{"rule", routing::to_string(pol.rule)},
+                      {"policy_file", o->policy_out.empty() ? json(nullptr) : json(o->policy_out)},
+                      {"terminal_cost", rp->terminal_cost_kind()},
+                      {"unit", rp->unit()},
+                      {"candidates_m", pol.candidates},
+                      {"test_truths", sim.truth_ids},
+                      {"regime", sim.regime},
+                      {"chosen", e.chosen},
+                      {"policy_cost", e.policy_cost},
+                      {"base_cost", e.base_cost},
+                      {"oracle_cost", e.oracle_cost},
+                      {"candidate_mean_cost", e.candidate_mean},
+                      {"left_base_fraction", e.left_base_fraction}};
+    }
     if (o->json) {
       json j = summary_json(s);
       j["solver"] = o->solver;
@@ -82,6 +109,7 @@ void add_solve(CLI::App& app) {
       j["seed"] = so.seed;
       j["objectives"] = objectives_json(run.objectives);
       if (param_problem) j["params"] = params_object(*param_problem, s.solution.params);
+      if (!routing_json.is_null()) j["routing"] = routing_json;
       print_json(j);
     } else {
       std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";
@@ -93,10 +121,11 @@ void add_solve(CLI::App& app) {
       if (param_problem && !s.solution.params.empty())
         std::cout << "params     " << params_object(*param_problem, s.solution.params).dump() << "\n";
       for (const auto& v : run.objectives) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+      if (!routing_json.is_null() && !o->policy_out.empty()) std::cout << "policy     " << o->policy_out << "\n";
       std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
     }
-    // Not the user's input: the solver threw or failed numerically (every other status is a
-    // result, exit 0, the status in the output).
+    // Not the user's input: the solver threw, failed numerically or broke a constraint (exit 1);
+    // unsupported exits 3; optimal, feasible and timeout are results (exit 0).
     if (s.status == SolveStatus::Error) throw Exit{kExitFailure, "solver error: " + s.message};
     if (s.status == SolveStatus::Invalid) throw Exit{kExitFailure, "the solver's solution is invalid: " + s.message};
     if (s.status == SolveStatus::Unsupported) throw Exit{kExitUnsupported, ""};  // the result above says why

@@ -16,6 +16,7 @@ void add_tl(CLI::App&);
 void add_export_runs(CLI::App&);
 void add_import(CLI::App&);
 void add_export(CLI::App&);
+void add_route(CLI::App&);
 
 // One line per subcommand (or subcommand group member, e.g. `export runs`).
 std::vector<CommandAdder> commands() {
@@ -34,6 +35,7 @@ std::vector<CommandAdder> commands() {
       add_export_runs,
       add_import,
       add_export,
+      add_route,
   };
 }
 

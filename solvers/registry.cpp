@@ -26,6 +26,10 @@ SolverInfo grid_info();
 SolverInfo lattice_info();
 SolverInfo nlopt_gamma_info();
 SolverInfo ga_mixed_info();
+SolverInfo kernel_q_info();
+SolverInfo knn_info();
+SolverInfo static_route_info();
+SolverInfo oracle_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -55,6 +59,10 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::lattice_info());
   r.add(solvers::nlopt_gamma_info());
   r.add(solvers::ga_mixed_info());
+  r.add(solvers::kernel_q_info());
+  r.add(solvers::knn_info());
+  r.add(solvers::static_route_info());
+  r.add(solvers::oracle_info());
 }
 
 }  // namespace areabench

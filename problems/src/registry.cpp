@@ -1,5 +1,6 @@
 // Problem registrations: one add() per problem.
 #include "areabench/oa/svp_variance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/problems/path_problem.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/problems/yoyo_params.hpp"
@@ -19,6 +20,7 @@ void register_builtin_problems(Registry<ProblemInfo>& r) {
          ""});
   r.add(linear_tl_path_info());
   r.add(yoyo_params_info());
+  r.add(adaptive_routing_info());
 }
 
 }  // namespace areabench
