@@ -1,5 +1,7 @@
 #include "linear_tl_path.hpp"
 
+#include <stdexcept>
+
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/problems/path_problem.hpp"
 #include "areabench/tl/linear_tl.hpp"
@@ -67,6 +69,14 @@ ProblemInfo linear_tl_path_info() {
             return std::make_unique<LinearTlPathProblem>(inst, o.jac, o.mc, o.mc_opt);
           },
           "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)"};
+}
+
+std::unique_ptr<PathProblem> make_linear_tl_path(const Instance& inst) {
+  if (!tl::has_acoustics(inst))
+    throw std::invalid_argument("problem 'linear_tl_path' does not apply to instance '" + inst.name +
+                                "': it needs an acoustic set-up (the instance's \"acoustics\" object)");
+  const LinearTlPathOptions o;  // the registered defaults
+  return std::make_unique<LinearTlPathProblem>(inst, o.jac, o.mc, o.mc_opt);
 }
 
 }  // namespace areabench

@@ -7,10 +7,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "../baselines/baselines.hpp"
 #include "../lookback/lookback.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
-#include "areabench/registry.hpp"
+#include "areabench/problems/path_problem.hpp"
 #include "path_solver.hpp"
 
 namespace areabench::solvers {
@@ -109,14 +110,12 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
     base = spec.base_path_m;
     t.base_source = "instance";
   } else if (o.base == "yoyo" || o.base == "predetermined") {
-    auto sub = make_problem("linear_tl_path", inst);
-    const SolveSummary s = make_solver(o.base)->solve(*sub, SolveOptions{});
-    if (s.solution.depths_m.empty()) throw std::runtime_error("routing base path: the " + o.base + " baseline failed: " + s.message);
-    base = s.solution.depths_m;
+    const PathGraph g(inst);
+    base = o.base == "yoyo" ? yoyo_path(g) : predetermined_path(g, inst);
     t.base_source = o.base;
   } else {
-    auto sub = make_problem("linear_tl_path", inst);
-    auto* pp = as_path_problem(*sub);
+    auto sub = make_linear_tl_path(inst);
+    PathProblem* pp = sub.get();
     SolveOptions so;
     so.budget = ctx.options().budget;
     SolveContext sctx(*sub, so);

@@ -60,13 +60,13 @@ struct Db {
     SuiteSolver sv;
     sv.budget.time_limit_s = 5;
     RunResult r;
-    r.status = status;
+    r.status = status_from_string(status);
     r.wall_s = 0.25 * n;
     r.cpu_s = 0.2 * n;
     r.evaluations = evals;
     r.objective = "svp_variance";
     r.unit = "(m/s)^2*m^2";
-    r.sense = "max";
+    r.sense = Sense::Maximize;
     if (has_value) {
       r.objectives = {{"svp_variance.reduction", value, "(m/s)^2*m^2"}};
       r.path_m = {5, 15.125, kV1};
@@ -128,7 +128,7 @@ TEST(Export, RunsCsvRoundTripsEveryDouble) {
   EXPECT_EQ(std::strtod(rows[3][h["value"]].c_str(), nullptr), kV3);
   EXPECT_EQ(rows[1][h["path_m"]], "5;15.125;0.30000000000000004");
   // Group A's reference is its best run (kV2): gap of run 1 = (kV2 - kV1)/kV2 exactly as compare computes it.
-  EXPECT_EQ(std::strtod(rows[1][h["gap"]].c_str(), nullptr), relative_gap(kV1, kV2, "max"));
+  EXPECT_EQ(std::strtod(rows[1][h["gap"]].c_str(), nullptr), relative_gap(kV1, kV2, Sense::Maximize));
   EXPECT_EQ(rows[2][h["gap"]], "0");
   EXPECT_EQ(rows[4][h["status"]], "unsupported");
   EXPECT_EQ(rows[4][h["value"]], "");
@@ -174,7 +174,7 @@ TEST(Export, IohAnalyzerRefusesMixedSenses) {
   Db d;
   fill(d);
   auto runs = load_runs(*d.db);
-  runs[1].sense = "min";
+  runs[1].sense = Sense::Minimize;
   EXPECT_THROW(format_iohanalyzer_csv(runs), std::invalid_argument);
 }
 

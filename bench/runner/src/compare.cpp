@@ -231,7 +231,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
         const StoredRun* best_run = nullptr;
         for (const auto* r : it->second)
           if (r->has_value && !r->params.empty() &&
-              (!best_run || (G.sense == "min" ? r->value < best_run->value : r->value > best_run->value)))
+              (!best_run || (G.sense == Sense::Minimize ? r->value < best_run->value : r->value > best_run->value)))
             best_run = r;
         if (best_run) cell.best_params = best_run->params;
       }

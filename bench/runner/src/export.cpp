@@ -92,8 +92,8 @@ std::string format_runs_csv(const std::vector<StoredRun>& runs, const Comparison
   out << ",wall_s,cpu_s,evaluations,time_limit_s,max_evaluations,path_m,message\n";
   for (const auto& r : runs) {
     out << r.id << "," << r.experiment_id << "," << csv(r.instance) << "," << r.instance_hash << "," << csv(r.problem) << ","
-        << csv(r.solver) << "," << r.repetition << "," << r.seed << "," << r.status << "," << csv(r.objective) << ","
-        << csv(r.unit) << "," << r.sense << "," << (r.has_value ? full_precision(r.value) : "");
+        << csv(r.solver) << "," << r.repetition << "," << r.seed << "," << to_string(r.status) << "," << csv(r.objective) << ","
+        << csv(r.unit) << "," << to_string(r.sense) << "," << (r.has_value ? full_precision(r.value) : "");
     if (cmp) {
       const CompareGroup* g = group_of(cmp, r);
       const bool ref = g && g->has_reference;
@@ -110,7 +110,7 @@ std::string format_runs_csv(const std::vector<StoredRun>& runs, const Comparison
 std::string format_iohanalyzer_csv(const std::vector<StoredRun>& runs) {
   std::set<std::string> senses;
   for (const auto& r : runs)
-    if (r.has_value) senses.insert(r.sense);
+    if (r.has_value) senses.insert(to_string(r.sense));
   if (senses.size() > 1)
     throw std::invalid_argument("export runs --format iohanalyzer: the runs mix maximised and minimised objectives; "
                                 "IOHanalyzer takes one direction per data set (select runs with --problem)");
@@ -191,7 +191,7 @@ void write_ompl_benchmark_db(const std::vector<StoredRun>& runs, const std::vect
       const std::string commit = E ? E->git_commit : std::string("unknown");
       const std::string setup = "areabench instance '" + instance + "' (" + rs.front()->instance_source + ", content hash " +
                                 rs.front()->instance_hash + "), problem " + problem + ", objective " + rs.front()->objective +
-                                " (" + rs.front()->unit + ", " + rs.front()->sense + "); best_cost is that objective, gap its "
+                                " (" + rs.front()->unit + ", " + to_string(rs.front()->sense) + "); best_cost is that objective, gap its "
                                 "fraction to the reference (0 best)" + (E ? "; suite " + E->suite + " (" + E->suite_file + ")" : "");
       ins_exp.bind(1, instance + " / " + problem).bind(2, total).bind(3, limit).bind(4, 0.0).bind(5, reps)
           .bind(6, std::string("areabench ") + kVersion + " " + commit.substr(0, 12))
@@ -212,7 +212,7 @@ void write_ompl_benchmark_db(const std::vector<StoredRun>& runs, const std::vect
         }
         const bool ref = G && G->has_reference;
         ins_run.bind(1, eid).bind(2, pit->second).bind(3, r->wall_s).bind(4, r->has_value ? 1 : 0)
-            .bind(5, status_value(r->status));
+            .bind(5, status_value(to_string(r->status)));
         if (r->has_value) ins_run.bind(6, r->value);
         else ins_run.null(6);
         if (r->has_value && ref) ins_run.bind(7, relative_gap(r->value, G->reference, G->sense));

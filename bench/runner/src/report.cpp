@@ -501,7 +501,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
         for (const auto& s : C.solvers) {
           std::vector<const StoredRun*> R;
           for (const auto* r : M)
-            if (r->solver == s && r->status != "unsupported" && (!r->progress.empty() || r->has_value)) R.push_back(r);
+            if (r->solver == s && r->status != SolveStatus::Unsupported && (!r->progress.empty() || r->has_value)) R.push_back(r);
           if (R.empty()) continue;
           reps_max = std::max(reps_max, static_cast<int>(R.size()));
           std::ostringstream band, med;
@@ -596,7 +596,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     for (const auto& G : C.groups) {
       if (!G.has_reference) continue;
       for (const auto& r : runs) {
-        if (r.instance != G.instance || r.problem != G.problem || r.status == "unsupported") continue;
+        if (r.instance != G.instance || r.problem != G.problem || r.status == SolveStatus::Unsupported) continue;
         pairs[r.solver] += static_cast<long long>(targets.size());
         std::vector<std::pair<double, double>> trace;  // (evaluations, gap)
         for (const auto& e : r.progress)

@@ -15,23 +15,13 @@
 #include <sstream>
 
 #include "areabench/instance.hpp"
-#include "areabench/oa/oa.hpp"
+#include "gnuplot_run.hpp"
 
 namespace areabench::runner {
 
 namespace {
 
 using json = nlohmann::json;
-
-// The run's stored solution JSON, when this build's StoredRun carries one.
-template <class R>
-auto solution_text(const R& r, int) -> decltype(r.solution_json, std::string()) {
-  return r.solution_json;
-}
-template <class R>
-std::string solution_text(const R&, long) {
-  return {};
-}
 
 double objective(const StoredRun& r, const std::string& name, bool* found = nullptr) {
   for (const auto& o : r.objectives)
@@ -58,7 +48,7 @@ std::string slug(const std::string& s) {
 
 // The policy object of a stored solution ({"policy": {...}}), or null.
 json policy_of(const StoredRun& r) {
-  const std::string text = solution_text(r, 0);
+  const std::string& text = r.solution_json;
   if (text.empty()) return nullptr;
   json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.contains("policy") || !j["policy"].is_object()) return nullptr;
@@ -67,16 +57,21 @@ json policy_of(const StoredRun& r) {
 
 }  // namespace
 
-std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs, const DataFn& data, const RenderFn& render) {
-  std::vector<RoutingSection> out;
+std::vector<ReportSection> routing_sections(ReportContext& ctx) {
+  const std::vector<StoredRun>& runs = ctx.runs;
+  auto data = [&](const std::string& name, const std::string& content) { return ctx.plotter.data(name, content); };
+  auto render = [&](const std::string& name, int w, int h, const std::string& body) { ctx.plotter.render(name, w, h, body); };
+  std::vector<ReportSection> out;
   std::map<std::string, std::vector<const StoredRun*>> by_instance;
   for (const auto& r : runs)
-    if (r.problem.rfind("adaptive_routing", 0) == 0 && r.has_value) by_instance[r.instance + "|" + r.problem].push_back(&r);
+    if (r.problem.rfind("adaptive_routing", 0) == 0 && r.has_value) by_instance[r.instance_hash + "|" + r.problem].push_back(&r);
   for (const auto& [key, M] : by_instance) {
-    RoutingSection sec;
+    ReportSection sec;
     const std::string inst_name = M.front()->instance;
+    const std::string qname = gnuplot_plain_quote(inst_name);  // inside "..." noenhanced
     sec.title = inst_name + " / adaptive routing";
-    const std::string base = "routing-" + slug(key);
+    const std::string base = "routing-" + slug(inst_name) + "-" + key.substr(0, 8) + "-" + slug(M.front()->problem);
+    sec.id = base;
     const std::string unit = M.front()->unit;
     // Bars: one per solver (first run), in the thesis order, then the oracle bound.
     std::vector<std::string> order{"static:base=predetermined", "static:base=yoyo", "static"};
@@ -93,7 +88,7 @@ std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs,
       auto it = first.find(s);
       if (it == first.end()) continue;
       const StoredRun& r = *it->second;
-      d << '"' << label(s) << "\" " << r.value << " " << objective(r, "routing_mc_tl.policy_se") << "\n";
+      d << '"' << gnuplot_plain_quote(label(s)) << "\" " << r.value << " " << objective(r, "routing_mc_tl.policy_se") << "\n";
       ++n;
       if (!trained && (s.rfind("kernel_q", 0) == 0 || s.rfind("knn", 0) == 0)) trained = &r;
     }
@@ -102,7 +97,7 @@ std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs,
       std::ostringstream b;
       b << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nset xtics rotate by -25 left noenhanced\n";
       b << "set ylabel 'mean posterior tr{var(TLr) W} (" << unit << ")'\nset grid ytics\nset yrange [0:*]\nset offsets 0.5,0.5,0,0\n";
-      b << "set title \"" << inst_name << ": MC terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
+      b << "set title \"" << qname << ": MC terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
       b << "plot '" << f << "' u 0:2:(0.7) w boxes lc rgb '#4686fb' notitle, '' u 0:2:3:xtic(1) w yerrorbars lc rgb '#000000' pt 0 lw 1.5 title '± 1 SE'\n";
       render(base + "-bars", 900, 520, b.str());
       sec.figures.push_back({base + "-bars", "Fig. 9-15 / 9-17 style comparison",
@@ -113,11 +108,7 @@ std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs,
     // Tree over the σ map and per-truth choices, from the trained run's stored policy.
     json pol = trained ? policy_of(*trained) : json(nullptr);
     if (!pol.is_null() && pol.contains("candidates")) {
-      std::unique_ptr<Instance> inst;
-      try {
-        inst = std::make_unique<Instance>(parse_instance(trained->instance_json, trained->instance_source));
-      } catch (const std::exception&) {
-      }
+      const Instance* inst = trained->parsed.get();  // parsed once by load_runs()
       const auto cands = pol["candidates"].get<std::vector<std::vector<double>>>();
       const double dr = pol.value("stage_spacing_m", 1000.0);
       std::vector<int> use(cands.size(), 0);
@@ -137,7 +128,7 @@ std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs,
         b << "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b5', 3 '#a4fc3c', 4 '#fbb938', 5 '#e4460a', 6 '#7a0403')\n";
         b << "set xrange [0:" << inst->section.max_range_m << "]\nset yrange [" << std::min(S.z.x.back(), inst->auv.depth_max_m + 20)
           << ":0]\nset xlabel 'range r (m)'\nset ylabel 'depth z (m)'\nset cblabel 'prior σ (m/s)'\n";
-        b << "set title \"" << inst_name << ": candidate tree (black: base path; width: how often the policy flew it)\" noenhanced\n";
+        b << "set title \"" << qname << ": candidate tree (black: base path; width: how often the policy flew it)\" noenhanced\n";
         b << "set key outside right top noenhanced\n";
         b << "plot '" << sf << "' u 1:2:3 w points pt 5 ps 2.2 lc palette notitle";
         for (size_t c = 0; c < cands.size(); ++c) {
@@ -162,7 +153,7 @@ std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs,
         const std::string cf = data(base + "-choices.dat", cd.str());
         std::ostringstream b;
         b << "set xlabel 'test truth'\nset ylabel 'candidate'\nset ytics 1\nset yrange [-0.5:" << cands.size() - 0.5 << "]\nset grid\n";
-        b << "set title \"" << inst_name << ": per-truth choice of " << trained->solver << " and the best candidate in hindsight\" noenhanced\n";
+        b << "set title \"" << qname << ": per-truth choice of " << gnuplot_plain_quote(trained->solver) << " and the best candidate in hindsight\" noenhanced\n";
         b << "set key outside right top\n";
         b << "plot '" << cf << "' u 1:3 w points pt 6 ps 1.6 lc rgb '#7a0403' title 'oracle', '' u 1:2:($4 < 0 ? 0 : $4) w points pt 7 ps 0.8 lc variable title 'policy (colour: truth regime)'\n";
         render(base + "-choices", 1100, 380, b.str());

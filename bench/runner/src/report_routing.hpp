@@ -1,25 +1,13 @@
 #pragma once
-// Adaptive-routing figures of `areabench report` (report_routing.cpp); report.cpp adds them as
-// sections. data(name, content) writes a data file and returns its path relative to the report;
-// render(name, width, height, gnuplot body) draws NAME.svg / NAME.png.
-#include <functional>
-#include <string>
+// Adaptive-routing section of `areabench report` (report_routing.cpp), one per (instance,
+// adaptive_routing problem): the Fig. 9-15 / 9-17 bar chart, the candidate tree over the prior σ
+// and the per-test-truth choices. Registered in report_sections.cpp.
 #include <vector>
 
-#include "areabench/runner/database.hpp"
+#include "areabench/runner/report.hpp"
 
 namespace areabench::runner {
 
-struct RoutingFigure {
-  std::string name, title, caption;
-};
-struct RoutingSection {
-  std::string title;
-  std::vector<RoutingFigure> figures;
-};
-using DataFn = std::function<std::string(const std::string&, const std::string&)>;
-using RenderFn = std::function<void(const std::string&, int, int, const std::string&)>;
-
-std::vector<RoutingSection> routing_sections(const std::vector<StoredRun>& runs, const DataFn& data, const RenderFn& render);
+std::vector<ReportSection> routing_sections(ReportContext& ctx);
 
 }  // namespace areabench::runner

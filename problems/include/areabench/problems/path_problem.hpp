@@ -28,4 +28,8 @@ class ObjectivePathProblem : public PathProblem {
   std::unique_ptr<Objective> objective_;
 };
 
+// The linear_tl_path problem with its default parameters, for code below the registry (the
+// adaptive-routing trainer plans its base path on it). std::invalid_argument without acoustics.
+std::unique_ptr<PathProblem> make_linear_tl_path(const Instance& inst);
+
 }  // namespace areabench
