@@ -645,7 +645,6 @@ Instance parse_instance(const std::string& text, const std::string& file) {
       P.absorbing_layer_m = pe->range_or("absorbing_layer_m", 0, 0, 2 * kMaxDepth, "m");
     }
     // PE and TL-Jacobian size before any is allocated (doubles: no overflow).
-    const Limits lim = limits();
     double zb_max = 0;
     for (const auto& pt : I.section.bathymetry_m.pts) zb_max = std::max(zb_max, pt.second);
     const auto& P = X.pe;

@@ -78,7 +78,8 @@ ProblemInfo yoyo_params_info() {
           "thermocline-oriented yoyo controller parameters (p, gamma) minimising the expected posterior TLr variance "
           "over truths (Eq. 6.8-6.10); evaluator linear, mc or svp",
           params,
-          [](const Instance& inst) { return tl::has_acoustics(inst); },
+          // Every instance: the svp evaluator needs no acoustics; make() refuses linear / mc without.
+          [](const Instance&) { return true; },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {
             const YoyoParamsConfig c = yoyo_params_params().read(p);
             yoyo::YoyoOptions o;
@@ -92,7 +93,8 @@ ProblemInfo yoyo_params_info() {
             o.threads = c.threads;
             o.jacobian = tl::jacobian_options(p);
             return std::make_unique<YoyoParamsProblem>(inst, o);
-          }};
+          },
+          "nothing beyond the instance (the linear and mc evaluators need its \"acoustics\" object)"};
 }
 
 }  // namespace areabench

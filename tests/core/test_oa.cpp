@@ -120,7 +120,11 @@ TEST(Oa, NoiseLimits) {
   // More noise, less reduction; as Rω -> ∞ the reduction tends to its first-order term
   // Σ_i w_i Σ_d G_id² N_d / Rω (K -> diag(Rω/N)).
   const std::vector<double> z = {5, 15, 25, 35, 25};
-  const Instance lo = tiny(500, 5, 1e-4), hi = tiny(500, 5, 1e4), huge = tiny(500, 5, 1e8);
+  const Instance lo = tiny(500, 5, 1e-4), hi = tiny(500, 5, 1e4);
+  // Rω = 1e8 (m/s)² is beyond what an instance file may state (1e4); the asymptote is math, so
+  // the parsed instance is edited in memory.
+  Instance huge = tiny(500, 5, 1e4);
+  huge.svp.noise_variance = 1e8;
   const double rlo = SvpVarianceObjective(lo).reduction(z), rhi = SvpVarianceObjective(hi).reduction(z);
   EXPECT_GT(rlo, 10 * rhi);
   const OaModel M(huge);

@@ -99,10 +99,10 @@ TEST(ReportSafety, SameNameDifferentContentNeverOverwrites) {
   const std::string out = dir + "/report";
   const CliRun r = cli({"report", "--db", db, "--out", out}, 120);
   ASSERT_EQ(r.code, 0) << r.out;
-  int bars = 0;
+  int maps = 0;  // one sigma map per (instance, problem) group
   for (const auto& e : fs::directory_iterator(out))
-    bars += e.path().extension() == ".svg" && e.path().filename().string().find("-bars") != std::string::npos;
-  EXPECT_EQ(bars, 2);
+    maps += e.path().extension() == ".svg" && e.path().filename().string().find("-sigma") != std::string::npos;
+  EXPECT_EQ(maps, 2);
 }
 
 }  // namespace

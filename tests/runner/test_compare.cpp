@@ -44,14 +44,7 @@ struct Maker {
   }
 };
 
-// A real instance (load_runs parses every stored instance) under another name, with optional
-// best_known entries; distinct names give distinct content hashes.
-Instance named_instance(const std::string& name, const std::string& best_known_json = "") {
-  nlohmann::json j = nlohmann::json::parse(test::read_file(test::instance_path("fig7-10.json")), nullptr, true, true);
-  j["name"] = name;
-  if (!best_known_json.empty()) j["best_known"] = nlohmann::json::parse(best_known_json);
-  return parse_instance(j.dump(), test::instance_path("fig7-10.json"));
-}
+using test::named_instance;
 
 TEST(Compare, HandMadeDatabase) {
   const std::string dir = test::temp_dir("compare");
@@ -199,9 +192,7 @@ TEST(Compare, EcdfOverEvaluationsWithLogSpacedTargets) {
   Suite suite;
   const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
   SuiteInstance A;
-  A.instance.name = "A";
-  A.instance.content_hash = "hashA";
-  A.instance.raw_json = R"({"best_known": [{"objective": "svp_variance", "value": 100}]})";
+  A.instance = named_instance("A", R"([{"objective": "svp_variance", "value": 100}])");
   const long long a = db.ensure_instance(A);
   const long long s1 = db.ensure_solver("s1"), s2 = db.ensure_solver("s2");
   Maker m{db, {exp, 0, 0}};

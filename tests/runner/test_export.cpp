@@ -39,12 +39,8 @@ struct Db {
     c.date_utc = "2026-12-16T12:00:00Z";
     exp = db->add_experiment(c, suite, 1, 1);
     SuiteInstance A, B;
-    A.instance.name = "A";
-    A.instance.content_hash = "hashA";
-    A.instance.raw_json = "{}";
-    B.instance.name = "B";
-    B.instance.content_hash = "hashB";
-    B.instance.raw_json = "{}";
+    A.instance = test::named_instance("A");
+    B.instance = test::named_instance("B");
     a = db->ensure_instance(A);
     b = db->ensure_instance(B);
     s1 = db->ensure_solver("lookback:n=2");
@@ -268,7 +264,7 @@ TEST(Export, RunFilters) {
   f.instances = {"B"};
   EXPECT_EQ(load_runs(*d.db, f).size(), 1u);
   f = {};
-  f.instances = {"hashA"};
+  f.instances = {test::named_instance("A").content_hash.substr(0, 8)};  // a hash prefix
   EXPECT_EQ(load_runs(*d.db, f).size(), 3u);
   f = {};
   f.experiments = {d.exp + 1};

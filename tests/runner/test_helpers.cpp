@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace areabench::runner::test {
 
 namespace fs = std::filesystem;
@@ -57,5 +59,12 @@ CliResult cli(const std::string& args) {
 }
 
 std::string instance_path(const std::string& name) { return std::string(AREABENCH_SOURCE_DIR) + "/instances/" + name; }
+
+Instance named_instance(const std::string& name, const std::string& best_known_json) {
+  nlohmann::json j = nlohmann::json::parse(read_file(instance_path("fig7-10.json")), nullptr, true, true);
+  j["name"] = name;
+  if (!best_known_json.empty()) j["best_known"] = nlohmann::json::parse(best_known_json);
+  return parse_instance(j.dump(), instance_path("fig7-10.json"));
+}
 
 }  // namespace areabench::runner::test

@@ -2,6 +2,8 @@
 // Shared helpers of the runner tests: temporary folders, running the CLI, small suite files.
 #include <string>
 
+#include "areabench/instance.hpp"
+
 namespace areabench::runner::test {
 
 // A fresh empty folder under the system temp dir, removed at exit of the test program.
@@ -16,5 +18,9 @@ struct CliResult {
 // Runs the areabench CLI with the given arguments (shell-quoted by the caller where needed).
 CliResult cli(const std::string& args);
 std::string instance_path(const std::string& name);  // instances/<name>
+
+// A real instance (load_runs parses every stored instance): fig7-10 under another name, with
+// optional best_known entries (a JSON array); distinct names give distinct content hashes.
+Instance named_instance(const std::string& name, const std::string& best_known_json = "");
 
 }  // namespace areabench::runner::test

@@ -1,5 +1,7 @@
 #include "areabench/runner/report.hpp"
 
+#include <unistd.h>
+
 #include "gnuplot_run.hpp"
 #include "report_stats.hpp"
 
@@ -263,7 +265,15 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   if (gp.empty())
     throw std::runtime_error("gnuplot not found (needed for the report figures); install it with `apt-get install gnuplot-nox`");
   if (runs.empty()) throw std::invalid_argument("the results database holds no runs: nothing to report");
-  fs::create_directories(o.out_dir);
+  {
+    std::error_code ec;
+    if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
+      throw std::invalid_argument("report --out '" + o.out_dir + "': exists and is not a folder (expected a folder, new or existing)");
+    fs::create_directories(o.out_dir, ec);
+    if (ec) throw std::invalid_argument("report --out '" + o.out_dir + "': cannot create the folder: " + ec.message());
+    if (access(o.out_dir.c_str(), W_OK) != 0)
+      throw std::invalid_argument("report --out '" + o.out_dir + "': the folder is not writable");
+  }
   const std::string dir = fs::absolute(o.out_dir).string();
   Plotter P(gp, dir);
   const Comparison C = compare(runs, o.compare);

@@ -1,5 +1,6 @@
 #include "areabench/runner/suite.hpp"
 
+#include <cstdlib>
 #include <glob.h>
 
 #include <cmath>
@@ -25,7 +26,12 @@ std::string canonical(const Registry<Info>& reg, const std::string& text) {
   Params check(info.name, info.params, s.values);  // throws on unknown keys / ill-typed values
   for (const auto& p : info.params) {
     auto it = s.values.find(p.name);
-    if (it != s.values.end() && it->second == p.default_value) s.values.erase(it);
+    if (it == s.values.end()) continue;
+    // Numbers compare by value ("1e7" is the default 10000000); the check above validated them.
+    const bool numeric = p.type == ParamType::Int || p.type == ParamType::Real;
+    if (it->second == p.default_value ||
+        (numeric && std::strtod(it->second.c_str(), nullptr) == std::strtod(p.default_value.c_str(), nullptr)))
+      s.values.erase(it);
   }
   return s.str();
 }
