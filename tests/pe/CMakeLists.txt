@@ -4,6 +4,7 @@ add_executable(test_pe
   test_waveguides.cpp
   test_inputs.cpp
   test_tangent.cpp
+  test_simd.cpp
 )
 target_link_libraries(test_pe PRIVATE areabench_pe areabench_pe_ramio GTest::gtest_main)
 target_compile_definitions(test_pe PRIVATE AREABENCH_PE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

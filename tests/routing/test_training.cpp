@@ -162,12 +162,19 @@ TEST(RoutingSimulation, SharedSegmentsEqualSeparateFlightsAndCrn) {
 
 // The four rules on the two-regime instance with a small budget: static = base path, the oracle
 // is the per-truth minimum, and the kernel policy is between them and leaves the base path.
+// Regression guard of the adaptivity (issue 10): at this size (16 test truths, 4 realizations,
+// T_train = 24; deterministic streams) kernel_q beats the base path by 2.6 paired SE; the test
+// asserts more than 2 SE (diff + 2 SE < 0), so a change that loses the regime signal (features,
+// kernel, training, segment sharing) fails it, while the ordering oracle <= policy < static holds
+// per construction and by the SE margin. The full-size figure (160 test truths: 6.8 SE) is in
+// problems/routing/README.md.
 TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
   const Instance inst = bundled("thermocline-regimes");
-  auto prob = make_problem("adaptive_routing:test_truths=10,realizations=4", inst);
+  auto prob = make_problem("adaptive_routing:test_truths=16,realizations=4", inst);
   auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
   std::map<std::string, RoutingEvaluation> ev;
-  for (const std::string spec : {"static", "oracle", "kernel_q:T_train=16", "knn:T_train=16"}) {
+  const std::string kq = "kernel_q:T_train=24", kn = "knn:T_train=24";
+  for (const std::string& spec : {std::string("static"), std::string("oracle"), kq, kn}) {
     const SolveSummary s = make_solver(spec)->solve(*prob, SolveOptions{});
     ASSERT_EQ(s.status, SolveStatus::Feasible) << spec << ": " << s.message;
     EXPECT_NO_THROW(prob->check(s.solution));
@@ -180,11 +187,19 @@ TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
   const auto& st = ev["static"];
   EXPECT_DOUBLE_EQ(st.policy_mean, st.base_mean);
   EXPECT_EQ(st.left_base_fraction, 0.0);
+  EXPECT_EQ(st.diff_mean, 0.0);
   EXPECT_DOUBLE_EQ(ev["oracle"].policy_mean, st.oracle_mean);
+  EXPECT_LT(st.oracle_mean, st.base_mean - 2 * st.base_se);  // adaptivity can pay on this instance
   for (const auto& [spec, e] : ev) {
     EXPECT_DOUBLE_EQ(e.base_mean, st.base_mean) << spec;  // common random numbers
     EXPECT_LE(e.oracle_mean, e.policy_mean + 1e-9) << spec;
     for (size_t t = 0; t < e.chosen.size(); ++t) EXPECT_LE(e.oracle_cost[t], e.policy_cost[t]) << spec;
   }
-  EXPECT_GT(ev["kernel_q:T_train=16"].left_base_fraction, 0.0);
+  const auto& k = ev[kq];
+  EXPECT_GT(k.left_base_fraction, 0.25);
+  EXPECT_GT(k.diff_se, 0.0);
+  EXPECT_LT(k.diff_mean + 2 * k.diff_se, 0.0) << "kernel_q - base = " << k.diff_mean << " +- " << k.diff_se;
+  EXPECT_GT(k.oracle_gap_closed, 0.5);
+  // knn reads the same features; it must at least not lose to the base path beyond 1 SE.
+  EXPECT_LT(ev[kn].diff_mean, ev[kn].diff_se);
 }

@@ -2,11 +2,71 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstdlib>
+#include <cstring>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define AREABENCH_PE_AVX2 1
+#endif
 
 // Complex arithmetic here is compiled with -fcx-limited-range (see CMakeLists.txt): no NaN
 // recovery calls in the recurrences, which are the whole cost of a range step.
+//
+// SIMD. apply_stage has an AVX2 clone (target_clones: the same scalar operations in VEX form).
+// The forward factorisation sweep of assemble() has a hand-packed AVX2 kernel that runs two
+// Padé stages per 256-bit register. Both are bit-identical to the portable code: no FMA is
+// enabled (no contraction), and every packed operation is the scalar one lane by lane, in the
+// same order (see the helpers below). AREABENCH_KERNEL=portable (as for the OA kernels) or
+// StageMatrices::set_portable(true) selects the portable code.
 
 namespace areabench::pe {
+
+namespace {
+
+bool pe_simd_default() {
+#ifdef AREABENCH_PE_AVX2
+  static const bool ok = [] {
+    const char* e = std::getenv("AREABENCH_KERNEL");
+    return __builtin_cpu_supports("avx2") && !(e && std::strcmp(e, "portable") == 0);
+  }();
+  return ok;
+#else
+  return false;
+#endif
+}
+
+#ifdef AREABENCH_PE_AVX2
+// Packed complex pairs (re0, im0, re1, im1). The scalar code under -fcx-limited-range computes
+//   (a+bi)(c+di) = (ac - bd) + (ad + bc)i,   1.0 / (x+yi) = x/(x²+y²) - (y/(x²+y²))i,
+//   real + (x+yi) = (x + real) + yi;
+// the packed forms below do exactly these roundings (sums commute exactly; adding -0.0 to the
+// imaginary lane is the IEEE identity).
+__attribute__((target("avx2"))) inline __m256d cmul(__m256d a, __m256d b) {
+  const __m256d c = _mm256_movedup_pd(b);        // (c, c)
+  const __m256d d = _mm256_permute_pd(b, 0xF);   // (d, d)
+  const __m256d sw = _mm256_permute_pd(a, 0x5);  // (b, a)
+  return _mm256_addsub_pd(_mm256_mul_pd(a, c), _mm256_mul_pd(sw, d));  // (ac - bd, bc + ad)
+}
+__attribute__((target("avx2"))) inline __m256d crecip(__m256d z) {
+  const __m256d sq = _mm256_mul_pd(z, z);                              // (x², y²)
+  const __m256d den = _mm256_add_pd(sq, _mm256_permute_pd(sq, 0x5));  // x² + y² in both lanes
+  return _mm256_div_pd(_mm256_xor_pd(z, _mm256_set_pd(-0.0, 0.0, -0.0, 0.0)), den);
+}
+__attribute__((target("avx2"))) inline __m256d pair(const cplx& lo, const cplx& hi) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(reinterpret_cast<const double*>(&lo))),
+                              _mm_loadu_pd(reinterpret_cast<const double*>(&hi)), 1);
+}
+__attribute__((target("avx2"))) inline __m256d both(const cplx& z) {
+  return _mm256_broadcast_pd(reinterpret_cast<const __m128d*>(&z));
+}
+__attribute__((target("avx2"))) inline void store_pair(__m256d v, cplx& lo, cplx& hi) {
+  _mm_storeu_pd(reinterpret_cast<double*>(&lo), _mm256_castpd256_pd128(v));
+  _mm_storeu_pd(reinterpret_cast<double*>(&hi), _mm256_extractf128_pd(v, 1));
+}
+#endif
+
+}  // namespace
 
 OperatorRow operator_row(const PointCoefficients& pc, int i, double dz) {
   const double cfact = 0.5 / (dz * dz);
@@ -32,7 +92,10 @@ void StageMatrices::resize(int np, int n) {
   pivot_inv_.assign(np, cplx(0.0));
   num_.assign(np, cplx(0.0));
   den_.assign(np, cplx(0.0));
+  simd_ = pe_simd_default();
 }
+
+void StageMatrices::set_portable(bool portable) { simd_ = !portable && pe_simd_default(); }
 
 void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients& pade, double k0,
                              double dz, int iz, int i1, int i2) {
@@ -44,13 +107,22 @@ void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients
     den_[j] = pade.den[j];
   }
   const double a1 = k0 * k0 / 6.0, a2 = 2.0 * k0 * k0 / 3.0, a3 = a1;
-  const std::size_t stride = static_cast<std::size_t>(n_) + 1;
-
   // Forward sweep rows i1..iz: pivot_I = r2_I - r1_I·r3'_{I-1}; the np stages are independent
   // chains, interleaved for instruction-level parallelism.
+  if (simd_) {
+    forward_avx2(pc, dz, a1, a2, a3, i1, iz);
+  } else {
+    forward_portable(pc, dz, a1, a2, a3, i1, iz, 0);
+  }
+  backward_and_pivot(pc, dz, a1, a2, a3, i2, iz);
+}
+
+void StageMatrices::forward_portable(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1,
+                                     int iz, int j0) {
+  const std::size_t stride = static_cast<std::size_t>(n_) + 1;
   for (int i = i1; i <= iz; ++i) {
     const OperatorRow d = operator_row(pc, i, dz);
-    for (int j = 0; j < np_; ++j) {
+    for (int j = j0; j < np_; ++j) {
       Row& row = rows_[j * stride + i];
       const cplx p2 = den_[j], p1 = num_[j];
       const cplx r1 = a1 + p2 * d.d1, r2 = a2 + p2 * d.d2, r3 = a3 + p2 * d.d3;
@@ -63,6 +135,51 @@ void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients
       rfact_[j * stride + i] = rf;
     }
   }
+}
+
+void StageMatrices::forward_avx2(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1,
+                                 int iz) {
+#ifdef AREABENCH_PE_AVX2
+  forward_avx2_kernel(pc, dz, a1, a2, a3, i1, iz);
+#else
+  forward_portable(pc, dz, a1, a2, a3, i1, iz, 0);
+#endif
+}
+
+#ifdef AREABENCH_PE_AVX2
+__attribute__((target("avx2"))) void StageMatrices::forward_avx2_kernel(const PointCoefficients& pc, double dz, double a1,
+                                                                        double a2, double a3, int i1, int iz) {
+  const std::size_t stride = static_cast<std::size_t>(n_) + 1;
+  const int pairs = np_ / 2;
+  const __m256d A1 = _mm256_set_pd(-0.0, a1, -0.0, a1), A2 = _mm256_set_pd(-0.0, a2, -0.0, a2),
+                A3 = _mm256_set_pd(-0.0, a3, -0.0, a3);
+  for (int i = i1; i <= iz; ++i) {
+    const OperatorRow d = operator_row(pc, i, dz);
+    const __m256d D1 = both(d.d1), D2 = both(d.d2), D3 = both(d.d3);
+    for (int q = 0; q < pairs; ++q) {
+      const int j = 2 * q;
+      Row& ra = rows_[j * stride + i];
+      Row& rb = rows_[(j + 1) * stride + i];
+      const __m256d P1 = pair(num_[j], num_[j + 1]), P2 = pair(den_[j], den_[j + 1]);
+      const __m256d R1 = _mm256_add_pd(cmul(P2, D1), A1), R2 = _mm256_add_pd(cmul(P2, D2), A2),
+                    R3 = _mm256_add_pd(cmul(P2, D3), A3);
+      const __m256d prev = pair(rows_[j * stride + i - 1].r3, rows_[(j + 1) * stride + i - 1].r3);
+      const __m256d RF = crecip(_mm256_sub_pd(R2, cmul(R1, prev)));
+      store_pair(cmul(R1, RF), ra.r1, rb.r1);
+      store_pair(cmul(R3, RF), ra.r3, rb.r3);
+      store_pair(cmul(_mm256_add_pd(cmul(P1, D1), A1), RF), ra.s1, rb.s1);
+      store_pair(cmul(_mm256_add_pd(cmul(P1, D2), A2), RF), ra.s2, rb.s2);
+      store_pair(cmul(_mm256_add_pd(cmul(P1, D3), A3), RF), ra.s3, rb.s3);
+      store_pair(RF, rfact_[j * stride + i], rfact_[(j + 1) * stride + i]);
+    }
+  }
+  if (np_ % 2) forward_portable(pc, dz, a1, a2, a3, i1, iz, np_ - 1);
+}
+#endif
+
+void StageMatrices::backward_and_pivot(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i2,
+                                       int iz) {
+  const std::size_t stride = static_cast<std::size_t>(n_) + 1;
   // Backward sweep rows i2..iz+2: pivot_I = r2_I - r3_I·r1'_{I+1}.
   for (int i = i2; i >= iz + 2; --i) {
     const OperatorRow d = operator_row(pc, i, dz);
@@ -99,7 +216,7 @@ void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients
   }
 }
 
-void StageMatrices::apply_stage(int j, cplx* u, cplx* v) const {
+__attribute__((target_clones("avx2", "default"))) void StageMatrices::apply_stage(int j, cplx* u, cplx* v) const {
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int iz = iz_, n = n_;
   v[1] = 0.0;

@@ -131,6 +131,12 @@ class Solver {
                           const cplx* u_out) = 0;
   };
   void set_observer(StageObserver* obs) { observer_ = obs; }
+  // Portable factorisation kernels instead of the AVX2 ones (tridiag.hpp: bit-identical; for
+  // tests and A/B timings).
+  void set_portable(bool portable) {
+    mats_.set_portable(portable);
+    starter_.set_portable(portable);
+  }
 
  private:
   void load_profiles(std::size_t set);

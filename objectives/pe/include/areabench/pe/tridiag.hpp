@@ -95,6 +95,12 @@ class StageMatrices {
                                  cplx* const* work, const OperatorRow* const* dA, const int* row_lo,
                                  const int* row_hi) const;
 
+  // Portable (scalar) code instead of the AVX2 kernels; both give bit-identical results (the
+  // SIMD path packs the same roundings), so this is for tests and A/B timings. Default: AVX2 when
+  // the CPU has it and AREABENCH_KERNEL is not "portable".
+  void set_portable(bool portable);
+  bool portable() const { return !simd_; }
+
   const Row& row(int j, int i) const { return rows_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
   cplx rfact(int j, int i) const { return rfact_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
   cplx pivot_inverse(int j) const { return pivot_inv_[j]; }
@@ -108,7 +114,14 @@ class StageMatrices {
   template <int K>
   void eliminate_block(int j, cplx* const* u, cplx* const* v) const;
 
+  void forward_portable(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz,
+                        int j0);
+  void forward_avx2(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz);
+  void forward_avx2_kernel(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz);
+  void backward_and_pivot(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i2, int iz);
+
   int np_ = 0, n_ = 0, iz_ = 0;
+  bool simd_ = false;
   std::vector<Row> rows_;
   std::vector<cplx> rfact_;
   std::vector<cplx> pivot_inv_;
