@@ -132,7 +132,10 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
   } catch (const InfeasibleSolution& e) {
     throw InputError(inst.file, "routing.base_path_m", std::string("expected a path on the graph: ") + e.what());
   }
-  if (!spec.branches.empty()) {
+  // The instance's explicit branches leave and rejoin its own base path (routing.base_path_m);
+  // spliced into another base (base=yoyo / predetermined / lookback) they need not be paths at
+  // all, so that base gets the generated branches below.
+  if (!spec.branches.empty() && t.base_source == "instance") {
     for (size_t i = 0; i < spec.branches.size(); ++i) {
       const auto& b = spec.branches[i];
       std::vector<double> z = base;

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Usage: browser_check.sh AREABENCH INSTANCES_DIR WORK_DIR
-# Runs a small suite (both path problems, so the σ and var(TLr) maps are drawn), writes the report,
-# loads WORK_DIR/report/index.html in headless Chromium through check.html (an iframe page that
-# inspects the report's DOM) and saves WORK_DIR/report-screenshot.png.
+# Usage: browser_check.sh AREABENCH INSTANCES_DIR WORK_DIR [SUITE [SECTION_ID_PREFIX]]
+# Runs a small suite (both path problems, so the σ and var(TLr) maps are drawn; or SUITE), writes
+# the report, loads WORK_DIR/report/index.html in headless Chromium through check.html (an iframe
+# page that inspects the report's DOM) and saves WORK_DIR/report-screenshot.png. With
+# SECTION_ID_PREFIX the report must also have a section whose id starts with it and whose
+# figures all loaded (e.g. "routing-": the adaptive-routing section).
 set -euo pipefail
-cli=$1 instances=$2 work=$3
+cli=$1 instances=$2 work=$3 suite=${4:-} section=${5:-}
 browser=""
 for b in "${AREABENCH_CHROMIUM:-}" chromium-headless-shell chromium chromium-browser; do
   if [ -n "$b" ] && command -v "$b" > /dev/null; then browser=$(command -v "$b"); break; fi
@@ -14,12 +16,18 @@ if [ -z "$browser" ]; then
   exit 1
 fi
 rm -rf "$work" && mkdir -p "$work"
+if [ -n "$suite" ]; then
+  cp "$suite" "$work/suite.json"
+  # Instance paths of a suite file are relative to it: point them at INSTANCES_DIR.
+  sed -i "s#\"\.\./#\"$instances/#g" "$work/suite.json"
+else
 cat > "$work/suite.json" << JSON
 {"name": "browser-check", "seed": 3, "repetitions": 3, "budget": {"time_s": 5},
  "instances": ["$instances/fig7-10.json", "$instances/small.json"],
  "problems": ["svp_path", "linear_tl_path"],
  "solvers": [{"spec": "exhaustive", "repetitions": 1}, "yoyo", "greedy", "lookback"]}
 JSON
+fi
 "$cli" run "$work/suite.json" --db "$work/db.sqlite" --jobs 2 > "$work/run.log" 2>&1 || { cat "$work/run.log"; exit 1; }
 "$cli" report --db "$work/db.sqlite" --out "$work/report" > "$work/report.log" 2>&1 || { cat "$work/report.log"; exit 1; }
 
@@ -61,11 +69,20 @@ frame.addEventListener('load', () => {
   }
   if (d.documentElement.scrollWidth > width + 1) problems.push('page scrolls horizontally: ' + d.documentElement.scrollWidth + ' px');
   if (images === 0) problems.push('no image in the report');
+  const want = 'SECTION_PREFIX';
+  if (want) {
+    const secs = [...d.querySelectorAll('[id^="' + want + '"]')].filter(e => /^H[1-4]$/.test(e.tagName));
+    if (secs.length === 0) problems.push('no section with an id starting ' + want);
+    const figs = [...d.querySelectorAll('figure[id^="fig-' + want + '"] img')];
+    if (secs.length && figs.length === 0) problems.push('section ' + want + '* has no figure');
+    for (const img of figs) if (!img.complete || img.naturalWidth === 0) problems.push('section figure not drawn ' + img.getAttribute('src'));
+  }
   const head = 'images ' + images + ', links ' + links + ', anchors ' + anchors + ', tables ' + tables;
   document.getElementById('result').textContent = (problems.length ? 'FAIL ' : 'OK ') + head + '\n' + problems.join('\n');
 });
 </script></body></html>
 HTML
+sed -i "s#SECTION_PREFIX#$section#" "$work/check.html"
 
 flags=(--no-sandbox --disable-gpu --allow-file-access-from-files --enable-logging=stderr --v=0 --virtual-time-budget=20000)
 timeout 120 "$browser" "${flags[@]}" --window-size=1300,1000 --dump-dom "file://$work/check.html" > "$work/dom.html" 2> "$work/browser.log" || true

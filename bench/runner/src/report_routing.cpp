@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -55,6 +56,29 @@ json policy_of(const StoredRun& r) {
   return j["policy"];
 }
 
+// Table numbers: 4 significant digits, but plain integers for the 10^4..10^9 of dB²·m² costs.
+std::string num(double v, const char* f = nullptr) {
+  if (!std::isfinite(v)) return "-";
+  if (!f) f = std::abs(v) >= 1e4 && std::abs(v) < 1e9 ? "%.0f" : "%.4g";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// Per-test-truth terminal cost of a run's rule, keyed by truth id (meta.evaluation of the stored
+// policy); empty when the run stored none.
+std::map<int, double> per_truth(const StoredRun& r, const char* field = "policy_cost") {
+  std::map<int, double> out;
+  const json pol = policy_of(r);
+  if (pol.is_null() || !pol.contains("meta") || !pol["meta"].contains("evaluation")) return out;
+  const json& ev = pol["meta"]["evaluation"];
+  if (!ev.contains("test_truths") || !ev.contains(field)) return out;
+  const auto ids = ev["test_truths"].get<std::vector<int>>();
+  const auto c = ev[field].get<std::vector<double>>();
+  for (size_t i = 0; i < ids.size() && i < c.size(); ++i) out[ids[i]] = c[i];
+  return out;
+}
+
 }  // namespace
 
 std::vector<ReportSection> routing_sections(ReportContext& ctx) {
@@ -91,6 +115,46 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
       d << '"' << gnuplot_plain_quote(label(s)) << "\" " << r.value << " " << objective(r, "routing_mc_tl.policy_se") << "\n";
       ++n;
       if (!trained && (s.rfind("kernel_q", 0) == 0 || s.rfind("knn", 0) == 0)) trained = &r;
+    }
+    // Table: every rule against the base path, paired by test truth (the runs share truths,
+    // noise and realization streams, so per-truth differences are common-random-number pairs).
+    {
+      std::map<int, double> ref;
+      if (trained) ref = per_truth(*trained, "base_cost");
+      if (ref.empty() && first.count("static")) ref = per_truth(*first["static"]);
+      std::ostringstream h;
+      h << "<p>Mean terminal cost over the test truths (" << html_escape(typeset_unit(unit))
+        << "), ± 1 SE; the paired difference to the base path (the static rule with the default base) over the same "
+           "test truths, ± its SE, and z = difference / SE (negative: better than the base path).</p>\n"
+        << "<table><tr><th>rule</th><th>mean ± SE</th><th>paired − base path ± SE</th><th>z</th><th>left the base path</th>"
+           "<th>oracle gap closed</th></tr>\n";
+      for (const auto& sname : order) {
+        auto it = first.find(sname);
+        if (it == first.end()) continue;
+        const StoredRun& r = *it->second;
+        std::string diff = "-", z = "-";
+        const std::map<int, double> mine = per_truth(r);
+        std::vector<double> dv;
+        for (const auto& [t, c] : mine)
+          if (ref.count(t)) dv.push_back(c - ref.at(t));
+        if (dv.size() >= 2) {
+          double m = 0, ss = 0;
+          for (double x : dv) m += x;
+          m /= static_cast<double>(dv.size());
+          for (double x : dv) ss += (x - m) * (x - m);
+          const double se = std::sqrt(ss / static_cast<double>(dv.size() - 1) / static_cast<double>(dv.size()));
+          diff = num(m) + " ± " + num(se);
+          z = se > 0 ? num(m / se, "%.2f") : "-";
+        }
+        const bool policy = sname.rfind("kernel_q", 0) == 0 || sname.rfind("knn", 0) == 0;
+        h << "<tr><td>" << html_escape(label(sname)) << "</td><td>" << num(r.value) << " ± "
+          << num(objective(r, "routing_mc_tl.policy_se")) << "</td><td>" << diff << "</td><td>" << z << "</td><td>"
+          << (policy ? num(100 * objective(r, "routing_mc_tl.left_base_fraction"), "%.0f") + " %" : std::string("-"))
+          << "</td><td>" << (policy ? num(100 * objective(r, "routing_mc_tl.oracle_gap_closed"), "%.0f") + " %" : std::string("-"))
+          << "</td></tr>\n";
+      }
+      h << "</table>\n";
+      sec.html = h.str();
     }
     if (n > 0) {
       const std::string f = data(base + "-bars.dat", d.str());
@@ -153,12 +217,24 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
         const std::string cf = data(base + "-choices.dat", cd.str());
         std::ostringstream b;
         b << "set xlabel 'test truth'\nset ylabel 'candidate'\nset ytics 1\nset yrange [-0.5:" << cands.size() - 0.5 << "]\nset grid\n";
+        b << "set xrange [-0.5:" << chosen.size() - 0.5 << "]\n";
         b << "set title \"" << qname << ": per-truth choice of " << gnuplot_plain_quote(trained->solver) << " and the best candidate in hindsight\" noenhanced\n";
-        b << "set key outside right top\n";
-        b << "plot '" << cf << "' u 1:3 w points pt 6 ps 1.6 lc rgb '#7a0403' title 'oracle', '' u 1:2:($4 < 0 ? 0 : $4) w points pt 7 ps 0.8 lc variable title 'policy (colour: truth regime)'\n";
+        b << "set key outside right top noenhanced\n";
+        b << "plot '" << cf << "' u 1:3 w points pt 6 ps 1.6 lc rgb '#7a0403' title 'oracle'";
+        // One series per truth regime (routing.truth_regimes), so the key says which is which.
+        const std::vector<double> shifts = inst && inst->routing ? inst->routing->regime_shift_m : std::vector<double>{};
+        const char* colours[] = {"#4686fb", "#e4460a", "#1be5b5", "#7a0403", "#fbb938"};
+        if (shifts.empty()) {
+          b << ", '' u 1:2 w points pt 7 ps 0.8 lc rgb '#4686fb' title 'policy'";
+        } else {
+          for (size_t g = 0; g < shifts.size(); ++g)
+            b << ", '' u 1:($4 == " << g << " ? $2 : 1/0) w points pt 7 ps 0.8 lc rgb '" << colours[g % 5]
+              << "' title 'policy, thermocline shift " << num(shifts[g], "%+g") << " m'";
+        }
+        b << "\n";
         render(base + "-choices", 1100, 380, b.str());
         sec.figures.push_back({base + "-choices", "Per-truth choices",
-                               "Candidate flown by the policy on each test truth (dots, coloured by the truth regime when the instance "
+                               "Candidate flown by the policy on each test truth (dots, one colour per truth regime when the instance "
                                "has routing.truth_regimes) and the best candidate in hindsight (circles)."});
       }
     }
