@@ -34,11 +34,25 @@ double objective(const StoredRun& r, const std::string& name, bool* found = null
   return std::nan("");
 }
 
+// Bar position of a solver spec (canonical "name:key=value,..."): the thesis order
+// predetermined, yoyo, base path (static rules by their base), the policies, the oracle.
+int rank(const std::string& solver) {
+  const std::string name = solver.substr(0, solver.find(':'));
+  if (name == "static") {
+    if (solver.find("base=predetermined") != std::string::npos) return 0;
+    if (solver.find("base=yoyo") != std::string::npos) return 1;
+    return 2;
+  }
+  return name == "oracle" ? 4 : 3;
+}
+
 std::string label(const std::string& solver) {
-  if (solver == "static:base=predetermined") return "predetermined";
-  if (solver == "static:base=yoyo") return "yoyo";
-  if (solver == "static" || solver == "static:base=lookback") return "base path (static)";
-  return solver;
+  switch (rank(solver)) {
+    case 0: return "predetermined";
+    case 1: return "yoyo";
+    case 2: return solver == "static" ? "base path (static)" : "base path (" + solver + ")";
+    default: return solver;
+  }
 }
 
 std::string slug(const std::string& s) {
@@ -98,13 +112,12 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
     sec.id = base;
     const std::string unit = M.front()->unit;
     // Bars: one per solver (first run), in the thesis order, then the oracle bound.
-    std::vector<std::string> order{"static:base=predetermined", "static:base=yoyo", "static"};
     std::map<std::string, const StoredRun*> first;
     for (const auto* r : M)
       if (!first.count(r->solver)) first[r->solver] = r;
-    for (const auto& [s, r] : first)
-      if (std::find(order.begin(), order.end(), s) == order.end() && s != "oracle") order.push_back(s);
-    order.push_back("oracle");
+    std::vector<std::string> order;
+    for (const auto& [s, r] : first) order.push_back(s);
+    std::stable_sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
     std::ostringstream d;
     int n = 0;
     const StoredRun* trained = nullptr;
@@ -121,7 +134,8 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
     {
       std::map<int, double> ref;
       if (trained) ref = per_truth(*trained, "base_cost");
-      if (ref.empty() && first.count("static")) ref = per_truth(*first["static"]);
+      for (const auto& sname : order)
+        if (ref.empty() && rank(sname) == 2) ref = per_truth(*first[sname]);
       std::ostringstream h;
       h << "<p>Mean terminal cost over the test truths (" << html_escape(typeset_unit(unit))
         << "), ± 1 SE; the paired difference to the base path (the static rule with the default base) over the same "
