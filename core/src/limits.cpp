@@ -31,6 +31,7 @@ Limits limits() {
   read_env("AREABENCH_MAX_WORK", L.max_work);
   read_env("AREABENCH_MAX_SAMPLES", L.max_samples);
   read_env("AREABENCH_MAX_ARCS", L.max_arcs);
+  read_env("AREABENCH_MEMO_MB", L.memo_mb);
   return L;
 }
 

@@ -47,6 +47,7 @@ struct YoyoParamsConfig {
   int realizations = 0;
   long long seed = -1;
   int threads = 0;
+  double memo_mb = 0;
 };
 
 const ParamSet<YoyoParamsConfig>& yoyo_params_params() {
@@ -63,6 +64,10 @@ const ParamSet<YoyoParamsConfig>& yoyo_params_params() {
           "seed of truths and noise, common to every (p, gamma) (-1: the instance's yoyo.seed)")
         .min(-1);
     s.add("threads", &YoyoParamsConfig::threads, "threads over truths (0: all cores)").range(0, 1024);
+    s.add("memo_mb", &YoyoParamsConfig::memo_mb,
+          "cap (MB) of the score and per-truth memo tables, least recently used evicted; results do not depend on it "
+          "(0: AREABENCH_MEMO_MB, default 256)")
+        .range(0, 1e6);
     s.check([](const YoyoParamsConfig& c) { return c.realizations == 1 ? "realizations must be 0 or >= 2" : std::string(); });
     return s;
   }();
@@ -91,6 +96,7 @@ ProblemInfo yoyo_params_info() {
             o.realizations = c.realizations > 0 ? c.realizations : inst.yoyo.realizations;
             o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : inst.yoyo.seed;
             o.threads = c.threads;
+            o.memo_mb = c.memo_mb;
             o.jacobian = tl::jacobian_options(p);
             return std::make_unique<YoyoParamsProblem>(inst, o);
           },

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "areabench/limits.hpp"
+
 namespace areabench::solvers {
 
 ParamProblem* as_param_problem(Problem& p) {
@@ -52,34 +54,42 @@ std::string params_label(const ParamProblem& p, const std::vector<double>& x) {
   return s;
 }
 
+std::size_t ParamEvaluator::default_memo_bytes() {
+  return static_cast<std::size_t>(std::min(limits().memo_mb * 1024.0 * 1024.0, 1e18));
+}
+
+ParamEvaluator::ParamEvaluator(SolveContext& ctx, const ParamProblem& p, std::size_t memo_bytes)
+    : ctx_(ctx), p_(p), memo_(memo_bytes, [](const std::vector<double>& x, const Scored&) {
+        return sizeof(std::vector<double>) + x.capacity() * sizeof(double) + sizeof(Scored);
+      }) {}
+
 double ParamEvaluator::operator()(const std::vector<double>& x) {
-  auto it = memo_.find(x);
-  if (it != memo_.end()) {
-    ++hits_;
-    return it->second;
-  }
+  if (auto hit = memo_.get(x)) return hit->value;
   Solution s;
   s.params = x;
-  const double v = ctx_.problem().objective().evaluate(s);
-  memo_.emplace(x, v);
-  ctx_.offer(s, v);
-  return v;
+  Scored r;
+  r.value = ctx_.problem().objective().evaluate(s);
+  // The standard error now, while the objective's own memo surely holds the point.
+  const std::string suffix = ".std_error";
+  for (const auto& d : ctx_.problem().objective().details(s))
+    if (d.name.size() > suffix.size() && d.name.compare(d.name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      r.std_error = d.value;
+      break;
+    }
+  memo_.put(x, r);
+  ++distinct_;
+  ctx_.offer(s, r.value);
+  return r.value;
 }
 
 void ParamEvaluator::write_stats(std::map<std::string, double>& stats) const {
-  for (const auto& [x, v] : memo_) {
+  memo_.for_each([&](const std::vector<double>& x, const Scored& r) {
     const std::string label = params_label(p_, x);
-    stats["f(" + label + ")"] = v;
-    Solution s;
-    s.params = x;
-    for (const auto& d : ctx_.problem().objective().details(s)) {
-      const std::string suffix = ".std_error";
-      if (d.name.size() > suffix.size() && d.name.compare(d.name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        stats["se(" + label + ")"] = d.value;
-        break;
-      }
-    }
-  }
+    stats["f(" + label + ")"] = r.value;
+    if (!std::isnan(r.std_error)) stats["se(" + label + ")"] = r.std_error;
+  });
+  const long long evicted = memo_.stats().evictions;
+  if (evicted > 0) stats["memo_evicted"] = static_cast<double>(evicted);
 }
 
 }  // namespace areabench::solvers

@@ -1,10 +1,13 @@
 #pragma once
 // Helpers shared by the solvers of IntegerReal problems (ParamProblem: e.g. the yoyo controller's
 // (p, gamma)). They score points only through problem.objective() and offer them to the context.
+#include <cmath>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "areabench/lru_cache.hpp"
 #include "areabench/problem.hpp"
 #include "areabench/solver.hpp"
 
@@ -25,22 +28,33 @@ std::vector<double> refined_grid(const ParamVariable& v, int refine);
 std::string params_label(const ParamProblem& p, const std::vector<double>& x);
 
 // Scores x by the shared objective, once per distinct x (a memo inside the evaluator), and offers
-// it to the context. Returns the objective value.
+// it to the context. Returns the objective value. The memo is an LRU table capped at
+// `memo_bytes` (default: AREABENCH_MEMO_MB, 256 MB, about 10⁶ points of a 2-variable problem);
+// a point evicted and asked again is scored again (and counted again by the objective).
 class ParamEvaluator {
  public:
-  ParamEvaluator(SolveContext& ctx, const ParamProblem& p) : ctx_(ctx), p_(p) {}
+  ParamEvaluator(SolveContext& ctx, const ParamProblem& p, std::size_t memo_bytes = default_memo_bytes());
   double operator()(const std::vector<double>& x);
-  long long distinct() const { return static_cast<long long>(memo_.size()); }
-  long long memo_hits() const { return hits_; }
+  // Points scored by the objective: the distinct points, unless the cap evicted a point that was
+  // then asked again (it counts once per scoring).
+  long long distinct() const { return distinct_; }
+  long long memo_hits() const { return static_cast<long long>(memo_.stats().hits); }
+  LruCacheStats memo_stats() const { return memo_.stats(); }
   // Writes "f(p=..,gamma=..)" (objective unit) and "se(p=..,gamma=..)" (its standard error, when the
-  // objective reports a ".std_error" figure) for every point scored: the grid the report draws.
+  // objective reports a ".std_error" figure) for every point in the memo: the grid the report
+  // draws (every point scored unless the cap evicted some; then also "memo_evicted", their count).
   void write_stats(std::map<std::string, double>& stats) const;
+  static std::size_t default_memo_bytes();
 
  private:
+  struct Scored {
+    double value = 0;
+    double std_error = std::nan("");  // NaN: the objective reports no ".std_error"
+  };
   SolveContext& ctx_;
   const ParamProblem& p_;
-  std::map<std::vector<double>, double> memo_;
-  long long hits_ = 0;
+  LruCache<std::vector<double>, Scored> memo_;
+  long long distinct_ = 0;
 };
 
 }  // namespace areabench::solvers

@@ -197,7 +197,9 @@ TEST(YoyoSolvers, SolversAgreeWithTheGridOnTheSvpEvaluator) {
     if (std::string(spec) != "nlopt_gamma:maxeval=6") {
       EXPECT_LE(f, f_emp);
     }
-    if (std::string(spec) == "lattice") EXPECT_GE(f, g.solution.empty() ? f : problem->objective().evaluate(g.solution));
+    if (std::string(spec) == "lattice") {
+      EXPECT_GE(f, g.solution.empty() ? f : problem->objective().evaluate(g.solution));
+    }
   }
 }
 

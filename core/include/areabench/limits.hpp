@@ -13,6 +13,10 @@ struct Limits {
   double max_work = 2e10;        // AREABENCH_MAX_WORK: elementary operations of one set-up (e.g. PE grid cells x marches)
   double max_samples = 2e6;      // AREABENCH_MAX_SAMPLES: CTD samples along one path
   double max_arcs = 5e6;         // AREABENCH_MAX_ARCS: arcs of the path graph
+  // AREABENCH_MEMO_MB: default cap of a memo table that grows with the number of points scored
+  // (the yoyo objective's score and per-truth tables, the parameter solvers' point memo;
+  // lru_cache.hpp). Exceeding it evicts, never refuses: results are unchanged, only recomputed.
+  double memo_mb = 256;
 };
 
 // The limits in force: defaults, overridden by the environment variables above (a positive

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "areabench/limits.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/parallel.hpp"
 #include "areabench/sim/track.hpp"
@@ -38,8 +39,26 @@ std::uint64_t truth_stream_seed(std::uint64_t seed, int t) {
   return z ^ (z >> 31);
 }
 
+std::size_t YoyoObjective::memo_bytes(double memo_mb) {
+  const double mb = memo_mb > 0 ? memo_mb : limits().memo_mb;
+  if (!(mb > 0) || !std::isfinite(mb)) throw std::invalid_argument("yoyo: memo_mb must be a positive number of MB");
+  return static_cast<std::size_t>(std::min(mb * 1024.0 * 1024.0, 1e18));
+}
+
 YoyoObjective::YoyoObjective(const Instance& inst, YoyoOptions opt)
-    : inst_(std::make_shared<Instance>(inst)), opt_(std::move(opt)) {
+    : inst_(std::make_shared<Instance>(inst)),
+      opt_(std::move(opt)),
+      scores_(memo_bytes(opt_.memo_mb) / 4,
+              [](const std::pair<int, double>&, const YoyoScore& v) {
+                return sizeof(std::pair<int, double>) + sizeof(YoyoScore) + v.per_truth.capacity() * sizeof(TruthScore);
+              }),
+      reductions_(memo_bytes(opt_.memo_mb) / 4 * 3,
+                  [](const ReductionKey& k, const double&) {
+                    return sizeof(ReductionKey) + k.capacity() * sizeof(ReductionKey::value_type) + sizeof(double);
+                  }),
+      mc_memo_(memo_bytes(opt_.memo_mb) / 4 * 3, [](const McKey& k, const TruthScore&) {
+        return sizeof(McKey) + k.second.capacity() * sizeof(double) + sizeof(TruthScore);
+      }) {
   if (opt_.truths < 1) throw std::invalid_argument("yoyo: truths must be >= 1 (got " + std::to_string(opt_.truths) + ")");
   if (opt_.evaluator == Evaluator::MonteCarlo && opt_.realizations < 2)
     throw std::invalid_argument("yoyo: realizations must be >= 2 (got " + std::to_string(opt_.realizations) + ")");
@@ -78,17 +97,8 @@ YoyoObjective::~YoyoObjective() = default;
 
 std::string YoyoObjective::name() const { return std::string("yoyo_") + to_string(opt_.evaluator); }
 
-double YoyoObjective::cached_reduction(const std::vector<std::pair<int, double>>& key,
-                                       const std::function<double()>& f) const {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = reductions_.find(key);
-    if (it != reductions_.end()) return it->second;
-  }
-  const double v = f();
-  std::lock_guard<std::mutex> lock(mutex_);
-  reductions_.emplace(key, v);
-  return v;
+LruCacheStats YoyoObjective::truth_memo_stats() const {
+  return opt_.evaluator == Evaluator::MonteCarlo ? mc_memo_.stats() : reductions_.stats();
 }
 
 TruthScore YoyoObjective::score_truth(int p, double gamma, int t) const {
@@ -101,38 +111,35 @@ TruthScore YoyoObjective::score_truth(int p, double gamma, int t) const {
   s.turns = track.turns();
   if (opt_.evaluator == Evaluator::MonteCarlo) {
     const Eigen::VectorXd values = sim::datum_values(grid, track, d);
-    std::pair<int, std::vector<double>> key{t, {}};
+    McKey key{t, {}};
+    key.second.reserve(3 * d.size());
     for (size_t i = 0; i < d.size(); ++i) key.second.insert(key.second.end(), {double(d[i].node), d[i].count, values[i]});
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      auto it = mc_memo_.find(key);
-      if (it != mc_memo_.end()) return it->second;
-    }
+    if (auto hit = mc_memo_.get(key)) return *hit;
     const tl::McTruthResult r = mc_->posterior_given_data(d, values, opt_.realizations, truth_stream_seed(opt_.seed, t));
     s.posterior = r.value;
     s.std_error = r.std_error;
-    std::lock_guard<std::mutex> lock(mutex_);
-    mc_memo_.emplace(key, s);
+    mc_memo_.put(key, s);
     return s;
   }
-  std::vector<std::pair<int, double>> key;
+  ReductionKey key;
   key.reserve(d.size());
   for (const auto& x : d) key.emplace_back(x.node, x.count);
   std::sort(key.begin(), key.end());
-  const double red = cached_reduction(key, [&] {
-    return opt_.evaluator == Evaluator::Linear ? linear_->reduction(d) : svp_->reduction(d);
-  });
+  double red;
+  if (auto hit = reductions_.get(key)) {
+    red = *hit;
+  } else {
+    // Concurrent misses on one key may both compute (identical values); the last put wins.
+    red = opt_.evaluator == Evaluator::Linear ? linear_->reduction(d) : svp_->reduction(d);
+    reductions_.put(key, red);
+  }
   s.posterior = prior_total_ - red + unresolved_total_;
   return s;
 }
 
 YoyoScore YoyoObjective::score(int p, double gamma) const {
   const auto key = std::make_pair(p, gamma);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = scores_.find(key);
-    if (it != scores_.end()) return it->second;
-  }
+  if (auto hit = scores_.get(key)) return *hit;
   YoyoScore r;
   r.truths = opt_.truths;
   r.per_truth.resize(opt_.truths);
@@ -151,8 +158,7 @@ YoyoScore YoyoObjective::score(int p, double gamma) const {
   } else {
     r.prior_total = prior_total_ + unresolved_total_;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  scores_.emplace(key, r);
+  scores_.put(key, r);
   return r;
 }
 

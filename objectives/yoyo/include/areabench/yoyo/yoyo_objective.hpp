@@ -23,17 +23,17 @@
 // per data set, so truths (and candidates) whose tracks project onto the same data set share one
 // Cholesky (e.g. gamma = inf: the same UB-LB yoyo in every truth); mc results are memoised per
 // (truth, data set, datum values), so candidates that fly the same track in a truth share its PE
-// runs (the realization stream depends on the truth only).
+// runs (the realization stream depends on the truth only). Both memos are bounded LRU tables
+// (lru_cache.hpp): the score table gets memo_mb / 4, the per-truth table memo_mb · 3/4. An evicted
+// entry is recomputed bit for bit, so the cap changes the time, never a result.
 // Thread-safe; truths run on `threads` threads (0: all cores); results do not depend on it.
 #include <cstdint>
-#include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "areabench/instance.hpp"
+#include "areabench/lru_cache.hpp"
 #include "areabench/objective.hpp"
 #include "areabench/tl/jacobian.hpp"
 
@@ -62,6 +62,7 @@ struct YoyoOptions {
   std::uint64_t seed = 1;   // truths, noise, realization streams
   int threads = 0;          // 0: all hardware threads
   tl::JacobianOptions jacobian;  // linear: A (field tlr by default)
+  double memo_mb = 0;       // cap of the two memo tables together, MB (0: AREABENCH_MEMO_MB, default 256)
 };
 
 // One truth's part of f.
@@ -99,13 +100,19 @@ class YoyoObjective : public Objective {
   YoyoScore score(int p, double gamma) const;
   // The tracks flown for truths 0..count-1 (count <= 0: all T truths), CTD samples measured.
   std::vector<sim::Track> tracks(int p, double gamma, int count = 0) const;
+  // Occupancy of the memo tables: per (p, gamma) scores, and per data set (linear, svp) or per
+  // (truth, data set, values) (mc).
+  LruCacheStats score_memo_stats() const { return scores_.stats(); }
+  LruCacheStats truth_memo_stats() const;
 
  protected:
   double do_evaluate(const Solution& s) override;
 
  private:
   TruthScore score_truth(int p, double gamma, int t) const;
-  double cached_reduction(const std::vector<std::pair<int, double>>& key, const std::function<double()>& f) const;
+  using ReductionKey = std::vector<std::pair<int, double>>;  // (OA node, count) per datum
+  using McKey = std::pair<int, std::vector<double>>;          // truth, (node, count, value) per datum
+  static std::size_t memo_bytes(double memo_mb);
 
   std::shared_ptr<const Instance> inst_;
   YoyoOptions opt_;
@@ -115,10 +122,9 @@ class YoyoObjective : public Objective {
   std::unique_ptr<tl::MonteCarloTl> mc_;
   std::string unit_;
   double prior_total_ = 0, unresolved_total_ = 0;
-  mutable std::mutex mutex_;
-  mutable std::map<std::pair<int, double>, YoyoScore> scores_;
-  mutable std::map<std::vector<std::pair<int, double>>, double> reductions_;
-  mutable std::map<std::pair<int, std::vector<double>>, TruthScore> mc_memo_;
+  mutable LruCache<std::pair<int, double>, YoyoScore> scores_;
+  mutable LruCache<ReductionKey, double> reductions_;
+  mutable LruCache<McKey, TruthScore> mc_memo_;
 };
 
 // Seed of the realization stream of truth t (mc): the same for every (p, gamma).
