@@ -396,7 +396,7 @@ int physics(int argc, char** argv) {
   sim::TruthOptions to;
   to.seed = inst.yoyo.seed;
   const sim::TruthSet truths(model, to);
-  const std::vector<std::pair<int, double>> ctls{{10, 0.1}, {20, 0.5}, {40, 1.3}, {20, HUGE_VAL}};
+  const std::vector<std::pair<int, double>> ctls{{10, 0.1}, {20, 0.5}, {40, 1.3}, {40, 1.7}, {20, HUGE_VAL}};
   std::printf("\nper controller, mean over %d truths (seed %llu):\n", T, static_cast<unsigned long long>(inst.yoyo.seed));
   for (const auto& [p, g] : ctls) {
     double turns = 0, adaptive = 0, in_band = 0, below = 0, above = 0, samples = 0, zmin = 0, zmax = 0;

@@ -131,8 +131,8 @@ TEST(YoyoController, InfiniteGammaIsTheNonAdaptiveYoyo) {
 }
 
 // Linear and MC rank candidates alike (Fig. 7-7 / 9-18). Cheap version of the benchmark
-// (bench_yoyo --rank_study: the 16 grid points, 50 truths x 20 realizations): four candidates
-// whose linear values are far apart, 6 truths x 8 realizations on a coarser PE grid.
+// (bench_yoyo --study --mc: the 16 grid points, 50 truths x 20 realizations, rho = 0.988 ± 0.022):
+// four candidates whose linear values are far apart, 6 truths x 8 realizations on a coarser PE grid.
 TEST(YoyoParams, LinearAndMonteCarloAgreeOnWellSeparatedCandidates) {
   Instance inst = test::bundled("mb06-b5.json");
   inst.acoustics.pe.dr_m = 20;
