@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
     std::cerr << "areabench: infeasible path: " << e.what() << "\n";
     return cli::kExitBadInput;
   } catch (const NotPositiveDefinite& e) {
-    std::cerr << "areabench: " << e.what() << "\n";
-    return cli::kExitBadInput;
+    // Validation bounds Rω, σ and the grids, so this is our numerical failure, not bad input.
+    std::cerr << "areabench: numerical failure (not caused by the input as validated; please report it): " << e.what() << "\n";
+    return cli::kExitFailure;
   } catch (const std::invalid_argument& e) {
     std::cerr << "areabench: " << e.what() << "\n";
     return cli::kExitBadInput;
