@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,7 @@ struct Maker {
   Database::RunIds ids;
   int n = 0;
   void run(long long inst, long long solver, int rep, const std::string& status, double value, bool has_value, double wall,
-           std::vector<ProgressEvent> progress = {}) {
+           std::vector<ProgressEvent> progress = {}, std::map<std::string, double> stats = {}) {
     RunSpec spec;
     spec.problem = "svp_path";
     spec.repetition = rep;
@@ -37,6 +38,7 @@ struct Maker {
       r.path_m = {5, 15};
     }
     r.progress = std::move(progress);
+    r.stats = std::move(stats);
     Database::RunIds i = ids;
     i.instance = inst;
     i.solver = solver;
@@ -45,6 +47,65 @@ struct Maker {
 };
 
 using test::named_instance;
+
+// A run that certifies a bound (bnb on timeout: stats "bound") gives the group its tightest
+// proven bound and the reference's gap to it, in the markdown and the JSON.
+TEST(Compare, ProvenBoundFromRunsThatCertifyOne) {
+  const std::string dir = test::temp_dir("compare-bound");
+  Database db(dir + "/db.sqlite");
+  Suite suite;
+  const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
+  SuiteInstance A;
+  A.instance = named_instance("A");
+  const long long a = db.ensure_instance(A);
+  const long long s1 = db.ensure_solver("bnb"), s2 = db.ensure_solver("s2");
+  Maker m{db, {exp, 0, 0}};
+  m.run(a, s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
+  m.run(a, s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});  // the tighter one
+  m.run(a, s2, 0, "feasible", 100, true, 1, {}, {{"bound", 90}});
+  m.run(a, s2, 1, "error", 0, false, 1, {}, {{"bound", 50}});  // an error run certifies nothing
+  const Comparison C = compare(load_runs(db));
+  ASSERT_EQ(C.groups.size(), 1u);
+  const CompareGroup& G = C.groups[0];
+  // 90 < the best run 100 would not be a valid upper bound; it is taken as given (runs certify
+  // their own bounds), so the tightest is 90 and the reference 100 lies beyond it: gap < 0.
+  ASSERT_TRUE(G.has_bound);
+  EXPECT_DOUBLE_EQ(G.bound, 90);
+  EXPECT_NE(G.bound_source.find("s2 (run "), std::string::npos) << G.bound_source;
+  EXPECT_DOUBLE_EQ(G.reference, 100);
+  EXPECT_DOUBLE_EQ(G.reference_gap_to_bound, (90.0 - 100.0) / 90.0);
+  const nlohmann::json j = nlohmann::json::parse(format_json(C));
+  EXPECT_DOUBLE_EQ(j["groups"][0]["bound"].get<double>(), 90);
+  EXPECT_NE(format_markdown(C).find("Proven upper bound on the graph-path optimum: 90"), std::string::npos);
+}
+
+TEST(Compare, ValidBoundGivesTheReferencesDistanceToTheOptimum) {
+  const std::string dir = test::temp_dir("compare-bound2");
+  Database db(dir + "/db.sqlite");
+  Suite suite;
+  const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
+  SuiteInstance A;
+  A.instance = named_instance("A");
+  const long long a = db.ensure_instance(A);
+  const long long s1 = db.ensure_solver("bnb"), s2 = db.ensure_solver("s2");
+  Maker m{db, {exp, 0, 0}};
+  m.run(a, s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
+  m.run(a, s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});
+  m.run(a, s2, 0, "feasible", 100, true, 1);
+  const Comparison C = compare(load_runs(db));
+  const CompareGroup& G = C.groups.at(0);
+  ASSERT_TRUE(G.has_bound);
+  EXPECT_DOUBLE_EQ(G.bound, 120);  // the tightest upper bound
+  EXPECT_DOUBLE_EQ(G.reference_gap_to_bound, 20.0 / 120.0);
+  // Without a certifying run there is no bound.
+  const std::string dir2 = test::temp_dir("compare-bound3");
+  Database db2(dir2 + "/db.sqlite");
+  const long long exp2 = db2.add_experiment(ExperimentContext{}, suite, 1, 1);
+  const long long a2 = db2.ensure_instance(A), t = db2.ensure_solver("s2");
+  Maker m2{db2, {exp2, 0, 0}};
+  m2.run(a2, t, 0, "feasible", 100, true, 1);
+  EXPECT_FALSE(compare(load_runs(db2)).groups.at(0).has_bound);
+}
 
 TEST(Compare, HandMadeDatabase) {
   const std::string dir = test::temp_dir("compare");

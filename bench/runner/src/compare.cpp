@@ -181,6 +181,20 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
       G.reference_source = "best run (beats the " + G.reference_source + ")";
     }
 
+    // Proven bound: the tightest one any run certifies.
+    for (const auto* r : M) {
+      auto it = r->stats.find("bound");
+      if (it == r->stats.end() || !std::isfinite(it->second) || r->status == SolveStatus::Error ||
+          r->status == SolveStatus::Invalid || r->status == SolveStatus::Unsupported)
+        continue;
+      if (!G.has_bound || better(G.bound, it->second, G.sense)) {
+        G.has_bound = true;
+        G.bound = it->second;
+        G.bound_source = r->solver + " (run " + std::to_string(r->id) + ")";
+      }
+    }
+    if (G.has_bound && G.has_reference) G.reference_gap_to_bound = relative_gap(G.reference, G.bound, G.sense);
+
     // Cells per solver.
     std::map<std::string, std::vector<const StoredRun*>> by_solver;
     for (const auto* r : M) by_solver[r->solver].push_back(r);
@@ -369,7 +383,12 @@ std::string format_markdown(const Comparison& C) {
     md << "\n## " << G.instance << " / " << G.problem << "\n\n";
     md << "Objective `" << G.objective << "` [" << G.unit << "], " << (G.sense == Sense::Minimize ? "minimized" : "maximized")
        << "; graph " << G.nodes << " nodes, " << G.stages << " stages, " << G.levels << " levels, " << G.paths << " paths; reference "
-       << (G.has_reference ? num(G.reference) + " (" + G.reference_source + ")" : std::string("none")) << ".\n\n";
+       << (G.has_reference ? num(G.reference) + " (" + G.reference_source + ")" : std::string("none")) << ".";
+    if (G.has_bound)
+      md << " Proven " << (G.sense == Sense::Minimize ? "lower" : "upper") << " bound on the graph-path optimum: " << num(G.bound)
+         << " (" << G.bound_source << "); the reference is within " << pct(G.reference_gap_to_bound)
+         << " of it, so every gap below is at most that much smaller than the gap to the true optimum.";
+    md << "\n\n";
     md << "| solver | runs | status | " << G.objective << " mean ± sd [" << G.unit << "] | gap mean ± sd | best gap | wall s mean ± sd | CPU s | evaluations |\n";
     md << "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
     for (int ci : G.cells) {
@@ -507,6 +526,11 @@ std::string format_json(const Comparison& C) {
               {"sense", to_string(G.sense)}, {"reference", G.has_reference ? json(G.reference) : json(nullptr)},
               {"reference_source", G.reference_source}, {"nodes", G.nodes}, {"stages", G.stages}, {"levels", G.levels},
               {"paths", G.paths}, {"solvers", json::array()}};
+    if (G.has_bound) {
+      g["bound"] = G.bound;
+      g["bound_source"] = G.bound_source;
+      g["reference_gap_to_bound"] = jnum(G.reference_gap_to_bound);
+    }
     for (int ci : G.cells) {
       const auto& c = C.cells[ci];
       json objs = json::array();

@@ -491,7 +491,12 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
                         "Mean gap of the primary objective (" + primary + ", " + unit + ") to the group's reference (" +
                             G.reference_source + " = " + num(G.reference, 10) + " " + unit +
                             ") over the runs with a solution, on a log axis; a gap of 0 (the reference) is drawn at " +
-                            num(kGapFloorPct) + " %. Points: the best run."});
+                            num(kGapFloorPct) + " %. Points: the best run." +
+                            (G.has_bound ? " A proven " + std::string(G.sense == Sense::Minimize ? "lower" : "upper") +
+                                               " bound on the graph-path optimum is " + num(G.bound, 10) + " " + unit + " (" +
+                                               G.bound_source + "): the reference is within " + num(100 * G.reference_gap_to_bound, 3) +
+                                               " % of the optimum."
+                                         : std::string())});
       }
     }
 

@@ -68,6 +68,13 @@ struct CompareGroup {
   bool has_reference = false;
   double reference = 0;
   std::string reference_source;  // "best_known", "optimal run", "best run"
+  // The tightest proven bound on the optimum of the primary objective over graph paths (an upper
+  // bound when maximising), from runs that certify one (stats "bound", e.g. bnb on timeout);
+  // continuous-depth solutions may pass it. reference_gap_to_bound: the reference's relative gap
+  // to it, i.e. how far from optimal the reference can at most be.
+  bool has_bound = false;
+  double bound = 0, reference_gap_to_bound = std::numeric_limits<double>::quiet_NaN();
+  std::string bound_source;      // "SOLVER (run ID)"
   long long nodes = 0, stages = 0, levels = 0;
   std::string paths;
   std::vector<int> cells;        // indices into Comparison::cells
