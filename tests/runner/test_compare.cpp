@@ -48,27 +48,37 @@ struct Maker {
 
 using test::named_instance;
 
+// A database with one instance "A" and two solvers, "bnb" and "s2".
+struct BoundDb {
+  std::string dir;
+  Database db;
+  long long a = 0, s1 = 0, s2 = 0;
+  Maker m;
+  explicit BoundDb(const std::string& tag)
+      : dir(test::temp_dir(tag)), db(dir + "/db.sqlite"), m{db, {0, 0, 0}} {
+    Suite suite;
+    m.ids.experiment = db.add_experiment(ExperimentContext{}, suite, 1, 1);
+    SuiteInstance A;
+    A.instance = named_instance("A");
+    a = db.ensure_instance(A);
+    s1 = db.ensure_solver("bnb");
+    s2 = db.ensure_solver("s2");
+  }
+};
+
 // A run that certifies a bound (bnb on timeout: stats "bound") gives the group its tightest
 // proven bound and the reference's gap to it, in the markdown and the JSON.
 TEST(Compare, ProvenBoundFromRunsThatCertifyOne) {
-  const std::string dir = test::temp_dir("compare-bound");
-  Database db(dir + "/db.sqlite");
-  Suite suite;
-  const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
-  SuiteInstance A;
-  A.instance = named_instance("A");
-  const long long a = db.ensure_instance(A);
-  const long long s1 = db.ensure_solver("bnb"), s2 = db.ensure_solver("s2");
-  Maker m{db, {exp, 0, 0}};
-  m.run(a, s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
-  m.run(a, s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});  // the tighter one
-  m.run(a, s2, 0, "feasible", 100, true, 1, {}, {{"bound", 90}});
-  m.run(a, s2, 1, "error", 0, false, 1, {}, {{"bound", 50}});  // an error run certifies nothing
-  const Comparison C = compare(load_runs(db));
+  BoundDb d("compare-bound");
+  d.m.run(d.a, d.s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
+  d.m.run(d.a, d.s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});
+  d.m.run(d.a, d.s2, 0, "feasible", 100, true, 1, {}, {{"bound", 90}});
+  d.m.run(d.a, d.s2, 1, "error", 0, false, 1, {}, {{"bound", 50}});  // an error run certifies nothing
+  const Comparison C = compare(load_runs(d.db));
   ASSERT_EQ(C.groups.size(), 1u);
   const CompareGroup& G = C.groups[0];
-  // 90 < the best run 100 would not be a valid upper bound; it is taken as given (runs certify
-  // their own bounds), so the tightest is 90 and the reference 100 lies beyond it: gap < 0.
+  // Runs certify their own bounds; compare takes the tightest (90), even below the best run (100):
+  // then the reference lies beyond it and its gap to the bound is negative.
   ASSERT_TRUE(G.has_bound);
   EXPECT_DOUBLE_EQ(G.bound, 90);
   EXPECT_NE(G.bound_source.find("s2 (run "), std::string::npos) << G.bound_source;
@@ -80,31 +90,17 @@ TEST(Compare, ProvenBoundFromRunsThatCertifyOne) {
 }
 
 TEST(Compare, ValidBoundGivesTheReferencesDistanceToTheOptimum) {
-  const std::string dir = test::temp_dir("compare-bound2");
-  Database db(dir + "/db.sqlite");
-  Suite suite;
-  const long long exp = db.add_experiment(ExperimentContext{}, suite, 1, 1);
-  SuiteInstance A;
-  A.instance = named_instance("A");
-  const long long a = db.ensure_instance(A);
-  const long long s1 = db.ensure_solver("bnb"), s2 = db.ensure_solver("s2");
-  Maker m{db, {exp, 0, 0}};
-  m.run(a, s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
-  m.run(a, s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});
-  m.run(a, s2, 0, "feasible", 100, true, 1);
-  const Comparison C = compare(load_runs(db));
-  const CompareGroup& G = C.groups.at(0);
+  BoundDb d("compare-bound2");
+  d.m.run(d.a, d.s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
+  d.m.run(d.a, d.s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});
+  d.m.run(d.a, d.s2, 0, "feasible", 100, true, 1);
+  const CompareGroup G = compare(load_runs(d.db)).groups.at(0);
   ASSERT_TRUE(G.has_bound);
   EXPECT_DOUBLE_EQ(G.bound, 120);  // the tightest upper bound
   EXPECT_DOUBLE_EQ(G.reference_gap_to_bound, 20.0 / 120.0);
-  // Without a certifying run there is no bound.
-  const std::string dir2 = test::temp_dir("compare-bound3");
-  Database db2(dir2 + "/db.sqlite");
-  const long long exp2 = db2.add_experiment(ExperimentContext{}, suite, 1, 1);
-  const long long a2 = db2.ensure_instance(A), t = db2.ensure_solver("s2");
-  Maker m2{db2, {exp2, 0, 0}};
-  m2.run(a2, t, 0, "feasible", 100, true, 1);
-  EXPECT_FALSE(compare(load_runs(db2)).groups.at(0).has_bound);
+  BoundDb none("compare-bound3");  // no run certifies a bound
+  none.m.run(none.a, none.s2, 0, "feasible", 100, true, 1);
+  EXPECT_FALSE(compare(load_runs(none.db)).groups.at(0).has_bound);
 }
 
 TEST(Compare, HandMadeDatabase) {
