@@ -604,40 +604,21 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
                         " %) within τ times the fastest solving solver's time.");
   const std::vector<double> targets = many_targets();
   const std::string target_text = std::to_string(targets.size()) + " targets: gaps 10⁰, 10^−0.2, …, 10⁻⁶ and exactly 0";
-  // ECDF over evaluations (COCO style): first evaluation count at which each (run, target) is reached.
+  // ECDF over evaluations (COCO style), as compare computes it (Comparison::ecdf_evaluations).
   {
-    std::map<std::string, std::vector<double>> hits;  // solver -> evaluation counts of reached pairs
-    std::map<std::string, long long> pairs;
-    for (const auto& G : C.groups) {
-      if (!G.has_reference) continue;
-      for (const auto& r : runs) {
-        if (r.instance != G.instance || r.problem != G.problem || r.status == SolveStatus::Unsupported) continue;
-        pairs[r.solver] += static_cast<long long>(targets.size());
-        std::vector<std::pair<double, double>> trace;  // (evaluations, gap)
-        for (const auto& e : r.progress)
-          trace.emplace_back(std::max<double>(1, static_cast<double>(e.evaluations)), relative_gap(e.best_value, G.reference, G.sense));
-        if (r.has_value) trace.emplace_back(std::max<double>(1, static_cast<double>(r.evaluations)), relative_gap(r.value, G.reference, G.sense));
-        for (double tg : targets)
-          for (const auto& [ev, g] : trace)
-            if (g <= tg + 1e-12) {
-              hits[r.solver].push_back(ev);
-              break;
-            }
-      }
-    }
-    std::vector<Curve1D> curves;
+    const std::vector<Curve1D>& curves = C.ecdf_evaluations;
     double emax = 1;
-    for (const auto& s : C.solvers) {
-      if (!pairs.count(s) || pairs[s] == 0) continue;
-      auto h = hits[s];
-      std::sort(h.begin(), h.end());
-      Curve1D c;
-      c.solver = s;
-      for (size_t i = 0; i < h.size(); ++i)
-        if (i + 1 == h.size() || h[i + 1] != h[i]) c.points.emplace_back(h[i], static_cast<double>(i + 1) / pairs[s]);
-      if (!h.empty()) emax = std::max(emax, h.back());
-      curves.push_back(std::move(c));
+    for (const auto& c : curves)
+      if (!c.points.empty()) emax = std::max(emax, c.points.back().first);
+    const std::vector<double>& et = C.options.evaluation_targets;
+    double tmax_gap = 0, tmin_gap = std::numeric_limits<double>::infinity();
+    size_t zeros = 0;
+    for (double t : et) {
+      if (t > 0) tmax_gap = std::max(tmax_gap, t), tmin_gap = std::min(tmin_gap, t);
+      else ++zeros;
     }
+    const std::string eval_target_text = std::to_string(et.size()) + " targets: log-spaced gaps from " + num(100 * tmax_gap, 3) +
+                                         " % down to " + num(100 * tmin_gap, 3) + " %" + (zeros ? " and exactly 0" : "");
     const std::string plot = steps_plot("ecdf-evals", curves, 1, emax * 2);
     if (!plot.empty()) {
       std::ostringstream b;
@@ -648,7 +629,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       summary.figures.push_back({"ecdf-evals", "ECDF over evaluations",
                                  "COCO-style runtime distribution: share of (run, target) pairs whose best-so-far gap reached the "
                                  "target within x objective evaluations (counted inside the objective), over every group with a "
-                                 "reference, " + target_text + "."});
+                                 "reference, " + eval_target_text + "."});
     }
   }
   {
