@@ -26,6 +26,14 @@ option(AREABENCH_WITH_PAGMO "Build the ga solver (pagmo2)" ON)
 option(AREABENCH_WITH_NLOPT "Build the nlopt solver (NLopt)" ON)
 option(AREABENCH_WITH_MPI "Build the MPI back end of `areabench run` (OpenMPI)" ON)
 include(GNUInstallDirs)
+# The solvers of pagmo2, OMPL, Ipopt and NLopt are plugins (MODULE libraries, solvers/), dlopen()ed
+# when first made (core/include/areabench/plugin.hpp): here in the build tree, and under the
+# install prefix. The static libraries are position-independent because the plugins link them;
+# -fno-semantic-interposition keeps the inlining of a non-PIC build.
+set(AREABENCH_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/lib/areabench/plugins)
+set(AREABENCH_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/areabench/plugins)  # relative to the prefix
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-semantic-interposition>)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Dependencies)

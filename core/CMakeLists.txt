@@ -1,9 +1,15 @@
 # areabench_core: instances, path graph, problem / solver / objective interfaces, registries.
 add_library(areabench_core STATIC
   src/grid.cpp src/bigcount.cpp src/json_reader.cpp src/instance.cpp src/graph.cpp
-  src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp)
+  src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp src/plugin.cpp)
 target_include_directories(areabench_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fmt::fmt ${CMAKE_DL_LIBS})
+# Where the plugin loader looks (core/include/areabench/plugin.hpp): relative to the command
+# once installed, this build tree, the configured install prefix.
+set(_areabench_plugin_full ${CMAKE_INSTALL_PREFIX}/${AREABENCH_PLUGIN_INSTALL_DIR})
+file(RELATIVE_PATH _areabench_plugin_rel ${CMAKE_INSTALL_FULL_BINDIR} ${_areabench_plugin_full})
+set_source_files_properties(src/plugin.cpp PROPERTIES COMPILE_DEFINITIONS
+  "AREABENCH_PLUGIN_REL_DIR=\"${_areabench_plugin_rel}\";AREABENCH_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";AREABENCH_BUILD_PLUGIN_DIR=\"${AREABENCH_PLUGIN_BUILD_DIR}\";AREABENCH_INSTALL_PLUGIN_DIR=\"${_areabench_plugin_full}\"")
 areabench_warnings(areabench_core)
 # areabench/version.hpp: the version from project(); build_info.cpp: the commit being built,
 # regenerated on every build by cmake/BuildInfo.cmake (rewritten only when it changes).

@@ -1,21 +1,38 @@
 # Solvers: one folder each; every .cpp in a solver folder is compiled in. Register a new solver
-# with one line in registry.cpp. Heavy headers (OMPL, Boost.Graph, pagmo, Ipopt) stay inside
-# their solver's .cpp files. The solvers of an optional dependency (AREABENCH_WITH_*, see the top
-# CMakeLists.txt) are left out with it; registry.cpp sees AREABENCH_HAVE_<SOLVER>.
-set(_areabench_optional_solvers ga:PAGMO nlopt:NLOPT ipopt:IPOPT ompl:OMPL)
+# with one line in registry.cpp. Heavy headers (Boost.Graph) stay inside their solver's .cpp files.
+#
+# Plugins: the solvers of a heavy optional dependency (AREABENCH_WITH_*, see the top
+# CMakeLists.txt) are split in two. <folder>/<folder>.cpp holds the algorithm, the only file that
+# includes the dependency, and goes into the dependency's plugin: a MODULE library
+# areabench_plugin_<plugin>.so that the registry dlopen()s when such a solver is first made
+# (core/include/areabench/plugin.hpp); solvers/plugins/<plugin>.cpp exports its table.
+# <folder>/<folder>_info.cpp (the ParamSet and the SolverInfo) and any other file of the folder
+# stay in areabench_solvers, so `list` and every solver without the dependency load none of it.
+# With the option OFF the folder is left out and registry.cpp sees AREABENCH_HAVE_<SOLVER>=0.
+#   plugin | option | imported target | solver folders
+set(_areabench_plugins
+  "pagmo|PAGMO|Pagmo::pagmo|ga,ga_mixed"
+  "nlopt|NLOPT|${AREABENCH_NLOPT_TARGET}|nlopt,nlopt_gamma"
+  "ipopt|IPOPT|PkgConfig::IPOPT|ipopt"
+  "ompl|OMPL|areabench::ompl|ompl")
 file(GLOB AREABENCH_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
+list(FILTER AREABENCH_SOLVER_SOURCES EXCLUDE REGEX "/plugins/[^/]*\\.cpp$")
 set(_have)
-foreach(_entry ${_areabench_optional_solvers})
-  string(REPLACE ":" ";" _pair ${_entry})
-  list(GET _pair 0 _solver)
-  list(GET _pair 1 _option)
-  string(TOUPPER ${_solver} _upper)
-  if(AREABENCH_WITH_${_option})
-    list(APPEND _have AREABENCH_HAVE_${_upper}=1)
-  else()
-    list(FILTER AREABENCH_SOLVER_SOURCES EXCLUDE REGEX "/${_solver}/[^/]*\\.cpp$")
-    list(APPEND _have AREABENCH_HAVE_${_upper}=0)
-  endif()
+foreach(_entry ${_areabench_plugins})
+  string(REPLACE "|" ";" _fields "${_entry}")
+  list(GET _fields 1 _option)
+  list(GET _fields 3 _folders)
+  string(REPLACE "," ";" _folders "${_folders}")
+  foreach(_solver ${_folders})
+    string(TOUPPER ${_solver} _upper)
+    list(FILTER AREABENCH_SOLVER_SOURCES EXCLUDE REGEX "/${_solver}/${_solver}\\.cpp$")
+    if(AREABENCH_WITH_${_option})
+      list(APPEND _have AREABENCH_HAVE_${_upper}=1)
+    else()
+      list(FILTER AREABENCH_SOLVER_SOURCES EXCLUDE REGEX "/${_solver}/[^/]*\\.cpp$")
+      list(APPEND _have AREABENCH_HAVE_${_upper}=0)
+    endif()
+  endforeach()
 endforeach()
 add_library(areabench_solvers STATIC registry.cpp ${AREABENCH_SOLVER_SOURCES})
 # Only registry.cpp needs to know which solvers are built (the other sources keep their flags).
@@ -25,7 +42,35 @@ target_link_libraries(areabench_solvers PUBLIC areabench_core areabench_problems
 areabench_warnings(areabench_solvers)
 include(${CMAKE_CURRENT_SOURCE_DIR}/deps.cmake)
 
-# Everything a front end needs: registries filled with every component.
+# Everything a front end needs: registries filled with every component, and the plugins built.
 add_library(areabench_all INTERFACE)
 target_link_libraries(areabench_all INTERFACE areabench_registry areabench_solvers areabench_problems
                       areabench_objectives areabench_core)
+
+# One plugin per dependency. It links the static areabench libraries (position-independent, top
+# CMakeLists.txt) for the helpers its algorithms use and keeps their symbols to itself
+# (--exclude-libs, hidden visibility): it exports areabench_solver_plugin() only. --no-undefined
+# makes a symbol it misses a link error rather than a dlopen() failure.
+foreach(_entry ${_areabench_plugins})
+  string(REPLACE "|" ";" _fields "${_entry}")
+  list(GET _fields 0 _plugin)
+  list(GET _fields 1 _option)
+  list(GET _fields 2 _dependency)
+  list(GET _fields 3 _folders)
+  if(NOT AREABENCH_WITH_${_option})
+    continue()
+  endif()
+  string(REPLACE "," ";" _folders "${_folders}")
+  set(_target areabench_plugin_${_plugin})
+  add_library(${_target} MODULE plugins/${_plugin}.cpp)
+  foreach(_solver ${_folders})
+    target_sources(${_target} PRIVATE ${_solver}/${_solver}.cpp)
+  endforeach()
+  target_link_libraries(${_target} PRIVATE areabench_solvers ${_dependency} Boost::headers Threads::Threads)
+  target_link_options(${_target} PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
+  set_target_properties(${_target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${AREABENCH_PLUGIN_BUILD_DIR}
+                                              CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  areabench_warnings(${_target})
+  add_dependencies(areabench_all ${_target})
+  install(TARGETS ${_target} LIBRARY DESTINATION ${AREABENCH_PLUGIN_INSTALL_DIR})
+endforeach()

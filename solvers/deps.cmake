@@ -1,15 +1,4 @@
-# Third-party libraries used inside solver .cpp files (found in cmake/Dependencies.cmake), each
-# only when its option is on.
+# Third-party libraries used inside solver .cpp files of areabench_solvers (found in
+# cmake/Dependencies.cmake). pagmo2, NLopt, Ipopt and OMPL are linked by their plugins only
+# (the plugin table in solvers/CMakeLists.txt), never by areabench_solvers.
 target_link_libraries(areabench_solvers PRIVATE Boost::headers Threads::Threads)
-if(AREABENCH_WITH_NLOPT)
-  target_link_libraries(areabench_solvers PRIVATE ${AREABENCH_NLOPT_TARGET})
-endif()
-if(AREABENCH_WITH_IPOPT)
-  target_link_libraries(areabench_solvers PRIVATE PkgConfig::IPOPT)
-endif()
-if(AREABENCH_WITH_PAGMO)
-  target_link_libraries(areabench_solvers PRIVATE Pagmo::pagmo)
-endif()
-if(AREABENCH_WITH_OMPL)
-  target_link_libraries(areabench_solvers PRIVATE areabench::ompl)
-endif()

@@ -1,5 +1,7 @@
 // Solver registrations: one line per solver. A solver lives in its own folder under solvers/
-// (picked up by solvers/CMakeLists.txt) and exposes a SolverInfo factory declared here.
+// (picked up by solvers/CMakeLists.txt) and exposes a SolverInfo factory declared here. The
+// solvers of pagmo2, NLopt, OMPL and Ipopt register light entries (<folder>_info.cpp) whose
+// factories load their plugin; each is absent when its AREABENCH_WITH_* option is OFF.
 #include "areabench/registry.hpp"
 
 namespace areabench::solvers {
@@ -24,8 +26,12 @@ SolverInfo ipopt_info();
 SolverInfo bnb_info();
 SolverInfo grid_info();
 SolverInfo lattice_info();
+#if AREABENCH_HAVE_NLOPT_GAMMA
 SolverInfo nlopt_gamma_info();
+#endif
+#if AREABENCH_HAVE_GA_MIXED
 SolverInfo ga_mixed_info();
+#endif
 SolverInfo kernel_q_info();
 SolverInfo knn_info();
 SolverInfo static_route_info();
@@ -57,8 +63,12 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::bnb_info());
   r.add(solvers::grid_info());
   r.add(solvers::lattice_info());
+#if AREABENCH_HAVE_NLOPT_GAMMA
   r.add(solvers::nlopt_gamma_info());
+#endif
+#if AREABENCH_HAVE_GA_MIXED
   r.add(solvers::ga_mixed_info());
+#endif
   r.add(solvers::kernel_q_info());
   r.add(solvers::knn_info());
   r.add(solvers::static_route_info());

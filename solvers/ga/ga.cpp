@@ -19,7 +19,7 @@
 #include "../baselines/baselines.hpp"
 #include "../common/continuous_path.hpp"
 #include "../common/path_solver.hpp"
-#include "areabench/registry.hpp"
+#include "ga/ga.hpp"
 
 namespace areabench::solvers {
 namespace {
@@ -85,46 +85,6 @@ pagmo::vector_double levels_of(const PathGraph& g, const std::vector<double>& de
   pagmo::vector_double x;
   for (size_t k = 1; k < ids.size(); ++k) x.push_back(g.nodes()[ids[k]].level);
   return x;
-}
-
-struct GaOptions {
-  int pop = 40, gens = 60;
-  double cr = 0.9, m = 0.15, eta_c = 1, param_m = 1;
-  int tournament = 2;
-  std::string crossover = "single", mutation = "uniform";
-  bool lamarck = true, baselines = true;
-};
-
-const ParamSet<GaOptions>& ga_params() {
-  static const ParamSet<GaOptions> ps = [] {
-    ParamSet<GaOptions> s("ga");
-    s.add("pop", &GaOptions::pop, "population size (every individual is evaluated each generation)")
-        .range(2, 100000)
-        .limit_env("AREABENCH_GA_MAX_POP");
-    s.add("gens", &GaOptions::gens, "generations (the time and evaluation budgets also stop the run)").range(0, 100000000);
-    s.add("cr", &GaOptions::cr, "crossover probability").range(0, 1);
-    s.add("m", &GaOptions::m, "mutation probability per gene").range(0, 1);
-    s.add("crossover", &GaOptions::crossover, "sga crossover").choices({"exponential", "binomial", "single", "sbx"});
-    s.add("mutation", &GaOptions::mutation, "sga mutation").choices({"uniform", "gaussian", "polynomial"});
-    s.add("eta_c", &GaOptions::eta_c, "sbx distribution index (crossover=sbx only)").range(1, 100);
-    s.add("param_m", &GaOptions::param_m, "polynomial index in [1, 100] or gaussian width in [0, 1]").range(0, 100);
-    s.add("tournament", &GaOptions::tournament, "tournament size of the selection, at most pop").range(1, 100000);
-    s.add("lamarck", &GaOptions::lamarck, "write repaired levels back into the population");
-    s.add("baselines", &GaOptions::baselines, "seed the population with the yoyo and predetermined paths");
-    s.check([](const GaOptions& o) {
-      return o.tournament > o.pop ? "tournament = " + std::to_string(o.tournament) + " exceeds pop = " + std::to_string(o.pop)
-                                  : std::string();
-    });
-    s.check([](const GaOptions& o) {
-      if (o.mutation == "polynomial" && o.param_m < 1)
-        return "param_m = " + format_number(o.param_m) + ": the polynomial index must be in [1, 100]";
-      if (o.mutation == "gaussian" && o.param_m > 1)
-        return "param_m = " + format_number(o.param_m) + ": the gaussian width must be in [0, 1]";
-      return std::string();
-    });
-    return s;
-  }();
-  return ps;
 }
 
 class Ga : public Solver {
@@ -212,13 +172,6 @@ class Ga : public Solver {
 
 }  // namespace
 
-SolverInfo ga_info() {
-  return {"ga",
-          "genetic algorithm (pagmo2 sga) on depth levels per stage, repaired to the nearest feasible graph path",
-          {DecisionSpace::GraphPath},
-          ga_params().specs(),
-          [](const Params& p) { return std::make_unique<Ga>(ga_params().read(p)); },
-          /*stochastic=*/true};
-}
+std::unique_ptr<Solver> make_ga(const GaOptions& o) { return std::make_unique<Ga>(o); }
 
 }  // namespace areabench::solvers

@@ -7,12 +7,13 @@
 // population and sga seeded from it; serial evolution).
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <pagmo/algorithms/sga.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
 #include "../common/param_solver.hpp"
-#include "areabench/registry.hpp"
+#include "ga_mixed/ga_mixed.hpp"
 
 namespace areabench::solvers {
 namespace {
@@ -48,39 +49,6 @@ struct Udp {
   pagmo::vector_double::size_type get_nix() const { return nix; }
   std::string get_name() const { return "areabench IntegerReal parameters"; }
 };
-
-struct GaMixedConfig {
-  int pop = 8;
-  int gens = 4;
-  double cr = 0.9;
-  double m = 0.3;
-  std::string crossover = "sbx";
-  std::string mutation = "polynomial";
-  double param_m = 1;
-};
-
-const ParamSet<GaMixedConfig>& ga_mixed_params() {
-  static const ParamSet<GaMixedConfig> ps = [] {
-    ParamSet<GaMixedConfig> s("ga_mixed");
-    s.add("pop", &GaMixedConfig::pop, "population size").range(2, 100000);
-    s.add("gens", &GaMixedConfig::gens, "generations").range(0, 1000000);
-    s.add("cr", &GaMixedConfig::cr, "crossover probability").range(0, 1);
-    s.add("m", &GaMixedConfig::m, "mutation probability per gene").range(0, 1);
-    s.add("crossover", &GaMixedConfig::crossover, "sga crossover").choices({"exponential", "binomial", "single", "sbx"});
-    s.add("mutation", &GaMixedConfig::mutation, "sga mutation").choices({"uniform", "gaussian", "polynomial"});
-    s.add("param_m", &GaMixedConfig::param_m, "polynomial index in [1, 100] or gaussian width in [0, 1]").range(0, 100);
-    s.check([](const GaMixedConfig& c) -> std::string {
-      try {
-        pagmo::sga(1u, c.cr, 1.0, c.m, c.param_m, 2u, c.crossover, c.mutation, "tournament", 1u);
-      } catch (const std::exception& e) {
-        return std::string("pagmo sga refuses the settings: ") + e.what();
-      }
-      return "";
-    });
-    return s;
-  }();
-  return ps;
-}
 
 class GaMixed : public Solver {
  public:
@@ -145,13 +113,13 @@ class GaMixed : public Solver {
 
 }  // namespace
 
-SolverInfo ga_mixed_info() {
-  return {"ga_mixed",
-          "genetic algorithm (pagmo2 sga) on an IntegerReal problem, integers (yoyo: p) as integer genes (get_nix)",
-          {DecisionSpace::IntegerReal},
-          ga_mixed_params().specs(),
-          [](const Params& p) { return std::make_unique<GaMixed>(ga_mixed_params().read(p)); },
-          /*stochastic=*/true};
+std::unique_ptr<Solver> make_ga_mixed(const GaMixedConfig& c) {
+  try {
+    pagmo::sga(1u, c.cr, 1.0, c.m, c.param_m, 2u, c.crossover, c.mutation, "tournament", 1u);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("ga_mixed: pagmo sga refuses the settings: ") + e.what());
+  }
+  return std::make_unique<GaMixed>(c);
 }
 
 }  // namespace areabench::solvers

@@ -21,7 +21,7 @@
 #include "../common/continuous_path.hpp"
 #include "../common/path_solver.hpp"
 #include "../lookback/lookback.hpp"
-#include "areabench/registry.hpp"
+#include "ipopt/ipopt.hpp"
 #include "surrogate.hpp"
 
 namespace areabench::solvers {
@@ -131,28 +131,6 @@ class PathNlp : public Ipopt::TNLP {
   long long evals_ = 0;
 };
 
-struct IpoptOptions {
-  int max_iter = 200, groups = 0;
-  double tol = 1e-7;
-  bool lookback = true;
-};
-
-const ParamSet<IpoptOptions>& ipopt_params() {
-  static const ParamSet<IpoptOptions> ps = [] {
-    ParamSet<IpoptOptions> s("ipopt");
-    s.add("max_iter", &IpoptOptions::max_iter, "Ipopt iterations per start").range(1, 1000000);
-    s.add("tol", &IpoptOptions::tol, "Ipopt convergence tolerance (scaled objective)").above(0).max(1);
-    // The surrogate factors an (groups x N + 1)^2 covariance per evaluation: 100 groups on 20
-    // stages is 32 MB and ~3e9 flops.
-    s.add("groups", &IpoptOptions::groups, "super-observations per segment (0: 2 x ceil(stage spacing / OA range step))")
-        .range(0, 100)
-        .limit_env("AREABENCH_IPOPT_MAX_GROUPS");
-    s.add("lookback", &IpoptOptions::lookback, "also start from the lookback:n=1 path when lookback is registered");
-    return s;
-  }();
-  return ps;
-}
-
 class IpoptSolver : public Solver {
  public:
   explicit IpoptSolver(const IpoptOptions& o)
@@ -248,13 +226,6 @@ class IpoptSolver : public Solver {
 
 }  // namespace
 
-SolverInfo ipopt_info() {
-  return {"ipopt",
-          "Ipopt on a smooth SVP-variance surrogate (super-observations at true positions), multistart from the "
-          "baselines and lookback:n=1; scored by the shared objective",
-          {DecisionSpace::ContinuousDepths},
-          ipopt_params().specs(),
-          [](const Params& p) { return std::make_unique<IpoptSolver>(ipopt_params().read(p)); }};
-}
+std::unique_ptr<Solver> make_ipopt(const IpoptOptions& o) { return std::make_unique<IpoptSolver>(o); }
 
 }  // namespace areabench::solvers

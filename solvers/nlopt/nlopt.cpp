@@ -23,11 +23,12 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "../baselines/baselines.hpp"
 #include "../common/continuous_path.hpp"
 #include "../common/path_solver.hpp"
-#include "areabench/registry.hpp"
+#include "nlopt/nlopt.hpp"
 
 namespace areabench::solvers {
 namespace {
@@ -125,47 +126,6 @@ double linear_constraint(const std::vector<double>& x, std::vector<double>& grad
     grad[c.k] = c.a1;
   }
   return (c.k > 0 ? c.a0 * x[c.k - 1] : 0.0) + c.a1 * x[c.k] - c.b;
-}
-
-struct NloptOptions {
-  std::string algo = "GN_ISRES", constraints = "auto", output = "continuous";
-  int maxeval = 2000, refine_maxeval = 400, population = 0;
-  bool refine = true;
-  double fd_step = 2.5;  // m
-};
-
-const ParamSet<NloptOptions>& nlopt_params() {
-  static const ParamSet<NloptOptions> ps = [] {
-    ParamSet<NloptOptions> s("nlopt");
-    s.add("algo", &NloptOptions::algo,
-          "NLopt algorithm name without NLOPT_, e.g. GN_ISRES, GN_ESCH, GN_CRS2_LM, GN_DIRECT_L, LN_COBYLA");
-    s.add("maxeval", &NloptOptions::maxeval, "evaluations of the (global) algorithm").range(1, 1000000000);
-    s.add("refine", &NloptOptions::refine, "run LN_COBYLA from the best point afterwards");
-    s.add("refine_maxeval", &NloptOptions::refine_maxeval, "evaluations of the LN_COBYLA refinement").range(1, 1000000000);
-    s.add("constraints", &NloptOptions::constraints, "pitch and clearance as NLopt constraints, a feasible "
-          "reparametrisation, a penalty, or auto (constraints where the algorithm takes them)")
-        .choices({"auto", "inequality", "reparam", "penalty"});
-    s.add("population", &NloptOptions::population, "population of GN_ISRES / GN_ESCH / GN_CRS2_LM (0: NLopt's default)")
-        .range(0, 1000000);
-    s.add("fd_step", &NloptOptions::fd_step, "forward-difference step (m) for gradient-based LD_/GD_ algorithms")
-        .above(0)
-        .max(10000);
-    s.add("output", &NloptOptions::output, "continuous: return the continuous path; snapped: its nearest graph path")
-        .choices({"continuous", "snapped"});
-    s.check([](const NloptOptions& o) {
-      return nlopt_algorithm_from_string(o.algo.c_str()) < 0
-                 ? "unknown algorithm '" + o.algo + "' (NLopt names without the NLOPT_ prefix, e.g. GN_ISRES, GN_ESCH, "
-                                                   "GN_CRS2_LM, GN_DIRECT_L, LN_COBYLA)"
-                 : std::string();
-    });
-    s.check([](const NloptOptions& o) {
-      return o.constraints == "inequality" && !takes_constraints(o.algo)
-                 ? o.algo + " does not take nonlinear inequality constraints; use constraints=reparam or constraints=penalty"
-                 : std::string();
-    });
-    return s;
-  }();
-  return ps;
 }
 
 class NloptSolver : public Solver {
@@ -306,14 +266,17 @@ class NloptSolver : public Solver {
 
 }  // namespace
 
-SolverInfo nlopt_info() {
-  return {"nlopt",
-          "NLopt on continuous depths z1..zN (pitch/clearance as linear inequalities or a feasible "
-          "reparametrisation); reports the graph-snapped score too",
-          {DecisionSpace::ContinuousDepths},
-          nlopt_params().specs(),
-          [](const Params& p) { return std::make_unique<NloptSolver>(nlopt_params().read(p)); },
-          /*stochastic=*/true};
+std::unique_ptr<Solver> make_nlopt(const NloptOptions& o) {
+  // The checks that need NLopt itself, in the order (and with the text) of a ParamSet check.
+  if (nlopt_algorithm_from_string(o.algo.c_str()) < 0)
+    throw std::invalid_argument("nlopt: unknown algorithm '" + o.algo +
+                                "' (NLopt names without the NLOPT_ prefix, e.g. GN_ISRES, GN_ESCH, GN_CRS2_LM, "
+                                "GN_DIRECT_L, LN_COBYLA)");
+  if (o.constraints == "inequality" && !takes_constraints(o.algo))
+    throw std::invalid_argument("nlopt: " + o.algo +
+                                " does not take nonlinear inequality constraints; use constraints=reparam or "
+                                "constraints=penalty");
+  return std::make_unique<NloptSolver>(o);
 }
 
 }  // namespace areabench::solvers

@@ -12,9 +12,10 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "../common/param_solver.hpp"
-#include "areabench/registry.hpp"
+#include "nlopt_gamma/nlopt_gamma.hpp"
 
 namespace areabench::solvers {
 namespace {
@@ -48,42 +49,6 @@ double callback(unsigned n, const double* x, double* grad, void* data) {
     r->error = e.what();
     throw nlopt::forced_stop();
   }
-}
-
-struct NloptGammaConfig {
-  std::string algorithm = "GN_DIRECT_L";
-  std::string integers = "enumerate";
-  int maxeval = 12;
-  int refine = 1;
-  double xtol = 0.01;
-};
-
-const ParamSet<NloptGammaConfig>& nlopt_gamma_params() {
-  static const ParamSet<NloptGammaConfig> ps = [] {
-    ParamSet<NloptGammaConfig> s("nlopt_gamma");
-    s.add("algorithm", &NloptGammaConfig::algorithm,
-          "NLopt algorithm without derivatives (GN_DIRECT_L, LN_SBPLX, LN_COBYLA, GN_CRS2_LM, ...)");
-    s.add("integers", &NloptGammaConfig::integers,
-          "enumerate: one NLopt run per grid value of p; relax: p continuous, rounded before scoring")
-        .choices({"enumerate", "relax"});
-    s.add("maxeval", &NloptGammaConfig::maxeval, "objective evaluations per NLopt run (distinct points cost one each)")
-        .range(1, 100000);
-    s.add("refine", &NloptGammaConfig::refine, "enumerated integers: the grid with refine-1 values inserted between neighbours")
-        .range(1, 100);
-    s.add("xtol", &NloptGammaConfig::xtol, "absolute tolerance on the real variables (gamma: s^-1); 0: none").min(0);
-    s.check([](const NloptGammaConfig& c) -> std::string {
-      try {
-        nlopt::opt probe(c.algorithm.c_str(), 1);
-      } catch (const std::exception&) {
-        return "unknown NLopt algorithm '" + c.algorithm + "' (e.g. GN_DIRECT_L, LN_SBPLX, LN_COBYLA)";
-      }
-      if (c.algorithm.rfind("LD_", 0) == 0 || c.algorithm.rfind("GD_", 0) == 0)
-        return "'" + c.algorithm + "' needs derivatives; the objective is piecewise constant";
-      return "";
-    });
-    return s;
-  }();
-  return ps;
 }
 
 class NloptGamma : public Solver {
@@ -175,14 +140,17 @@ class NloptGamma : public Solver {
 
 }  // namespace
 
-SolverInfo nlopt_gamma_info() {
-  return {"nlopt_gamma",
-          "NLopt (derivative-free) on the real parameters of an IntegerReal problem (yoyo: gamma), integers (p) "
-          "enumerated over the grid or relaxed and rounded",
-          {DecisionSpace::IntegerReal},
-          nlopt_gamma_params().specs(),
-          [](const Params& p) { return std::make_unique<NloptGamma>(nlopt_gamma_params().read(p)); },
-          /*stochastic=*/true};
+std::unique_ptr<Solver> make_nlopt_gamma(const NloptGammaConfig& c) {
+  // The checks that need NLopt itself, with the text of a ParamSet check.
+  try {
+    nlopt::opt probe(c.algorithm.c_str(), 1);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("nlopt_gamma: unknown NLopt algorithm '" + c.algorithm +
+                                "' (e.g. GN_DIRECT_L, LN_SBPLX, LN_COBYLA)");
+  }
+  if (c.algorithm.rfind("LD_", 0) == 0 || c.algorithm.rfind("GD_", 0) == 0)
+    throw std::invalid_argument("nlopt_gamma: '" + c.algorithm + "' needs derivatives; the objective is piecewise constant");
+  return std::make_unique<NloptGamma>(c);
 }
 
 }  // namespace areabench::solvers

@@ -59,7 +59,7 @@
 #include "../baselines/baselines.hpp"
 #include "../common/continuous_path.hpp"
 #include "../common/path_solver.hpp"
-#include "areabench/registry.hpp"
+#include "ompl/ompl.hpp"
 
 namespace areabench::solvers {
 namespace {
@@ -342,28 +342,6 @@ std::vector<double> resample(std::vector<std::pair<double, double>> pts, const P
 
 std::once_flag g_seed_once;
 
-struct OmplOptions {
-  std::string planner = "PRMstar";
-  int samples = 150, batches = 3;
-  double time = 5, shift_factor = 2, fmt_radius = 2;
-};
-
-const ParamSet<OmplOptions>& ompl_params() {
-  static const ParamSet<OmplOptions> ps = [] {
-    ParamSet<OmplOptions> s("ompl");
-    s.add("planner", &OmplOptions::planner, "OMPL planner").choices({"PRMstar", "LazyPRMstar", "BITstar", "FMT"});
-    s.add("samples", &OmplOptions::samples, "states to sample (PRM*/LazyPRM* milestones, FMT* samples, BIT* per batch)")
-        .range(1, 1000000)
-        .limit_env("AREABENCH_OMPL_MAX_SAMPLES");
-    s.add("batches", &OmplOptions::batches, "BIT* batches").range(1, 100000);
-    s.add("time", &OmplOptions::time, "planner time limit, s (also capped by the budget)").above(0).max(1e6);
-    s.add("shift_factor", &OmplOptions::shift_factor, "C = shift_factor x the largest probe segment reduction").range(1, 1e6);
-    s.add("fmt_radius", &OmplOptions::fmt_radius, "FMT* radius multiplier (sets its k-nearest count)").above(0).max(100);
-    return s;
-  }();
-  return ps;
-}
-
 class OmplSolver : public Solver {
  public:
   explicit OmplSolver(const OmplOptions& o)
@@ -521,14 +499,6 @@ class OmplSolver : public Solver {
 
 }  // namespace
 
-SolverInfo ompl_info() {
-  return {"ompl",
-          "OMPL PRM* / LazyPRM* / BIT* / FMT* on (r, z) states at the waypoint ranges; motion cost = shift minus the "
-          "segment's isolated reduction",
-          {DecisionSpace::ContinuousDepths},
-          ompl_params().specs(),
-          [](const Params& p) { return std::make_unique<OmplSolver>(ompl_params().read(p)); },
-          /*stochastic=*/true};
-}
+std::unique_ptr<Solver> make_ompl(const OmplOptions& o) { return std::make_unique<OmplSolver>(o); }
 
 }  // namespace areabench::solvers

@@ -8,6 +8,7 @@ function(run)
     message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()
   set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
 endfunction()
 
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
@@ -17,6 +18,10 @@ foreach(f bin/areabench include/areabench/version.hpp include/lookback/lookback.
     message(FATAL_ERROR "not installed: ${prefix}/${f}")
   endif()
 endforeach()
+# The solver plugins of every dependency built (here: the pagmo2 one, when built).
+if(WITH_PAGMO AND NOT EXISTS ${prefix}/${PLUGIN_DIR}/areabench_plugin_pagmo.so)
+  message(FATAL_ERROR "not installed: ${prefix}/${PLUGIN_DIR}/areabench_plugin_pagmo.so")
+endif()
 file(GLOB_RECURSE config ${prefix}/*/areabenchConfig.cmake)
 if(NOT config)
   message(FATAL_ERROR "areabenchConfig.cmake not installed under ${prefix}")
@@ -33,8 +38,10 @@ run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 # The installed command's value for a path (JSON, shortest round-trip text) ...
 run(${prefix}/bin/areabench evaluate ${INSTANCE} --path 5,25,45,65,45,25,5 --json)
 string(JSON cli_value GET "${out}" objectives svp_variance.reduction value)
-# ... must be exactly what the consumer computes through the installed libraries.
-run(${WORK_DIR}/build/consumer ${INSTANCE} ${WITH_PAGMO} ${cli_value})
+# ... must be exactly what the consumer computes through the installed libraries. A program outside
+# the install prefix finds the installed plugins through AREABENCH_PLUGIN_DIR.
+run(${CMAKE_COMMAND} -E env AREABENCH_PLUGIN_DIR=${prefix}/${PLUGIN_DIR}
+    ${WORK_DIR}/build/consumer ${INSTANCE} ${WITH_PAGMO} ${cli_value})
 message(STATUS "consumer output:\n${out}")
 if(NOT out MATCHES "build type: <empty>")
   message(FATAL_ERROR "the consumer's CMAKE_BUILD_TYPE was changed by find_package(areabench)")
@@ -42,4 +49,19 @@ endif()
 run(${prefix}/bin/areabench --version)
 if(NOT out MATCHES "^areabench [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ")
   message(FATAL_ERROR "unexpected --version: ${out}")
+endif()
+
+# The installed command finds the installed plugins by itself (../lib/areabench/plugins next to
+# bin/), with no AREABENCH_PLUGIN_DIR.
+if(WITH_PAGMO)
+  run(${CMAKE_COMMAND} -E env --unset=AREABENCH_PLUGIN_DIR LD_DEBUG=files ${prefix}/bin/areabench solve ${INSTANCE}
+      --solver ga:pop=10 --max-evals 60 --json)
+  string(JSON status GET "${out}" status)
+  if(NOT status MATCHES "^(feasible|timeout)$")
+    message(FATAL_ERROR "installed areabench solve --solver ga: status ${status}\n${out}")
+  endif()
+  string(FIND "${err}" "file=${prefix}/${PLUGIN_DIR}/areabench_plugin_pagmo.so" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "the installed areabench did not load ${prefix}/${PLUGIN_DIR}/areabench_plugin_pagmo.so")
+  endif()
 endif()

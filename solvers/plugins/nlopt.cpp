@@ -1,0 +1,18 @@
+// The NLopt plugin areabench_plugin_nlopt.so: nlopt, nlopt_gamma (core/include/areabench/plugin.hpp).
+#include <iterator>
+
+#include "areabench/plugin.hpp"
+#include "areabench/version.hpp"
+#include "nlopt/nlopt.hpp"
+#include "nlopt_gamma/nlopt_gamma.hpp"
+
+namespace {
+using namespace areabench;
+constexpr SolverPluginEntry kSolvers[] = {
+    plugin_solver<solvers::NloptOptions, &solvers::make_nlopt>("nlopt"),
+    plugin_solver<solvers::NloptGammaConfig, &solvers::make_nlopt_gamma>("nlopt_gamma"),
+};
+constexpr SolverPlugin kPlugin{kPluginAbi, kVersion, "NLopt", kSolvers, std::size(kSolvers)};
+}  // namespace
+
+AREABENCH_SOLVER_PLUGIN_EXPORT const areabench::SolverPlugin* areabench_solver_plugin() { return &kPlugin; }

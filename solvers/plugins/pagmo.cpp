@@ -1,0 +1,18 @@
+// The pagmo2 plugin areabench_plugin_pagmo.so: ga, ga_mixed (core/include/areabench/plugin.hpp).
+#include <iterator>
+
+#include "areabench/plugin.hpp"
+#include "areabench/version.hpp"
+#include "ga/ga.hpp"
+#include "ga_mixed/ga_mixed.hpp"
+
+namespace {
+using namespace areabench;
+constexpr SolverPluginEntry kSolvers[] = {
+    plugin_solver<solvers::GaOptions, &solvers::make_ga>("ga"),
+    plugin_solver<solvers::GaMixedConfig, &solvers::make_ga_mixed>("ga_mixed"),
+};
+constexpr SolverPlugin kPlugin{kPluginAbi, kVersion, "pagmo2", kSolvers, std::size(kSolvers)};
+}  // namespace
+
+AREABENCH_SOLVER_PLUGIN_EXPORT const areabench::SolverPlugin* areabench_solver_plugin() { return &kPlugin; }

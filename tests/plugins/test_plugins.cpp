@@ -1,0 +1,196 @@
+// Solver plugins: the heavy libraries (pagmo2, OMPL, Ipopt, NLopt) are mapped only once one of
+// their solvers is made; the registry's light entries, `list` and every other command load none of
+// them; a missing or incompatible plugin is refused with the solver, the file and the fix (exit 2).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+#include "areabench/instance.hpp"
+#include "areabench/plugin.hpp"
+#include "areabench/registry.hpp"
+#include "ga/ga.hpp"
+
+namespace areabench {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kHeavy[] = {"libpagmo", "libompl", "libipopt", "libnlopt", "areabench_plugin_"};
+
+std::string mapped() {
+  std::ifstream f("/proc/self/maps");
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const PluginError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no PluginError";
+  return "";
+}
+
+std::string instance(const char* name) { return std::string(AREABENCH_INSTANCES) + "/" + name; }
+
+TEST(Plugins, RegistryListAndLightSolversLoadNone) {
+  // What `list solvers` reads, and making and running a solver without a heavy dependency.
+  size_t n = 0;
+  for (const auto& info : solver_registry().all()) n += info.params.size() + info.spaces.size();
+  EXPECT_GT(n, 0u);
+  auto problem = make_problem("svp_path", load_instance(instance("small.json")));
+  const SolveSummary s = make_solver("lookback:n=1")->solve(*problem, {});
+  EXPECT_EQ(s.status, SolveStatus::Feasible) << s.message;
+  EXPECT_TRUE(loaded_plugins().empty());
+  const std::string maps = mapped();
+  for (const char* lib : kHeavy) EXPECT_EQ(maps.find(lib), std::string::npos) << lib << " is mapped";
+}
+
+TEST(Plugins, MakingGaLoadsThePagmoPluginOnly) {
+  if (!AREABENCH_TEST_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
+  auto solver = make_solver("ga:pop=10");
+  ASSERT_EQ(loaded_plugins().size(), 1u);
+  EXPECT_EQ(fs::path(loaded_plugins()[0]).filename(), "areabench_plugin_pagmo.so");
+  const std::string maps = mapped();
+  EXPECT_NE(maps.find("libpagmo"), std::string::npos);
+  for (const char* lib : {"libompl", "libipopt", "libnlopt"}) EXPECT_EQ(maps.find(lib), std::string::npos) << lib;
+  // The plugin's solver works on the host's problem (dynamic_cast and the objective across the
+  // boundary) and a second make reuses the loaded plugin.
+  auto problem = make_problem("svp_path", load_instance(instance("small.json")));
+  SolveOptions o;
+  o.budget.max_evaluations = 50;
+  const SolveSummary s = solver->solve(*problem, o);
+  EXPECT_FALSE(s.solution.empty()) << s.message;
+  EXPECT_GT(s.evaluations, 0);
+  EXPECT_LE(s.evaluations, 50);
+  make_solver("ga_mixed");
+  EXPECT_EQ(loaded_plugins().size(), 1u);
+}
+
+TEST(Plugins, LightParameterChecksRunBeforeThePluginLoads) {
+  if (!AREABENCH_TEST_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
+  try {
+    make_solver("ga:tournament=50,pop=40");  // a light ParamSet check
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ga: tournament = 50 exceeds pop = 40");
+  }
+  EXPECT_TRUE(loaded_plugins().empty());  // refused before the plugin is needed
+}
+
+TEST(Plugins, SearchPathStartsWithTheVariableThenTheBuildTree) {
+  ::setenv("AREABENCH_PLUGIN_DIR", "/some/where", 1);
+  const auto dirs = plugin_search_path();
+  ::unsetenv("AREABENCH_PLUGIN_DIR");
+  ASSERT_GE(dirs.size(), 3u);
+  EXPECT_EQ(dirs[0], "/some/where");
+  // This test binary lives in the build tree: the build's plugin folder is searched.
+  bool build = false;
+  for (const auto& d : dirs) build = build || fs::exists(fs::path(d) / "areabench_plugin_pagmo.so");
+  if (AREABENCH_TEST_WITH_PAGMO) {
+    EXPECT_TRUE(build);
+  }
+  EXPECT_EQ(plugin_search_path().front(), dirs[1]);  // unset: the variable is left out
+}
+
+TEST(Plugins, MissingPluginNamesSolverFilesAndFix) {
+  const std::string m = message_of([] { solver_plugin_entry("pagmo", "ga", sizeof(solvers::GaOptions), {"/nowhere/a", "/nowhere/b"}); });
+  EXPECT_NE(m.find("solver 'ga' is not available"), std::string::npos) << m;
+  EXPECT_NE(m.find("/nowhere/a/areabench_plugin_pagmo.so, /nowhere/b/areabench_plugin_pagmo.so"), std::string::npos) << m;
+  EXPECT_NE(m.find("AREABENCH_PLUGIN_DIR"), std::string::npos) << m;
+  EXPECT_NE(m.find("areabench_plugin_pagmo"), std::string::npos) << m;
+}
+
+TEST(Plugins, FileThatIsNotALibraryIsRefused) {
+  const fs::path dir = fs::path(AREABENCH_TEST_SCRATCH) / "junk";
+  fs::create_directories(dir);
+  std::ofstream(dir / "areabench_plugin_pagmo.so") << "not an ELF file\n";
+  const std::string m = message_of([&] { solver_plugin_entry("pagmo", "ga", sizeof(solvers::GaOptions), {dir.string()}); });
+  EXPECT_NE(m.find("solver 'ga' is not available: the plugin " + (dir / "areabench_plugin_pagmo.so").string() +
+                   " does not load"),
+            std::string::npos)
+      << m;
+}
+
+TEST(Plugins, OtherAbiIsRefused) {
+  const std::string m = message_of([] { solver_plugin_entry("pagmo", "ga", sizeof(solvers::GaOptions), {AREABENCH_BAD_ABI_DIR}); });
+  EXPECT_NE(m.find("built for plugin ABI " + std::to_string(kPluginAbi + 1000)), std::string::npos) << m;
+  EXPECT_NE(m.find("needs ABI " + std::to_string(kPluginAbi)), std::string::npos) << m;
+  EXPECT_NE(m.find(std::string(AREABENCH_BAD_ABI_DIR) + "/areabench_plugin_pagmo.so"), std::string::npos) << m;
+}
+
+TEST(Plugins, OtherOptionsLayoutAndUnknownSolverAreRefused) {
+  if (!AREABENCH_TEST_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
+  const auto dirs = plugin_search_path();
+  const std::string m = message_of([&] { solver_plugin_entry("pagmo", "ga", sizeof(solvers::GaOptions) + 8, dirs); });
+  EXPECT_NE(m.find("another definition of the 'ga' options"), std::string::npos) << m;
+  const std::string u = message_of([&] { solver_plugin_entry("pagmo", "lookback", 8, dirs); });
+  EXPECT_NE(u.find("does not provide it (it provides: ga, ga_mixed)"), std::string::npos) << u;
+}
+
+// --- through the command ----------------------------------------------------------------------
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+// Runs the command with `env` (VAR=value ...) in front, stdout and stderr merged.
+CliRun cli(const std::string& env, const std::string& args) {
+  const std::string cmd = "env " + env + " " + AREABENCH_CLI + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+TEST(PluginsCli, CommandsWithoutHeavySolversLoadNoHeavyLibrary) {
+  // LD_DEBUG=files lists every object the dynamic loader maps (needed or dlopen()ed).
+  for (const std::string& args : std::vector<std::string>{"--version", "validate " + instance("mb06-b5.json"), "list solvers --json",
+                                 "evaluate " + instance("small.json") + " --path 5,25,45,65,45,25,5 --json",
+                                 "solve " + instance("small.json") + " --solver lookback --json"}) {
+    const CliRun r = cli("LD_DEBUG=files", args);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0);
+    for (const char* lib : kHeavy) EXPECT_EQ(r.out.find(lib), std::string::npos) << args << ": " << lib << " loaded";
+  }
+}
+
+TEST(PluginsCli, SolveGaLoadsThePluginFromTheBuildTree) {
+  if (!AREABENCH_TEST_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
+  const CliRun r = cli("-u AREABENCH_PLUGIN_DIR LD_DEBUG=files",
+                    "solve " + instance("small.json") + " --solver ga:pop=10 --max-evals 60 --json");
+  EXPECT_EQ(r.code, 0) << r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0);
+  EXPECT_NE(r.out.find("areabench_plugin_pagmo.so"), std::string::npos);
+  EXPECT_NE(r.out.find("libpagmo"), std::string::npos);
+  EXPECT_EQ(r.out.find("libompl"), std::string::npos);
+}
+
+TEST(PluginsCli, IncompatiblePluginIsExit2NamingSolverFileAndFix) {
+  if (!AREABENCH_TEST_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
+  const CliRun r = cli(std::string("AREABENCH_PLUGIN_DIR=") + AREABENCH_BAD_ABI_DIR,
+                    "solve " + instance("small.json") + " --solver ga");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("areabench: solver 'ga' is not available"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(std::string(AREABENCH_BAD_ABI_DIR) + "/areabench_plugin_pagmo.so"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("AREABENCH_PLUGIN_DIR"), std::string::npos) << r.out;
+  // The light entry still lists it: availability is a property of the installation.
+  const CliRun l = cli(std::string("AREABENCH_PLUGIN_DIR=") + AREABENCH_BAD_ABI_DIR, "list solvers");
+  EXPECT_EQ(l.code, 0);
+  EXPECT_NE(l.out.find("ga_mixed"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace areabench
