@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,7 @@ struct Maker {
   Database::RunIds ids;
   int n = 0;
   void run(long long inst, long long solver, int rep, const std::string& status, double value, bool has_value, double wall,
-           std::vector<ProgressEvent> progress = {}) {
+           std::vector<ProgressEvent> progress = {}, std::map<std::string, double> stats = {}) {
     RunSpec spec;
     spec.problem = "svp_path";
     spec.repetition = rep;
@@ -37,6 +38,7 @@ struct Maker {
       r.path_m = {5, 15};
     }
     r.progress = std::move(progress);
+    r.stats = std::move(stats);
     Database::RunIds i = ids;
     i.instance = inst;
     i.solver = solver;
@@ -45,6 +47,61 @@ struct Maker {
 };
 
 using test::named_instance;
+
+// A database with one instance "A" and two solvers, "bnb" and "s2".
+struct BoundDb {
+  std::string dir;
+  Database db;
+  long long a = 0, s1 = 0, s2 = 0;
+  Maker m;
+  explicit BoundDb(const std::string& tag)
+      : dir(test::temp_dir(tag)), db(dir + "/db.sqlite"), m{db, {0, 0, 0}} {
+    Suite suite;
+    m.ids.experiment = db.add_experiment(ExperimentContext{}, suite, 1, 1);
+    SuiteInstance A;
+    A.instance = named_instance("A");
+    a = db.ensure_instance(A);
+    s1 = db.ensure_solver("bnb");
+    s2 = db.ensure_solver("s2");
+  }
+};
+
+// A run that certifies a bound (bnb on timeout: stats "bound") gives the group its tightest
+// proven bound and the reference's gap to it, in the markdown and the JSON.
+TEST(Compare, ProvenBoundFromRunsThatCertifyOne) {
+  BoundDb d("compare-bound");
+  d.m.run(d.a, d.s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
+  d.m.run(d.a, d.s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});
+  d.m.run(d.a, d.s2, 0, "feasible", 100, true, 1, {}, {{"bound", 90}});
+  d.m.run(d.a, d.s2, 1, "error", 0, false, 1, {}, {{"bound", 50}});  // an error run certifies nothing
+  const Comparison C = compare(load_runs(d.db));
+  ASSERT_EQ(C.groups.size(), 1u);
+  const CompareGroup& G = C.groups[0];
+  // Runs certify their own bounds; compare takes the tightest (90), even below the best run (100):
+  // then the reference lies beyond it and its gap to the bound is negative.
+  ASSERT_TRUE(G.has_bound);
+  EXPECT_DOUBLE_EQ(G.bound, 90);
+  EXPECT_NE(G.bound_source.find("s2 (run "), std::string::npos) << G.bound_source;
+  EXPECT_DOUBLE_EQ(G.reference, 100);
+  EXPECT_DOUBLE_EQ(G.reference_gap_to_bound, (90.0 - 100.0) / 90.0);
+  const nlohmann::json j = nlohmann::json::parse(format_json(C));
+  EXPECT_DOUBLE_EQ(j["groups"][0]["bound"].get<double>(), 90);
+  EXPECT_NE(format_markdown(C).find("Proven upper bound on the graph-path optimum: 90"), std::string::npos);
+}
+
+TEST(Compare, ValidBoundGivesTheReferencesDistanceToTheOptimum) {
+  BoundDb d("compare-bound2");
+  d.m.run(d.a, d.s1, 0, "timeout", 95, true, 1, {}, {{"bound", 125}});
+  d.m.run(d.a, d.s1, 1, "timeout", 96, true, 1, {}, {{"bound", 120}});
+  d.m.run(d.a, d.s2, 0, "feasible", 100, true, 1);
+  const CompareGroup G = compare(load_runs(d.db)).groups.at(0);
+  ASSERT_TRUE(G.has_bound);
+  EXPECT_DOUBLE_EQ(G.bound, 120);  // the tightest upper bound
+  EXPECT_DOUBLE_EQ(G.reference_gap_to_bound, 20.0 / 120.0);
+  BoundDb none("compare-bound3");  // no run certifies a bound
+  none.m.run(none.a, none.s2, 0, "feasible", 100, true, 1);
+  EXPECT_FALSE(compare(load_runs(none.db)).groups.at(0).has_bound);
+}
 
 TEST(Compare, HandMadeDatabase) {
   const std::string dir = test::temp_dir("compare");
