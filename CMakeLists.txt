@@ -38,6 +38,7 @@ add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-semantic-interpo
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Dependencies)
 include(Warnings)
+include(Plugins)
 
 if(AREABENCH_BUILD_TESTS)
   enable_testing()

@@ -4,9 +4,9 @@
 # walk), gets the export name areabench::<x> (and that alias in this build), has its public include
 # folders installed to <prefix>/include and exported as such, and is installed with the export set
 # areabenchTargets; the command goes to <bindir>. The libraries are static: their private links
-# (nlohmann_json, fmt, SQLite, Boost, and the optional MPI) are found again by areabenchConfig.cmake
-# (cmake/areabenchDependencies.cmake, installed beside it). The solver plugins (MODULE libraries,
-# not linkable, so not exported) are installed by solvers/CMakeLists.txt to lib/areabench/plugins.
+# (nlohmann_json, fmt, SQLite, Boost) are found again by areabenchConfig.cmake
+# (cmake/areabenchDependencies.cmake, installed beside it). The plugins (MODULE libraries, not
+# linkable, so not exported) install themselves to lib/areabench/plugins (cmake/Plugins.cmake).
 include(CMakePackageConfigHelpers)
 
 function(_areabench_collect_targets dir out)

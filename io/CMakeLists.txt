@@ -1,5 +1,7 @@
 # areabench_io: real ocean data in (NetCDF sections, sound-speed equations, geo-reference) and
-# vehicle / acoustic files out (waypoints, ram.in). netcdf.h is private to src/netcdf.cpp.
+# vehicle / acoustic files out (waypoints, ram.in). The NetCDF reader is a plugin
+# (plugins/netcdf.cpp, cmake/Plugins.cmake), loaded by the first read, so that areabench does not
+# link libnetcdf (with HDF5, curl and TLS behind it, ~25 ms of start-up for every command).
 pkg_check_modules(NETCDF QUIET IMPORTED_TARGET netcdf)
 areabench_require(NETCDF_FOUND "the NetCDF C library" "libnetcdf-dev")
 add_library(areabench_io STATIC
@@ -10,5 +12,10 @@ add_library(areabench_io STATIC
   src/export.cpp
 )
 target_include_directories(areabench_io PUBLIC include)
-target_link_libraries(areabench_io PUBLIC areabench_core nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE areabench_oa areabench_tl PkgConfig::NETCDF)
+target_link_libraries(areabench_io PUBLIC areabench_core nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE areabench_oa areabench_tl)
 areabench_warnings(areabench_io)
+# The plugin compiles geo.cpp (longitude wrapping) itself: it links areabench_core only, so that
+# everything linking areabench_io can depend on it being built.
+areabench_add_plugin(netcdf SOURCES plugins/netcdf.cpp src/geo.cpp LIBRARIES areabench_core PkgConfig::NETCDF)
+target_include_directories(areabench_plugin_netcdf PRIVATE include)
+add_dependencies(areabench_io areabench_plugin_netcdf)

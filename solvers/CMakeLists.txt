@@ -47,10 +47,8 @@ add_library(areabench_all INTERFACE)
 target_link_libraries(areabench_all INTERFACE areabench_registry areabench_solvers areabench_problems
                       areabench_objectives areabench_core)
 
-# One plugin per dependency. It links the static areabench libraries (position-independent, top
-# CMakeLists.txt) for the helpers its algorithms use and keeps their symbols to itself
-# (--exclude-libs, hidden visibility): it exports areabench_solver_plugin() only. --no-undefined
-# makes a symbol it misses a link error rather than a dlopen() failure.
+# One plugin per dependency (cmake/Plugins.cmake); it links areabench_solvers for the helpers
+# its algorithms use (baselines, continuous paths, look-back, the surrogate).
 foreach(_entry ${_areabench_plugins})
   string(REPLACE "|" ";" _fields "${_entry}")
   list(GET _fields 0 _plugin)
@@ -61,16 +59,11 @@ foreach(_entry ${_areabench_plugins})
     continue()
   endif()
   string(REPLACE "," ";" _folders "${_folders}")
-  set(_target areabench_plugin_${_plugin})
-  add_library(${_target} MODULE plugins/${_plugin}.cpp)
+  set(_sources plugins/${_plugin}.cpp)
   foreach(_solver ${_folders})
-    target_sources(${_target} PRIVATE ${_solver}/${_solver}.cpp)
+    list(APPEND _sources ${_solver}/${_solver}.cpp)
   endforeach()
-  target_link_libraries(${_target} PRIVATE areabench_solvers ${_dependency} Boost::headers Threads::Threads)
-  target_link_options(${_target} PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
-  set_target_properties(${_target} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${AREABENCH_PLUGIN_BUILD_DIR}
-                                              CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  areabench_warnings(${_target})
-  add_dependencies(areabench_all ${_target})
-  install(TARGETS ${_target} LIBRARY DESTINATION ${AREABENCH_PLUGIN_INSTALL_DIR})
+  areabench_add_plugin(${_plugin} SOURCES ${_sources}
+                       LIBRARIES areabench_solvers ${_dependency} Boost::headers Threads::Threads)
+  add_dependencies(areabench_all areabench_plugin_${_plugin})
 endforeach()

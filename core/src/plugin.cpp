@@ -1,4 +1,4 @@
-// The solver-plugin loader (areabench/plugin.hpp). Folders come from CMake (core/CMakeLists.txt):
+// The plugin loader (areabench/plugin.hpp). Folders come from CMake (core/CMakeLists.txt):
 // AREABENCH_PLUGIN_REL_DIR (from the install bindir to the install plugin folder),
 // AREABENCH_BUILD_DIR / AREABENCH_BUILD_PLUGIN_DIR (this build tree) and
 // AREABENCH_INSTALL_PLUGIN_DIR (the configured install prefix).
@@ -7,6 +7,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -31,14 +32,14 @@ std::string fix(const std::string& plugin) {
          ") or reinstall areabench (cmake --install puts the plugins in lib/areabench/plugins)";
 }
 
-[[noreturn]] void fail(const std::string& solver, const std::string& why) {
-  throw PluginError("solver '" + solver + "' is not available: " + why);
+[[noreturn]] void fail(const std::string& user, const std::string& why) {
+  throw PluginError(user + " is not available: " + why);
 }
 
-// Opens the plugin file, checks the ABI and returns its table; never unloaded (the solvers it
-// makes point into it).
-const SolverPlugin& open_plugin(const std::string& plugin, const std::string& solver,
-                                const std::vector<std::string>& folders, std::string& path) {
+// Opens the plugin file and checks the ABI; never unloaded (the solvers it makes and the
+// functions it gives point into it).
+const Plugin& open_plugin(const std::string& plugin, const std::string& user, const std::vector<std::string>& folders,
+                          std::string& path) {
   std::string searched;
   for (const auto& dir : folders) {
     const fs::path f = fs::path(dir) / file_name(plugin);
@@ -50,52 +51,64 @@ const SolverPlugin& open_plugin(const std::string& plugin, const std::string& so
     }
   }
   if (path.empty())
-    fail(solver, "its plugin " + file_name(plugin) + " was not found (searched " +
-                     (searched.empty() ? std::string("no folder") : searched) + "); " + fix(plugin));
+    fail(user, "its plugin " + file_name(plugin) + " was not found (searched " +
+                   (searched.empty() ? std::string("no folder") : searched) + "); " + fix(plugin));
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) {
     const char* e = dlerror();
-    fail(solver, "the plugin " + path + " does not load (" + (e ? e : "unknown dlopen error") +
-                     "); install the library it names, or " + fix(plugin));
+    fail(user, "the plugin " + path + " does not load (" + (e ? e : "unknown dlopen error") +
+                   "); install the library it names, or " + fix(plugin));
   }
-  using Entry = const SolverPlugin* (*)();
-  auto entry = reinterpret_cast<Entry>(dlsym(h, "areabench_solver_plugin"));
-  const SolverPlugin* p = entry ? entry() : nullptr;
-  if (!p) fail(solver, path + " is not an areabench solver plugin (no areabench_solver_plugin entry); " + fix(plugin));
+  using Entry = const Plugin* (*)();
+  auto entry = reinterpret_cast<Entry>(dlsym(h, "areabench_plugin"));
+  const Plugin* p = entry ? entry() : nullptr;
+  if (!p) fail(user, path + " is not an areabench plugin (no areabench_plugin entry); " + fix(plugin));
   // Only the first member is read before the ABI matches (the rest may have another layout).
   if (p->abi != kPluginAbi)
-    fail(solver, "the plugin " + path + " was built for plugin ABI " + std::to_string(p->abi) +
-                     ", this areabench " + kVersion + " needs ABI " +
-                     std::to_string(kPluginAbi) + "; " + fix(plugin));
+    fail(user, "the plugin " + path + " was built for plugin ABI " + std::to_string(p->abi) + ", this areabench " +
+                   kVersion + " needs ABI " + std::to_string(kPluginAbi) + "; " + fix(plugin));
   return *p;
 }
 
-const SolverPluginEntry& find_entry(const SolverPlugin& p, const std::string& path, const std::string& plugin,
-                                    const std::string& solver, std::size_t options_size) {
-  std::string known;
-  for (std::size_t i = 0; i < p.n_solvers; ++i) {
-    const SolverPluginEntry& e = p.solvers[i];
-    if (solver == e.solver) {
-      if (e.options_size != options_size)
-        fail(solver, "the plugin " + path + " (areabench " + p.version + ") was built with another definition of the '" +
-                         solver + "' options (" + std::to_string(e.options_size) + " bytes, this areabench " +
-                         kVersion + ": " + std::to_string(options_size) + "); " + fix(plugin));
-      return e;
-    }
-    known += (known.empty() ? "" : ", ") + std::string(e.solver);
-  }
-  fail(solver, "the plugin " + path + " (" + p.dependency + ") does not provide it (it provides: " + known + "); " +
-                   fix(plugin));
-}
-
 struct Loaded {
-  const SolverPlugin* plugin;
+  const Plugin* plugin;
   std::string path;
 };
 std::mutex g_mutex;
 std::map<std::string, Loaded>& loaded() {
   static std::map<std::string, Loaded> m;
   return m;
+}
+
+const Loaded& load_cached(const std::string& plugin, const std::string& user) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  auto it = loaded().find(plugin);
+  if (it == loaded().end()) {
+    std::string path;
+    const Plugin& p = open_plugin(plugin, user, plugin_search_path(), path);
+    it = loaded().emplace(plugin, Loaded{&p, path}).first;
+  }
+  return it->second;
+}
+
+const SolverPluginEntry& find_solver(const Loaded& l, const std::string& plugin, const std::string& solver,
+                                     std::size_t options_size) {
+  const Plugin& p = *l.plugin;
+  const std::string user = "solver '" + solver + "'";
+  std::string known;
+  for (std::size_t i = 0; i < p.n_solvers; ++i) {
+    const SolverPluginEntry& e = p.solvers[i];
+    if (solver == e.solver) {
+      if (e.options_size != options_size)
+        fail(user, "the plugin " + l.path + " (areabench " + p.version + ") was built with another definition of the '" +
+                       solver + "' options (" + std::to_string(e.options_size) + " bytes, this areabench " + kVersion +
+                       ": " + std::to_string(options_size) + "); " + fix(plugin));
+      return e;
+    }
+    known += (known.empty() ? "" : ", ") + std::string(e.solver);
+  }
+  fail(user, "the plugin " + l.path + " (" + p.dependency + ") does not provide it (it provides: " +
+                 (known.empty() ? std::string("no solver") : known) + "); " + fix(plugin));
 }
 
 }  // namespace
@@ -120,23 +133,40 @@ std::vector<std::string> plugin_search_path() {
   return dirs;
 }
 
+const Plugin& load_plugin(const std::string& plugin, const std::string& user) {
+  return *load_cached(plugin, user).plugin;
+}
+
+const Plugin& load_plugin(const std::string& plugin, const std::string& user, const std::vector<std::string>& folders) {
+  std::string path;
+  return open_plugin(plugin, user, folders, path);
+}
+
 const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
                                              std::size_t options_size, const std::vector<std::string>& folders) {
-  std::string path;
-  const SolverPlugin& p = open_plugin(plugin, solver, folders, path);
-  return find_entry(p, path, plugin, solver, options_size);
+  Loaded l;
+  l.plugin = &open_plugin(plugin, "solver '" + solver + "'", folders, l.path);
+  return find_solver(l, plugin, solver, options_size);
 }
 
 const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
                                              std::size_t options_size) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  auto it = loaded().find(plugin);
-  if (it == loaded().end()) {
-    std::string path;
-    const SolverPlugin& p = open_plugin(plugin, solver, plugin_search_path(), path);
-    it = loaded().emplace(plugin, Loaded{&p, path}).first;
+  return find_solver(load_cached(plugin, "solver '" + solver + "'"), plugin, solver, options_size);
+}
+
+void (*plugin_function_address(const std::string& plugin, const std::string& name, const char* type,
+                               const std::string& user))() {
+  const Loaded& l = load_cached(plugin, user);
+  const Plugin& p = *l.plugin;
+  for (std::size_t i = 0; i < p.n_functions; ++i) {
+    const PluginFunction& f = p.functions[i];
+    if (name != f.name) continue;
+    if (std::strcmp(f.type, type) != 0)
+      fail(user, "the plugin " + l.path + " (areabench " + p.version + ") was built with another type of " + name +
+                     "; " + fix(plugin));
+    return f.address;
   }
-  return find_entry(*it->second.plugin, it->second.path, plugin, solver, options_size);
+  fail(user, "the plugin " + l.path + " (" + p.dependency + ") has no function " + name + "; " + fix(plugin));
 }
 
 std::vector<std::string> loaded_plugins() {

@@ -12,7 +12,7 @@ constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::NloptOptions, &solvers::make_nlopt>("nlopt"),
     plugin_solver<solvers::NloptGammaConfig, &solvers::make_nlopt_gamma>("nlopt_gamma"),
 };
-constexpr SolverPlugin kPlugin{kPluginAbi, kVersion, "NLopt", kSolvers, std::size(kSolvers)};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "NLopt", kSolvers, std::size(kSolvers), nullptr, 0};
 }  // namespace
 
-AREABENCH_SOLVER_PLUGIN_EXPORT const areabench::SolverPlugin* areabench_solver_plugin() { return &kPlugin; }
+AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

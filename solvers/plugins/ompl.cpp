@@ -10,7 +10,7 @@ using namespace areabench;
 constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::OmplOptions, &solvers::make_ompl>("ompl"),
 };
-constexpr SolverPlugin kPlugin{kPluginAbi, kVersion, "OMPL", kSolvers, std::size(kSolvers)};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "OMPL", kSolvers, std::size(kSolvers), nullptr, 0};
 }  // namespace
 
-AREABENCH_SOLVER_PLUGIN_EXPORT const areabench::SolverPlugin* areabench_solver_plugin() { return &kPlugin; }
+AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

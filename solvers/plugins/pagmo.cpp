@@ -12,7 +12,7 @@ constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::GaOptions, &solvers::make_ga>("ga"),
     plugin_solver<solvers::GaMixedConfig, &solvers::make_ga_mixed>("ga_mixed"),
 };
-constexpr SolverPlugin kPlugin{kPluginAbi, kVersion, "pagmo2", kSolvers, std::size(kSolvers)};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "pagmo2", kSolvers, std::size(kSolvers), nullptr, 0};
 }  // namespace
 
-AREABENCH_SOLVER_PLUGIN_EXPORT const areabench::SolverPlugin* areabench_solver_plugin() { return &kPlugin; }
+AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

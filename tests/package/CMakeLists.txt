@@ -6,5 +6,6 @@ add_test(NAME package.install_and_consume
                  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DINSTANCE=${PROJECT_SOURCE_DIR}/instances/small.json
                  -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                  -DWITH_PAGMO=${AREABENCH_WITH_PAGMO} -DPLUGIN_DIR=${AREABENCH_PLUGIN_INSTALL_DIR}
+                 -DBUILD_PLUGIN_DIR=${AREABENCH_PLUGIN_BUILD_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

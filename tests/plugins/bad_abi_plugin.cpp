@@ -1,9 +1,9 @@
-// A solver plugin built for another plugin ABI (kPluginAbi + 1000): the loader must refuse it by
+// A plugin built for another plugin ABI (kPluginAbi + 1000): the loader must refuse it by
 // the first member alone, naming the file and both ABI numbers.
 #include "areabench/plugin.hpp"
 
 namespace {
-constexpr areabench::SolverPlugin kPlugin{areabench::kPluginAbi + 1000, "0.0.0", "none", nullptr, 0};
+constexpr areabench::Plugin kPlugin{areabench::kPluginAbi + 1000, "0.0.0", "none", nullptr, 0, nullptr, 0};
 }  // namespace
 
-AREABENCH_SOLVER_PLUGIN_EXPORT const areabench::SolverPlugin* areabench_solver_plugin() { return &kPlugin; }
+AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

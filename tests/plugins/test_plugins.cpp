@@ -1,6 +1,7 @@
-// Solver plugins: the heavy libraries (pagmo2, OMPL, Ipopt, NLopt) are mapped only once one of
-// their solvers is made; the registry's light entries, `list` and every other command load none of
-// them; a missing or incompatible plugin is refused with the solver, the file and the fix (exit 2).
+// Plugins: the heavy libraries (pagmo2, OMPL, Ipopt, NLopt; NetCDF, MPI) are mapped only once one
+// of their solvers is made (or a NetCDF file read, or MPI started); the registry's light entries,
+// `list` and every other command load none of them; a missing or incompatible plugin is refused
+// with what needed it, the file and the fix (exit 2).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -24,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kHeavy[] = {"libpagmo", "libompl", "libipopt", "libnlopt", "areabench_plugin_"};
+const char* const kHeavy[] = {"libpagmo", "libompl", "libipopt", "libnlopt", "libnetcdf", "libmpi", "areabench_plugin_"};
 
 std::string mapped() {
   std::ifstream f("/proc/self/maps");
@@ -127,6 +128,16 @@ TEST(Plugins, OtherAbiIsRefused) {
   EXPECT_NE(m.find("built for plugin ABI " + std::to_string(kPluginAbi + 1000)), std::string::npos) << m;
   EXPECT_NE(m.find("needs ABI " + std::to_string(kPluginAbi)), std::string::npos) << m;
   EXPECT_NE(m.find(std::string(AREABENCH_BAD_ABI_DIR) + "/areabench_plugin_pagmo.so"), std::string::npos) << m;
+}
+
+TEST(Plugins, FunctionOfAnotherTypeIsRefused) {
+  using Wrong = int(int);
+  const std::string m = message_of([] { plugin_function<Wrong>("netcdf", "read_gridded", "NetCDF import"); });
+  EXPECT_NE(m.find("NetCDF import is not available: the plugin "), std::string::npos) << m;
+  EXPECT_NE(m.find("areabench_plugin_netcdf.so (areabench "), std::string::npos) << m;
+  EXPECT_NE(m.find("built with another type of read_gridded"), std::string::npos) << m;
+  const std::string n = message_of([] { plugin_function<Wrong>("netcdf", "write_gridded", "NetCDF export"); });
+  EXPECT_NE(n.find("has no function write_gridded"), std::string::npos) << n;
 }
 
 TEST(Plugins, OtherOptionsLayoutAndUnknownSolverAreRefused) {

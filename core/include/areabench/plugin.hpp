@@ -1,14 +1,16 @@
 #pragma once
-// Solver plugins: the solvers of a heavy dependency (pagmo2, OMPL, Ipopt, NLopt) live in a CMake
-// MODULE library areabench_plugin_<name>.so that is dlopen()ed when such a solver is first made.
-// The registry keeps a light entry for each (name, summary, spaces, ParamSet, stochastic flag)
-// whose factory reads the parameters and calls make_plugin_solver(); nothing else of the plugin
-// or its dependency is loaded before that, so `--version`, `validate`, `evaluate` and `list` never
-// load pagmo, OMPL, Ipopt or NLopt.
+// Plugins: the parts of areabench that need a heavy library live in CMake MODULE libraries
+// areabench_plugin_<name>.so, dlopen()ed the first time they are needed, so that a command that
+// does not need them never loads the library (nor runs its static initialisers):
+//   pagmo (ga, ga_mixed), ompl (ompl), ipopt (ipopt), nlopt (nlopt, nlopt_gamma): solvers; the
+//     registry keeps a light entry for each (name, summary, spaces, ParamSet, stochastic flag)
+//     whose factory reads the parameters and calls make_plugin_solver();
+//   netcdf (io::read_gridded, `import netcdf`) and mpi (the MPI back end of `run`, loaded only
+//     under an MPI launcher): functions, through plugin_function<F>().
 //
-// A plugin exports one extern "C" function, areabench_solver_plugin(), returning a SolverPlugin.
-// The loader refuses a plugin whose ABI number or Options sizes differ from its own (a plugin
-// of another build): plugin and executable must come from the same areabench build.
+// A plugin exports one extern "C" function, areabench_plugin(), returning its Plugin table. The
+// loader refuses a plugin whose ABI number, solver Options sizes or function types differ from
+// its own (a plugin of another build): plugins and executable come from the same areabench build.
 //
 // Search order for areabench_plugin_<name>.so (the first file that exists is loaded):
 //   1. $AREABENCH_PLUGIN_DIR;
@@ -18,11 +20,13 @@
 //      bench binaries);
 //   4. the configured install location, <prefix>/lib/areabench/plugins.
 // A missing or incompatible plugin is a PluginError (std::invalid_argument: exit 2 in the CLI,
-// the user named a solver that is not available) naming the solver, the file(s) and the fix.
+// the user asked for something this installation does not have) naming what needed it, the
+// file(s) and the fix.
 #include <cstddef>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 #include "areabench/solver.hpp"
@@ -30,9 +34,9 @@
 namespace areabench {
 
 // Bump when anything that crosses the boundary changes layout or meaning: Solver, Problem,
-// Objective, SolveOptions, SolveSummary, Solution, SolverPlugin. The Options structs of the plugin
-// solvers are checked by size as well.
-inline constexpr int kPluginAbi = 1;
+// Objective, SolveOptions, SolveSummary, Solution, Plugin and its entries, io::GriddedField, the
+// MPI World. Solver Options are checked by size and functions by type as well.
+inline constexpr int kPluginAbi = 2;
 
 struct SolverPluginEntry {
   const char* solver;         // registry name, "ga"
@@ -40,12 +44,21 @@ struct SolverPluginEntry {
   std::unique_ptr<Solver> (*make)(const void* options);
 };
 
-struct SolverPlugin {
+// A function other than a solver factory: name, typeid(F).name() of its type, address.
+struct PluginFunction {
+  const char* name;
+  const char* type;
+  void (*address)();
+};
+
+struct Plugin {
   int abi;                    // kPluginAbi of the build; first member, never moves
   const char* version;        // areabench version of the build (kVersion)
   const char* dependency;     // "pagmo2", for messages
   const SolverPluginEntry* solvers;
   std::size_t n_solvers;
+  const PluginFunction* functions;
+  std::size_t n_functions;
 };
 
 class PluginError : public std::invalid_argument {
@@ -56,14 +69,27 @@ class PluginError : public std::invalid_argument {
 // The folders searched for plugins, in order (see above; an unset variable is left out).
 std::vector<std::string> plugin_search_path();
 
-// Loads areabench_plugin_<plugin>.so once per process (thread-safe) and returns its entry for
-// `solver`; throws PluginError when the file is missing, does not load, is not an areabench
-// plugin, has another ABI or Options size, or does not provide the solver.
+// Loads areabench_plugin_<plugin>.so once per process (thread-safe) and returns its table; `user`
+// names what needs it in messages ("solver 'ga'", "NetCDF import"). Throws PluginError when the
+// file is missing, does not load, is not an areabench plugin or has another ABI.
+const Plugin& load_plugin(const std::string& plugin, const std::string& user);
+// The same against an explicit list of folders (not cached).
+const Plugin& load_plugin(const std::string& plugin, const std::string& user, const std::vector<std::string>& folders);
+
+// The plugin's entry for `solver`; PluginError also when the plugin does not provide it or was
+// built with another Options layout.
 const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
                                              std::size_t options_size);
-// The same against an explicit list of folders (no cache).
 const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
                                              std::size_t options_size, const std::vector<std::string>& folders);
+
+// The plugin's function `name` of type F; PluginError when it is missing or has another type.
+void (*plugin_function_address(const std::string& plugin, const std::string& name, const char* type,
+                               const std::string& user))();
+template <class F>
+F* plugin_function(const std::string& plugin, const std::string& name, const std::string& user) {
+  return reinterpret_cast<F*>(plugin_function_address(plugin, name, typeid(F).name(), user));
+}
 
 // Plugins loaded so far in this process (file paths), for tests and diagnostics.
 std::vector<std::string> loaded_plugins();
@@ -74,15 +100,20 @@ std::unique_ptr<Solver> make_plugin_solver(const std::string& plugin, const std:
   return solver_plugin_entry(plugin, solver, sizeof(Options)).make(&o);
 }
 
-}  // namespace areabench
-
-// In a plugin: the exported entry point (one per plugin, default visibility), and an entry from a
-// typed factory:  SolverPluginEntry e = plugin_solver<GaOptions, &make_ga>("ga");
-#define AREABENCH_SOLVER_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
-
-namespace areabench {
+// In a plugin: entries from typed factories and functions,
+//   SolverPluginEntry e = plugin_solver<GaOptions, &make_ga>("ga");
+//   PluginFunction f = plugin_function_entry("read_gridded", &read_gridded_netcdf);
 template <class Options, std::unique_ptr<Solver> (*Make)(const Options&)>
 constexpr SolverPluginEntry plugin_solver(const char* name) {
   return {name, sizeof(Options), [](const void* o) { return Make(*static_cast<const Options*>(o)); }};
 }
+template <class F>
+PluginFunction plugin_function_entry(const char* name, F* f) {
+  return {name, typeid(F).name(), reinterpret_cast<void (*)()>(f)};
+}
+
 }  // namespace areabench
+
+// In a plugin: the exported entry point, one per plugin, with default visibility:
+//   AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { ... }
+#define AREABENCH_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))

@@ -1,7 +1,8 @@
 #pragma once
-// Gridded ocean fields from NetCDF files (read through the NetCDF C library; netcdf.h stays in
-// the .cpp). Axes are found by CF conventions: longitude (units degrees_east, axis X or
-// standard_name longitude), latitude (degrees_north, Y), vertical (axis Z, a 'positive'
+// Gridded ocean fields from NetCDF files, read through the NetCDF C library in the NetCDF plugin
+// (io/plugins/netcdf.cpp) that the first read_gridded() loads; a missing plugin is a PluginError.
+// Axes are found by CF conventions: longitude (units degrees_east, axis X or standard_name
+// longitude), latitude (degrees_north, Y), vertical (axis Z, a 'positive'
 // attribute or standard_name depth/height; units of length; positive "up" = height, turned into
 // depth), and at most one other dimension (time, axis T, or an ensemble), whose index can be
 // selected. _FillValue, missing_value, valid_min/valid_max/valid_range and the NetCDF default fill

@@ -1,0 +1,101 @@
+// The MPI plugin areabench_plugin_mpi.so: the MPI calls of the sweep protocol
+// (bench/runner/include/areabench/runner/mpi.hpp), loaded by mpi::start() only when an MPI
+// launcher started the process, so that no other run of areabench loads libmpi.
+#include <dlfcn.h>
+#include <mpi.h>
+
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "areabench/plugin.hpp"
+#include "areabench/runner/mpi.hpp"
+#include "areabench/version.hpp"
+
+// Distinct names: mpi.hpp declares the light wrappers of runner::mpi (bench/runner/src/mpi.cpp).
+namespace areabench::runner::mpi_plugin {
+namespace {
+
+using mpi::World;
+
+constexpr int kTagTask = 101, kTagResult = 102;
+World g_world;
+bool g_started = false;
+
+// Ipopt's sequential MUMPS (libmpiseq) exports stub MPI_Init, MPI_Comm_rank and MPI_Finalize that
+// interpose over OpenMPI's; the profiling names PMPI_* always reach OpenMPI, so start-up and
+// shut-down use them. OpenMPI's components (dlopen()ed by MPI_Init) find libmpi's symbols in the
+// global scope, and this plugin was loaded RTLD_LOCAL: libmpi (and what it needs) is promoted to
+// RTLD_GLOBAL first.
+World start() {
+  if (g_started) return g_world;
+  g_started = true;
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&PMPI_Init), &info) && info.dli_fname)
+    dlopen(info.dli_fname, RTLD_NOW | RTLD_GLOBAL | RTLD_NOLOAD);
+  int inited = 0;
+  PMPI_Initialized(&inited);
+  if (!inited) PMPI_Init(nullptr, nullptr);
+  g_world.active = true;
+  PMPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
+  PMPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
+  return g_world;
+}
+
+void stop() {
+  if (!g_world.active) return;
+  int fin = 0;
+  PMPI_Finalized(&fin);
+  if (!fin) PMPI_Finalize();
+  g_world.active = false;
+}
+
+void send_task(int dest, int index) { MPI_Send(&index, 1, MPI_INT, dest, kTagTask, MPI_COMM_WORLD); }
+
+int recv_task() {
+  int index = -1;
+  MPI_Recv(&index, 1, MPI_INT, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return index;
+}
+
+// Payload: the run index as text, a newline, then the result JSON.
+void send_result(int index, const std::string& payload) {
+  const std::string msg = std::to_string(index) + "\n" + payload;
+  MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD);
+}
+
+bool poll_result(int& source, int& index, std::string& payload) {
+  int flag = 0;
+  MPI_Status st;
+  MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
+  if (!flag) return false;
+  int n = 0;
+  MPI_Get_count(&st, MPI_CHAR, &n);
+  std::vector<char> buf(static_cast<size_t>(n));
+  MPI_Recv(buf.data(), n, MPI_CHAR, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  source = st.MPI_SOURCE;
+  const std::string msg(buf.begin(), buf.end());
+  const auto nl = msg.find('\n');
+  index = std::stoi(msg.substr(0, nl));
+  payload = msg.substr(nl + 1);
+  return true;
+}
+
+void barrier() {
+  if (g_world.active) MPI_Barrier(MPI_COMM_WORLD);
+}
+
+}  // namespace
+}  // namespace areabench::runner::mpi_plugin
+
+AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {
+  using namespace areabench;
+  namespace m = runner::mpi_plugin;
+  static const PluginFunction functions[] = {
+      plugin_function_entry("start", &m::start),         plugin_function_entry("stop", &m::stop),
+      plugin_function_entry("send_task", &m::send_task), plugin_function_entry("recv_task", &m::recv_task),
+      plugin_function_entry("send_result", &m::send_result), plugin_function_entry("poll_result", &m::poll_result),
+      plugin_function_entry("barrier", &m::barrier)};
+  static const Plugin plugin{kPluginAbi, kVersion, "MPI", nullptr, 0, functions, std::size(functions)};
+  return &plugin;
+}
