@@ -1,7 +1,7 @@
 // areabench sweep: every registered solver that fits, on the given instances, as one table.
 // A quick look without a database; `areabench run` is the full benchmark runner.
 #include <algorithm>
-#include <cstdio>
+#include <fmt/format.h>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -98,16 +98,18 @@ void add_sweep(CLI::App& app) {
         if (r.has && (!any || (sense == Sense::Maximize ? r.value > best : r.value < best))) best = r.value, any = true;
       std::cout << "\n" << inst.name << "  (" << f << ")  objective " << problem->objective().name() << " [" << unit
                 << "], " << (sense == Sense::Maximize ? "maximized" : "minimized") << "\n";
-      std::printf("  %-16s %-12s %16s %9s %10s %12s\n", "solver", "status", "value", "of best", "wall_s", "evaluations");
+      std::cout << fmt::format("  {:<16} {:<12} {:>16} {:>9} {:>10} {:>12}\n", "solver", "status", "value", "of best",
+                               "wall_s", "evaluations");
       for (const auto& r : table) {
-        char v[32] = "-", pct[32] = "-";
+        std::string v = "-", pct = "-";
         if (r.has) {
-          std::snprintf(v, sizeof v, "%.6g", r.value);
+          v = fmt::format("{:.6g}", r.value);
           // Share of the best: value/best when maximizing, best/value when minimizing (both <= 100%).
           const double share = sense == Sense::Maximize ? (best > 0 ? r.value / best : -1.0) : (r.value > 0 ? best / r.value : -1.0);
-          if (share >= 0) std::snprintf(pct, sizeof pct, "%.2f%%", 100.0 * share);
+          if (share >= 0) pct = fmt::format("{:.2f}%", 100.0 * share);
         }
-        std::printf("  %-16s %-12s %16s %9s %10.3f %12lld\n", r.solver.c_str(), to_string(r.status), v, pct, r.wall, r.evals);
+        std::cout << fmt::format("  {:<16} {:<12} {:>16} {:>9} {:>10.3f} {:>12}\n", r.solver, to_string(r.status), v, pct,
+                                 r.wall, r.evals);
       }
     }
     if (o->json) print_json(rows);

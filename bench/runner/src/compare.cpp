@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -58,21 +58,15 @@ std::vector<Curve1D> profile(const std::vector<std::string>& solvers, const std:
 
 std::string pct(double f) {
   if (!std::isfinite(f)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g%%", 100 * f);
-  return b;
+  return fmt::format("{:.3g}%", 100 * f);
 }
 std::string num(double v) {
   if (!std::isfinite(v)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
+  return fmt::format("{:.6g}", v);
 }
 std::string num3(double v) {
   if (!std::isfinite(v)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
+  return fmt::format("{:.3g}", v);
 }
 std::string statuses(const std::map<std::string, int>& m) {
   std::string s;
@@ -367,9 +361,7 @@ std::string format_params(const std::string& problem_spec, const std::vector<dou
   const auto names = param_names(problem_spec);
   std::string out = names.empty() ? "[" : "";
   for (size_t i = 0; i < params.size(); ++i) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", params[i]);
-    out += (i ? ", " : "") + (i < names.size() ? names[i] + "=" : std::string()) + buf;
+    out += (i ? ", " : "") + (i < names.size() ? names[i] + "=" : std::string()) + fmt::format("{:.6g}", params[i]);
   }
   return names.empty() ? out + "]" : out;
 }
@@ -463,11 +455,10 @@ std::string format_markdown(const Comparison& C) {
   prof("Performance profile: solution quality", C.quality_profile, {1.0, 1.001, 1.01, 1.1, 1.5, 2.0},
        "Share of groups on which the solver's mean objective is within a factor τ of the best solver's "
        "(ratio 1 + |best − mean| / |best|).");
-  char note[256];
-  std::snprintf(note, sizeof note,
-                "Share of groups the solver solves (mean gap ≤ %s) within τ times the fastest solving solver's mean wall time.",
-                pct(C.options.solved_gap).c_str());
-  prof("Performance profile: wall time", C.time_profile, {1.0, 2.0, 5.0, 10.0, 100.0, 1000.0}, note);
+  const std::string note = fmt::format(
+      "Share of groups the solver solves (mean gap ≤ {}) within τ times the fastest solving solver's mean wall time.",
+      pct(C.options.solved_gap));
+  prof("Performance profile: wall time", C.time_profile, {1.0, 2.0, 5.0, 10.0, 100.0, 1000.0}, note.c_str());
   std::string targets;
   for (double g : C.options.target_gaps) targets += (targets.empty() ? "" : ", ") + pct(g);
   md << "\n## ECDF of runtime to reach target gaps\n\nShare of (run, target) pairs reached by time t; targets " << targets

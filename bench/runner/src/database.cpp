@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <signal.h>
@@ -128,9 +129,7 @@ Database::Database(const std::string& path, bool read_only) : path_(path) {
   std::string uri_path;  // percent-encode what a file: URI treats specially
   for (char c : path) {
     if (c == '%' || c == '?' || c == '#') {
-      char b[4];
-      std::snprintf(b, sizeof b, "%%%02X", static_cast<unsigned char>(c));
-      uri_path += b;
+      uri_path += fmt::format("%{:02X}", static_cast<unsigned char>(c));
     } else {
       uri_path += c;
     }

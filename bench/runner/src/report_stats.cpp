@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -16,14 +16,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmt(double v, const char* f) {
+std::string show(double v, fmt::format_string<double> f) {
   if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
+  return fmt::vformat(fmt::string_view(f), fmt::make_format_args(v));  // f checked at compile time
 }
 
-std::string pct(double v) { return std::isfinite(v) ? fmt(100 * v, "%.3g") + " %" : "-"; }
+std::string pct(double v) { return std::isfinite(v) ? show(100 * v, "{:.3g}") + " %" : "-"; }
 
 std::string esc(const std::string& s) {
   std::string o;
@@ -69,7 +67,7 @@ std::vector<std::pair<int, int>> cd_cliques(const std::vector<double>& r, double
 
 std::string significance_summary(const Significance& S) {
   std::string out;
-  const std::string a = fmt(S.options.alpha, "%g");
+  const std::string a = show(S.options.alpha, "{:g}");
   for (const auto& f : S.families) {
     if (f.solvers.size() < 2) continue;
     std::vector<size_t> idx(f.solvers.size());
@@ -90,11 +88,11 @@ std::string significance_summary(const Significance& S) {
     out += "Family " + f.family + " (" + f.problem + ", " + std::to_string(f.instances) + " instances, " +
            std::to_string(f.solvers.size()) + " solvers): ";
     if (f.p >= S.options.alpha) {
-      out += "the Friedman test does not reject equal performance (p = " + fmt(f.p, "%.3g") + " >= " + a +
+      out += "the Friedman test does not reject equal performance (p = " + show(f.p, "{:.3g}") + " >= " + a +
              "), so no solver difference is significant; best mean rank " + f.solvers[idx[0]] + " (" +
-             fmt(f.mean_ranks[idx[0]], "%.2f") + ").";
+             show(f.mean_ranks[idx[0]], "{:.2f}") + ").";
     } else {
-      out += "Friedman p = " + fmt(f.p, "%.3g") + "; by the Nemenyi test (CD = " + fmt(f.nemenyi_cd, "%.3g") + ") " +
+      out += "Friedman p = " + show(f.p, "{:.3g}") + "; by the Nemenyi test (CD = " + show(f.nemenyi_cd, "{:.3g}") + ") " +
              (sig.empty() ? std::string("no pair differs significantly") : "significant: " + join(sig)) + "; " +
              (not_sig.empty() ? std::string("every pair differs") : "not significant: " + join(not_sig)) + ".";
     }
@@ -172,7 +170,7 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
       line(1, 1.3, 1 + cd, 1.3, 2);
       line(1, 1.2, 1, 1.4, 1);
       line(1 + cd, 1.2, 1 + cd, 1.4, 1);
-      label("CD = " + fmt(f.nemenyi_cd, "%.3g"), 1 + cd / 2, 1.7, "center");
+      label("CD = " + show(f.nemenyi_cd, "{:.3g}"), 1 + cd / 2, 1.7, "center");
     }
     for (size_t c = 0; c < cliques.size(); ++c) {
       const double y = -0.35 - 0.25 * static_cast<double>(c);
@@ -181,7 +179,7 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
     for (int i = 0; i < k; ++i) {
       const bool left = i < half;
       const double y = y0 - (left ? i : k - 1 - i);
-      const std::string name = f.solvers[idx[i]] + " (" + fmt(r[i], "%.2f") + ")";
+      const std::string name = f.solvers[idx[i]] + " (" + show(r[i], "{:.2f}") + ")";
       line(r[i], 0, r[i], y, 1);
       if (left) {
         line(r[i], y, 0.8, y, 1);
@@ -215,16 +213,16 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
     const std::string caption = "Mean Friedman ranks over " + std::to_string(f.instances) +
                                 " instances (1 = best; a solver's value on an instance is its median over repetitions). "
                                 "Bars join solvers whose mean ranks differ by at most the Nemenyi critical difference CD = " +
-                                fmt(f.nemenyi_cd, "%.3g") + " (alpha " + fmt(S.options.alpha, "%g") +
-                                "): they are not significantly different. Friedman chi2 = " + fmt(f.chi2, "%.4g") +
-                                ", p = " + fmt(f.p, "%.3g") + ".";
+                                show(f.nemenyi_cd, "{:.3g}") + " (alpha " + show(S.options.alpha, "{:g}") +
+                                "): they are not significantly different. Friedman chi2 = " + show(f.chi2, "{:.4g}") +
+                                ", p = " + show(f.p, "{:.3g}") + ".";
     h << "<figure><img src=\"" << name << ".svg\" alt=\"" << esc(title) << "\"><figcaption><b>" << esc(title) << ".</b> "
       << esc(caption) << " (<a href=\"" << name << ".png\">PNG</a>, <a href=\"" << name << ".svg\">SVG</a>)</figcaption></figure>\n";
     md << "![" << title << "](" << name << ".png)\n\n*" << title << ".* " << caption << "\n\n";
   }
   if (!S.claims.empty()) {
     h << "<h3>Robustness of the thesis's orderings (Fig. 9-13, 9-16)</h3>\n<p>Fraction of a family's instances on which each "
-         "ordering holds, with its Wilson " << fmt(100 * (1 - S.options.alpha), "%g") << " % interval; <code>&gt;&gt;</code>: at least 10 % better.</p>\n"
+         "ordering holds, with its Wilson " << show(100 * (1 - S.options.alpha), "{:g}") << " % interval; <code>&gt;&gt;</code>: at least 10 % better.</p>\n"
       << "<table><tr><th>family</th><th>problem</th><th>ordering</th><th>holds</th><th>fraction [CI]</th></tr>\n";
     md << "### Robustness of the thesis's orderings (Fig. 9-13, 9-16)\n\n| family | problem | ordering | holds | fraction [CI] |\n|---|---|---|---:|---|\n";
     for (const auto& c : S.claims) {

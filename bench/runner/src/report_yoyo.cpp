@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fmt/format.h>
 #include <map>
 #include <sstream>
 
@@ -96,8 +96,7 @@ std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, 
         d << ps[i] << " " << gs[j] << " " << ps[i] - half(ps, i, true) << " " << ps[i] + half(ps, i, false) << " "
           << gs[j] - half(gs, j, true) << " " << gs[j] + half(gs, j, false) << " " << it->second.first << "\n";
         if (ps.size() * gs.size() <= 64) {
-          char t[96];
-          std::snprintf(t, sizeof t, "%.4g\\n±%.2g", it->second.first, it->second.second);
+          const std::string t = fmt::format("{:.4g}\\n±{:.2g}", it->second.first, it->second.second);
           lab << "set label \"" << t << "\" at " << ps[i] << "," << gs[j] << " center front font ',8' textcolor rgb '#ffffff'\n";
         }
       }
@@ -126,12 +125,11 @@ std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, 
     b << "\n";
     const std::string name = base + "-yoyo-grid";
     render(name, 900, 620, b.str());
-    char cap[512];
-    std::snprintf(cap, sizeof cap,
-                  "f(p, γ) over the grid (thesis Fig. 9-18/9-19 style), as recorded by the %s run with the shared yoyo "
-                  "objective (%s, %s; mean over the truths ± standard error in each cell). Star: the grid optimum "
-                  "(p = %g, γ = %g); circles: each solver's best choice; white cross: the empirical pair.",
-                  grid->solver.c_str(), objective.c_str(), unit.c_str(), opt_p, opt_g);
+    const std::string cap =
+        fmt::format("f(p, γ) over the grid (thesis Fig. 9-18/9-19 style), as recorded by the {} run with the shared yoyo "
+                    "objective ({}, {}; mean over the truths ± standard error in each cell). Star: the grid optimum "
+                    "(p = {:g}, γ = {:g}); circles: each solver's best choice; white cross: the empirical pair.",
+                    grid->solver, objective, unit, opt_p, opt_g);
     figs.push_back({name, "Yoyo parameters: f over the (p, γ) grid", cap});
   }
   // Flown tracks over truth 0's sound-speed field.
@@ -180,11 +178,10 @@ std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, 
       std::ostringstream t;
       for (const auto& v : tr.vertices) t << v.x() << " " << v.y() << " 0\n";
       const std::string f = data(base + "-yoyo-track" + std::to_string(k) + ".dat", t.str());
-      char title[128];
-      if (std::isfinite(cands[k].second.second))
-        std::snprintf(title, sizeof title, "%s (p=%d, γ=%g)", cands[k].first.c_str(), cands[k].second.first, cands[k].second.second);
-      else
-        std::snprintf(title, sizeof title, "%s", cands[k].first.c_str());
+      const std::string title = std::isfinite(cands[k].second.second)
+                                    ? fmt::format("{} (p={}, γ={:g})", cands[k].first, cands[k].second.first,
+                                                  cands[k].second.second)
+                                    : cands[k].first;
       b << ", '" << f << "' u 1:2:3 w lines lw " << (k == 2 ? 1 : 2) << " lc rgb '" << colors[k % 3] << "' title \"" << esc(title) << "\"";
     }
     b << "\n";

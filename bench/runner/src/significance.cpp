@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fmt/format.h>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -25,13 +25,11 @@ int compare_values(double a, double b, Sense sense) {
   return (minimizing(sense) ? a < b : a > b) ? 1 : -1;
 }
 
-std::string fmt(double v, const char* f = "%.6g") {
+std::string show(double v, fmt::format_string<double> f = "{:.6g}") {
   if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
+  return fmt::vformat(fmt::string_view(f), fmt::make_format_args(v));  // f checked at compile time
 }
-std::string pct(double v) { return std::isfinite(v) ? fmt(100 * v, "%.3g") + " %" : "-"; }
+std::string pct(double v) { return std::isfinite(v) ? show(100 * v, "{:.3g}") + " %" : "-"; }
 
 struct Key {
   std::string hash, problem, solver;
@@ -281,7 +279,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
 
 std::string format_significance_markdown(const Significance& S) {
   std::string out;
-  const std::string a = fmt(S.options.alpha, "%g");
+  const std::string a = show(S.options.alpha, "{:g}");
   out += "\n## Significance (alpha " + a + ")\n\n";
   int sig = 0, total = 0;
   for (const auto& t : S.group_tests)
@@ -294,11 +292,11 @@ std::string format_significance_markdown(const Significance& S) {
   out += "Per instance: " + std::to_string(sig) + " of " + std::to_string(total) +
          " stochastic solver pairs differ significantly after Holm correction; per family: " + std::to_string(fsig) +
          " of " + std::to_string(S.family_tests.size()) + " pairs (Wilcoxon signed-rank over instances, Holm).\n\n";
-  out += "### Median and bootstrap " + fmt(100 * (1 - S.options.alpha), "%g") + " % CI per cell\n\n";
+  out += "### Median and bootstrap " + show(100 * (1 - S.options.alpha), "{:g}") + " % CI per cell\n\n";
   out += "| instance | problem | solver | n | median [CI] | gap median [CI] |\n|---|---|---|---:|---|---|\n";
   for (const auto& c : S.cells)
-    out += "| " + c.instance + " | " + c.problem + " | " + c.solver + (c.deterministic ? " (det.)" : "") + " | " + std::to_string(c.n) + " | " + fmt(c.median) +
-           " [" + fmt(c.ci_lo) + ", " + fmt(c.ci_hi) + "] | " + pct(c.gap_median) + " [" + pct(c.gap_lo) + ", " +
+    out += "| " + c.instance + " | " + c.problem + " | " + c.solver + (c.deterministic ? " (det.)" : "") + " | " + std::to_string(c.n) + " | " + show(c.median) +
+           " [" + show(c.ci_lo) + ", " + show(c.ci_hi) + "] | " + pct(c.gap_median) + " [" + pct(c.gap_lo) + ", " +
            pct(c.gap_hi) + "] |\n";
   out += "\n(det.): deterministic solver, its result does not depend on the seed; suites run it once.\n";
   out += "\n### Pairwise tests per instance (significant after Holm)\n\n";
@@ -309,26 +307,26 @@ std::string format_significance_markdown(const Significance& S) {
       ++listed;
       const std::string worse = t.better == t.a ? t.b : t.a;
       out += "| " + t.scope + " | " + t.problem + " | " + t.better + " | " + worse + " | " + t.test + " | " +
-             std::to_string(t.n) + " | " + fmt(t.p, "%.3g") + " | " + fmt(t.p_holm, "%.3g") + " |\n";
+             std::to_string(t.n) + " | " + show(t.p, "{:.3g}") + " | " + show(t.p_holm, "{:.3g}") + " |\n";
     }
   if (listed == 0) out += "| (none) | | | | | | | |\n";
   if (!S.families.empty()) {
     out += "\n### Families: Friedman test, mean ranks (1 = best), Nemenyi critical difference\n\n";
     for (const auto& f : S.families) {
       out += "**" + f.family + "** (" + f.problem + ", " + std::to_string(f.instances) + " instances): chi2 = " +
-             fmt(f.chi2, "%.4g") + ", p = " + fmt(f.p, "%.3g") + "; Iman-Davenport F = " + fmt(f.f, "%.4g") +
-             ", p = " + fmt(f.p_f, "%.3g") + "; CD = " + fmt(f.nemenyi_cd, "%.3g") + "\n\n";
+             show(f.chi2, "{:.4g}") + ", p = " + show(f.p, "{:.3g}") + "; Iman-Davenport F = " + show(f.f, "{:.4g}") +
+             ", p = " + show(f.p_f, "{:.3g}") + "; CD = " + show(f.nemenyi_cd, "{:.3g}") + "\n\n";
       std::vector<size_t> idx(f.solvers.size());
       for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
       std::sort(idx.begin(), idx.end(), [&](size_t x, size_t y) { return f.mean_ranks[x] < f.mean_ranks[y]; });
       out += "| solver | mean rank |\n|---|---:|\n";
-      for (size_t i : idx) out += "| " + f.solvers[i] + " | " + fmt(f.mean_ranks[i], "%.3f") + " |\n";
+      for (size_t i : idx) out += "| " + f.solvers[i] + " | " + show(f.mean_ranks[i], "{:.3f}") + " |\n";
       out += "\n";
       std::string pairs;
       for (const auto& t : S.family_tests)
         if (t.scope == f.family && t.problem == f.problem && t.significant)
-          pairs += "- " + t.better + " better than " + (t.better == t.a ? t.b : t.a) + " (Wilcoxon p = " + fmt(t.p, "%.3g") +
-                   ", Holm " + fmt(t.p_holm, "%.3g") + ")\n";
+          pairs += "- " + t.better + " better than " + (t.better == t.a ? t.b : t.a) + " (Wilcoxon p = " + show(t.p, "{:.3g}") +
+                   ", Holm " + show(t.p_holm, "{:.3g}") + ")\n";
       out += pairs.empty() ? "No pair differs significantly.\n\n" : pairs + "\n";
     }
   }

@@ -4,8 +4,8 @@
 #include <glob.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
+#include <fmt/format.h>
 #include <set>
 
 #include "areabench/registry.hpp"
@@ -262,8 +262,7 @@ std::vector<RunSpec> expand_runs(const Suite& s) {
           x.repetition = r;
           const std::string& h = s.instances[i].instance.content_hash;
           x.seed = run_seed(s.seed, h, sv.spec, r);
-          char budget[96];
-          std::snprintf(budget, sizeof budget, "t=%.17g,e=%lld", sv.budget.time_limit_s, sv.budget.max_evaluations);
+          const std::string budget = fmt::format("t={:.17g},e={}", sv.budget.time_limit_s, sv.budget.max_evaluations);
           x.key = h + "|" + p + "|" + sv.spec + "|" + budget + "|seed=" + std::to_string(s.seed) + "|rep=" + std::to_string(r);
           runs.push_back(std::move(x));
         }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <fmt/format.h>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -156,9 +157,7 @@ class ForkPool : public Pool {
     const RunSpec& r = (*job_.runs)[index];
     const SuiteSolver& sv = job_.solver(index);
     auto live = [fd](const ProgressEvent& e) {
-      char line[128];
-      std::snprintf(line, sizeof line, "P %.17g %lld %.17g\n", e.elapsed_s, e.evaluations, e.best_value);
-      write_all(fd, line);
+      write_all(fd, fmt::format("P {:.17g} {} {:.17g}\n", e.elapsed_s, e.evaluations, e.best_value));
     };
     RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, live, false,
                                 [fd] { write_all(fd, "S\n"); });
@@ -218,20 +217,20 @@ class ForkPool : public Pool {
     r.progress = std::move(c.progress);
     if (!r.progress.empty()) r.evaluations = r.progress.back().evaluations;
     r.finished = now_utc_iso();
-    char msg[160];
+    std::string msg;
     if (killed) {
       r.status = SolveStatus::Timeout;
       if (c.solving)
-        std::snprintf(msg, sizeof msg, "killed at the hard limit of %.0f s (the solver overran its time budget); no solution kept",
-                      c.hard_limit_s);
+        msg = fmt::format("killed at the hard limit of {:.0f} s (the solver overran its time budget); no solution kept",
+                          c.hard_limit_s);
       else
-        std::snprintf(msg, sizeof msg, "killed after %.0f s of problem set-up (the solve never started)", kSetupLimitS);
+        msg = fmt::format("killed after {:.0f} s of problem set-up (the solve never started)", kSetupLimitS);
     } else if (WIFSIGNALED(st)) {
       r.status = SolveStatus::Error;
-      std::snprintf(msg, sizeof msg, "run process died of signal %d (%s)", WTERMSIG(st), strsignal(WTERMSIG(st)));
+      msg = fmt::format("run process died of signal {} ({})", WTERMSIG(st), strsignal(WTERMSIG(st)));
     } else {
       r.status = SolveStatus::Error;
-      std::snprintf(msg, sizeof msg, "run process exited with code %d without a result", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+      msg = fmt::format("run process exited with code {} without a result", WIFEXITED(st) ? WEXITSTATUS(st) : -1);
     }
     r.message = msg + (r.message.empty() ? "" : ": " + r.message);
     return r;
@@ -288,12 +287,10 @@ class ThreadPool : public Pool {
 };
 
 std::string fmt_duration(double s) {
-  char b[32];
   if (!std::isfinite(s) || s < 0) return "--";
   const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
-  return b;
+  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
+  return fmt::format("{}m{:02}s", t / 60, t % 60);
 }
 
 // Progress display: a redrawn bar on a terminal, one line per finished run otherwise.
@@ -312,12 +309,10 @@ class Progress {
       draw();
       return;
     }
-    char v[64] = "";
-    if (r.has_value()) std::snprintf(v, sizeof v, " %.6g %s", r.value(), r.unit.c_str());
-    char line[512];
-    std::snprintf(line, sizeof line, "[%*d/%d] %s: %s%s, %.3f s, %lld evaluations%s%s", width(), done_total_, total_,
-                  what.c_str(), to_string(r.status), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ",
-                  r.message.substr(0, 160).c_str());
+    const std::string v = r.has_value() ? fmt::format(" {:.6g} {}", r.value(), r.unit) : std::string();
+    const std::string line =
+        fmt::format("[{:>{}}/{}] {}: {}{}, {:.3f} s, {} evaluations{}{}", done_total_, width(), total_, what,
+                    to_string(r.status), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ", r.message.substr(0, 160));
     if (bar_) out_ << "\r" << line << "\033[K\n";  // failures stay visible above the bar
     else out_ << line << "\n" << std::flush;
     if (bar_) draw();
@@ -341,10 +336,9 @@ class Progress {
     const int fill = total_ > 0 ? W * done_total_ / total_ : W;
     std::string b(static_cast<size_t>(fill), '#');
     b.append(static_cast<size_t>(W - fill), '.');
-    char line[400];
-    std::snprintf(line, sizeof line, "\r[%s] %d/%d  elapsed %s  ETA %s  %s", b.c_str(), done_total_, total_,
-                  fmt_duration(el).c_str(), fmt_duration(eta).c_str(), current_.substr(0, 60).c_str());
-    out_ << line << "\033[K" << std::flush;
+    out_ << fmt::format("\r[{}] {}/{}  elapsed {}  ETA {}  {}", b, done_total_, total_, fmt_duration(el),
+                        fmt_duration(eta), current_.substr(0, 60))
+         << "\033[K" << std::flush;
   }
   std::ostream& out_;
   bool bar_;
