@@ -170,8 +170,9 @@ TEST(Params, EveryRegisteredDefaultIsValid) {
     for (const auto& p : specs) {
       EXPECT_FALSE(p.help.empty()) << owner << ":" << p.name;
       EXPECT_NO_THROW(check_param_value(owner, p, p.default_value)) << owner << ":" << p.name;
-      if (p.type == ParamType::Int || p.type == ParamType::Real)
+      if (p.type == ParamType::Int || p.type == ParamType::Real) {
         EXPECT_TRUE(p.min.has_value() || p.max.has_value()) << owner << ":" << p.name << " has no declared range";
+      }
     }
   };
   for (const auto& s : solver_registry().all()) check(s.name, s.params);

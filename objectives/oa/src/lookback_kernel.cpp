@@ -299,7 +299,7 @@ void BlockWindow::begin_children(const int* ids, int count, int col_lo, int col_
 
 void BlockWindow::kids_push(int ma, int mb, int pn0, int pn1) {
   Kids& k = kids_;
-  const int rows = k.rows, w = k.n1 - k.n0;
+  const int rows = k.rows;
   const int l = ++k.level;
   if (static_cast<int>(k.M.size()) <= l) k.M.resize(l + 1), k.S.resize(l + 1), k.pend.resize(l + 1);
   if (k.pend[l - 1].mb > 0) kids_materialize(l - 1);
