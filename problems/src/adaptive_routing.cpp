@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "areabench/random.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/routing/policy.hpp"
@@ -20,13 +21,6 @@
 namespace areabench {
 
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 int segment_of(double r, double dr, int N) {
   const int s = static_cast<int>(std::floor(r / dr + 1e-9)) + 1;
@@ -222,7 +216,7 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
     const sim::TruthField field = impl_->truths->truth(t);
     double shift = 0;
     if (!shifts.empty()) {
-      out.regime[ti] = static_cast<int>(splitmix(sim_.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
+      out.regime[ti] = static_cast<int>(splitmix64(sim_.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
       shift = shifts[out.regime[ti]];
     }
     for (int g = 0; g < G; ++g) {
@@ -237,7 +231,7 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
       routing::segment_features(buf.data(), static_cast<int>(buf.size()), groups,
                                 out.features.data() + (static_cast<size_t>(ti) * G + g) * groups);
     }
-    const std::uint64_t stream = splitmix(sim_.seed ^ splitmix(static_cast<std::uint64_t>(t) + 0x51ed));
+    const std::uint64_t stream = splitmix64(sim_.seed ^ splitmix64(static_cast<std::uint64_t>(t) + 0x51ed));
     for (int c = 0; c < C; ++c) {
       sim::Track tr = tracks[c];
       for (size_t i = 0; i < tr.samples.size(); ++i) tr.samples[i].c_m_s = measured[seg_of_sample[c][i]][pos_in_seg[c][i]].c_m_s;

@@ -9,18 +9,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "areabench/random.hpp"
 #include "areabench/tl/mc_tl.hpp"
 
 namespace areabench::sim {
 
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // Sorted union of coordinate lists, merging values closer than 1e-9 m.
 std::vector<double> merge(std::vector<double> u) {
@@ -208,8 +202,8 @@ std::shared_ptr<const TruthField> TruthSet::shared_truth(int t) const {
 }
 
 TruthField TruthSet::draw(int t) const {
-  std::uint64_t h = splitmix(opt_.seed ^ 0x5157a11ull);
-  h = splitmix(h ^ static_cast<std::uint64_t>(t + 1));
+  std::uint64_t h = splitmix64(opt_.seed ^ 0x5157a11ull);
+  h = splitmix64(h ^ static_cast<std::uint64_t>(t + 1));
   std::seed_seq seq{static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
   std::mt19937_64 rng(seq);
   std::normal_distribution<double> nd;
@@ -221,11 +215,11 @@ TruthField TruthSet::draw(int t) const {
 }
 
 double TruthSet::noise_at(int t, double r_m, double z_m) const {
-  std::uint64_t h = splitmix(opt_.seed ^ 0x9015eull);
-  h = splitmix(h ^ static_cast<std::uint64_t>(t + 1));
-  h = splitmix(h ^ static_cast<std::uint64_t>(std::llround(r_m * 1000.0)));
-  h = splitmix(h ^ (static_cast<std::uint64_t>(std::llround(z_m * 1000.0)) * 0x100000001b3ull));
-  const std::uint64_t h2 = splitmix(h);
+  std::uint64_t h = splitmix64(opt_.seed ^ 0x9015eull);
+  h = splitmix64(h ^ static_cast<std::uint64_t>(t + 1));
+  h = splitmix64(h ^ static_cast<std::uint64_t>(std::llround(r_m * 1000.0)));
+  h = splitmix64(h ^ (static_cast<std::uint64_t>(std::llround(z_m * 1000.0)) * 0x100000001b3ull));
+  const std::uint64_t h2 = splitmix64(h);
   // Box-Muller with u1 in (0, 1], u2 in [0, 1).
   const double u1 = (static_cast<double>(h >> 11) + 1.0) * 0x1.0p-53;
   const double u2 = static_cast<double>(h2 >> 11) * 0x1.0p-53;

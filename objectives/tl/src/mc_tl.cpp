@@ -1,5 +1,6 @@
 #include "areabench/tl/mc_tl.hpp"
 
+#include "areabench/random.hpp"
 #include "areabench/parallel.hpp"
 
 #include <Eigen/Cholesky>
@@ -34,19 +35,12 @@ int index_of(const std::vector<double>& axis, double v) {
   return static_cast<int>(it - axis.begin());
 }
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 // Stream for (seed, truth, realization, purpose): purpose 0 = truth, 1 = realization.
 std::mt19937_64 stream(std::uint64_t seed, int truth, int realization, int purpose) {
-  std::uint64_t h = splitmix(seed);
-  h = splitmix(h ^ static_cast<std::uint64_t>(truth + 1));
-  h = splitmix(h ^ (static_cast<std::uint64_t>(realization + 1) << 20));
-  h = splitmix(h ^ static_cast<std::uint64_t>(purpose + 7));
+  std::uint64_t h = splitmix64(seed);
+  h = splitmix64(h ^ static_cast<std::uint64_t>(truth + 1));
+  h = splitmix64(h ^ (static_cast<std::uint64_t>(realization + 1) << 20));
+  h = splitmix64(h ^ static_cast<std::uint64_t>(purpose + 7));
   std::seed_seq seq{static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
   return std::mt19937_64(seq);
 }

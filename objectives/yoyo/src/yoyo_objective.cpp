@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "areabench/random.hpp"
 #include "areabench/limits.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/parallel.hpp"
@@ -32,11 +33,8 @@ Evaluator parse_evaluator(const std::string& s) {
 }
 
 std::uint64_t truth_stream_seed(std::uint64_t seed, int t) {
-  // splitmix64 of (seed, t): decorrelated streams, the same for every candidate.
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(t) + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  // SplitMix64-mixed (seed, t): decorrelated streams, the same for every candidate.
+  return mix64(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(t) + 0x632BE59BD9B4E019ull);
 }
 
 std::size_t YoyoObjective::memo_bytes(double memo_mb) {

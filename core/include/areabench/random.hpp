@@ -1,0 +1,20 @@
+#pragma once
+// Seed mixing shared by every stochastic model (simulated truths, CTD noise, Monte-Carlo TL
+// realizations, routing regimes): SplitMix64 (Steele, Lea and Flood 2014). Streams derived by
+// mixing (seed, index) are decorrelated and do not depend on thread count or evaluation order,
+// which is what common random numbers need.
+#include <cstdint>
+
+namespace areabench {
+
+// The SplitMix64 finaliser (a bijection of 64-bit words).
+inline std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+// One SplitMix64 step from state x: mix64(x + golden gamma).
+inline std::uint64_t splitmix64(std::uint64_t x) { return mix64(x + 0x9e3779b97f4a7c15ull); }
+
+}  // namespace areabench
