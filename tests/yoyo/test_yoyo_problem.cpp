@@ -66,34 +66,37 @@ bool near_gradient_band(const sim::TruthField& truth, double r, double z, double
 // slope (the estimate is the truth's mean gradient over the window plus that noise). Every truth
 // has such turns (the test cannot pass vacuously).
 TEST(YoyoController, TurnsInsideTheThermoclineBandOfEachTruth) {
-  const Instance inst = test::bundled("mb06-b5.json");
-  const oa::OaModel model(inst);
-  sim::TruthOptions to;
-  to.seed = 1;
-  const sim::TruthSet truths(model, to);
-  const int p = 20;
-  const double gamma = 0.5;
-  const double dz_sample = inst.auv.sample_spacing_m() * std::sin(inst.auv.max_pitch_deg * M_PI / 180);
-  const double window = p * dz_sample;
-  const double slope_se = std::sqrt(inst.svp.noise_variance) / (dz_sample * std::sqrt(p * (p * p - 1.0) / 12.0));
-  for (int t = 0; t < 5; ++t) {
-    sim::YoyoController ctl(p, gamma);
-    const sim::Track tr = sim::fly(inst, ctl, truths, t);
-    const sim::TruthField truth = truths.truth(t);
-    int adaptive = 0, near = 0;
-    ASSERT_EQ(tr.kinds.size(), tr.vertices.size());
-    for (size_t k = 1; k + 1 < tr.vertices.size(); ++k) {
-      const double r = tr.vertices[k].x(), z = tr.vertices[k].y();
-      if (tr.kinds[k] != sim::VertexKind::Adaptive) continue;  // forced by UB / LB / seabed
-      const double floor = std::min(inst.auv.depth_max_m, inst.section.seabed_depth(r) - inst.auv.seabed_clearance_m);
-      EXPECT_GT(z, inst.auv.depth_min_m - 1e-9);
-      EXPECT_LT(z, floor + 1e-9);
-      ++adaptive;
-      near += near_gradient_band(truth, r, z, gamma - 3 * slope_se, window + 1.0);
+  for (const char* name : {"mb06-b5.json", "mb06-b5-lr400.json"}) {
+    SCOPED_TRACE(name);
+    const Instance inst = test::bundled(name);
+    const oa::OaModel model(inst);
+    sim::TruthOptions to;
+    to.seed = 1;
+    const sim::TruthSet truths(model, to);
+    const int p = 20;
+    const double gamma = 0.5;
+    const double dz_sample = inst.auv.sample_spacing_m() * std::sin(inst.auv.max_pitch_deg * M_PI / 180);
+    const double window = p * dz_sample;
+    const double slope_se = std::sqrt(inst.svp.noise_variance) / (dz_sample * std::sqrt(p * (p * p - 1.0) / 12.0));
+    for (int t = 0; t < 5; ++t) {
+      sim::YoyoController ctl(p, gamma);
+      const sim::Track tr = sim::fly(inst, ctl, truths, t);
+      const sim::TruthField truth = truths.truth(t);
+      int adaptive = 0, near = 0;
+      ASSERT_EQ(tr.kinds.size(), tr.vertices.size());
+      for (size_t k = 1; k + 1 < tr.vertices.size(); ++k) {
+        const double r = tr.vertices[k].x(), z = tr.vertices[k].y();
+        if (tr.kinds[k] != sim::VertexKind::Adaptive) continue;  // forced by UB / LB / seabed
+        const double floor = std::min(inst.auv.depth_max_m, inst.section.seabed_depth(r) - inst.auv.seabed_clearance_m);
+        EXPECT_GT(z, inst.auv.depth_min_m - 1e-9);
+        EXPECT_LT(z, floor + 1e-9);
+        ++adaptive;
+        near += near_gradient_band(truth, r, z, gamma - 3 * slope_se, window + 1.0);
+      }
+      SCOPED_TRACE("truth " + std::to_string(t));
+      EXPECT_GE(adaptive, 5);
+      EXPECT_EQ(near, adaptive);
     }
-    SCOPED_TRACE("truth " + std::to_string(t));
-    EXPECT_GE(adaptive, 5);
-    EXPECT_EQ(near, adaptive);
   }
 }
 
@@ -101,58 +104,64 @@ TEST(YoyoController, TurnsInsideTheThermoclineBandOfEachTruth) {
 // truth (vertices at UB and at min(LB, seabed - clearance)), so the linear objective has zero
 // spread over truths.
 TEST(YoyoController, InfiniteGammaIsTheNonAdaptiveYoyo) {
-  const Instance inst = test::bundled("mb06-b5.json");
-  const oa::OaModel model(inst);
-  const sim::TruthSet truths(model, sim::TruthOptions{});
-  std::vector<sim::Track> tracks;
-  for (int t = 0; t < 4; ++t) {
-    sim::YoyoController ctl(20, HUGE_VAL);
-    tracks.push_back(sim::fly(inst, ctl, truths, t));
+  for (const char* name : {"mb06-b5.json", "mb06-b5-lr400.json"}) {
+    SCOPED_TRACE(name);
+    const Instance inst = test::bundled(name);
+    const oa::OaModel model(inst);
+    const sim::TruthSet truths(model, sim::TruthOptions{});
+    std::vector<sim::Track> tracks;
+    for (int t = 0; t < 4; ++t) {
+      sim::YoyoController ctl(20, HUGE_VAL);
+      tracks.push_back(sim::fly(inst, ctl, truths, t));
+    }
+    ASSERT_GT(tracks[0].vertices.size(), 4u);
+    for (size_t k = 1; k + 1 < tracks[0].vertices.size(); ++k) {
+      EXPECT_NE(tracks[0].kinds[k], sim::VertexKind::Adaptive);
+      const double r = tracks[0].vertices[k].x(), z = tracks[0].vertices[k].y();
+      const double floor = std::min(inst.auv.depth_max_m, inst.section.seabed_depth(r) - inst.auv.seabed_clearance_m);
+      EXPECT_TRUE(std::abs(z - inst.auv.depth_min_m) < 0.5 || std::abs(z - floor) < 0.5) << "vertex " << k << " at z = " << z;
+    }
+    for (int t = 1; t < 4; ++t) {
+      ASSERT_EQ(tracks[t].vertices.size(), tracks[0].vertices.size());
+      for (size_t k = 0; k < tracks[0].vertices.size(); ++k)
+        EXPECT_NEAR((tracks[t].vertices[k] - tracks[0].vertices[k]).norm(), 0.0, 1e-9);
+    }
+    auto problem = yoyo_problem(inst, "evaluator=svp,truths=4");
+    const auto d = problem->report(params(20, HUGE_VAL));
+    EXPECT_EQ(d[1].name, "yoyo_svp.std_error");
+    EXPECT_NEAR(d[1].value, 0.0, 1e-9 * d[0].value);
+    // A finite gamma adapts: different tracks in different truths.
+    const auto a = problem->report(params(20, 0.5));
+    EXPECT_GT(a[1].value, 0.0);
   }
-  ASSERT_GT(tracks[0].vertices.size(), 4u);
-  for (size_t k = 1; k + 1 < tracks[0].vertices.size(); ++k) {
-    EXPECT_NE(tracks[0].kinds[k], sim::VertexKind::Adaptive);
-    const double r = tracks[0].vertices[k].x(), z = tracks[0].vertices[k].y();
-    const double floor = std::min(inst.auv.depth_max_m, inst.section.seabed_depth(r) - inst.auv.seabed_clearance_m);
-    EXPECT_TRUE(std::abs(z - inst.auv.depth_min_m) < 0.5 || std::abs(z - floor) < 0.5) << "vertex " << k << " at z = " << z;
-  }
-  for (int t = 1; t < 4; ++t) {
-    ASSERT_EQ(tracks[t].vertices.size(), tracks[0].vertices.size());
-    for (size_t k = 0; k < tracks[0].vertices.size(); ++k)
-      EXPECT_NEAR((tracks[t].vertices[k] - tracks[0].vertices[k]).norm(), 0.0, 1e-9);
-  }
-  auto problem = yoyo_problem(inst, "evaluator=svp,truths=4");
-  const auto d = problem->report(params(20, HUGE_VAL));
-  EXPECT_EQ(d[1].name, "yoyo_svp.std_error");
-  EXPECT_NEAR(d[1].value, 0.0, 1e-9 * d[0].value);
-  // A finite gamma adapts: different tracks in different truths.
-  const auto a = problem->report(params(20, 0.5));
-  EXPECT_GT(a[1].value, 0.0);
 }
 
-// Linear and MC rank candidates alike (Fig. 7-7 / 9-18). Cheap version of the benchmark
+// Linear and MC rank candidates alike (Fig. 7-7 / 9-18), on both MB06-like instances. Cheap version of the benchmark
 // (bench_yoyo --study --mc: the 16 grid points, 50 truths x 20 realizations, rho = 0.988 ± 0.022):
 // four candidates whose linear values are far apart, 6 truths x 8 realizations on a coarser PE grid.
 TEST(YoyoParams, LinearAndMonteCarloAgreeOnWellSeparatedCandidates) {
-  Instance inst = test::bundled("mb06-b5.json");
-  inst.acoustics.pe.dr_m = 20;
-  inst.acoustics.pe.dz_m = 1;
-  inst.acoustics.pe.pade_terms = 4;
-  auto lin = yoyo_problem(inst, "evaluator=linear,truths=6");
-  auto mc = yoyo_problem(inst, "evaluator=mc,truths=6,realizations=8");
-  const std::vector<std::pair<double, double>> cands{{10, 0.1}, {20, 0.5}, {40, 1.3}, {20, HUGE_VAL}};
-  std::vector<double> a, b;
-  for (const auto& [p, g] : cands) {
-    const auto dl = lin->report(params(p, g));
-    const auto dm = mc->report(params(p, g));
-    a.push_back(dl[0].value);
-    b.push_back(dm[0].value);
-    std::printf("p=%g gamma=%g linear %.5g ± %.2g, mc %.5g ± %.2g %s\n", p, g, dl[0].value, dl[1].value, dm[0].value,
-                dm[1].value, dm[0].unit.c_str());
+  for (const char* name : {"mb06-b5.json", "mb06-b5-lr400.json"}) {
+    SCOPED_TRACE(name);
+    Instance inst = test::bundled(name);
+    inst.acoustics.pe.dr_m = 20;
+    inst.acoustics.pe.dz_m = 1;
+    inst.acoustics.pe.pade_terms = 4;
+    auto lin = yoyo_problem(inst, "evaluator=linear,truths=6");
+    auto mc = yoyo_problem(inst, "evaluator=mc,truths=6,realizations=8");
+    const std::vector<std::pair<double, double>> cands{{10, 0.1}, {20, 0.5}, {40, 1.3}, {20, HUGE_VAL}};
+    std::vector<double> a, b;
+    for (const auto& [p, g] : cands) {
+      const auto dl = lin->report(params(p, g));
+      const auto dm = mc->report(params(p, g));
+      a.push_back(dl[0].value);
+      b.push_back(dm[0].value);
+      std::printf("p=%g gamma=%g linear %.5g ± %.2g, mc %.5g ± %.2g %s\n", p, g, dl[0].value, dl[1].value, dm[0].value,
+                  dm[1].value, dm[0].unit.c_str());
+    }
+    const double rho = spearman_rank_correlation(a, b);
+    std::printf("Spearman %.3f\n", rho);
+    EXPECT_GE(rho, 0.7);
   }
-  const double rho = spearman_rank_correlation(a, b);
-  std::printf("Spearman %.3f\n", rho);
-  EXPECT_GE(rho, 0.7);
 }
 
 TEST(YoyoSolvers, PathSolversAnswerUnsupportedAndViceVersa) {
