@@ -21,6 +21,10 @@ TEST(Spearman, KnownValues) {
   EXPECT_DOUBLE_EQ(spearman_rank_correlation({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
   EXPECT_DOUBLE_EQ(spearman_rank_correlation({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
   EXPECT_NEAR(spearman_rank_correlation({1, 2, 3, 4, 5}, {2, 1, 4, 3, 5}), 0.8, 1e-12);
+  // Ties take midranks (SciPy 1.10 spearmanr: 0.9486832980505139, 0.8603090020146066).
+  EXPECT_NEAR(spearman_rank_correlation({1, 2, 2, 3}, {1, 3, 2, 4}), 0.9486832980505139, 1e-14);
+  EXPECT_NEAR(spearman_rank_correlation({5, 5, 5, 1, 2}, {3, 2, 1, 0, 0}), 0.8603090020146066, 1e-14);
+  EXPECT_TRUE(std::isnan(spearman_rank_correlation({1, 1, 1}, {1, 2, 3})));  // constant: undefined
 }
 
 // Ch. 5.4.2: against Monte Carlo, the linear approximation (Eq. 5.29) of the a-priori

@@ -10,25 +10,36 @@
 
 namespace areabench {
 
-// Spearman rank correlation of two equally long samples (ties broken by order, no averaging);
-// 1 when b ranks the items exactly as a does, -1 when exactly reversed.
+// Spearman rank correlation of two equally long samples: the Pearson correlation of their ranks,
+// tied values getting the average of the ranks they span (midranks, as SciPy's spearmanr); 1 when
+// b ranks the items exactly as a does, -1 when exactly reversed. NaN when either sample is
+// constant (the correlation is undefined) or the lengths differ.
+inline std::vector<double> average_ranks(const std::vector<double>& v) {
+  std::vector<int> idx(v.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](int i, int j) { return v[i] < v[j]; });
+  std::vector<double> r(v.size());
+  for (size_t k = 0; k < idx.size();) {
+    size_t e = k + 1;
+    while (e < idx.size() && v[idx[e]] == v[idx[k]]) ++e;
+    const double mid = (static_cast<double>(k) + static_cast<double>(e - 1)) / 2;
+    for (size_t j = k; j < e; ++j) r[idx[j]] = mid;
+    k = e;
+  }
+  return r;
+}
+
 inline double spearman_rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  auto ranks = [](const std::vector<double>& v) {
-    std::vector<int> idx(v.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return v[i] < v[j]; });
-    std::vector<double> r(v.size());
-    for (size_t k = 0; k < idx.size(); ++k) r[idx[k]] = static_cast<double>(k);
-    return r;
-  };
-  const auto ra = ranks(a), rb = ranks(b);
-  const double m = (static_cast<double>(a.size()) - 1) / 2;
+  if (a.size() != b.size() || a.size() < 2) return std::nan("");
+  const auto ra = average_ranks(a), rb = average_ranks(b);
+  const double m = (static_cast<double>(a.size()) - 1) / 2;  // midranks keep the mean rank
   double sab = 0, saa = 0, sbb = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     sab += (ra[i] - m) * (rb[i] - m);
     saa += (ra[i] - m) * (ra[i] - m);
     sbb += (rb[i] - m) * (rb[i] - m);
   }
+  if (saa == 0 || sbb == 0) return std::nan("");
   return sab / std::sqrt(saa * sbb);
 }
 
