@@ -81,7 +81,7 @@ TEST(Report, SignificanceSectionWithCriticalDifferenceDiagramAndClaims) {
   EXPECT_NE(html.find("src=\"cd-bundled-svp_path.svg\""), std::string::npos);
   // Claims table: the four orderings with their fraction over the 2 instances and a Wilson interval.
   EXPECT_NE(html.find("Robustness of the thesis"), std::string::npos);
-  EXPECT_NE(html.find("<td>lookback:n=2 &gt;= yoyo</td><td>2/2</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>lookback:n=2 &gt;= yoyo</td><td>9-13</td><td>2/2</td>"), std::string::npos) << html;
 }
 
 TEST(Report, CriticalDifferenceCliques) {

@@ -265,3 +265,44 @@ TEST(Significance, SeparatesRealDifferencesFromLuck) {
   EXPECT_TRUE(found);
   EXPECT_NE(areabench::runner::format_significance_markdown(s).find("Friedman"), std::string::npos);
 }
+
+// The claims are scoped by problem: on adaptive_routing (minimised) the Fig. 9-15/9-17 claims
+// "kernel_q >= static" and "kernel_q >= static:base=yoyo" match kernel_q by its bare name (the
+// routing suites write "kernel_q:T_train=24"), and the path orderings of Fig. 9-13/9-16 are not
+// applied there. On 8 instances the policy costs less than the base path on 6 and than the yoyo
+// on all 8.
+TEST(Significance, RoutingClaimsMatchBareSolverNamesOnTheirProblemOnly) {
+  std::vector<areabench::runner::StoredRun> runs;
+  for (int i = 0; i < 8; ++i) {
+    const double base = 1000 + 100 * i;
+    auto add = [&](const std::string& solver, double v) {
+      auto r = make_run(i, solver, 0, v);
+      r.problem = "adaptive_routing:test_truths=16,realizations=4";
+      r.objective = "routing.mean_terminal_cost";
+      r.unit = "dB^2*m^2";
+      r.sense = areabench::Sense::Minimize;
+      r.objectives = {{r.objective, v, r.unit}};
+      runs.push_back(r);
+    };
+    add("static", base);
+    add("static:base=yoyo", base + 50);
+    add("kernel_q:T_train=24", i < 6 ? base - 10 : base + 10);
+    add("lookback", base);  // a path spec on this problem: no path claim may use it
+    add("predetermined", 2 * base);
+  }
+  const auto s = areabench::runner::significance(areabench::runner::compare(runs), runs);
+  std::map<std::string, areabench::runner::ClaimResult> by;
+  for (const auto& c : s.claims) by[c.claim] = c;
+  ASSERT_EQ(by.size(), 2u);
+  EXPECT_EQ(by["kernel_q >= static"].holds, 6);
+  EXPECT_EQ(by["kernel_q >= static"].instances, 8);
+  EXPECT_EQ(by["kernel_q >= static"].figure, "9-15, 9-17");
+  EXPECT_EQ(by["kernel_q >= static:base=yoyo"].holds, 8);
+  // Two configurations of kernel_q on one instance: ambiguous, that instance is left out.
+  auto extra = runs[2];
+  extra.solver = "kernel_q:T_train=50";
+  runs.push_back(extra);
+  const auto s2 = areabench::runner::significance(areabench::runner::compare(runs), runs);
+  for (const auto& c : s2.claims) EXPECT_EQ(c.instances, 7) << c.claim;
+  EXPECT_NE(areabench::runner::format_significance_markdown(s).find("| 9-15, 9-17 |"), std::string::npos);
+}

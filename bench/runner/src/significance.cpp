@@ -36,20 +36,40 @@ struct Key {
   bool operator<(const Key& o) const { return std::tie(hash, problem, solver) < std::tie(o.hash, o.problem, o.solver); }
 };
 
-// The orderings of thesis Fig. 9-13 (Lr = 1 km) and 9-16 (Lr = 400 m) between the solver specs
-// the default suites run ("lookback" is the 1-step look-back).
+// The orderings the thesis's figures show between the solver specs the suites run ("lookback" is
+// the 1-step look-back, "static" the routing base path). The TLr figures 9-15 / 9-17 order the
+// paths as the SVP figures 9-13 / 9-16 do (9-15: 2-step 359.5 >= yoyo 359.3 >= 1-step 350.9 >>
+// predetermined 161.4 dB², 9-17: 1-step 175.7 > yoyo 156.4 > predetermined 98.1 dB²) and add the
+// routing policy, which beats its base path and the yoyo (295.3 >= 295.0 and 292.6; 196.8 >=
+// 195.8 and 158.2). `bare`: b and a match a run's solver by its name before ':' when exactly one
+// configuration of it ran on the instance (the routing suites set T_train etc.).
+// Fig. 9-18 / 9-19 (the grid optimum of (p, gamma) beats the empirical (20, 0.5)) is no claim
+// here: it holds by construction for every yoyo solver, which searches a set containing it.
 struct Claim {
+  const char* problem;
+  const char* figure;
   const char* a;
   const char* b;
   const char* kind;
+  bool bare;
 };
 constexpr Claim kClaims[] = {
-    {"lookback:n=2", "yoyo", ">="},        // Fig. 9-13
-    {"yoyo", "lookback", ">="},            // Fig. 9-13
-    {"lookback", "predetermined", ">>"},   // Fig. 9-13 and 9-16
-    {"lookback", "yoyo", ">"},             // Fig. 9-16
-    {"yoyo", "predetermined", ">"},        // Fig. 9-16
+    {"svp_path", "9-13", "lookback:n=2", "yoyo", ">=", false},
+    {"svp_path", "9-13", "yoyo", "lookback", ">=", false},
+    {"svp_path", "9-13, 9-16", "lookback", "predetermined", ">>", false},
+    {"svp_path", "9-16", "lookback", "yoyo", ">", false},
+    {"svp_path", "9-16", "yoyo", "predetermined", ">", false},
+    {"linear_tl_path", "9-15", "lookback:n=2", "yoyo", ">=", false},
+    {"linear_tl_path", "9-15", "yoyo", "lookback", ">=", false},
+    {"linear_tl_path", "9-15, 9-17", "lookback", "predetermined", ">>", false},
+    {"linear_tl_path", "9-17", "lookback", "yoyo", ">", false},
+    {"linear_tl_path", "9-17", "yoyo", "predetermined", ">", false},
+    {"adaptive_routing", "9-15, 9-17", "kernel_q", "static", ">=", true},
+    {"adaptive_routing", "9-15, 9-17", "kernel_q", "static:base=yoyo", ">=", true},
 };
+
+// The problem name of a run's problem spec ("adaptive_routing:test_truths=16" -> "adaptive_routing").
+std::string bare_name(const std::string& spec) { return spec.substr(0, spec.find(':')); }
 
 bool claim_holds(double a, double b, const std::string& kind, Sense sense) {
   const int c = compare_values(a, b, sense);
@@ -191,17 +211,33 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
       out = st::median(it->second);
       return true;
     };
+    // The one solver spec on instance h that `want` names: the spec itself, or with `bare` the
+    // only configuration of that solver name ("" when none or several ran).
+    auto spec_on = [&](const std::string& h, const std::string& want, bool bare) -> std::string {
+      if (values.count({h, problem, want})) return want;
+      if (!bare || want.find(':') != std::string::npos) return "";
+      std::string found;
+      for (const auto& s : group_solvers[{h, problem}])
+        if (bare_name(s) == want) {
+          if (!found.empty()) return "";
+          found = s;
+        }
+      return found;
+    };
     // Claims over the instances where both solvers have a value.
     for (const auto& cl : kClaims) {
+      if (bare_name(problem) != cl.problem) continue;
       ClaimResult r;
       r.family = fp.first;
       r.problem = problem;
+      r.figure = cl.figure;
       r.a = cl.a;
       r.b = cl.b;
       r.claim = std::string(cl.a) + " " + cl.kind + " " + cl.b;
       for (const auto& h : hashes) {
         double a, b;
-        if (med(h, cl.a, a) && med(h, cl.b, b)) {
+        const std::string sa = spec_on(h, cl.a, cl.bare), sb = spec_on(h, cl.b, cl.bare);
+        if (!sa.empty() && !sb.empty() && med(h, sa, a) && med(h, sb, b)) {
           ++r.instances;
           r.holds += claim_holds(a, b, cl.kind, sense);
         }
@@ -331,11 +367,11 @@ std::string format_significance_markdown(const Significance& S) {
     }
   }
   if (!S.claims.empty()) {
-    out += "### Robustness of the thesis's orderings (Fig. 9-13, 9-16)\n\n";
+    out += "### Robustness of the thesis's orderings (Fig. 9-13, 9-15, 9-16, 9-17)\n\n";
     out += "`>>` means at least 10 % better. Fraction of a family's instances on which the ordering holds, Wilson interval.\n\n";
-    out += "| family | problem | ordering | holds | fraction [CI] |\n|---|---|---|---:|---|\n";
+    out += "| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
     for (const auto& c : S.claims)
-      out += "| " + c.family + " | " + c.problem + " | " + c.claim + " | " + std::to_string(c.holds) + "/" +
+      out += "| " + c.family + " | " + c.problem + " | " + c.claim + " | " + c.figure + " | " + std::to_string(c.holds) + "/" +
              std::to_string(c.instances) + " | " + pct(static_cast<double>(c.holds) / c.instances) + " [" + pct(c.lo) +
              ", " + pct(c.hi) + "] |\n";
   }
@@ -372,7 +408,7 @@ std::string format_significance_json(const Significance& S) {
   j["families"] = fams;
   json claims = json::array();
   for (const auto& c : S.claims)
-    claims.push_back({{"family", c.family}, {"problem", c.problem}, {"claim", c.claim}, {"instances", c.instances},
+    claims.push_back({{"family", c.family}, {"problem", c.problem}, {"claim", c.claim}, {"figure", c.figure}, {"instances", c.instances},
                       {"holds", c.holds}, {"wilson_ci", {c.lo, c.hi}}});
   j["claims"] = claims;
   return j.dump(2);

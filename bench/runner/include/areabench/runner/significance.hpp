@@ -56,6 +56,7 @@ struct FamilyRanking {
 
 struct ClaimResult {
   std::string family, problem, claim, a, b;  // claim: "a >= b", "a > b" or "a >> b" (>= 10 % better)
+  std::string figure;                         // the thesis figure(s) showing it, e.g. "9-15, 9-17"
   int instances = 0, holds = 0;
   double lo = 0, hi = 0;           // Wilson interval of holds / instances
 };
