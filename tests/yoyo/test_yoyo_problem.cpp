@@ -136,8 +136,9 @@ TEST(YoyoController, InfiniteGammaIsTheNonAdaptiveYoyo) {
   }
 }
 
-// Linear and MC rank candidates alike (Fig. 7-7 / 9-18), on both MB06-like instances. Cheap version of the benchmark
-// (bench_yoyo --study --mc: the 16 grid points, 50 truths x 20 realizations, rho = 0.988 ± 0.022):
+// Linear and MC rank candidates alike (Fig. 7-7 / 9-18 / 9-19), on both MB06-like instances. Cheap
+// version of the benchmark (bench_yoyo --study --mc: the 16 grid points, 50 truths x 20
+// realizations, rho = 0.988 ± 0.022 on mb06-b5 and 0.985 ± 0.012 on the 400 m twin):
 // four candidates whose linear values are far apart, 6 truths x 8 realizations on a coarser PE grid.
 TEST(YoyoParams, LinearAndMonteCarloAgreeOnWellSeparatedCandidates) {
   for (const char* name : {"mb06-b5.json", "mb06-b5-lr400.json"}) {
