@@ -1,6 +1,14 @@
 # Solvers: one folder each; every .cpp in a solver folder is compiled in. Register a new solver
 # with one line in registry.cpp. Heavy headers (Boost.Graph) stay inside their solver's .cpp files.
 #
+# Headers: a header that another folder uses (another solver, a plugin, cli/, bench/, tests/, a
+# project using the installed package) is public and lives in <folder>/include/areabench/solvers/
+# <name>.hpp, included as "areabench/solvers/<name>.hpp"; every <folder>/include found here is a
+# public include folder of areabench_solvers, installed to <prefix>/include (cmake/Install.cmake),
+# so a new solver's public header needs no line here.
+# A header only its own folder uses stays beside its .cpp files, included as "<name>.hpp". The
+# solvers/ folder itself is no include path: no solver reaches into another by "../".
+#
 # Plugins: the solvers of a heavy optional dependency (AREABENCH_WITH_*, see the top
 # CMakeLists.txt) are split in two. <folder>/<folder>.cpp holds the algorithm, the only file that
 # includes the dependency, and goes into the dependency's plugin: a MODULE library
@@ -37,7 +45,10 @@ endforeach()
 add_library(areabench_solvers STATIC registry.cpp ${AREABENCH_SOLVER_SOURCES})
 # Only registry.cpp needs to know which solvers are built (the other sources keep their flags).
 set_source_files_properties(registry.cpp PROPERTIES COMPILE_DEFINITIONS "${_have}")
-target_include_directories(areabench_solvers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# A folder left out by its option keeps its public headers (the options struct of a plugin solver
+# is part of the plugin interface, tests/plugins uses it either way).
+file(GLOB _public_include_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/include)
+target_include_directories(areabench_solvers PUBLIC ${_public_include_dirs})
 target_link_libraries(areabench_solvers PUBLIC areabench_core areabench_problems areabench_objectives)
 areabench_warnings(areabench_solvers)
 include(${CMAKE_CURRENT_SOURCE_DIR}/deps.cmake)

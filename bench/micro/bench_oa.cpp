@@ -15,7 +15,7 @@
 #include "areabench/graph.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
-#include "baselines/baselines.hpp"
+#include "areabench/solvers/baselines.hpp"
 
 // Counts heap allocations of the whole process (glibc: the binary's malloc interposes the
 // library's), for the allocs_per_eval counters.

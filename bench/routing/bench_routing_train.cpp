@@ -12,7 +12,7 @@
 #include "areabench/instance.hpp"
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/registry.hpp"
-#include "common/routing_train.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 namespace areabench {
 namespace {

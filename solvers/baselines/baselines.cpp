@@ -1,10 +1,10 @@
-#include "baselines.hpp"
+#include "areabench/solvers/baselines.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "../common/path_solver.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 

@@ -24,13 +24,13 @@
 #include <string>
 #include <vector>
 
-#include "../common/path_solver.hpp"
-#include "../lookback/lookback.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/params.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/lookback.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -1,4 +1,4 @@
-#include "continuous_path.hpp"
+#include "areabench/solvers/continuous_path.hpp"
 
 #include <algorithm>
 #include <cmath>

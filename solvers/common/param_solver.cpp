@@ -1,4 +1,4 @@
-#include "param_solver.hpp"
+#include "areabench/solvers/param_solver.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "path_solver.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 

@@ -1,4 +1,4 @@
-#include "routing_train.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,12 +7,12 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "../baselines/baselines.hpp"
-#include "../lookback/lookback.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/problems/path_problem.hpp"
-#include "path_solver.hpp"
+#include "areabench/solvers/baselines.hpp"
+#include "areabench/solvers/lookback.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 

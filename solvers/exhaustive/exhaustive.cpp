@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "../common/path_solver.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

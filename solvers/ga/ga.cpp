@@ -3,7 +3,7 @@
 //
 // Feasibility by repair, not by penalty: a chromosome is mapped to the nearest feasible graph path
 // (least squared depth distance, dynamic programming over the graph: see
-// solvers/common/continuous_path.hpp), and its fitness is the shared objective of that path. With
+// areabench/solvers/continuous_path.hpp), and its fitness is the shared objective of that path. With
 // lamarck=true the repaired levels are written back into the population after every generation,
 // so crossover and mutation work on feasible paths; with lamarck=false the repair is Baldwinian.
 // Every distinct repaired path is evaluated once (a cache keyed by its node sequence), so the
@@ -16,10 +16,10 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
-#include "../baselines/baselines.hpp"
-#include "../common/continuous_path.hpp"
-#include "../common/path_solver.hpp"
-#include "ga/ga.hpp"
+#include "areabench/solvers/baselines.hpp"
+#include "areabench/solvers/continuous_path.hpp"
+#include "areabench/solvers/ga.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

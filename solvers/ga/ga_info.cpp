@@ -2,7 +2,7 @@
 // the pagmo2 plugin, loaded when the solver is first made (core/include/areabench/plugin.hpp).
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "ga/ga.hpp"
+#include "areabench/solvers/ga.hpp"
 
 namespace areabench::solvers {
 

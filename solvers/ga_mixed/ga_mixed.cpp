@@ -12,8 +12,8 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
-#include "../common/param_solver.hpp"
-#include "ga_mixed/ga_mixed.hpp"
+#include "areabench/solvers/ga_mixed.hpp"
+#include "areabench/solvers/param_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -3,7 +3,7 @@
 // that pagmo's sga accepts the settings.
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "ga_mixed/ga_mixed.hpp"
+#include "areabench/solvers/ga_mixed.hpp"
 
 namespace areabench::solvers {
 

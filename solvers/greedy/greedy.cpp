@@ -1,11 +1,11 @@
 // Greedy baseline: one stage at a time, the next waypoint of largest marginal reduction given
 // every segment chosen so far (the 0-step look-ahead counterpart of the look-back, Ch. 7.3.2).
-#include "greedy.hpp"
+#include "areabench/solvers/greedy.hpp"
 
 #include <stdexcept>
 
-#include "../common/path_solver.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 

@@ -5,8 +5,8 @@
 // the report can draw f over the grid. Status feasible (the optimum of the grid, not of the
 // continuous space; the objective is an estimate with a standard error), timeout when the budget
 // stops the sweep.
-#include "../common/param_solver.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/param_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

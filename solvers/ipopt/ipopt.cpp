@@ -2,8 +2,8 @@
 //
 // Variables z1..zN (z0 fixed); bounds UB <= zk <= min(LB, zb(rk) - clearance); linear
 // inequalities for the pitch limit and the clearance at bathymetry vertices inside segments
-// (solvers/common/continuous_path.hpp), with their constant Jacobian. The objective is the smooth
-// surrogate of solvers/ipopt/surrogate.hpp (the shared objective is piecewise constant in z), with
+// (areabench/solvers/continuous_path.hpp), with their constant Jacobian. The objective is the smooth
+// surrogate of areabench/solvers/surrogate.hpp (the shared objective is piecewise constant in z), with
 // its analytic gradient; the Hessian is Ipopt's limited-memory quasi-Newton approximation.
 // Ipopt minimizes -f/f_start (scaled to about 1).
 // Multistart, in this order: the warm start (if feasible), the yoyo and predetermined baselines
@@ -17,12 +17,12 @@
 #include <cmath>
 #include <limits>
 
-#include "../baselines/baselines.hpp"
-#include "../common/continuous_path.hpp"
-#include "../common/path_solver.hpp"
-#include "../lookback/lookback.hpp"
-#include "ipopt/ipopt.hpp"
-#include "surrogate.hpp"
+#include "areabench/solvers/baselines.hpp"
+#include "areabench/solvers/continuous_path.hpp"
+#include "areabench/solvers/ipopt.hpp"
+#include "areabench/solvers/lookback.hpp"
+#include "areabench/solvers/path_solver.hpp"
+#include "areabench/solvers/surrogate.hpp"
 
 namespace areabench::solvers {
 namespace {

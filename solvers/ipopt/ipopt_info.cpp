@@ -2,7 +2,7 @@
 // is in the Ipopt plugin, loaded when the solver is first made (core/include/areabench/plugin.hpp).
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "ipopt/ipopt.hpp"
+#include "areabench/solvers/ipopt.hpp"
 
 namespace areabench::solvers {
 

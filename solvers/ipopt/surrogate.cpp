@@ -1,4 +1,4 @@
-#include "surrogate.hpp"
+#include "areabench/solvers/surrogate.hpp"
 
 #include <Eigen/Cholesky>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Adaptive routing solver "kernel_q" (thesis Ch. 7.4): kernel-weighted Q factors (Eq. 7.8): argmin_u of the normalised exp(-d^2/L) average of training Q plus a conservatism h off the base path.
-// Tree, training and evaluation are shared (solvers/common/routing_train.hpp).
-#include "../common/routing_train.hpp"
+// Tree, training and evaluation are shared (areabench/solvers/routing_train.hpp).
 #include "areabench/registry.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -1,7 +1,7 @@
 // Adaptive routing solver "knn" (thesis Ch. 7.4): k-nearest-neighbour classification of the flown features (Fig. 7-14): the k nearest training truths vote for their best branch.
-// Tree, training and evaluation are shared (solvers/common/routing_train.hpp).
-#include "../common/routing_train.hpp"
+// Tree, training and evaluation are shared (areabench/solvers/routing_train.hpp).
 #include "areabench/registry.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 namespace areabench::solvers {
 namespace {

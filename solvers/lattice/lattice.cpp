@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "../common/param_solver.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/param_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -8,12 +8,12 @@
 #include <random>
 #include <stdexcept>
 
-#include "../baselines/baselines.hpp"
-#include "../common/path_solver.hpp"
-#include "../greedy/greedy.hpp"
-#include "../lookback/lookback.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/baselines.hpp"
+#include "areabench/solvers/greedy.hpp"
+#include "areabench/solvers/lookback.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

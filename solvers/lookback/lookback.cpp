@@ -17,7 +17,7 @@
 // turn point back to the start, its arcs scored with the outbound data already in the evaluator
 // (the outbound posterior is the prior); then the outbound leg again with the return leg as prior,
 // constrained to the same turn point; repeat until the outbound leg stops changing.
-#include "lookback.hpp"
+#include "areabench/solvers/lookback.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -41,12 +41,12 @@
 #include <boost/graph/dijkstra_shortest_paths.hpp>
 #pragma GCC diagnostic pop
 
-#include "../common/path_solver.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/oa/lookback_kernel.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/parallel.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -5,7 +5,7 @@
 // snap to OA nodes): gradient-free algorithms are the natural fit. Constraints (Ch. 5.2):
 //   bounds      UB <= zk <= min(LB, zb(rk) - clearance)
 //   inequality  |z_{k+1} - z_k| <= Δr·tan(θmax), and the clearance at bathymetry vertices inside a
-//               segment, both linear (solvers/common/continuous_path.hpp).
+//               segment, both linear (areabench/solvers/continuous_path.hpp).
 // constraints=auto passes them as NLopt inequality constraints to the algorithms that accept
 // them (GN_ISRES, GN_ORIG_DIRECT(_L), GN_AGS, LN_COBYLA, LD_MMA, LD_CCSAQ, LD_SLSQP, *AUGLAG*)
 // and reparametrises for the others (GN_ESCH, GN_CRS2_LM, GN_DIRECT_L, ...): u ∈ [0,1]^N and
@@ -25,10 +25,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include "../baselines/baselines.hpp"
-#include "../common/continuous_path.hpp"
-#include "../common/path_solver.hpp"
-#include "nlopt/nlopt.hpp"
+#include "areabench/solvers/baselines.hpp"
+#include "areabench/solvers/continuous_path.hpp"
+#include "areabench/solvers/nlopt.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -2,7 +2,7 @@
 // is in the NLopt plugin, loaded when the solver is first made; it also checks the algorithm name.
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "nlopt/nlopt.hpp"
+#include "areabench/solvers/nlopt.hpp"
 
 namespace areabench::solvers {
 

@@ -14,8 +14,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "../common/param_solver.hpp"
-#include "nlopt_gamma/nlopt_gamma.hpp"
+#include "areabench/solvers/nlopt_gamma.hpp"
+#include "areabench/solvers/param_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

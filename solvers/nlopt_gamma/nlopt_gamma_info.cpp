@@ -3,7 +3,7 @@
 // the algorithm name.
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "nlopt_gamma/nlopt_gamma.hpp"
+#include "areabench/solvers/nlopt_gamma.hpp"
 
 namespace areabench::solvers {
 

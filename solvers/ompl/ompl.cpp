@@ -56,10 +56,10 @@
 #include <random>
 #include <unordered_map>
 
-#include "../baselines/baselines.hpp"
-#include "../common/continuous_path.hpp"
-#include "../common/path_solver.hpp"
-#include "ompl/ompl.hpp"
+#include "areabench/solvers/baselines.hpp"
+#include "areabench/solvers/continuous_path.hpp"
+#include "areabench/solvers/ompl.hpp"
+#include "areabench/solvers/path_solver.hpp"
 
 namespace areabench::solvers {
 namespace {

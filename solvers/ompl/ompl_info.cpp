@@ -2,7 +2,7 @@
 // is in the OMPL plugin, loaded when the solver is first made (core/include/areabench/plugin.hpp).
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "ompl/ompl.hpp"
+#include "areabench/solvers/ompl.hpp"
 
 namespace areabench::solvers {
 

@@ -1,7 +1,7 @@
 // Adaptive routing solver "oracle" (thesis Ch. 7.4): the best candidate in hindsight per test truth (an upper bound no vehicle can reach).
-// Tree, training and evaluation are shared (solvers/common/routing_train.hpp).
-#include "../common/routing_train.hpp"
+// Tree, training and evaluation are shared (areabench/solvers/routing_train.hpp).
 #include "areabench/registry.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 namespace areabench::solvers {
 namespace {

@@ -2,8 +2,8 @@
 #include <iterator>
 
 #include "areabench/plugin.hpp"
+#include "areabench/solvers/ipopt.hpp"
 #include "areabench/version.hpp"
-#include "ipopt/ipopt.hpp"
 
 namespace {
 using namespace areabench;

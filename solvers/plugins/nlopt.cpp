@@ -2,9 +2,9 @@
 #include <iterator>
 
 #include "areabench/plugin.hpp"
+#include "areabench/solvers/nlopt.hpp"
+#include "areabench/solvers/nlopt_gamma.hpp"
 #include "areabench/version.hpp"
-#include "nlopt/nlopt.hpp"
-#include "nlopt_gamma/nlopt_gamma.hpp"
 
 namespace {
 using namespace areabench;

@@ -2,8 +2,8 @@
 #include <iterator>
 
 #include "areabench/plugin.hpp"
+#include "areabench/solvers/ompl.hpp"
 #include "areabench/version.hpp"
-#include "ompl/ompl.hpp"
 
 namespace {
 using namespace areabench;

@@ -2,9 +2,9 @@
 #include <iterator>
 
 #include "areabench/plugin.hpp"
+#include "areabench/solvers/ga.hpp"
+#include "areabench/solvers/ga_mixed.hpp"
 #include "areabench/version.hpp"
-#include "ga/ga.hpp"
-#include "ga_mixed/ga_mixed.hpp"
 
 namespace {
 using namespace areabench;

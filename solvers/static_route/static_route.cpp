@@ -1,7 +1,7 @@
 // Adaptive routing solver "static" (thesis Ch. 7.4): always the base path (the reference every policy is compared with).
-// Tree, training and evaluation are shared (solvers/common/routing_train.hpp).
-#include "../common/routing_train.hpp"
+// Tree, training and evaluation are shared (areabench/solvers/routing_train.hpp).
 #include "areabench/registry.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 namespace areabench::solvers {
 namespace {

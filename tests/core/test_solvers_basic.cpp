@@ -6,7 +6,7 @@
 #include "areabench/graph.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
-#include "baselines/baselines.hpp"
+#include "areabench/solvers/baselines.hpp"
 #include "helpers.hpp"
 
 namespace areabench {

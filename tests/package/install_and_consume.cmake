@@ -12,12 +12,18 @@ function(run)
 endfunction()
 
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f bin/areabench include/areabench/version.hpp include/lookback/lookback.hpp
+foreach(f bin/areabench include/areabench/version.hpp include/areabench/solvers/lookback.hpp include/areabench/solvers/ga.hpp
           include/areabench/oa/oa.hpp include/areabench/tl/linear_tl.hpp)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${prefix}/${f}")
   endif()
 endforeach()
+# Only the public solver headers: no solver source folder (lookback/, common/...) under include/.
+file(GLOB stray LIST_DIRECTORIES true RELATIVE ${prefix}/include ${prefix}/include/*)
+list(REMOVE_ITEM stray areabench)
+if(stray)
+  message(FATAL_ERROR "unexpected entries in ${prefix}/include: ${stray}")
+endif()
 # Every plugin of the build (solvers, NetCDF, MPI) is installed.
 file(GLOB plugins RELATIVE ${BUILD_PLUGIN_DIR} ${BUILD_PLUGIN_DIR}/areabench_plugin_*.so)
 if(NOT plugins)

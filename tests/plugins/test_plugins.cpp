@@ -18,7 +18,7 @@
 #include "areabench/instance.hpp"
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
-#include "ga/ga.hpp"
+#include "areabench/solvers/ga.hpp"
 
 namespace areabench {
 namespace {

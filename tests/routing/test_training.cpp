@@ -8,10 +8,10 @@
 
 #include "areabench/errors.hpp"
 #include "areabench/instance.hpp"
-#include "areabench/registry.hpp"
 #include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/registry.hpp"
 #include "areabench/routing/policy.hpp"
-#include "common/routing_train.hpp"
+#include "areabench/solvers/routing_train.hpp"
 
 using namespace areabench;
 using namespace areabench::routing;

@@ -5,7 +5,7 @@
 #include <regex>
 #include <set>
 
-#include "../../bench/runner/src/report_stats.hpp"
+#include "report_stats.hpp"
 #include "test_helpers.hpp"
 
 namespace areabench::runner {

@@ -11,8 +11,8 @@
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/registry.hpp"
-#include "common/continuous_path.hpp"
-#include "ipopt/surrogate.hpp"
+#include "areabench/solvers/continuous_path.hpp"
+#include "areabench/solvers/surrogate.hpp"
 
 namespace areabench {
 namespace {

@@ -1,4 +1,5 @@
-// Uses the installed areabench: an objective value, a built-in solver and (when built) ga.
+// Uses the installed areabench: an objective value, a built-in solver, a public solver header
+// (the look-back path function, areabench/solvers/lookback.hpp) and (when built) ga.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -6,6 +7,8 @@
 #include "areabench/instance.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/lookback.hpp"
+#include "areabench/solvers/path_solver.hpp"
 #include "areabench/version.hpp"
 
 // argv: instance file, ON|OFF (ga plugin built), the installed command's svp_variance.reduction.
@@ -30,6 +33,15 @@ int main(int argc, char** argv) {
   const auto exhaustive = areabench::make_solver("exhaustive")->solve(*problem, {});
   std::printf("exhaustive: %s\n", areabench::to_string(exhaustive.status));
   if (exhaustive.status != areabench::SolveStatus::Optimal) return 1;
+  // The look-back path function called directly gives the path of the registered solver.
+  areabench::SolveOptions lo;
+  areabench::SolveContext ctx(*problem, lo);
+  const auto direct = areabench::solvers::lookback_path(ctx, *areabench::solvers::as_path_problem(*problem),
+                                                        areabench::solvers::LookbackOptions{});
+  const auto lookback = areabench::make_solver("lookback:n=1")->solve(*problem, {});
+  std::printf("lookback_path: %zu depths, complete %d; lookback:n=1 %s\n", direct.depths_m.size(), direct.complete ? 1 : 0,
+              areabench::to_string(lookback.status));
+  if (!direct.complete || direct.depths_m.empty() || direct.depths_m != lookback.solution.depths_m) return 1;
   if (std::string(argv[2]) == "ON") {  // a solver of an optional dependency (pagmo2)
     areabench::SolveOptions o;
     o.budget.max_evaluations = 200;
