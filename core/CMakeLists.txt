@@ -22,6 +22,17 @@ add_custom_target(areabench_build_info
   COMMENT "areabench: recording the commit being built" VERBATIM)
 target_sources(areabench_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_dependencies(areabench_core areabench_build_info)
+# areabench/plugin_abi.hpp: the fingerprint of every public header (cmake/PluginAbi.cmake), part
+# of kPluginAbi (areabench/plugin.hpp); regenerated when a header changes, a new header re-runs the
+# configure step. Listed as a source of areabench_core so that it exists before anything compiles.
+include(PluginAbi)
+areabench_plugin_abi_headers(${PROJECT_SOURCE_DIR} _abi_headers)
+set(_abi_out ${CMAKE_CURRENT_BINARY_DIR}/include/areabench/plugin_abi.hpp)
+add_custom_command(OUTPUT ${_abi_out}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${_abi_out} -P ${PROJECT_SOURCE_DIR}/cmake/PluginAbi.cmake
+  DEPENDS ${_abi_headers} ${PROJECT_SOURCE_DIR}/cmake/PluginAbi.cmake
+  COMMENT "areabench: plugin ABI fingerprint of the public headers" VERBATIM)
+target_sources(areabench_core PRIVATE ${_abi_out})
 
 # The registry accessors call every component's registration function; link this last.
 add_library(areabench_registry STATIC src/registry_access.cpp src/protocol.cpp)

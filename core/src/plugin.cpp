@@ -5,7 +5,9 @@
 #include "areabench/plugin.hpp"
 
 #include <dlfcn.h>
+#include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -27,8 +29,9 @@ bool inside(const fs::path& file, const fs::path& dir) {
 }
 
 std::string fix(const std::string& plugin) {
-  return "set AREABENCH_PLUGIN_DIR to the folder that holds " + file_name(plugin) +
-         " of this areabench build, or rebuild (target areabench_plugin_" + plugin +
+  return "put the folder that holds " + file_name(plugin) +
+         " of this areabench build first in AREABENCH_PLUGIN_DIR (folders separated by ':'), or rebuild"
+         " (target areabench_plugin_" + plugin +
          ") or reinstall areabench (cmake --install puts the plugins in lib/areabench/plugins)";
 }
 
@@ -65,8 +68,9 @@ const Plugin& open_plugin(const std::string& plugin, const std::string& user, co
   if (!p) fail(user, path + " is not an areabench plugin (no areabench_plugin entry); " + fix(plugin));
   // Only the first member is read before the ABI matches (the rest may have another layout).
   if (p->abi != kPluginAbi)
-    fail(user, "the plugin " + path + " was built for plugin ABI " + std::to_string(p->abi) + ", this areabench " +
-                   kVersion + " needs ABI " + std::to_string(kPluginAbi) + "; " + fix(plugin));
+    fail(user, "the plugin " + path + " was built for plugin ABI " + plugin_abi_text(p->abi) + ", this areabench " +
+                   kVersion + " needs ABI " + plugin_abi_text(kPluginAbi) +
+                   " (it comes from another build: other areabench headers or another compiler); " + fix(plugin));
   return *p;
 }
 
@@ -113,6 +117,8 @@ const SolverPluginEntry& find_solver(const Loaded& l, const std::string& plugin,
 
 }  // namespace
 
+std::string plugin_abi_text(std::uint64_t abi) { return fmt::format("0x{:016x}", abi); }
+
 std::vector<std::string> plugin_search_path() {
   std::vector<std::string> dirs;
   auto add = [&](const fs::path& d) {
@@ -121,7 +127,16 @@ std::vector<std::string> plugin_search_path() {
       if (x == s) return;
     dirs.push_back(s);
   };
-  if (const char* env = std::getenv("AREABENCH_PLUGIN_DIR"); env && *env) add(env);
+  // A ':'-separated list as PATH, searched in order; empty entries (a leading, trailing or
+  // doubled ':') are skipped, not read as the current folder.
+  if (const char* env = std::getenv("AREABENCH_PLUGIN_DIR")) {
+    const std::string list = env;
+    for (std::size_t start = 0; start <= list.size();) {
+      const std::size_t end = std::min(list.find(':', start), list.size());
+      if (end > start) add(list.substr(start, end - start));
+      start = end + 1;
+    }
+  }
   std::error_code ec;
   const fs::path exe = fs::canonical("/proc/self/exe", ec);
   if (!ec) {

@@ -90,18 +90,24 @@ TEST(Plugins, LightParameterChecksRunBeforeThePluginLoads) {
 }
 
 TEST(Plugins, SearchPathStartsWithTheVariableThenTheBuildTree) {
-  ::setenv("AREABENCH_PLUGIN_DIR", "/some/where", 1);
+  // A ':'-separated list, in order; empty entries skipped, a repeated folder once.
+  ::setenv("AREABENCH_PLUGIN_DIR", ":/some/where::/other/place:/some/where:", 1);
   const auto dirs = plugin_search_path();
   ::unsetenv("AREABENCH_PLUGIN_DIR");
-  ASSERT_GE(dirs.size(), 3u);
+  ASSERT_GE(dirs.size(), 4u);
   EXPECT_EQ(dirs[0], "/some/where");
+  EXPECT_EQ(dirs[1], "/other/place");
+  EXPECT_NE(dirs[2], "/some/where");
   // This test binary lives in the build tree: the build's plugin folder is searched.
   bool build = false;
   for (const auto& d : dirs) build = build || fs::exists(fs::path(d) / "areabench_plugin_pagmo.so");
   if (AREABENCH_TEST_WITH_PAGMO) {
     EXPECT_TRUE(build);
   }
-  EXPECT_EQ(plugin_search_path().front(), dirs[1]);  // unset: the variable is left out
+  EXPECT_EQ(plugin_search_path().front(), dirs[2]);  // unset: the variable is left out
+  ::setenv("AREABENCH_PLUGIN_DIR", "/one", 1);  // a single folder, as before lists
+  EXPECT_EQ(plugin_search_path().front(), "/one");
+  ::unsetenv("AREABENCH_PLUGIN_DIR");
 }
 
 TEST(Plugins, MissingPluginNamesSolverFilesAndFix) {
@@ -124,10 +130,29 @@ TEST(Plugins, FileThatIsNotALibraryIsRefused) {
 }
 
 TEST(Plugins, OtherAbiIsRefused) {
+  // The bad plugin was compiled against headers where make_ga takes its options by value: its
+  // fingerprint differs from this build's by computation alone.
   const std::string m = message_of([] { solver_plugin_entry("pagmo", "ga", sizeof(solvers::GaOptions), {AREABENCH_BAD_ABI_DIR}); });
-  EXPECT_NE(m.find("built for plugin ABI " + std::to_string(kPluginAbi + 1000)), std::string::npos) << m;
-  EXPECT_NE(m.find("needs ABI " + std::to_string(kPluginAbi)), std::string::npos) << m;
+  const std::string tag = "built for plugin ABI 0x";
+  const size_t at = m.find(tag);
+  ASSERT_NE(at, std::string::npos) << m;
+  const std::string theirs = m.substr(at + tag.size() - 2, 18);
+  EXPECT_EQ(theirs.size(), 18u) << m;
+  EXPECT_NE(theirs, plugin_abi_text(kPluginAbi)) << m;
+  EXPECT_NE(m.find("needs ABI " + plugin_abi_text(kPluginAbi) + " (it comes from another build"), std::string::npos) << m;
   EXPECT_NE(m.find(std::string(AREABENCH_BAD_ABI_DIR) + "/areabench_plugin_pagmo.so"), std::string::npos) << m;
+}
+
+TEST(Plugins, AbiFingerprintCoversHeadersAndLayout) {
+  EXPECT_EQ(plugin_abi_text(0x1234abcdULL), "0x000000001234abcd");
+  EXPECT_GT(kPluginHeadersCount, 50);  // every public header: core, io, objectives, problems, solvers, bench
+  // Both halves count: another header text or another table layout gives another fingerprint.
+  EXPECT_NE(kPluginAbi, plugin_abi_detail::fnv1a(plugin_abi_detail::layout_hash(), kPluginHeadersHash ^ 1));
+  EXPECT_NE(kPluginAbi, plugin_abi_detail::fnv1a(plugin_abi_detail::layout_hash() ^ 1, kPluginHeadersHash));
+  // The spelled-out function-pointer types enter the layout half.
+  using Make = decltype(SolverPluginEntry::make);
+  EXPECT_NE(plugin_abi_detail::type_text<Make>(), plugin_abi_detail::type_text<std::unique_ptr<Solver> (*)(void*)>());
+  EXPECT_NE(plugin_abi_detail::type_text<Make>().find("areabench::Solver"), std::string_view::npos);
 }
 
 TEST(Plugins, FunctionOfAnotherTypeIsRefused) {
@@ -187,6 +212,23 @@ TEST(PluginsCli, SolveGaLoadsThePluginFromTheBuildTree) {
   EXPECT_NE(r.out.find("areabench_plugin_pagmo.so"), std::string::npos);
   EXPECT_NE(r.out.find("libpagmo"), std::string::npos);
   EXPECT_EQ(r.out.find("libompl"), std::string::npos);
+}
+
+TEST(PluginsCli, PluginDirIsAListSearchedInOrder) {
+  if (!AREABENCH_TEST_WITH_PAGMO) GTEST_SKIP() << "built without pagmo2";
+  const std::string solve = "solve " + instance("small.json") + " --solver ga:pop=10 --max-evals 60 --json";
+  const std::string good = AREABENCH_TEST_PLUGIN_DIR, bad = AREABENCH_BAD_ABI_DIR;
+  // Folders without the file are passed over: the build's plugin, found third in the list.
+  CliRun r = cli("LD_DEBUG=files AREABENCH_PLUGIN_DIR=/nowhere/a:/nowhere/b:" + good, solve);
+  EXPECT_EQ(r.code, 0) << r.out.substr(r.out.size() > 2000 ? r.out.size() - 2000 : 0);
+  EXPECT_NE(r.out.find("file=" + good + "/areabench_plugin_pagmo.so"), std::string::npos);
+  // The first file found wins, a later folder is no fallback: good before bad runs, bad first is
+  // refused naming the bad file.
+  r = cli("AREABENCH_PLUGIN_DIR=" + good + ":" + bad, solve);
+  EXPECT_EQ(r.code, 0) << r.out;
+  r = cli("AREABENCH_PLUGIN_DIR=" + bad + ":" + good, solve);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(bad + "/areabench_plugin_pagmo.so was built for plugin ABI"), std::string::npos) << r.out;
 }
 
 TEST(PluginsCli, IncompatiblePluginIsExit2NamingSolverFileAndFix) {

@@ -9,11 +9,13 @@
 //     under an MPI launcher): functions, through plugin_function<F>().
 //
 // A plugin exports one extern "C" function, areabench_plugin(), returning its Plugin table. The
-// loader refuses a plugin whose ABI number, solver Options sizes or function types differ from
-// its own (a plugin of another build): plugins and executable come from the same areabench build.
+// loader refuses a plugin whose ABI fingerprint, solver Options sizes or function types differ
+// from its own (a plugin of another build): plugins and executable come from the same areabench
+// build. The fingerprint kPluginAbi is computed, never bumped by hand (see below).
 //
 // Search order for areabench_plugin_<name>.so (the first file that exists is loaded):
-//   1. $AREABENCH_PLUGIN_DIR;
+//   1. the folders of $AREABENCH_PLUGIN_DIR, a ':'-separated list as PATH, in order (empty
+//      entries skipped);
 //   2. <folder of /proc/self/exe>/<bindir-to-plugindir>, i.e. ../lib/areabench/plugins for an
 //      installed command (build/cli/areabench finds build/lib/areabench/plugins the same way);
 //   3. the build tree's plugin folder, when the executable lives inside that build tree (tests,
@@ -23,20 +25,20 @@
 // the user asked for something this installation does not have) naming what needed it, the
 // file(s) and the fix.
 #include <cstddef>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <typeinfo>
 #include <vector>
 
+#include "areabench/plugin_abi.hpp"
+#include "areabench/solution.hpp"
 #include "areabench/solver.hpp"
 
 namespace areabench {
-
-// Bump when anything that crosses the boundary changes layout or meaning: Solver, Problem,
-// Objective, SolveOptions, SolveSummary, Solution, Plugin and its entries, io::GriddedField, the
-// MPI World. Solver Options are checked by size and functions by type as well.
-inline constexpr int kPluginAbi = 2;
 
 struct SolverPluginEntry {
   const char* solver;         // registry name, "ga"
@@ -52,7 +54,7 @@ struct PluginFunction {
 };
 
 struct Plugin {
-  int abi;                    // kPluginAbi of the build; first member, never moves
+  std::uint64_t abi;          // kPluginAbi of the build; first member, never moves
   const char* version;        // areabench version of the build (kVersion)
   const char* dependency;     // "pagmo2", for messages
   const SolverPluginEntry* solvers;
@@ -60,6 +62,54 @@ struct Plugin {
   const PluginFunction* functions;
   std::size_t n_functions;
 };
+
+// The plugin ABI fingerprint, the same in a plugin and in the program that loads it only when
+// both were compiled
+//   - against the same text of every areabench public header (kPluginHeadersHash, generated at
+//     build time by cmake/PluginAbi.cmake from the headers in the include/ folders of core, io,
+//     objectives, problems, solvers and bench: Solver, Problem, Objective, Solution, SolveOptions,
+//     SolveSummary, this table, the solver Options and factories, io::GriddedField, the MPI World),
+//     so that an edited signature or layout needs no hand-kept number; and
+//   - with the same table layout, function-pointer types and standard-library layout
+//     (plugin_abi_detail::layout_hash below: sizes and offsets, the spelled-out types, the compiler).
+// The loader reads `abi` alone before anything else and refuses a mismatch.
+namespace plugin_abi_detail {
+constexpr std::uint64_t fnv1a(std::uint64_t h, std::string_view s) {
+  for (const char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  return h;
+}
+constexpr std::uint64_t fnv1a(std::uint64_t h, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) h = (h ^ ((v >> (8 * i)) & 0xff)) * 0x100000001b3ULL;
+  return h;
+}
+// The compiler's spelling of T (GCC and Clang put it in __PRETTY_FUNCTION__).
+template <class T>
+constexpr std::string_view type_text() {
+  return __PRETTY_FUNCTION__;
+}
+using PluginEntryPoint = const Plugin* (*)();
+constexpr std::uint64_t layout_hash() {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  h = fnv1a(h, __VERSION__);
+  h = fnv1a(h, type_text<decltype(SolverPluginEntry::make)>());
+  h = fnv1a(h, type_text<decltype(PluginFunction::address)>());
+  h = fnv1a(h, type_text<PluginEntryPoint>());
+  for (const std::size_t v :
+       {sizeof(Plugin), alignof(Plugin), offsetof(Plugin, version), offsetof(Plugin, dependency), offsetof(Plugin, solvers),
+        offsetof(Plugin, n_solvers), offsetof(Plugin, functions), offsetof(Plugin, n_functions), sizeof(SolverPluginEntry),
+        offsetof(SolverPluginEntry, options_size), offsetof(SolverPluginEntry, make), sizeof(PluginFunction),
+        offsetof(PluginFunction, type), offsetof(PluginFunction, address), sizeof(Solution), sizeof(SolveOptions),
+        sizeof(SolveSummary), sizeof(std::string), sizeof(std::vector<double>), sizeof(std::map<std::string, double>),
+        sizeof(std::unique_ptr<Solver>), sizeof(void*), sizeof(long), sizeof(long double)})
+    h = fnv1a(h, static_cast<std::uint64_t>(v));
+  return h;
+}
+}  // namespace plugin_abi_detail
+
+inline constexpr std::uint64_t kPluginAbi = plugin_abi_detail::fnv1a(plugin_abi_detail::layout_hash(), kPluginHeadersHash);
+
+// "0x" and 16 hex digits, for messages.
+std::string plugin_abi_text(std::uint64_t abi);
 
 class PluginError : public std::invalid_argument {
  public:
