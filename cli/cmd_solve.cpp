@@ -147,7 +147,11 @@ void add_list(CLI::App& app) {
         out.push_back({{"name", s.name}, {"summary", s.summary}, {"spaces", sp}, {"params", params_json(s.params)}});
       }
     } else if (*what == "problems") {
-      for (const auto& p : problem_registry().all()) out.push_back({{"name", p.name}, {"summary", p.summary}, {"params", params_json(p.params)}});
+      for (const auto& p : problem_registry().all()) {
+        json sp = json::array();
+        for (auto d : p.spaces) sp.push_back(to_string(d));
+        out.push_back({{"name", p.name}, {"summary", p.summary}, {"spaces", sp}, {"params", params_json(p.params)}});
+      }
     } else {
       for (const auto& p : objective_registry().all())
         out.push_back({{"name", p.name}, {"unit", p.unit}, {"summary", p.summary}, {"params", params_json(p.params)}});

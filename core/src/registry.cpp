@@ -25,6 +25,14 @@ const Info& Registry<Info>::get(const std::string& name) const {
   throw std::invalid_argument("unknown " + kind_ + " '" + name + "'; known: " + known);
 }
 
+bool solver_takes_problem(const SolverInfo& solver, const ProblemInfo& problem) {
+  if (problem.spaces.empty()) return true;  // not declared: the solver is asked (and may answer unsupported)
+  for (const DecisionSpace s : solver.spaces)
+    for (const DecisionSpace t : problem.spaces)
+      if (s == t) return true;
+  return false;
+}
+
 template class Registry<SolverInfo>;
 template class Registry<ProblemInfo>;
 template class Registry<ObjectiveInfo>;

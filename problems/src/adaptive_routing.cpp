@@ -375,7 +375,8 @@ ProblemInfo adaptive_routing_info() {
             const ProblemConfig c = problem_params().read(p);
             return std::make_unique<AdaptiveRoutingProblem>(inst, c, c.test_truths);
           },
-          "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)"};
+          "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)",
+          {DecisionSpace::Policy}};
 }
 
 }  // namespace areabench

@@ -68,7 +68,8 @@ ProblemInfo linear_tl_path_info() {
             const LinearTlPathOptions o = linear_tl_path_params().read(p);
             return std::make_unique<LinearTlPathProblem>(inst, o.jac, o.mc, o.mc_opt);
           },
-          "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)"};
+          "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)",
+          {DecisionSpace::GraphPath, DecisionSpace::ContinuousDepths}};
 }
 
 std::unique_ptr<PathProblem> make_linear_tl_path(const Instance& inst) {

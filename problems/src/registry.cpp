@@ -17,7 +17,8 @@ void register_builtin_problems(Registry<ProblemInfo>& r) {
              return std::make_unique<oa::SvpVarianceObjective>(i);
            });
          },
-         ""});
+         "",
+         {DecisionSpace::GraphPath, DecisionSpace::ContinuousDepths}});
   r.add(linear_tl_path_info());
   r.add(yoyo_params_info());
   r.add(adaptive_routing_info());

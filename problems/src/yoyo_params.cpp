@@ -100,7 +100,8 @@ ProblemInfo yoyo_params_info() {
             o.jacobian = tl::jacobian_options(p);
             return std::make_unique<YoyoParamsProblem>(inst, o);
           },
-          "nothing beyond the instance (the linear and mc evaluators need its \"acoustics\" object)"};
+          "nothing beyond the instance (the linear and mc evaluators need its \"acoustics\" object)",
+          {DecisionSpace::IntegerReal}};
 }
 
 }  // namespace areabench

@@ -58,10 +58,17 @@ TEST(Suite, ParsesFilesGlobsGeneratedWildcardAndOverrides) {
   }
   for (const auto& info : solver_registry().all()) EXPECT_TRUE(specs.count(info.name)) << info.name;
 
+  // "*" runs a solver only where it takes the problem's decision spaces (svp_path: graph paths and
+  // continuous depths); the explicitly named yoyo and exhaustive run anyway.
   const auto runs = expand_runs(s);
-  size_t expected = 0;
-  for (const auto& v : s.solvers) expected += v.repetitions * s.instances.size();
+  size_t expected = 0, skipped = 0;
+  for (const auto& v : s.solvers) {
+    const bool takes = solver_takes_problem(solver_registry().get(v.spec), problem_registry().get("svp_path"));
+    EXPECT_EQ(v.wildcard, v.spec != "exhaustive" && v.spec != "yoyo") << v.spec;
+    (takes || !v.wildcard ? expected : skipped) += v.repetitions * s.instances.size();
+  }
   EXPECT_EQ(runs.size(), expected);
+  EXPECT_GT(skipped, 0u);  // the yoyo_params and adaptive_routing solvers
   std::set<std::string> keys;
   for (const auto& r : runs) {
     keys.insert(r.key);
@@ -89,8 +96,33 @@ TEST(Suite, DeterministicSolversRunOnceUnlessTheirEntrySetsRepetitions) {
   EXPECT_EQ(reps.at("greedy"), 1);      // from the wildcard
   EXPECT_EQ(reps.at("ompl"), 5);
   size_t runs = 0;
-  for (const auto& [spec, n] : reps) runs += n;
+  for (const auto& v : s.solvers)
+    if (!v.wildcard || solver_takes_problem(solver_registry().get(v.spec), problem_registry().get("svp_path"))) runs += v.repetitions;
   EXPECT_EQ(expand_runs(s).size(), runs);
+}
+
+TEST(Suite, WildcardSkipsSolversOfOtherDecisionSpacesExplicitOnesRun) {
+  // Two problems of different decision spaces: svp_path (graph path, continuous depths) and
+  // yoyo_params (integer/real parameters). grid is named: it runs on both (and answers
+  // unsupported on the path problem); through "*" lattice runs on yoyo_params only, lookback on
+  // svp_path only, and kernel_q (policies) on neither.
+  const Suite s = parse_suite(R"({"instances": ["fig7-10.json"], "problems": ["svp_path", "yoyo_params"],
+    "solvers": ["*", "grid"]})",
+                              kInstances + "/suite.json");
+  std::map<std::string, std::set<std::string>> on;  // solver -> problems it runs on
+  for (const auto& r : expand_runs(s)) on[s.solvers[r.solver].spec].insert(r.problem);
+  EXPECT_EQ(on["grid"], (std::set<std::string>{"svp_path", "yoyo_params"}));
+  EXPECT_EQ(on["lattice"], std::set<std::string>{"yoyo_params"});
+  EXPECT_EQ(on["lookback"], std::set<std::string>{"svp_path"});
+  EXPECT_EQ(on.count("kernel_q"), 0u);
+  bool listed = false;  // still a solver of the suite, with no run
+  for (const auto& v : s.solvers) listed = listed || v.spec == "kernel_q";
+  EXPECT_TRUE(listed);
+  // Every wildcard solver takes some space of each problem it runs on.
+  for (const auto& r : expand_runs(s)) {
+    const SuiteSolver& v = s.solvers[r.solver];
+    if (v.wildcard) EXPECT_TRUE(solver_takes_problem(solver_registry().get(v.spec), problem_registry().get(r.problem))) << v.spec;
+  }
 }
 
 TEST(Suite, BundledSuitesParse) {

@@ -234,6 +234,33 @@ TEST(ConformanceBudget, LookbackStopsOnTheClock) {
   EXPECT_LT(s.wall_s, 1.5);
 }
 
+// The registries' decision spaces are what the problems and solvers do: ProblemInfo::spaces is the
+// made problem's spaces(), and a solver that does not take any of them (solver_takes_problem false,
+// so a suite's "*" leaves it out) refuses the problem (so no run is lost by leaving it out).
+TEST(RegistrySpaces, DeclaredSpacesMatchProblemsAndSolvers) {
+  for (const auto& pi : problem_registry().all()) {
+    int made = 0;
+    for (const auto& inst : kInstances) {
+      if (!pi.applicable(instance(inst))) continue;
+      auto prob = make_problem(pi.name, instance(inst));
+      ++made;
+      EXPECT_EQ(prob->spaces(), pi.spaces) << pi.name << " on " << inst;
+      for (const auto& si : solver_registry().all())
+        if (!solver_takes_problem(si, pi)) EXPECT_FALSE(make_solver(si.name)->supports(*prob)) << si.name << " on " << pi.name;
+    }
+    EXPECT_GT(made, 0) << pi.name << " applies to none of the conformance instances";
+  }
+  const auto& P = problem_registry();
+  const auto& S = solver_registry();
+  EXPECT_TRUE(solver_takes_problem(S.get("lookback"), P.get("svp_path")));
+  EXPECT_TRUE(solver_takes_problem(S.get("lookback"), P.get("linear_tl_path")));
+  EXPECT_FALSE(solver_takes_problem(S.get("lookback"), P.get("yoyo_params")));
+  EXPECT_FALSE(solver_takes_problem(S.get("grid"), P.get("svp_path")));
+  EXPECT_TRUE(solver_takes_problem(S.get("grid"), P.get("yoyo_params")));
+  EXPECT_FALSE(solver_takes_problem(S.get("kernel_q"), P.get("linear_tl_path")));
+  EXPECT_TRUE(solver_takes_problem(S.get("kernel_q"), P.get("adaptive_routing")));
+}
+
 // n >= N-1: every arc sees the whole history; the look-back equals exhaustive search, with every
 // shortest-path algorithm and with both kernels.
 TEST(LookbackExact, EqualsExhaustive) {

@@ -216,6 +216,7 @@ Suite parse_suite(const std::string& text, const std::string& file) {
           if (exclude.count(info.name)) continue;
           SuiteSolver w = base;
           w.spec = info.name;
+          w.wildcard = true;
           if (!own_reps && !info.stochastic) w.repetitions = 1;
           wild.push_back(w);
         }
@@ -249,11 +250,20 @@ bool deterministic_solver(const std::string& spec) {
 }
 
 std::vector<RunSpec> expand_runs(const Suite& s) {
+  // A wildcard solver is left out of a problem whose decision spaces it does not take (a
+  // yoyo_params or routing solver on a path problem would only answer unsupported).
+  auto fits = [](const std::string& problem_spec, const SuiteSolver& sv) {
+    if (!sv.wildcard) return true;
+    const ProblemInfo* p = problem_registry().find(problem_spec.substr(0, problem_spec.find(':')));
+    const SolverInfo* v = solver_registry().find(sv.spec.substr(0, sv.spec.find(':')));
+    return !p || !v || solver_takes_problem(*v, *p);
+  };
   std::vector<RunSpec> runs;
   for (int i = 0; i < static_cast<int>(s.instances.size()); ++i)
     for (const auto& p : s.problems)
       for (int k = 0; k < static_cast<int>(s.solvers.size()); ++k) {
         const SuiteSolver& sv = s.solvers[k];
+        if (!fits(p, sv)) continue;
         for (int r = 0; r < sv.repetitions; ++r) {
           RunSpec x;
           x.instance = i;

@@ -31,7 +31,14 @@ struct ProblemInfo {
   // What `applicable` requires, completing "problem 'x' does not apply to instance 'y': it needs ..."
   // (core/include/areabench/protocol.hpp).
   std::string needs;
+  // The decision spaces its problems take (Problem::spaces(), the native one first). A suite's
+  // "*" runs only the solvers whose SolverInfo::spaces meet them (solver_takes_problem).
+  std::vector<DecisionSpace> spaces;
 };
+
+// Whether the solver handles at least one decision space of the problem (their registry entries;
+// true when the problem declares none).
+bool solver_takes_problem(const SolverInfo& solver, const ProblemInfo& problem);
 
 struct ObjectiveInfo {
   std::string name, unit, summary;

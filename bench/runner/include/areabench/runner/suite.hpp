@@ -22,6 +22,9 @@ struct SuiteSolver {
   int repetitions = 1;
   Budget budget;
   double hard_limit_s = 0;  // wall time after which the run's process is killed; 0: none
+  // From "*": runs only on the suite's problems whose decision spaces the solver takes
+  // (solver_takes_problem); a solver named explicitly runs on every problem.
+  bool wildcard = false;
 };
 
 struct Suite {
