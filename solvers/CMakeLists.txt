@@ -37,7 +37,7 @@ endforeach()
 add_library(areabench_solvers STATIC registry.cpp ${AREABENCH_SOLVER_SOURCES})
 # Only registry.cpp needs to know which solvers are built (the other sources keep their flags).
 set_source_files_properties(registry.cpp PROPERTIES COMPILE_DEFINITIONS "${_have}")
-target_include_directories(areabench_solvers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(areabench_solvers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/bnb/include)
 target_link_libraries(areabench_solvers PUBLIC areabench_core areabench_problems areabench_objectives)
 areabench_warnings(areabench_solvers)
 include(${CMAKE_CURRENT_SOURCE_DIR}/deps.cmake)

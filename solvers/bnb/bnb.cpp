@@ -18,9 +18,11 @@
 // bound (r = N, i.e. R(U) of everything a path can sample) is the fallback certificate when the
 // budget runs out.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <queue>
 #include <string>
 #include <vector>
 
@@ -29,27 +31,47 @@
 #include "areabench/graph.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/oa/svp_variance.hpp"
+#include "areabench/parallel.hpp"
 #include "areabench/params.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/bnb_bound.hpp"
 
 namespace areabench::solvers {
 namespace {
 
 struct BnbOptions {
+  std::string bound = "window";
+  int window_before = 2;
+  int window_after = 2;
   int bound_stages = 3;
   int init_lookback = 1;
   double rel_tol = 0;
+  double safety = 1e-6;
+  int threads = 0;
 };
 
 const ParamSet<BnbOptions>& bnb_params() {
   static const ParamSet<BnbOptions> ps = [] {
     ParamSet<BnbOptions> s("bnb");
-    s.add("bound_stages", &BnbOptions::bound_stages, "compute the bound at nodes with at most this many stages left")
+    s.add("bound", &BnbOptions::bound, "window: best-first on the window bound; monotone: depth-first on the monotonicity bound")
+        .choices({"window", "monotone"});
+    s.add("window_before", &BnbOptions::window_before, "window bound: segments of a column's window before its stage")
+        .range(0, 100);
+    s.add("window_after", &BnbOptions::window_after, "window bound: segments of a column's window from its stage on")
+        .range(0, 100);
+    s.add("bound_stages", &BnbOptions::bound_stages, "monotone bound: compute it at nodes with at most this many stages left")
         .range(1, 100000);
     s.add("init_lookback", &BnbOptions::init_lookback, "n of the look-back run for the first incumbent (-1: none)")
         .range(-1, 100000);
     s.add("rel_tol", &BnbOptions::rel_tol, "prune subtrees whose bound is within this relative tolerance of the incumbent")
         .range(0, 1);
+    s.add("safety", &BnbOptions::safety, "relative margin added to every bound before it prunes or certifies (rounding)")
+        .range(0, 0.1);
+    s.add("threads", &BnbOptions::threads, "threads for the window tables and the leaf evaluations (0: all cores)")
+        .range(0, 1024);
+    s.check([](const BnbOptions& o) {
+      return o.window_before + o.window_after < 1 ? "window_before + window_after must be >= 1" : std::string();
+    });
     return s;
   }();
   return ps;
@@ -58,7 +80,7 @@ const ParamSet<BnbOptions>& bnb_params() {
 class BranchAndBound : public Solver {
  public:
   explicit BranchAndBound(const BnbOptions& o)
-      : bound_stages_(o.bound_stages), init_n_(o.init_lookback), rel_tol_(o.rel_tol) {}
+      : o_(o), bound_stages_(o.bound_stages), init_n_(o.init_lookback), rel_tol_(o.rel_tol) {}
   std::string name() const override { return "bnb"; }
   bool supports(const Problem& p) const override {
     const PathProblem* pp = as_path_problem(p);
@@ -70,7 +92,9 @@ class BranchAndBound : public Solver {
     if (!pp) return unsupported(p, so, "branch and bound needs a graph-path problem");
     auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&pp->objective());
     if (!svp) return unsupported(p, so, "branch and bound's bound is proven for the svp_variance objective only");
-    return guarded(p, so, [&](SolveContext& ctx) { return run(ctx, *pp, *svp); });
+    return guarded(p, so, [&](SolveContext& ctx) {
+      return o_.bound == "window" ? run_window(ctx, *pp, *svp) : run(ctx, *pp, *svp);
+    });
   }
 
  private:
@@ -233,6 +257,121 @@ class BranchAndBound : public Solver {
     return s;
   }
 
+  // Best-first search on the window bound (see the header comment): the open prefixes in a
+  // priority queue by the bound of their best completion; leaves come out in non-increasing bound
+  // order and are evaluated exactly (in batches, on `threads`), so the queue's top is a proven bound
+  // at every moment.
+  SolveSummary run_window(SolveContext& ctx, PathProblem& p, oa::SvpVarianceObjective& obj) {
+    const PathGraph& g = p.graph();
+    const int N = g.stages();
+    const int threads = resolve_thread_count(o_.threads);
+    const double margin = 1.0 + o_.safety, ninf = -std::numeric_limits<double>::infinity();
+    const auto t0 = std::chrono::steady_clock::now();
+    const WindowBound wb(g, obj.model(), WindowBoundOptions{o_.window_before, o_.window_after, threads});
+    const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double root_bound = wb.root() * margin;
+
+    if (init_n_ >= 0 && !ctx.out_of_budget()) {
+      LookbackOptions lo;
+      lo.n = std::min(init_n_, N - 1);
+      LookbackResult lr = lookback_path(ctx, p, lo);
+      if (lr.complete) offer_path(ctx, lr.depths_m);
+    }
+    const double value0 = ctx.has_incumbent() ? ctx.best_value() : ninf;
+    auto best = [&] { return ctx.has_incumbent() ? ctx.best_value() : ninf; };
+    // A subtree is dropped when its bound (with the safety margin) cannot beat the incumbent by
+    // more than rel_tol.
+    auto dominated = [&](double f) { return f * margin <= best() + rel_tol_ * std::abs(best()); };
+
+    struct Open {
+      double f;    // bound of the best completion (closed terms + DP value)
+      double g;    // closed terms
+      int k, id;   // waypoints 0..k fixed; id in `tree`
+      bool operator<(const Open& o) const { return f < o.f; }
+    };
+    std::vector<std::pair<int, int>> tree{{-1, g.start()}};  // (parent, node)
+    std::priority_queue<Open> open;
+    open.push({wb.root(), 0.0, 0, 0});
+    std::vector<int> nodes(N + 1);
+    auto load = [&](int id, int k) {
+      for (int j = k; j >= 0; --j, id = tree[id].first) nodes[j] = tree[id].second;
+    };
+    long long expanded = 0, pruned = 0, leaves = 0;
+    const long long max_evals = ctx.options().budget.max_evaluations;
+    bool stop = false;
+    std::vector<std::vector<double>> batch;
+    std::vector<double> values;
+    while (!open.empty()) {
+      if (ctx.out_of_budget()) {
+        stop = true;
+        break;
+      }
+      if (dominated(open.top().f)) break;
+      if (open.top().k == N) {
+        int cap = 4 * threads;
+        if (max_evals >= 0) cap = static_cast<int>(std::clamp<long long>(max_evals - ctx.evaluations(), 1, cap));
+        batch.clear();
+        while (!open.empty() && open.top().k == N && static_cast<int>(batch.size()) < cap && !dominated(open.top().f)) {
+          load(open.top().id, N);
+          batch.push_back(g.depths_of(nodes));
+          open.pop();
+        }
+        values.assign(batch.size(), 0.0);
+        parallel_jobs(
+            static_cast<int>(batch.size()), threads, [] { return 0; },
+            [&](int&, int j) { values[j] = obj.reduction(batch[j]); });
+        obj.count_evaluation(static_cast<long long>(batch.size()));
+        leaves += static_cast<long long>(batch.size());
+        for (size_t j = 0; j < batch.size(); ++j) {
+          Solution s;
+          s.depths_m = std::move(batch[j]);
+          ctx.offer(s, values[j]);
+        }
+        continue;
+      }
+      const Open top = open.top();
+      open.pop();
+      ++expanded;
+      load(top.id, top.k);
+      for (int v : g.successors(nodes[top.k])) {
+        if (v == g.end()) continue;
+        nodes[top.k + 1] = v;
+        const double tail = wb.completion(nodes, top.k + 1);
+        if (tail == ninf) continue;
+        const double closed = top.g + wb.step(nodes, top.k + 1);
+        if (dominated(closed + tail)) {
+          ++pruned;
+          continue;
+        }
+        tree.push_back({top.id, v});
+        open.push({closed + tail, closed, top.k + 1, static_cast<int>(tree.size()) - 1});
+      }
+    }
+
+    const double incumbent = best();
+    // Every path not evaluated lies in an open subtree, whose bound is at most the queue's top.
+    const double bound = open.empty() ? incumbent : std::max(incumbent, open.top().f * margin);
+    const double gap = incumbent > 0 ? (bound - incumbent) / incumbent : 0.0;
+    const SolveStatus status = stop ? SolveStatus::Timeout : gap > 0 ? SolveStatus::Feasible : SolveStatus::Optimal;
+    SolveSummary s = ctx.finish(
+        status, stop         ? "budget exhausted: best path with the window bound of the open subtrees (relative gap " +
+                                   std::to_string(gap) + ")"
+                : gap > 0 ? "within rel_tol of the optimum (every open subtree's window bound is below (1 + rel_tol) x the incumbent)"
+                          : "optimal: every other subtree pruned by the window bound");
+    s.stats["nodes_explored"] = static_cast<double>(expanded);
+    s.stats["subtrees_pruned"] = static_cast<double>(pruned);
+    s.stats["leaves_evaluated"] = static_cast<double>(leaves);
+    s.stats["open_subtrees"] = static_cast<double>(open.size());
+    s.stats["root_bound"] = root_bound;
+    s.stats["bound"] = bound;
+    s.stats["gap_rel"] = gap;
+    s.stats["initial_incumbent"] = value0;
+    s.stats["window_tables_s"] = table_s;
+    s.stats["window_tuples"] = static_cast<double>(wb.windows());
+    return s;
+  }
+
+  BnbOptions o_;
   int bound_stages_;
   int init_n_;
   double rel_tol_;

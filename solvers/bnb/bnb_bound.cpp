@@ -1,0 +1,311 @@
+#include "areabench/solvers/bnb_bound.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+#include "areabench/errors.hpp"
+#include "areabench/parallel.hpp"
+
+namespace areabench::solvers {
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+using Block = std::vector<std::pair<int, double>>;  // (index into the window's node set, count)
+
+// Incremental block Cholesky of a fixed covariance S (nodes of one window, conditioned on the data
+// outside it) plus the data noise Rω/count: push(b) returns the increase of ||L⁻¹ H||²_F, the
+// weighted reduction of the column's targets (H = the conditional target-data covariances, scaled
+// by √w). The same recursion as oa::IncrementalOa, on a precomputed covariance.
+class ConditionalOa {
+ public:
+  ConditionalOa(const Eigen::MatrixXd& S, const Eigen::MatrixXd& H, double noise, int cap)
+      : S_(S), H_(H), noise_(noise), L_(cap, cap), Y_(cap, H.cols()), W_(cap, cap), T_(cap, H.cols()) {}
+
+  double push(const Block& b) {
+    const int ma = m_, mb = static_cast<int>(b.size()), q = static_cast<int>(H_.cols());
+    marks_.push_back(ma);
+    if (mb == 0) return 0.0;
+    if (ma + mb > L_.rows()) throw std::logic_error("window bound: data beyond the reserved capacity");
+    auto W = W_.topLeftCorner(ma, mb);  // L11⁻¹ K_ab = L21ᵀ
+    for (int j = 0; j < mb; ++j)
+      for (int i = 0; i < ma; ++i) W(i, j) = S_(idx_[i], b[j].first);
+    if (ma > 0) L_.topLeftCorner(ma, ma).triangularView<Eigen::Lower>().solveInPlace(W);
+    auto L22 = L_.block(ma, ma, mb, mb);
+    for (int j = 0; j < mb; ++j)
+      for (int i = 0; i < mb; ++i) L22(i, j) = S_(b[i].first, b[j].first);
+    for (int i = 0; i < mb; ++i) L22(i, i) += noise_ / b[i].second;
+    if (ma > 0) L22.noalias() -= W.transpose() * W;
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L22);
+    if (llt.info() != Eigen::Success) {
+      marks_.pop_back();
+      throw NotPositiveDefinite("window bound: conditional Cov(d', d') (Eq. 5.15) is not positive definite");
+    }
+    if (ma > 0) L_.block(ma, 0, mb, ma) = W.transpose();
+    auto Hb = T_.topRows(mb);
+    for (int i = 0; i < mb; ++i) Hb.row(i) = H_.row(b[i].first);
+    if (ma > 0) Hb.noalias() -= W.transpose() * Y_.topRows(ma);
+    L22.triangularView<Eigen::Lower>().solveInPlace(Hb);
+    Y_.middleRows(ma, mb) = Hb;
+    for (int i = 0; i < mb; ++i) idx_.push_back(b[i].first);
+    m_ = ma + mb;
+    (void)q;
+    return Hb.squaredNorm();
+  }
+  void pop() {
+    m_ = marks_.back();
+    marks_.pop_back();
+    idx_.resize(m_);
+  }
+
+ private:
+  const Eigen::MatrixXd& S_;
+  const Eigen::MatrixXd& H_;
+  double noise_;
+  Eigen::MatrixXd L_, Y_, W_, T_;
+  std::vector<int> idx_, marks_;
+  int m_ = 0;
+};
+
+}  // namespace
+
+WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowBoundOptions& o) : g_(g) {
+  if (o.before < 0 || o.after < 0 || o.before + o.after < 1)
+    throw std::invalid_argument("window bound: before and after must be >= 0 with before + after >= 1");
+  N_ = g.stages();
+  const int nn = g.node_count();
+  const double h = M.instance().auv.sample_spacing_m(), noise = M.instance().svp.noise_variance;
+
+  // Live nodes (on some start-end path) and their index within the stage.
+  std::vector<char> fwd(nn, 0), bwd(nn, 0);
+  fwd[g.start()] = 1;
+  for (int k = 0; k < N_; ++k)
+    for (int u : g.stage_nodes(k))
+      if (fwd[u])
+        for (int v : g.successors(u))
+          if (v != g.end()) fwd[v] = 1;
+  for (int v : g.stage_nodes(N_)) bwd[v] = 1;
+  for (int k = N_ - 1; k >= 0; --k)
+    for (int u : g.stage_nodes(k))
+      for (int v : g.successors(u))
+        if (v != g.end() && bwd[v]) bwd[u] = 1;
+  auto live = [&](int v) { return v != g.end() && fwd[v] && bwd[v]; };
+  pos_.assign(nn, -1);
+  width_.assign(N_ + 1, 0);
+  for (int k = 0; k <= N_; ++k) {
+    const auto& s = g.stage_nodes(k);
+    width_[k] = static_cast<int>(s.size());
+    for (int i = 0; i < width_[k]; ++i) pos_[s[i]] = i;
+  }
+
+  // Samples of every live arc, per stage.
+  struct Arc {
+    int u, v;
+    oa::DataSet d;
+  };
+  std::vector<std::vector<Arc>> arcs(N_);
+  for (int k = 0; k < N_; ++k)
+    for (int u : g.stage_nodes(k))
+      if (live(u))
+        for (int v : g.successors(u))
+          if (live(v)) {
+            Arc a{u, v, {}};
+            oa::project_segment(M.grid(), g.stage_range(k), g.nodes()[u].depth_m, g.stage_range(k + 1),
+                                g.nodes()[v].depth_m, h, k == N_ - 1, a.d);
+            arcs[k].push_back(std::move(a));
+          }
+
+  // Columns: the SVP points of one range of the SVP grid; window around the nearest stage.
+  std::map<int, std::vector<int>> by_range;
+  const int nz_svp = M.instance().svp.sigma_m_s.z.size();
+  for (int i = 0; i < M.size(); ++i) by_range[M.svp_grid_index(i) / nz_svp].push_back(i);
+  std::vector<std::vector<int>> targets;
+  for (auto& [ir, pts] : by_range) {
+    const int kc = std::clamp(static_cast<int>(std::lround(M.svp_range(pts[0]) / g.stage_spacing())), 0, N_);
+    Column c;
+    c.lo = std::max(0, kc - o.before);
+    c.hi = std::min(N_, kc + o.after);
+    if (c.hi == c.lo) (c.hi < N_ ? c.hi : c.lo) += c.hi < N_ ? 1 : -1;
+    c.stride.assign(c.hi - c.lo + 1, 0);
+    long long size = 1;
+    for (int j = c.hi; j >= c.lo; --j) {
+      c.stride[j - c.lo] = size;
+      size *= width_[j];
+    }
+    c.table.assign(size, kNegInf);
+    L_ = std::max(L_, c.hi - c.lo);
+    cols_.push_back(std::move(c));
+    targets.push_back(pts);
+  }
+
+  const Eigen::VectorXd sw = M.weights().cwiseSqrt();
+  std::vector<long long> evaluated(cols_.size(), 0);
+  parallel_jobs(
+      static_cast<int>(cols_.size()), std::max(1, o.threads), [] { return 0; },
+      [&](int&, int ci) {
+        Column& c = cols_[ci];
+        const std::vector<int>& tg = targets[ci];
+        const int q = static_cast<int>(tg.size());
+        // Dominating data outside the window: per stage the largest count any arc puts on a node.
+        std::vector<double> cnt(M.grid().size(), 0.0), mx(M.grid().size(), 0.0);
+        for (int k = 0; k < N_; ++k) {
+          if (k >= c.lo && k < c.hi) continue;
+          std::vector<int> touched;
+          for (const Arc& a : arcs[k])
+            for (const oa::Datum& d : a.d) {
+              if (mx[d.node] == 0) touched.push_back(d.node);
+              mx[d.node] = std::max(mx[d.node], d.count);
+            }
+          for (int x : touched) cnt[x] += mx[x], mx[x] = 0;
+        }
+        oa::DataSet O;
+        for (int x = 0; x < M.grid().size(); ++x)
+          if (cnt[x] > 0) O.push_back({x, cnt[x]});
+        // Nodes the window's arcs can sample.
+        std::vector<int> xi(M.grid().size(), -1), X;
+        for (int k = c.lo; k < c.hi; ++k)
+          for (const Arc& a : arcs[k])
+            for (const oa::Datum& d : a.d)
+              if (xi[d.node] < 0) xi[d.node] = static_cast<int>(X.size()), X.push_back(d.node);
+        const int nx = static_cast<int>(X.size()), no = static_cast<int>(O.size());
+        auto sig = [&](int a, int b) { return M.node_sigma(a) * M.node_sigma(b) * M.rho_nodes(a, b); };
+        auto tcov = [&](int t, int node) { return sw[t] * M.sigma()[t] * M.node_sigma(node) * M.rho_svp_node(t, node); };
+        Eigen::MatrixXd S(nx, nx), H(nx, q);
+        for (int j = 0; j < nx; ++j)
+          for (int i = 0; i < nx; ++i) S(i, j) = sig(X[i], X[j]);
+        for (int t = 0; t < q; ++t)
+          for (int i = 0; i < nx; ++i) H(i, t) = tcov(tg[t], X[i]);
+        double base = 0;
+        if (no > 0) {
+          // Condition the window's nodes and the targets on O: S -= ZXᵀZX, H -= ZXᵀZt, base = ||Zt||².
+          Eigen::MatrixXd K(no, no), Z(no, nx + q);
+          for (int j = 0; j < no; ++j)
+            for (int i = 0; i < no; ++i) K(i, j) = sig(O[i].node, O[j].node);
+          for (int i = 0; i < no; ++i) K(i, i) += M.noise_variance(O[i]);
+          Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(K);
+          if (llt.info() != Eigen::Success)
+            throw NotPositiveDefinite("window bound: Cov(d', d') (Eq. 5.15) of the dominating data is not positive definite");
+          for (int j = 0; j < nx; ++j)
+            for (int i = 0; i < no; ++i) Z(i, j) = sig(O[i].node, X[j]);
+          for (int t = 0; t < q; ++t)
+            for (int i = 0; i < no; ++i) Z(i, nx + t) = tcov(tg[t], O[i].node);
+          K.triangularView<Eigen::Lower>().solveInPlace(Z);
+          const auto ZX = Z.leftCols(nx);
+          const auto Zt = Z.rightCols(q);
+          base = Zt.squaredNorm();
+          S.noalias() -= ZX.transpose() * ZX;
+          H.noalias() -= ZX.transpose() * Zt;
+        }
+        // Every window tuple, depth first, on one incremental factorization.
+        std::vector<std::vector<std::pair<int, Block>>> out(nn);  // arc blocks by tail node
+        int cap = 0;
+        for (int k = c.lo; k < c.hi; ++k) {
+          int widest = 0;
+          for (const Arc& a : arcs[k]) {
+            Block b;
+            for (const oa::Datum& d : a.d) b.push_back({xi[d.node], d.count});
+            widest = std::max(widest, static_cast<int>(b.size()));
+            out[a.u].push_back({a.v, std::move(b)});
+          }
+          cap += widest;
+        }
+        ConditionalOa ev(S, H, noise, std::max(cap, 1));
+        long long idx = 0, n = 0;
+        auto dfs = [&](auto&& self, int u, int j, double acc) -> void {
+          idx += pos_[u] * c.stride[j - c.lo];
+          if (j == c.hi) {
+            c.table[idx] = base + acc;
+            ++n;
+          } else {
+            for (const auto& [v, b] : out[u]) {
+              const double inc = ev.push(b);
+              self(self, v, j + 1, acc + inc);
+              ev.pop();
+            }
+          }
+          idx -= pos_[u] * c.stride[j - c.lo];
+        };
+        for (int u : g.stage_nodes(c.lo))
+          if (live(u)) dfs(dfs, u, c.lo, 0.0);
+        evaluated[ci] = n;
+      });
+  for (long long n : evaluated) windows_ += n;
+
+  // Backward DP over states (the last L waypoints).
+  ending_.assign(N_ + 1, {});
+  for (int ci = 0; ci < columns(); ++ci) ending_[cols_[ci].hi].push_back(ci);
+  sstride_.assign(N_ + 1, {});
+  V_.assign(N_ + 1, {});
+  for (int k = 0; k <= N_; ++k) {
+    const int first = std::max(0, k - L_ + 1);
+    sstride_[k].assign(k - first + 1, 0);
+    long long size = 1;
+    for (int j = k; j >= first; --j) {
+      sstride_[k][j - first] = size;
+      size *= width_[j];
+    }
+    V_[k].assign(size, kNegInf);
+  }
+  std::fill(V_[N_].begin(), V_[N_].end(), 0.0);
+  std::vector<int> nodes(N_ + 1, g.start());
+  for (int k = N_ - 1; k >= 0; --k) {
+    const int first = std::max(0, k - L_ + 1);
+    for (long long s = 0; s < static_cast<long long>(V_[k].size()); ++s) {
+      long long rest = s;
+      for (int j = first; j <= k; ++j) {
+        const long long st = sstride_[k][j - first];
+        nodes[j] = g.stage_nodes(j)[rest / st];
+        rest %= st;
+      }
+      const int u = nodes[k];
+      if (!live(u)) continue;
+      double best = kNegInf;
+      for (int v : g.successors(u)) {
+        if (!live(v)) continue;
+        nodes[k + 1] = v;
+        const double tail = V_[k + 1][state_index(k + 1, nodes)];
+        if (tail == kNegInf) continue;
+        const double here = step(nodes, k + 1);
+        if (here == kNegInf) continue;
+        best = std::max(best, here + tail);
+      }
+      V_[k][s] = best;
+    }
+  }
+}
+
+long long WindowBound::tuple_index(const Column& c, const std::vector<int>& nodes) const {
+  long long idx = 0;
+  for (int j = c.lo; j <= c.hi; ++j) idx += pos_[nodes[j]] * c.stride[j - c.lo];
+  return idx;
+}
+
+long long WindowBound::state_index(int k, const std::vector<int>& nodes) const {
+  const int first = std::max(0, k - L_ + 1);
+  long long idx = 0;
+  for (int j = first; j <= k; ++j) idx += pos_[nodes[j]] * sstride_[k][j - first];
+  return idx;
+}
+
+double WindowBound::step(const std::vector<int>& nodes, int k) const {
+  double s = 0;
+  for (int ci : ending_[k]) s += cols_[ci].table[tuple_index(cols_[ci], nodes)];
+  return s;
+}
+
+double WindowBound::completion(const std::vector<int>& nodes, int k) const { return V_[k][state_index(k, nodes)]; }
+
+double WindowBound::path_bound(const std::vector<int>& nodes) const {
+  double s = 0;
+  for (int k = 1; k <= N_; ++k) s += step(nodes, k);
+  return s;
+}
+
+double WindowBound::root() const { return V_[0][0]; }
+
+}  // namespace areabench::solvers

@@ -1,0 +1,58 @@
+#pragma once
+// The window bound of the branch-and-bound solver (solvers/bnb/bnb.cpp; the proof is in the header
+// comment there): an upper bound on the SVP-variance reduction (Eq. 5.19) of every path that is a
+// sum of per-column terms, each depending only on the waypoints of a short window of stages, so
+// that its maximum over the completions of any prefix is a dynamic programme over the last few
+// waypoints.
+#include <vector>
+
+#include "areabench/graph.hpp"
+#include "areabench/oa/oa.hpp"
+
+namespace areabench::solvers {
+
+struct WindowBoundOptions {
+  int before = 2;  // segments of the window before a column's stage (see bnb.cpp)
+  int after = 2;   // segments of the window from a column's stage on
+  int threads = 1; // threads for the tables (one column per job)
+};
+
+class WindowBound {
+ public:
+  // Builds the tables for the SVP-variance objective of `model` on graph g. Cost: per column one
+  // Cholesky of the dominating data outside its window plus one small incremental factorization
+  // per window of waypoints (about levels^(before+after+1) of them).
+  WindowBound(const PathGraph& g, const oa::OaModel& model, const WindowBoundOptions& o);
+
+  int columns() const { return static_cast<int>(cols_.size()); }
+  long long windows() const { return windows_; }  // window tuples evaluated in the tables
+  // Upper bound on the reduction of the path with graph nodes nodes[0..N], (m/s)²·m².
+  double path_bound(const std::vector<int>& nodes) const;
+  // Sum of the terms whose window ends at waypoint k (k >= 1), given nodes[0..k].
+  double step(const std::vector<int>& nodes, int k) const;
+  // The best sum of the terms still open after nodes[0..k] over every completion (the DP value;
+  // -infinity when the prefix has no completion). closed + completion bounds every completion.
+  double completion(const std::vector<int>& nodes, int k) const;
+  // max over all paths of path_bound: the root bound.
+  double root() const;
+
+ private:
+  struct Column {
+    int lo = 0, hi = 0;              // window waypoints lo..hi (segments lo..hi-1)
+    std::vector<long long> stride;   // per waypoint lo..hi, into the table
+    std::vector<double> table;       // term per window tuple, -infinity when infeasible
+  };
+  long long tuple_index(const Column& c, const std::vector<int>& nodes) const;
+  long long state_index(int k, const std::vector<int>& nodes) const;
+  const PathGraph& g_;
+  int N_ = 0, L_ = 1;
+  std::vector<int> pos_;                       // node -> index within its stage
+  std::vector<int> width_;                     // nodes per stage
+  std::vector<Column> cols_;
+  std::vector<std::vector<int>> ending_;       // columns whose window ends at waypoint k
+  std::vector<std::vector<double>> V_;         // DP value per state of waypoint k
+  std::vector<std::vector<long long>> sstride_;  // state strides per waypoint k (last L waypoints)
+  long long windows_ = 0;
+};
+
+}  // namespace areabench::solvers
