@@ -43,6 +43,7 @@ struct BnbOptions {
   std::string bound = "window";
   int window_before = 2;
   int window_after = 2;
+  long long max_window_tuples = 4'000'000;
   int bound_stages = 3;
   int init_lookback = 1;
   double rel_tol = 0;
@@ -59,6 +60,9 @@ const ParamSet<BnbOptions>& bnb_params() {
         .range(0, 100);
     s.add("window_after", &BnbOptions::window_after, "window bound: segments of a column's window from its stage on")
         .range(0, 100);
+    s.add("max_window_tuples", &BnbOptions::max_window_tuples,
+          "window bound: narrow the windows until the tables have at most this many entries")
+        .range(1, 1'000'000'000'000);
     s.add("bound_stages", &BnbOptions::bound_stages, "monotone bound: compute it at nodes with at most this many stages left")
         .range(1, 100000);
     s.add("init_lookback", &BnbOptions::init_lookback, "n of the look-back run for the first incumbent (-1: none)")
@@ -267,7 +271,7 @@ class BranchAndBound : public Solver {
     const int threads = resolve_thread_count(o_.threads);
     const double margin = 1.0 + o_.safety, ninf = -std::numeric_limits<double>::infinity();
     const auto t0 = std::chrono::steady_clock::now();
-    const WindowBound wb(g, obj.model(), WindowBoundOptions{o_.window_before, o_.window_after, threads});
+    const WindowBound wb(g, obj.model(), WindowBoundOptions{o_.window_before, o_.window_after, threads, o_.max_window_tuples});
     const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double root_bound = wb.root() * margin;
 
@@ -368,6 +372,8 @@ class BranchAndBound : public Solver {
     s.stats["initial_incumbent"] = value0;
     s.stats["window_tables_s"] = table_s;
     s.stats["window_tuples"] = static_cast<double>(wb.windows());
+    s.stats["window_before"] = wb.before();
+    s.stats["window_after"] = wb.after();
     return s;
   }
 

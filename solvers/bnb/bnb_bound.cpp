@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "areabench/errors.hpp"
@@ -124,13 +125,35 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
   std::map<int, std::vector<int>> by_range;
   const int nz_svp = M.instance().svp.sigma_m_s.z.size();
   for (int i = 0; i < M.size(); ++i) by_range[M.svp_grid_index(i) / nz_svp].push_back(i);
+  // Window of a column with the stage kc nearest its range: segments kc-before .. kc+after-1,
+  // clipped to the path, at least one segment.
+  auto window = [&](int kc, int a, int b) {
+    std::pair<int, int> w{std::max(0, kc - a), std::min(N_, kc + b)};
+    if (w.first == w.second) (w.second < N_ ? w.second : w.first) += w.second < N_ ? 1 : -1;
+    return w;
+  };
+  std::vector<int> centre;
+  for (auto& [ir, pts] : by_range)
+    centre.push_back(std::clamp(static_cast<int>(std::lround(M.svp_range(pts[0]) / g.stage_spacing())), 0, N_));
+  // Narrow the windows (the longer side first) until the tables fit max_tuples.
+  before_ = o.before;
+  after_ = o.after;
+  auto tuples = [&] {
+    double t = 0;
+    for (int kc : centre) {
+      const auto [lo, hi] = window(kc, before_, after_);
+      double size = 1;
+      for (int j = lo; j <= hi; ++j) size *= width_[j];
+      t += size;
+    }
+    return t;
+  };
+  while (before_ + after_ > 1 && tuples() > static_cast<double>(o.max_tuples)) (before_ > after_ ? before_ : after_) -= 1;
   std::vector<std::vector<int>> targets;
+  int ci0 = 0;
   for (auto& [ir, pts] : by_range) {
-    const int kc = std::clamp(static_cast<int>(std::lround(M.svp_range(pts[0]) / g.stage_spacing())), 0, N_);
     Column c;
-    c.lo = std::max(0, kc - o.before);
-    c.hi = std::min(N_, kc + o.after);
-    if (c.hi == c.lo) (c.hi < N_ ? c.hi : c.lo) += c.hi < N_ ? 1 : -1;
+    std::tie(c.lo, c.hi) = window(centre[ci0++], before_, after_);
     c.stride.assign(c.hi - c.lo + 1, 0);
     long long size = 1;
     for (int j = c.hi; j >= c.lo; --j) {

@@ -1,7 +1,9 @@
 // Branch and bound (solvers/bnb): equals exhaustive search on the bundled small instances and on
 // randomised variants of them (correlation lengths, noise, pitch), with and without an initial
-// incumbent, and its bounds are never below the optimum (a pruned optimum would show as a
-// smaller value).
+// incumbent, with the window and the monotonicity bound, and its bounds are never below the
+// optimum (a pruned optimum would show as a smaller value). The window bound itself: exact when
+// the window is the whole path, >= the reduction of every path otherwise, and its DP maximum is
+// the largest path bound.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,8 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/bnb_bound.hpp"
 
 namespace areabench {
 namespace {
@@ -28,8 +33,10 @@ double solve_value(const Instance& inst, const std::string& spec, SolveSummary* 
 // every_node: the bound at every node (costly on small.json, where the dominating blocks are big).
 void expect_equals_exhaustive(const Instance& inst, const std::string& label, bool every_node) {
   const double opt = solve_value(inst, "exhaustive");
-  std::vector<std::string> specs = {"bnb", "bnb:init_lookback=-1,bound_stages=1"};
-  if (every_node) specs.push_back("bnb:init_lookback=-1,bound_stages=20");
+  std::vector<std::string> specs = {"bnb", "bnb:init_lookback=-1,window_before=0,window_after=1",
+                                    "bnb:init_lookback=-1,window_before=1,window_after=2,threads=2",
+                                    "bnb:bound=monotone", "bnb:bound=monotone,init_lookback=-1,bound_stages=1"};
+  if (every_node) specs.push_back("bnb:bound=monotone,init_lookback=-1,bound_stages=20");
   for (const std::string& spec : specs) {
     SolveSummary s;
     const double v = solve_value(inst, spec, &s);
@@ -46,10 +53,12 @@ TEST(Bnb, EqualsExhaustiveOnBundledInstances) {
 }
 
 TEST(Bnb, PrunesOnFig710) {
-  SolveSummary s;
-  solve_value(load("fig7-10"), "bnb:bound_stages=20", &s);
-  EXPECT_GT(s.stats.at("subtrees_pruned"), 0);
-  EXPECT_LT(s.stats.at("leaves_evaluated"), 139);  // fewer than the 139 paths of Fig. 7-10
+  for (const std::string spec : {"bnb:bound=monotone,bound_stages=20", "bnb", "bnb:window_before=0,window_after=1"}) {
+    SolveSummary s;
+    solve_value(load("fig7-10"), spec, &s);
+    EXPECT_GT(s.stats.at("subtrees_pruned"), 0) << spec;
+    EXPECT_LT(s.stats.at("leaves_evaluated"), 139) << spec;  // fewer than the 139 paths of Fig. 7-10
+  }
 }
 
 TEST(Bnb, NeverPrunesTheOptimumOnRandomisedInstances) {
@@ -68,13 +77,106 @@ TEST(Bnb, NeverPrunesTheOptimumOnRandomisedInstances) {
 TEST(Bnb, BudgetGivesBestPathAndValidBound) {
   const Instance inst = load("small");
   const double opt = solve_value(inst, "exhaustive");
-  auto p = make_problem("svp_path", inst);
-  SolveOptions o;
-  o.budget.max_evaluations = 3;
-  SolveSummary s = make_solver("bnb:init_lookback=-1")->solve(*p, o);
-  ASSERT_EQ(s.status, SolveStatus::Timeout) << s.message;
-  EXPECT_GE(s.stats.at("bound"), opt * (1 - 1e-12));
-  EXPECT_GE(s.stats.at("gap_rel"), 0.0);
+  for (const std::string spec : {"bnb:bound=monotone,init_lookback=-1", "bnb:init_lookback=-1,window_before=0,window_after=1"}) {
+    auto p = make_problem("svp_path", inst);
+    SolveOptions o;
+    o.budget.max_evaluations = 3;
+    SolveSummary s = make_solver(spec)->solve(*p, o);
+    ASSERT_EQ(s.status, SolveStatus::Timeout) << spec << ": " << s.message;
+    EXPECT_LE(s.evaluations, 3) << spec;
+    EXPECT_GE(s.stats.at("bound"), opt * (1 - 1e-12)) << spec;
+    EXPECT_GE(s.stats.at("gap_rel"), 0.0) << spec;
+    EXPECT_LE(s.stats.at("bound"), s.stats.at("root_bound")) << spec;
+  }
+}
+
+// Every start-end path of g (node sequences start .. stage N).
+std::vector<std::vector<int>> all_paths(const PathGraph& g) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> nodes{g.start()};
+  auto dfs = [&](auto&& self, int u) -> void {
+    if (static_cast<int>(nodes.size()) == g.stages() + 1) {
+      out.push_back(nodes);
+      return;
+    }
+    for (int v : g.successors(u))
+      if (v != g.end()) {
+        nodes.push_back(v);
+        self(self, v);
+        nodes.pop_back();
+      }
+  };
+  dfs(dfs, g.start());
+  return out;
+}
+
+// path_bound >= R(path) for the paths (every `stride`-th), root() = the largest path bound >= the
+// optimum, and the prefix decomposition step + completion agrees with the DP.
+void expect_valid_window_bound(const Instance& inst, const solvers::WindowBoundOptions& o, int stride,
+                               const std::string& label) {
+  const PathGraph g(inst);
+  const oa::SvpVarianceObjective obj(inst);
+  const solvers::WindowBound wb(g, obj.model(), o);
+  const std::vector<std::vector<int>> paths = all_paths(g);
+  ASSERT_EQ(static_cast<double>(paths.size()), g.path_count().to_double()) << label;
+  double best_bound = -1, best_value = -1;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const double b = wb.path_bound(paths[i]);
+    best_bound = std::max(best_bound, b);
+    if (i % stride != 0) continue;
+    const double r = obj.reduction(g.depths_of(paths[i]));
+    best_value = std::max(best_value, r);
+    EXPECT_GE(b, r * (1 - 1e-10)) << label << " path " << i;
+    // The closed terms of a prefix plus the DP value bound the path (k = 0 .. N).
+    double closed = 0;
+    for (int k = 0; k <= g.stages(); ++k) {
+      if (k > 0) closed += wb.step(paths[i], k);
+      EXPECT_GE(closed + wb.completion(paths[i], k), b * (1 - 1e-12)) << label << " path " << i << " k " << k;
+    }
+  }
+  EXPECT_NEAR(wb.root(), best_bound, 1e-12 * best_bound) << label;
+  EXPECT_GE(wb.root(), best_value) << label;
+}
+
+TEST(Bnb, WindowBoundIsExactWhenTheWindowIsThePath) {
+  for (const std::string name : {"fig7-10", "small"}) {
+    const Instance inst = load(name);
+    const PathGraph g(inst);
+    const oa::SvpVarianceObjective obj(inst);
+    const solvers::WindowBound wb(g, obj.model(), {g.stages(), g.stages(), 1});
+    const std::vector<std::vector<int>> paths = all_paths(g);
+    for (size_t i = 0; i < paths.size(); i += name == "small" ? 97 : 1) {
+      const double r = obj.reduction(g.depths_of(paths[i]));
+      EXPECT_NEAR(wb.path_bound(paths[i]), r, 1e-9 * r) << name << " path " << i;
+    }
+  }
+}
+
+TEST(Bnb, WindowBoundAboveEveryPathOnRandomisedInstances) {
+  std::mt19937 rng(20261218);
+  std::uniform_real_distribution<double> u(0, 1);
+  expect_valid_window_bound(load("small"), {2, 2, 2}, 13, "small 2/2");
+  for (int trial = 0; trial < 8; ++trial) {
+    Instance inst = load("fig7-10");
+    inst.svp.Lr_m *= 0.3 + 2.7 * u(rng);
+    inst.svp.Lz_m *= 0.3 + 2.7 * u(rng);
+    inst.svp.noise_variance *= std::pow(10.0, -2 + 3 * u(rng));
+    const solvers::WindowBoundOptions o{trial % 3, 1 + trial % 2, 1};
+    expect_valid_window_bound(inst, o, 1,
+                              "trial " + std::to_string(trial) + " window " + std::to_string(o.before) + "/" +
+                                  std::to_string(o.after));
+  }
+}
+
+TEST(Bnb, WindowsNarrowToTheTupleLimit) {
+  const Instance inst = load("small");
+  const PathGraph g(inst);
+  const oa::SvpVarianceObjective obj(inst);
+  solvers::WindowBoundOptions o{3, 3, 1};
+  o.max_tuples = 1;  // nothing fits: narrowed to the one-segment minimum
+  const solvers::WindowBound wb(g, obj.model(), o);
+  EXPECT_EQ(wb.before() + wb.after(), 1);
+  EXPECT_GE(wb.root(), solve_value(inst, "exhaustive"));
 }
 
 }  // namespace

@@ -14,7 +14,10 @@ namespace areabench::solvers {
 struct WindowBoundOptions {
   int before = 2;  // segments of the window before a column's stage (see bnb.cpp)
   int after = 2;   // segments of the window from a column's stage on
-  int threads = 1; // threads for the tables (one column per job)
+  int threads = 1;  // threads for the tables (one column per job)
+  // Upper limit on the window tuples of all columns together (table entries); wider windows are
+  // narrowed, the longer side first, until they fit (down to one segment).
+  long long max_tuples = 4'000'000;
 };
 
 class WindowBound {
@@ -26,6 +29,8 @@ class WindowBound {
 
   int columns() const { return static_cast<int>(cols_.size()); }
   long long windows() const { return windows_; }  // window tuples evaluated in the tables
+  int before() const { return before_; }          // the window actually used (after max_tuples)
+  int after() const { return after_; }
   // Upper bound on the reduction of the path with graph nodes nodes[0..N], (m/s)²·m².
   double path_bound(const std::vector<int>& nodes) const;
   // Sum of the terms whose window ends at waypoint k (k >= 1), given nodes[0..k].
@@ -53,6 +58,7 @@ class WindowBound {
   std::vector<std::vector<double>> V_;         // DP value per state of waypoint k
   std::vector<std::vector<long long>> sstride_;  // state strides per waypoint k (last L waypoints)
   long long windows_ = 0;
+  int before_ = 0, after_ = 0;
 };
 
 }  // namespace areabench::solvers
