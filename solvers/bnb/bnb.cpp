@@ -1,22 +1,68 @@
 // Branch and bound over the graph's start-end paths for the SVP-variance objective, with a proven
 // upper bound: returns status optimal with a certificate, or the best path and a valid bound on
-// the optimum when the budget runs out.
+// the optimum when the budget runs out. Two bounds (parameter `bound`):
 //
-// Bound (monotonicity). A datum at OA node x hit c_x times is one observation of c1(x) with noise
-// Rω/c_x (Eq. 5.13, 5.15), i.e. c_x independent samples of noise Rω: the information about the
-// field is Σ_x (c_x/Rω) e_x e_xᵀ and the posterior covariance (Eq. 5.4) is non-increasing, in the
-// positive-semidefinite order, in every count c_x. Hence UR and Σ_i w_i UR_ii (Eq. 5.19) are
-// non-decreasing in every count. A completion of a prefix ending at node u of stage k uses one arc
-// per remaining stage j = k..N-1, so its count at x is at most U(x) = Σ_j max over the arcs of stage
-// j that a completion from u can use of that arc's count at x. Therefore
+// Monotonicity (bound=monotone, the depth-first search of run()). A datum at OA node x hit c_x
+// times is one observation of c1(x) with noise Rω/c_x (Eq. 5.13, 5.15), i.e. c_x independent
+// samples of noise Rω: the information about the field is Σ_x (c_x/Rω) e_x e_xᵀ and the posterior
+// covariance (Eq. 5.4) is non-increasing, in the positive-semidefinite order, in every count c_x.
+// Hence every UR_ii and Σ_i w_i UR_ii (Eq. 5.19) are non-decreasing in every count. A completion of
+// a prefix ending at node u of stage k uses one arc per remaining stage j = k..N-1, so its count at
+// x is at most U(x) = Σ_j max over the arcs of stage j that a completion from u can use of that
+// arc's count at x. Therefore
 //     R(prefix ∪ completion) <= R(prefix ∪ U)   for every completion,
 // and a subtree whose bound is not above the incumbent cannot contain a strictly better path. The
-// bound is computed as one extra data block on top of the prefix's block-Cholesky factor.
+// bound is computed as one extra data block on top of the prefix's block-Cholesky factor, only
+// where r <= bound_stages stages are left (the block has about r·(OA nodes per stage) data); on
+// timeout the root bound R(U of everything) certifies. On mb06-b5 that is 2.07 % above the optimum
+// and the search does not get below it in 60 s.
 //
-// Cost: the dominating block of r remaining stages has about r·(OA nodes per stage) data, so bounds
-// are computed only where r <= bound_stages; shallower subtrees are expanded without one. The root
-// bound (r = N, i.e. R(U) of everything a path can sample) is the fallback certificate when the
-// budget runs out.
+// Window bound (bound=window, default; run_window() and bnb_bound.{hpp,cpp}). Split the objective
+// by SVP range column c (the SVP points of one range of the SVP grid): R(P) = Σ_c R_c(P), R_c =
+// Σ_{i in c} w_i UR_ii. Give column c a window of stages S_c = [kc - before, kc + after) around the
+// stage boundary kc nearest its range (clipped to 0..N, at least one segment) and let
+// O_c = Σ_{s not in S_c} max over the arcs of stage s of the arc's counts (per OA node). Every path
+// P uses one arc per stage, so its counts outside S_c are <= O_c node by node, and by the
+// monotonicity above, target by target,
+//     R_c(P) <= T_c(P) := R_c(data of P in S_c  ∪  O_c),
+// which depends only on the waypoints z_lo..z_hi of the window (lo = first stage of S_c, hi = last
+// + 1). Summing, R(P) <= B(P) := Σ_c T_c(z_lo(c)..z_hi(c)) for every path. B is a sum of terms on
+// at most L+1 consecutive waypoints (L = longest window), so max over the completions of a prefix
+// is a dynamic programme over states = the last L waypoints (the same construction as the
+// look-back's augmented graph, Ch. 7.3.2): V_k(state) = max over the next waypoint of (terms whose
+// window ends there) + V_{k+1}(next state), V_N = 0. For a prefix z_0..z_k the closed terms (window
+// ending at or before k) plus V_k(last L waypoints) is the exact maximum of B over its completions,
+// hence a valid bound on R of every completion; the root value V_0 bounds every path.
+// T_c is computed exactly by Gaussian conditioning in two steps (the chain rule of the Schur
+// complement): condition the window's reachable OA nodes and the column's targets on O_c once per
+// column (one Cholesky of Cov(O_c) + noise), then for every window tuple push the tuple's arcs onto
+// a small incremental Cholesky of that conditional covariance; T_c = R_c(O_c) + the conditional
+// reduction. Data at one node from two blocks (two stages, or a window arc and O_c) are two data of
+// noise Rω/c1, Rω/c2: the same information as one of Rω/(c1 + c2), as in the shared objective.
+// Tables: Σ_c Π_{j=lo..hi} (nodes of stage j) entries; wider windows are narrowed (longer side
+// first) to max_window_tuples. The default 2/2 on mb06-b5: 368955 tuples, about 26 s of CPU on 2
+// cores, root bound 0.44 % above the optimum (1/1: 1.2 %, 1/2: 0.77 %).
+// Search: best first on closed + V over a priority queue of prefixes. V is exact for B, so complete
+// paths leave the queue in non-increasing B order, are evaluated by the shared objective (batches
+// of 4·threads, in parallel), and the queue's top bounds everything not yet evaluated: it is the
+// reported `bound` at a timeout, and the search stops with status optimal when the top (with the
+// safety margin) is not above the incumbent.
+//
+// Numerical safety: every bound is multiplied by (1 + safety) (default 1e-6) before it prunes or
+// certifies. The tables and the shared objective compute the same posterior through different
+// factorizations; in double precision with Cov(d') condition numbers up to about 1e8 their
+// disagreement is below 1e-8 relative (tests/solvers/test_bnb.cpp: a window covering the whole path
+// reproduces R to 1e-9), so the margin covers rounding with two orders to spare while costing
+// nothing measurable (0.5 % is the target gap).
+//
+// Not used: the tangent-plane / Frank-Wolfe bound on the flow polytope. R is concave in the
+// information J = Σ_x (c_x/Rω) e_x e_xᵀ (matrix inversion is operator convex), so
+// R(c) <= R(c0) + ∇R(c0)·(c - c0) is valid and linear in the arc counts; but the maximum of R over
+// fractional paths is a weak relaxation here: one datum's reduction saturates in its count
+// (c σ²/Rω ≈ 80 samples x 81 at the thermocline of mb06-b5), so a flow that sends a few per cent of
+// a path through every arc already collects nearly R(U), the root monotonicity bound, and the
+// relaxation's optimum lies between that and R(U). The window bound keeps the path integral where
+// it matters (near each column) and relaxes only far away, where the correlation (Lr) is small.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -270,17 +316,20 @@ class BranchAndBound : public Solver {
     const int N = g.stages();
     const int threads = resolve_thread_count(o_.threads);
     const double margin = 1.0 + o_.safety, ninf = -std::numeric_limits<double>::infinity();
-    const auto t0 = std::chrono::steady_clock::now();
-    const WindowBound wb(g, obj.model(), WindowBoundOptions{o_.window_before, o_.window_after, threads, o_.max_window_tuples});
-    const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double root_bound = wb.root() * margin;
-
+    // The incumbent first: the tables stop at the budget, and a short budget still gives a path.
     if (init_n_ >= 0 && !ctx.out_of_budget()) {
       LookbackOptions lo;
       lo.n = std::min(init_n_, N - 1);
       LookbackResult lr = lookback_path(ctx, p, lo);
       if (lr.complete) offer_path(ctx, lr.depths_m);
     }
+    const auto t0 = std::chrono::steady_clock::now();
+    const WindowBound wb(g, obj.model(),
+                         WindowBoundOptions{o_.window_before, o_.window_after, threads, o_.max_window_tuples,
+                                            [&ctx] { return ctx.out_of_budget(); }});
+    const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double root_bound = wb.root() * margin;
+
     const double value0 = ctx.has_incumbent() ? ctx.best_value() : ninf;
     auto best = [&] { return ctx.has_incumbent() ? ctx.best_value() : ninf; };
     // A subtree is dropped when its bound (with the safety margin) cannot beat the incumbent by
@@ -372,6 +421,7 @@ class BranchAndBound : public Solver {
     s.stats["initial_incumbent"] = value0;
     s.stats["window_tables_s"] = table_s;
     s.stats["window_tuples"] = static_cast<double>(wb.windows());
+    s.stats["window_columns_untabled"] = wb.incomplete_columns();
     s.stats["window_before"] = wb.before();
     s.stats["window_after"] = wb.after();
     return s;

@@ -168,9 +168,12 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
 
   const Eigen::VectorXd sw = M.weights().cwiseSqrt();
   std::vector<long long> evaluated(cols_.size(), 0);
+  std::vector<char> done(cols_.size(), 0);
+  auto stopped = [&] { return o.stop && o.stop(); };
   parallel_jobs(
       static_cast<int>(cols_.size()), std::max(1, o.threads), [] { return 0; },
       [&](int&, int ci) {
+        if (stopped()) return;
         Column& c = cols_[ci];
         const std::vector<int>& tg = targets[ci];
         const int q = static_cast<int>(tg.size());
@@ -239,11 +242,13 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
         }
         ConditionalOa ev(S, H, noise, std::max(cap, 1));
         long long idx = 0, n = 0;
+        bool halted = false;
         auto dfs = [&](auto&& self, int u, int j, double acc) -> void {
+          if (halted) return;
           idx += pos_[u] * c.stride[j - c.lo];
           if (j == c.hi) {
             c.table[idx] = base + acc;
-            ++n;
+            if (++n % 256 == 0 && stopped()) halted = true;
           } else {
             for (const auto& [v, b] : out[u]) {
               const double inc = ev.push(b);
@@ -256,8 +261,33 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
         for (int u : g.stage_nodes(c.lo))
           if (live(u)) dfs(dfs, u, c.lo, 0.0);
         evaluated[ci] = n;
+        done[ci] = !halted;
       });
   for (long long n : evaluated) windows_ += n;
+  incomplete_ = static_cast<int>(std::count(done.begin(), done.end(), 0));
+  if (incomplete_ > 0) {
+    // R_c(U), U = every stage's dominating data: >= T_c of every window tuple (monotonicity).
+    std::vector<double> cnt(M.grid().size(), 0.0), mx(M.grid().size(), 0.0);
+    for (int k = 0; k < N_; ++k) {
+      std::vector<int> touched;
+      for (const Arc& a : arcs[k])
+        for (const oa::Datum& d : a.d) {
+          if (mx[d.node] == 0) touched.push_back(d.node);
+          mx[d.node] = std::max(mx[d.node], d.count);
+        }
+      for (int x : touched) cnt[x] += mx[x], mx[x] = 0;
+    }
+    oa::DataSet U;
+    for (int x = 0; x < M.grid().size(); ++x)
+      if (cnt[x] > 0) U.push_back({x, cnt[x]});
+    const Eigen::VectorXd ur = M.ur_diagonal(U);
+    for (size_t ci = 0; ci < cols_.size(); ++ci) {
+      if (done[ci]) continue;
+      double r = 0;
+      for (int t : targets[ci]) r += M.weights()[t] * ur[t];
+      std::fill(cols_[ci].table.begin(), cols_[ci].table.end(), r);
+    }
+  }
 
   // Backward DP over states (the last L waypoints).
   ending_.assign(N_ + 1, {});

@@ -168,6 +168,25 @@ TEST(Bnb, WindowBoundAboveEveryPathOnRandomisedInstances) {
   }
 }
 
+// Stopped before any table: every column's term is R_c(all dominating data), so the root is the
+// monotonicity root bound R(U) (computed by the other code path) and still above every path.
+TEST(Bnb, StoppedTablesFallBackToTheMonotoneRoot) {
+  const Instance inst = load("small");
+  const PathGraph g(inst);
+  const oa::SvpVarianceObjective obj(inst);
+  solvers::WindowBoundOptions o{2, 2, 1};
+  o.stop = [] { return true; };
+  const solvers::WindowBound wb(g, obj.model(), o);
+  EXPECT_FALSE(wb.complete());
+  EXPECT_EQ(wb.incomplete_columns(), wb.columns());
+  SolveSummary mono;
+  solve_value(inst, "bnb:bound=monotone", &mono);
+  EXPECT_NEAR(wb.root(), mono.stats.at("root_bound"), 1e-9 * wb.root());
+  for (const auto& path : all_paths(g))
+    EXPECT_NEAR(wb.path_bound(path), wb.root(), 1e-9 * wb.root());
+  EXPECT_GT(wb.root(), solve_value(inst, "exhaustive"));
+}
+
 TEST(Bnb, WindowsNarrowToTheTupleLimit) {
   const Instance inst = load("small");
   const PathGraph g(inst);

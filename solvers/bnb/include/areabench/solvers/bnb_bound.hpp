@@ -4,6 +4,7 @@
 // sum of per-column terms, each depending only on the waypoints of a short window of stages, so
 // that its maximum over the completions of any prefix is a dynamic programme over the last few
 // waypoints.
+#include <functional>
 #include <vector>
 
 #include "areabench/graph.hpp"
@@ -18,6 +19,10 @@ struct WindowBoundOptions {
   // Upper limit on the window tuples of all columns together (table entries); wider windows are
   // narrowed, the longer side first, until they fit (down to one segment).
   long long max_tuples = 4'000'000;
+  // Polled while the tables are built (from the table threads): when it returns true, the
+  // columns not finished yet get the constant term R_c(all dominating data) instead of a table —
+  // still a valid bound, only weaker (complete() is then false).
+  std::function<bool()> stop;
 };
 
 class WindowBound {
@@ -29,6 +34,8 @@ class WindowBound {
 
   int columns() const { return static_cast<int>(cols_.size()); }
   long long windows() const { return windows_; }  // window tuples evaluated in the tables
+  bool complete() const { return incomplete_ == 0; }
+  int incomplete_columns() const { return incomplete_; }
   int before() const { return before_; }          // the window actually used (after max_tuples)
   int after() const { return after_; }
   // Upper bound on the reduction of the path with graph nodes nodes[0..N], (m/s)²·m².
@@ -58,7 +65,7 @@ class WindowBound {
   std::vector<std::vector<double>> V_;         // DP value per state of waypoint k
   std::vector<std::vector<long long>> sstride_;  // state strides per waypoint k (last L waypoints)
   long long windows_ = 0;
-  int before_ = 0, after_ = 0;
+  int before_ = 0, after_ = 0, incomplete_ = 0;
 };
 
 }  // namespace areabench::solvers
