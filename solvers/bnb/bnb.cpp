@@ -59,10 +59,13 @@
 // information J = Σ_x (c_x/Rω) e_x e_xᵀ (matrix inversion is operator convex), so
 // R(c) <= R(c0) + ∇R(c0)·(c - c0) is valid and linear in the arc counts; but the maximum of R over
 // fractional paths is a weak relaxation here: one datum's reduction saturates in its count
-// (c σ²/Rω ≈ 80 samples x 81 at the thermocline of mb06-b5), so a flow that sends a few per cent of
-// a path through every arc already collects nearly R(U), the root monotonicity bound, and the
-// relaxation's optimum lies between that and R(U). The window bound keeps the path integral where
-// it matters (near each column) and relaxes only far away, where the correlation (Lr) is small.
+// (c σ²/Rω ≈ 80 samples x 81 at the thermocline of mb06-b5), so a flow that spreads a little of
+// the path over every arc collects nearly R(U). Measured on mb06-b5: the uniform flow over all
+// 3.5e9 paths (a point of the polytope, arc flow = paths through the arc / all paths) has
+// R = 213691 (m/s)²·m², 1.57 % above the optimum 210388, so the relaxation's maximum (and every
+// Frank-Wolfe certificate) is at least that far above it — against R(U) = 214753 (2.07 %) and the
+// window root bound 211321 (0.44 %). The window bound keeps the path integral where it matters
+// (near each column) and relaxes only far away, where the correlation (Lr) is small.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
