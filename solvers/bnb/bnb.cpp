@@ -40,7 +40,7 @@
 // reduction. Data at one node from two blocks (two stages, or a window arc and O_c) are two data of
 // noise Rω/c1, Rω/c2: the same information as one of Rω/(c1 + c2), as in the shared objective.
 // Tables: Σ_c Π_{j=lo..hi} (nodes of stage j) entries; wider windows are narrowed (longer side
-// first) to max_window_tuples. The default 2/2 on mb06-b5: 368955 tuples, about 26 s of CPU on 2
+// first) to max_window_tuples. The default 2/2 on mb06-b5: 368955 tuples, about 12.5 s of CPU on 2
 // cores, root bound 0.44 % above the optimum (1/1: 1.2 %, 1/2: 0.77 %).
 // Search: best first on closed + V over a priority queue of prefixes. V is exact for B, so complete
 // paths leave the queue in non-increasing B order, are evaluated by the shared objective (batches
@@ -118,7 +118,7 @@ const ParamSet<BnbOptions>& bnb_params() {
         .range(-1, 100000);
     s.add("rel_tol", &BnbOptions::rel_tol, "prune subtrees whose bound is within this relative tolerance of the incumbent")
         .range(0, 1);
-    s.add("safety", &BnbOptions::safety, "relative margin added to every bound before it prunes or certifies (rounding)")
+    s.add("safety", &BnbOptions::safety, "relative margin by which every bound (both kinds) is raised before it prunes or certifies (rounding)")
         .range(0, 0.1);
     s.add("threads", &BnbOptions::threads, "threads for the window tables and the leaf evaluations (0: all cores)")
         .range(0, 1024);
@@ -233,7 +233,7 @@ class BranchAndBound : public Solver {
       obj.count_segment();
       const double v = ev.value();
       ev.pop();
-      return v;
+      return v * (1.0 + o_.safety);
     }();
     const double value0 = ctx.has_incumbent() ? ctx.best_value() : best;
     best = value0;
@@ -242,7 +242,7 @@ class BranchAndBound : public Solver {
     bool stop = false;
     std::vector<int> path_nodes(N + 1);
     path_nodes[0] = g.start();
-    auto prune_ok = [&](double bound) { return bound <= best + rel_tol_ * std::abs(best); };
+    auto prune_ok = [&](double bound) { return bound * (1.0 + o_.safety) <= best + rel_tol_ * std::abs(best); };
 
     auto dfs = [&](auto&& self, int u, int k) -> void {
       ++nodes;

@@ -180,7 +180,7 @@ TEST(Bnb, StoppedTablesFallBackToTheMonotoneRoot) {
   EXPECT_FALSE(wb.complete());
   EXPECT_EQ(wb.incomplete_columns(), wb.columns());
   SolveSummary mono;
-  solve_value(inst, "bnb:bound=monotone", &mono);
+  solve_value(inst, "bnb:bound=monotone,safety=0", &mono);  // the raw R(U)
   EXPECT_NEAR(wb.root(), mono.stats.at("root_bound"), 1e-9 * wb.root());
   for (const auto& path : all_paths(g))
     EXPECT_NEAR(wb.path_bound(path), wb.root(), 1e-9 * wb.root());
