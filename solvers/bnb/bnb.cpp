@@ -1,34 +1,87 @@
 // Branch and bound over the graph's start-end paths for the SVP-variance objective, with a proven
 // upper bound: returns status optimal with a certificate, or the best path and a valid bound on
-// the optimum when the budget runs out.
+// the optimum when the budget runs out. Two bounds (parameter `bound`):
 //
-// Bound (monotonicity). A datum at OA node x hit c_x times is one observation of c1(x) with noise
-// Rω/c_x (Eq. 5.13, 5.15), i.e. c_x independent samples of noise Rω: the information about the
-// field is Σ_x (c_x/Rω) e_x e_xᵀ and the posterior covariance (Eq. 5.4) is non-increasing, in the
-// positive-semidefinite order, in every count c_x. Hence UR and Σ_i w_i UR_ii (Eq. 5.19) are
-// non-decreasing in every count. A completion of a prefix ending at node u of stage k uses one arc
-// per remaining stage j = k..N-1, so its count at x is at most U(x) = Σ_j max over the arcs of stage
-// j that a completion from u can use of that arc's count at x. Therefore
+// Monotonicity (bound=monotone, the depth-first search of run()). A datum at OA node x hit c_x
+// times is one observation of c1(x) with noise Rω/c_x (Eq. 5.13, 5.15), i.e. c_x independent
+// samples of noise Rω: the information about the field is Σ_x (c_x/Rω) e_x e_xᵀ and the posterior
+// covariance (Eq. 5.4) is non-increasing, in the positive-semidefinite order, in every count c_x.
+// Hence every UR_ii and Σ_i w_i UR_ii (Eq. 5.19) are non-decreasing in every count. A completion of
+// a prefix ending at node u of stage k uses one arc per remaining stage j = k..N-1, so its count at
+// x is at most U(x) = Σ_j max over the arcs of stage j that a completion from u can use of that
+// arc's count at x. Therefore
 //     R(prefix ∪ completion) <= R(prefix ∪ U)   for every completion,
 // and a subtree whose bound is not above the incumbent cannot contain a strictly better path. The
-// bound is computed as one extra data block on top of the prefix's block-Cholesky factor.
+// bound is computed as one extra data block on top of the prefix's block-Cholesky factor, only
+// where r <= bound_stages stages are left (the block has about r·(OA nodes per stage) data); on
+// timeout the root bound R(U of everything) certifies. On mb06-b5 that is 2.07 % above the optimum
+// and the search does not get below it in 60 s.
 //
-// Cost: the dominating block of r remaining stages has about r·(OA nodes per stage) data, so bounds
-// are computed only where r <= bound_stages; shallower subtrees are expanded without one. The root
-// bound (r = N, i.e. R(U) of everything a path can sample) is the fallback certificate when the
-// budget runs out.
+// Window bound (bound=window, default; run_window() and bnb_bound.{hpp,cpp}). Split the objective
+// by SVP range column c (the SVP points of one range of the SVP grid): R(P) = Σ_c R_c(P), R_c =
+// Σ_{i in c} w_i UR_ii. Give column c a window of stages S_c = [kc - before, kc + after) around the
+// stage boundary kc nearest its range (clipped to 0..N, at least one segment) and let
+// O_c = Σ_{s not in S_c} max over the arcs of stage s of the arc's counts (per OA node). Every path
+// P uses one arc per stage, so its counts outside S_c are <= O_c node by node, and by the
+// monotonicity above, target by target,
+//     R_c(P) <= T_c(P) := R_c(data of P in S_c  ∪  O_c),
+// which depends only on the waypoints z_lo..z_hi of the window (lo = first stage of S_c, hi = last
+// + 1). Summing, R(P) <= B(P) := Σ_c T_c(z_lo(c)..z_hi(c)) for every path. B is a sum of terms on
+// at most L+1 consecutive waypoints (L = longest window), so max over the completions of a prefix
+// is a dynamic programme over states = the last L waypoints (the same construction as the
+// look-back's augmented graph, Ch. 7.3.2): V_k(state) = max over the next waypoint of (terms whose
+// window ends there) + V_{k+1}(next state), V_N = 0. For a prefix z_0..z_k the closed terms (window
+// ending at or before k) plus V_k(last L waypoints) is the exact maximum of B over its completions,
+// hence a valid bound on R of every completion; the root value V_0 bounds every path.
+// T_c is computed exactly by Gaussian conditioning in two steps (the chain rule of the Schur
+// complement): condition the window's reachable OA nodes and the column's targets on O_c once per
+// column (one Cholesky of Cov(O_c) + noise), then for every window tuple push the tuple's arcs onto
+// a small incremental Cholesky of that conditional covariance; T_c = R_c(O_c) + the conditional
+// reduction. Data at one node from two blocks (two stages, or a window arc and O_c) are two data of
+// noise Rω/c1, Rω/c2: the same information as one of Rω/(c1 + c2), as in the shared objective.
+// Tables: Σ_c Π_{j=lo..hi} (nodes of stage j) entries; wider windows are narrowed (longer side
+// first) to max_window_tuples. The default 2/2 on mb06-b5: 368955 tuples, about 12.5 s of CPU on 2
+// cores, root bound 0.44 % above the optimum (1/1: 1.2 %, 1/2: 0.77 %).
+// Search: best first on closed + V over a priority queue of prefixes. V is exact for B, so complete
+// paths leave the queue in non-increasing B order, are evaluated by the shared objective (batches
+// of 4·threads, in parallel), and the queue's top bounds everything not yet evaluated: it is the
+// reported `bound` at a timeout, and the search stops with status optimal when the top (with the
+// safety margin) is not above the incumbent.
+//
+// Numerical safety: every bound is multiplied by (1 + safety) (default 1e-6) before it prunes or
+// certifies. The tables and the shared objective compute the same posterior through different
+// factorizations; in double precision with Cov(d') condition numbers up to about 1e8 their
+// disagreement is below 1e-8 relative (tests/solvers/test_bnb.cpp: a window covering the whole path
+// reproduces R to 1e-9), so the margin covers rounding with two orders to spare while costing
+// nothing measurable (0.5 % is the target gap).
+//
+// Not used: the tangent-plane / Frank-Wolfe bound on the flow polytope. R is concave in the
+// information J = Σ_x (c_x/Rω) e_x e_xᵀ (matrix inversion is operator convex), so
+// R(c) <= R(c0) + ∇R(c0)·(c - c0) is valid and linear in the arc counts; but the maximum of R over
+// fractional paths is a weak relaxation here: one datum's reduction saturates in its count
+// (c σ²/Rω ≈ 80 samples x 81 at the thermocline of mb06-b5), so a flow that spreads a little of
+// the path over every arc collects nearly R(U). Measured on mb06-b5: the uniform flow over all
+// 3.5e9 paths (a point of the polytope, arc flow = paths through the arc / all paths) has
+// R = 213691 (m/s)²·m², 1.57 % above the optimum 210388, so the relaxation's maximum (and every
+// Frank-Wolfe certificate) is at least that far above it — against R(U) = 214753 (2.07 %) and the
+// window root bound 211321 (0.44 %). The window bound keeps the path integral where it matters
+// (near each column) and relaxes only far away, where the correlation (Lr) is small.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <queue>
 #include <string>
 #include <vector>
 
 #include "areabench/graph.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/oa/svp_variance.hpp"
+#include "areabench/parallel.hpp"
 #include "areabench/params.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/solvers/bnb_bound.hpp"
 #include "areabench/solvers/lookback.hpp"
 #include "areabench/solvers/path_solver.hpp"
 
@@ -36,20 +89,42 @@ namespace areabench::solvers {
 namespace {
 
 struct BnbOptions {
+  std::string bound = "window";
+  int window_before = 2;
+  int window_after = 2;
+  long long max_window_tuples = 4'000'000;
   int bound_stages = 3;
   int init_lookback = 1;
   double rel_tol = 0;
+  double safety = 1e-6;
+  int threads = 0;
 };
 
 const ParamSet<BnbOptions>& bnb_params() {
   static const ParamSet<BnbOptions> ps = [] {
     ParamSet<BnbOptions> s("bnb");
-    s.add("bound_stages", &BnbOptions::bound_stages, "compute the bound at nodes with at most this many stages left")
+    s.add("bound", &BnbOptions::bound, "window: best-first on the window bound; monotone: depth-first on the monotonicity bound")
+        .choices({"window", "monotone"});
+    s.add("window_before", &BnbOptions::window_before, "window bound: segments of a column's window before its stage")
+        .range(0, 100);
+    s.add("window_after", &BnbOptions::window_after, "window bound: segments of a column's window from its stage on")
+        .range(0, 100);
+    s.add("max_window_tuples", &BnbOptions::max_window_tuples,
+          "window bound: narrow the windows until the tables have at most this many entries")
+        .range(1, 1'000'000'000'000);
+    s.add("bound_stages", &BnbOptions::bound_stages, "monotone bound: compute it at nodes with at most this many stages left")
         .range(1, 100000);
     s.add("init_lookback", &BnbOptions::init_lookback, "n of the look-back run for the first incumbent (-1: none)")
         .range(-1, 100000);
     s.add("rel_tol", &BnbOptions::rel_tol, "prune subtrees whose bound is within this relative tolerance of the incumbent")
         .range(0, 1);
+    s.add("safety", &BnbOptions::safety, "relative margin by which every bound (both kinds) is raised before it prunes or certifies (rounding)")
+        .range(0, 0.1);
+    s.add("threads", &BnbOptions::threads, "threads for the window tables and the leaf evaluations (0: all cores)")
+        .range(0, 1024);
+    s.check([](const BnbOptions& o) {
+      return o.window_before + o.window_after < 1 ? "window_before + window_after must be >= 1" : std::string();
+    });
     return s;
   }();
   return ps;
@@ -58,7 +133,7 @@ const ParamSet<BnbOptions>& bnb_params() {
 class BranchAndBound : public Solver {
  public:
   explicit BranchAndBound(const BnbOptions& o)
-      : bound_stages_(o.bound_stages), init_n_(o.init_lookback), rel_tol_(o.rel_tol) {}
+      : o_(o), bound_stages_(o.bound_stages), init_n_(o.init_lookback), rel_tol_(o.rel_tol) {}
   std::string name() const override { return "bnb"; }
   bool supports(const Problem& p) const override {
     const PathProblem* pp = as_path_problem(p);
@@ -70,7 +145,9 @@ class BranchAndBound : public Solver {
     if (!pp) return unsupported(p, so, "branch and bound needs a graph-path problem");
     auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&pp->objective());
     if (!svp) return unsupported(p, so, "branch and bound's bound is proven for the svp_variance objective only");
-    return guarded(p, so, [&](SolveContext& ctx) { return run(ctx, *pp, *svp); });
+    return guarded(p, so, [&](SolveContext& ctx) {
+      return o_.bound == "window" ? run_window(ctx, *pp, *svp) : run(ctx, *pp, *svp);
+    });
   }
 
  private:
@@ -156,7 +233,7 @@ class BranchAndBound : public Solver {
       obj.count_segment();
       const double v = ev.value();
       ev.pop();
-      return v;
+      return v * (1.0 + o_.safety);
     }();
     const double value0 = ctx.has_incumbent() ? ctx.best_value() : best;
     best = value0;
@@ -165,7 +242,7 @@ class BranchAndBound : public Solver {
     bool stop = false;
     std::vector<int> path_nodes(N + 1);
     path_nodes[0] = g.start();
-    auto prune_ok = [&](double bound) { return bound <= best + rel_tol_ * std::abs(best); };
+    auto prune_ok = [&](double bound) { return bound * (1.0 + o_.safety) <= best + rel_tol_ * std::abs(best); };
 
     auto dfs = [&](auto&& self, int u, int k) -> void {
       ++nodes;
@@ -233,6 +310,127 @@ class BranchAndBound : public Solver {
     return s;
   }
 
+  // Best-first search on the window bound (see the header comment): the open prefixes in a
+  // priority queue by the bound of their best completion; leaves come out in non-increasing bound
+  // order and are evaluated exactly (in batches, on `threads`), so the queue's top is a proven bound
+  // at every moment.
+  SolveSummary run_window(SolveContext& ctx, PathProblem& p, oa::SvpVarianceObjective& obj) {
+    const PathGraph& g = p.graph();
+    const int N = g.stages();
+    const int threads = resolve_thread_count(o_.threads);
+    const double margin = 1.0 + o_.safety, ninf = -std::numeric_limits<double>::infinity();
+    // The incumbent first: the tables stop at the budget, and a short budget still gives a path.
+    if (init_n_ >= 0 && !ctx.out_of_budget()) {
+      LookbackOptions lo;
+      lo.n = std::min(init_n_, N - 1);
+      LookbackResult lr = lookback_path(ctx, p, lo);
+      if (lr.complete) offer_path(ctx, lr.depths_m);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const WindowBound wb(g, obj.model(),
+                         WindowBoundOptions{o_.window_before, o_.window_after, threads, o_.max_window_tuples,
+                                            [&ctx] { return ctx.out_of_budget(); }});
+    const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double root_bound = wb.root() * margin;
+
+    const double value0 = ctx.has_incumbent() ? ctx.best_value() : ninf;
+    auto best = [&] { return ctx.has_incumbent() ? ctx.best_value() : ninf; };
+    // A subtree is dropped when its bound (with the safety margin) cannot beat the incumbent by
+    // more than rel_tol.
+    auto dominated = [&](double f) { return f * margin <= best() + rel_tol_ * std::abs(best()); };
+
+    struct Open {
+      double f;    // bound of the best completion (closed terms + DP value)
+      double g;    // closed terms
+      int k, id;   // waypoints 0..k fixed; id in `tree`
+      bool operator<(const Open& o) const { return f < o.f; }
+    };
+    std::vector<std::pair<int, int>> tree{{-1, g.start()}};  // (parent, node)
+    std::priority_queue<Open> open;
+    open.push({wb.root(), 0.0, 0, 0});
+    std::vector<int> nodes(N + 1);
+    auto load = [&](int id, int k) {
+      for (int j = k; j >= 0; --j, id = tree[id].first) nodes[j] = tree[id].second;
+    };
+    long long expanded = 0, pruned = 0, leaves = 0;
+    const long long max_evals = ctx.options().budget.max_evaluations;
+    bool stop = false;
+    std::vector<std::vector<double>> batch;
+    std::vector<double> values;
+    while (!open.empty()) {
+      if (ctx.out_of_budget()) {
+        stop = true;
+        break;
+      }
+      if (dominated(open.top().f)) break;
+      if (open.top().k == N) {
+        int cap = 4 * threads;
+        if (max_evals >= 0) cap = static_cast<int>(std::clamp<long long>(max_evals - ctx.evaluations(), 1, cap));
+        batch.clear();
+        while (!open.empty() && open.top().k == N && static_cast<int>(batch.size()) < cap && !dominated(open.top().f)) {
+          load(open.top().id, N);
+          batch.push_back(g.depths_of(nodes));
+          open.pop();
+        }
+        values.assign(batch.size(), 0.0);
+        parallel_jobs(
+            static_cast<int>(batch.size()), threads, [] { return 0; },
+            [&](int&, int j) { values[j] = obj.reduction(batch[j]); });
+        obj.count_evaluation(static_cast<long long>(batch.size()));
+        leaves += static_cast<long long>(batch.size());
+        for (size_t j = 0; j < batch.size(); ++j) {
+          Solution s;
+          s.depths_m = std::move(batch[j]);
+          ctx.offer(s, values[j]);
+        }
+        continue;
+      }
+      const Open top = open.top();
+      open.pop();
+      ++expanded;
+      load(top.id, top.k);
+      for (int v : g.successors(nodes[top.k])) {
+        if (v == g.end()) continue;
+        nodes[top.k + 1] = v;
+        const double tail = wb.completion(nodes, top.k + 1);
+        if (tail == ninf) continue;
+        const double closed = top.g + wb.step(nodes, top.k + 1);
+        if (dominated(closed + tail)) {
+          ++pruned;
+          continue;
+        }
+        tree.push_back({top.id, v});
+        open.push({closed + tail, closed, top.k + 1, static_cast<int>(tree.size()) - 1});
+      }
+    }
+
+    const double incumbent = best();
+    // Every path not evaluated lies in an open subtree, whose bound is at most the queue's top.
+    const double bound = open.empty() ? incumbent : std::max(incumbent, open.top().f * margin);
+    const double gap = incumbent > 0 ? (bound - incumbent) / incumbent : 0.0;
+    const SolveStatus status = stop ? SolveStatus::Timeout : gap > 0 ? SolveStatus::Feasible : SolveStatus::Optimal;
+    SolveSummary s = ctx.finish(
+        status, stop         ? "budget exhausted: best path with the window bound of the open subtrees (relative gap " +
+                                   std::to_string(gap) + ")"
+                : gap > 0 ? "within rel_tol of the optimum (every open subtree's window bound is below (1 + rel_tol) x the incumbent)"
+                          : "optimal: every other subtree pruned by the window bound");
+    s.stats["nodes_explored"] = static_cast<double>(expanded);
+    s.stats["subtrees_pruned"] = static_cast<double>(pruned);
+    s.stats["leaves_evaluated"] = static_cast<double>(leaves);
+    s.stats["open_subtrees"] = static_cast<double>(open.size());
+    s.stats["root_bound"] = root_bound;
+    s.stats["bound"] = bound;
+    s.stats["gap_rel"] = gap;
+    s.stats["initial_incumbent"] = value0;
+    s.stats["window_tables_s"] = table_s;
+    s.stats["window_tuples"] = static_cast<double>(wb.windows());
+    s.stats["window_columns_untabled"] = wb.incomplete_columns();
+    s.stats["window_before"] = wb.before();
+    s.stats["window_after"] = wb.after();
+    return s;
+  }
+
+  BnbOptions o_;
   int bound_stages_;
   int init_n_;
   double rel_tol_;
