@@ -100,6 +100,11 @@ void add_solve(CLI::App& app) {
                       {"oracle_cost", e.oracle_cost},
                       {"candidate_mean_cost", e.candidate_mean},
                       {"left_base_fraction", e.left_base_fraction}};
+      // Provenance of the base path (candidate 0) from the policy's meta: its source and, for
+      // base=best, the validation scores of every non-adaptive path.
+      const json meta = json::parse(pol.meta_json.empty() ? "{}" : pol.meta_json, nullptr, false);
+      if (meta.is_object() && meta.contains("base_path")) routing_json["base_path"] = meta["base_path"];
+      if (meta.is_object() && meta.contains("base_selection")) routing_json["base_selection"] = meta["base_selection"];
     }
     if (o->json) {
       json j = summary_json(s);

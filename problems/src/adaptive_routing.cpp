@@ -83,6 +83,7 @@ struct AdaptiveRoutingProblem::Impl {
   Instance inst;
   std::unique_ptr<PathGraph> graph;
   std::unique_ptr<tl::MonteCarloTl> mc;
+  std::unique_ptr<tl::RelinearisedTl> relin;  // terminal_cost = relin_tl
   std::unique_ptr<sim::TruthSet> truths;
   std::unique_ptr<RoutingObjective> objective;
   std::string unit;
@@ -102,6 +103,11 @@ AdaptiveRoutingProblem::AdaptiveRoutingProblem(const Instance& inst, RoutingSimO
   mo.seed = sim_.seed;
   mo.threads = sim_.threads;
   impl_->mc = std::make_unique<tl::MonteCarloTl>(impl_->inst, mo);
+  if (sim_.terminal_cost == TerminalCost::RelinTl) {
+    tl::JacobianOptions jo;  // TLr by the tangent PE, as linear_tl's default
+    jo.threads = sim_.threads;
+    impl_->relin = std::make_unique<tl::RelinearisedTl>(impl_->inst, jo);
+  }
   sim::TruthOptions to;
   to.seed = sim_.seed;
   impl_->truths = std::make_unique<sim::TruthSet>(impl_->mc->model(), to);
@@ -114,6 +120,15 @@ AdaptiveRoutingProblem::~AdaptiveRoutingProblem() = default;
 const Instance& AdaptiveRoutingProblem::instance() const { return impl_->inst; }
 Objective& AdaptiveRoutingProblem::objective() { return *impl_->objective; }
 std::string AdaptiveRoutingProblem::unit() const { return impl_->unit; }
+
+const char* to_string(TerminalCost c) { return c == TerminalCost::McTl ? "mc_tl" : "relin_tl"; }
+
+std::string AdaptiveRoutingProblem::terminal_cost_what() const {
+  return sim_.terminal_cost == TerminalCost::McTl
+             ? "Monte-Carlo posterior tr{var(TLr) o W} given the truth's CTD data (Eq. 6.4)"
+             : "TLr re-linearised at the truth's OA posterior mean c(+): tr(W A(c+) P+ A(c+)^T) + Lambda_c2 tr(W A(c+) "
+               "A(c+)^T), A by the tangent PE at c(+) (Eq. 6.4 with Eq. 5.28-5.29)";
+}
 
 void AdaptiveRoutingProblem::check_candidates(const std::vector<std::vector<double>>& cands) const {
   if (cands.empty()) throw InfeasibleSolution("routing policy: no candidate path");
@@ -236,6 +251,14 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
       sim::Track tr = tracks[c];
       for (size_t i = 0; i < tr.samples.size(); ++i) tr.samples[i].c_m_s = measured[seg_of_sample[c][i]][pos_in_seg[c][i]].c_m_s;
       const Eigen::VectorXd vals = sim::datum_values(grid, tr, data[c]);
+      if (impl_->relin) {
+        const Eigen::VectorXd cplus = impl_->mc->posterior_mean_given_data(data[c], vals);
+        const auto r = impl_->relin->posterior_total(data[c], cplus);
+        out.cost[static_cast<size_t>(ti) * C + c] = r.value;
+        out.jacobians += 1;
+        out.jacobian_seconds += r.jacobian_s;
+        continue;
+      }
       const auto r = impl_->mc->posterior_given_data(data[c], vals, sim_.realizations, stream, tl::Field::Tlr);
       out.cost[static_cast<size_t>(ti) * C + c] = r.value;
       out.cost_se[static_cast<size_t>(ti) * C + c] = r.std_error;
@@ -355,9 +378,12 @@ const ParamSet<ProblemConfig>& problem_params() {
     s.add("test_truths", &ProblemConfig::test_truths,
           "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)")
         .range(1, kTrainTruthBase - 1);
-    s.add("realizations", &ProblemConfig::realizations, "MC posterior realizations R per (truth, candidate)").range(2, 1000000);
+    s.add("realizations", &ProblemConfig::realizations, "MC posterior realizations R per (truth, candidate) (terminal_cost=mc_tl)").range(2, 1000000);
     s.add("seed", &ProblemConfig::seed, "truth, noise and realization streams (common random numbers across candidates)");
-    s.add("threads", &ProblemConfig::threads, "MC threads (0: hardware concurrency)").range(0, 1024).limit_env("AREABENCH_MAX_THREADS");
+    s.add("threads", &ProblemConfig::threads, "MC / tangent-PE threads (0: hardware concurrency)").range(0, 1024).limit_env("AREABENCH_MAX_THREADS");
+    s.add_enum("terminal_cost", &ProblemConfig::terminal_cost, {{"mc_tl", TerminalCost::McTl}, {"relin_tl", TerminalCost::RelinTl}},
+               "g_N per (truth, candidate): mc_tl (MC posterior TLr variance) or relin_tl (TLr re-linearised at the truth's "
+               "posterior mean; one tangent Jacobian each)");
     return s;
   }();
   return ps;
@@ -367,8 +393,9 @@ const ParamSet<ProblemConfig>& problem_params() {
 
 ProblemInfo adaptive_routing_info() {
   return {"adaptive_routing",
-          "adaptive on-board routing (Ch. 6.1, 7.4): a policy over a candidate tree, scored by the mean MC posterior "
-          "TLr variance over held-out test truths (Eq. 6.6)",
+          "adaptive on-board routing (Ch. 6.1, 7.4): a policy over a candidate tree, scored by the mean terminal cost "
+          "over held-out test truths (Eq. 6.6): the MC posterior TLr variance, or TLr re-linearised at each truth's "
+          "posterior mean (terminal_cost)",
           problem_params().specs(),
           [](const Instance& inst) { return tl::has_acoustics(inst); },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "../baselines/baselines.hpp"
 #include "../lookback/lookback.hpp"
@@ -33,8 +35,12 @@ ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
   s.add("lookback_n", &RoutingTrainOptions::lookback_n, "base path: n-step look-back on linear_tl_path").range(0, 10000);
   s.add("base", &RoutingTrainOptions::base,
         "base path: auto (the instance's routing.base_path_m, else the look-back) | lookback | yoyo | predetermined (the path "
-        "baselines, for the Fig. 9-15 bars)")
-      .choices({"auto", "lookback", "yoyo", "predetermined"});
+        "baselines, for the Fig. 9-15 bars) | best (the smallest mean terminal cost of instance / look-back / predetermined / "
+        "yoyo on validation truths t = 2000000 + i)")
+      .choices({"auto", "lookback", "yoyo", "predetermined", "best"});
+  s.add("validation_truths", &RoutingTrainOptions::validation_truths,
+        "base=best: validation truths scoring the non-adaptive paths (t = 2000000 + i, disjoint from test and training)")
+      .range(1, 1000000);
   if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
     s.add("T_train", &RoutingTrainOptions::train_truths, "training truths (t = 1000000 + i, disjoint from the test truths)")
         .range(2, 1000000);
@@ -100,32 +106,105 @@ std::vector<std::vector<double>> generate_branches(const Instance& inst, const s
   return out;
 }
 
+namespace {
+
+struct OutOfBudget {};
+
+// The non-adaptive path of a base source: "instance" (routing.base_path_m), "lookback" (n-step
+// look-back on linear_tl_path), "yoyo", "predetermined" (the path baselines).
+std::vector<double> base_path_of(SolveContext& ctx, const Instance& inst, const std::string& source, int lookback_n) {
+  if (source == "instance") return inst.routing.value_or(RoutingSpec{}).base_path_m;
+  if (source == "yoyo" || source == "predetermined") {
+    const PathGraph g(inst);
+    return source == "yoyo" ? yoyo_path(g) : predetermined_path(g, inst);
+  }
+  auto sub = make_linear_tl_path(inst);
+  PathProblem* pp = sub.get();
+  SolveOptions so;
+  so.budget = ctx.options().budget;
+  SolveContext sctx(*sub, so);
+  LookbackOptions lo;
+  lo.n = lookback_n;
+  const LookbackResult r = lookback_path(sctx, *pp, lo);
+  if (!r.complete) throw std::runtime_error("routing base path: the look-back ran out of budget");
+  return r.depths_m;
+}
+
+std::string source_label(const std::string& source, int lookback_n) {
+  return source == "lookback" ? "lookback:n=" + std::to_string(lookback_n) : source;
+}
+
+}  // namespace
+
 RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const RoutingTrainOptions& o) {
   const Instance& inst = p.instance();
   const int N = inst.stages();
   RoutingTree t;
   const RoutingSpec spec = inst.routing.value_or(RoutingSpec{});
+  std::string source = o.base;
+  if (o.base == "auto") source = spec.base_path_m.empty() ? "lookback" : "instance";
   std::vector<double> base;
-  if (o.base == "auto" && !spec.base_path_m.empty()) {
-    base = spec.base_path_m;
-    t.base_source = "instance";
-  } else if (o.base == "yoyo" || o.base == "predetermined") {
-    const PathGraph g(inst);
-    base = o.base == "yoyo" ? yoyo_path(g) : predetermined_path(g, inst);
-    t.base_source = o.base;
+  if (o.base == "best") {
+    // The strongest non-adaptive path on validation truths t = kValidationTruthBase + i (disjoint
+    // from the test truths 0.. and the training truths kTrainTruthBase..): every candidate flown
+    // statically, the problem's terminal cost, smallest mean wins (ties: the first listed).
+    std::vector<std::string> names;
+    std::vector<std::vector<double>> paths;
+    for (const std::string s : {"instance", "lookback", "predetermined", "yoyo"}) {
+      if (s == "instance" && spec.base_path_m.empty()) continue;
+      std::vector<double> z = base_path_of(ctx, inst, s, o.lookback_n);
+      try {
+        p.check_candidates({z});
+      } catch (const InfeasibleSolution& e) {
+        if (s == "instance")
+          throw InputError(inst.file, "routing.base_path_m", std::string("expected a path on the graph: ") + e.what());
+        throw;
+      }
+      names.push_back(source_label(s, o.lookback_n));
+      paths.push_back(std::move(z));
+    }
+    // Equal paths (e.g. look-back = predetermined) are flown once: the first name keeps them.
+    std::vector<std::vector<double>> distinct;
+    std::vector<int> index_of(paths.size());
+    for (size_t i = 0; i < paths.size(); ++i) {
+      auto it = std::find(distinct.begin(), distinct.end(), paths[i]);
+      index_of[i] = static_cast<int>(it - distinct.begin());
+      if (it == distinct.end()) distinct.push_back(paths[i]);
+    }
+    std::vector<std::vector<int>> alone(distinct.size());
+    for (size_t i = 0; i < distinct.size(); ++i) alone[i] = {static_cast<int>(i)};
+    const RoutingSimulation v = p.simulate(distinct, o.groups, kValidationTruthBase, o.validation_truths, [&](int, int) {
+      if (ctx.out_of_budget()) throw OutOfBudget{};
+    });
+    json scored = json::array();
+    int best = -1;
+    std::vector<double> mean(paths.size()), se(paths.size());
+    for (size_t i = 0; i < paths.size(); ++i) {
+      const int c = index_of[i];
+      double m = 0, ss = 0;
+      for (int tt = 0; tt < v.truths; ++tt) m += v.c(tt, c);
+      m /= v.truths;
+      for (int tt = 0; tt < v.truths; ++tt) ss += (v.c(tt, c) - m) * (v.c(tt, c) - m);
+      mean[i] = m;
+      se[i] = v.truths >= 2 ? std::sqrt(ss / (v.truths - 1) / v.truths) : 0.0;
+      if (best < 0 || m < mean[best]) best = static_cast<int>(i);
+    }
+    for (size_t i = 0; i < paths.size(); ++i)
+      scored.push_back({{"base", names[i]}, {"path_m", paths[i]}, {"mean", mean[i]}, {"se", se[i]}});
+    source = names[best].rfind("lookback", 0) == 0 ? "lookback" : names[best];
+    base = paths[best];
+    t.base_selection_json = json{{"rule", "best mean terminal cost over the validation truths"},
+                        {"validation_truths", o.validation_truths},
+                        {"first_truth", kValidationTruthBase},
+                        {"terminal_cost", p.terminal_cost_kind()},
+                        {"unit", p.unit()},
+                        {"seconds", v.seconds},
+                        {"candidates", scored},
+                        {"chosen", names[best]}}.dump();
   } else {
-    auto sub = make_linear_tl_path(inst);
-    PathProblem* pp = sub.get();
-    SolveOptions so;
-    so.budget = ctx.options().budget;
-    SolveContext sctx(*sub, so);
-    LookbackOptions lo;
-    lo.n = o.lookback_n;
-    const LookbackResult r = lookback_path(sctx, *pp, lo);
-    if (!r.complete) throw std::runtime_error("routing base path: the look-back ran out of budget");
-    base = r.depths_m;
-    t.base_source = "lookback:n=" + std::to_string(o.lookback_n);
+    base = base_path_of(ctx, inst, source, o.lookback_n);
   }
+  t.base_source = source_label(source, o.lookback_n);
   t.candidates.push_back(base);
   try {
     p.check_candidates({base});
@@ -356,8 +435,6 @@ routing::Policy train_policy(const RoutingSimulation& sim, const std::vector<std
 
 namespace {
 
-struct OutOfBudget {};
-
 // static / oracle: the tree without training data (the group count only keys the test simulation,
 // so rules evaluated on one problem share it).
 routing::Policy untrained_policy(const std::vector<std::vector<double>>& cands, const Instance& inst, routing::Rule rule,
@@ -403,20 +480,24 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
                     {"pe_runs", sim.pe_runs},
                     {"backup", "min over continuations (Eq. 7.7)"},
                     {"selection", sel["selection"]}};
+      if (sim.jacobians > 0) {
+        train_meta["jacobians"] = sim.jacobians;
+        train_meta["jacobian_seconds"] = sim.jacobian_seconds;
+      }
     } else {
       pol = untrained_policy(tree.candidates, rp->instance(), o.rule, o.groups);
     }
     const Instance& inst = rp->instance();
+    json terminal = {{"kind", rp->terminal_cost_kind()}, {"what", rp->terminal_cost_what()}, {"unit", rp->unit()}};
+    if (rp->sim_options().terminal_cost == TerminalCost::McTl) terminal["realizations"] = rp->sim_options().realizations;
+    else terminal["jacobian"] = "tangent PE at c(+), TLr, uncached";
+    terminal["seed"] = rp->sim_options().seed;
     json meta = {{"instance", {{"name", inst.name}, {"content_hash", inst.content_hash}, {"file", inst.file}}},
                  {"base_path", tree.base_source},
-                 {"terminal_cost",
-                  {{"kind", rp->terminal_cost_kind()},
-                   {"what", "Monte-Carlo posterior tr{var(TLr) o W} given the truth's CTD data (Eq. 6.4)"},
-                   {"unit", rp->unit()},
-                   {"realizations", rp->sim_options().realizations},
-                   {"seed", rp->sim_options().seed}}},
+                 {"terminal_cost", terminal},
                  {"training", train_meta},
                  {"kernel", "f(d) = exp(-d^2/L), weights normalised to sum 1; h relative to the reference child's mean training Q"}};
+    if (!tree.base_selection_json.empty()) meta["base_selection"] = json::parse(tree.base_selection_json);
     pol.meta_json = meta.dump();
     Solution s;
     s.policy_json = routing::policy_to_json(pol);
@@ -446,12 +527,35 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
     out.stats["train_pe_runs"] = static_cast<double>(train_pe);
     return out;
   } catch (const OutOfBudget&) {
-    return ctx.finish(SolveStatus::Timeout, "budget ran out during the training simulation");
+    return ctx.finish(SolveStatus::Timeout, "budget ran out during the base-path validation or the training simulation");
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     return ctx.finish(SolveStatus::Error, e.what());
   }
+}
+
+namespace {
+
+class RouteSolver final : public Solver {
+ public:
+  RouteSolver(std::string name, RoutingTrainOptions o) : name_(std::move(name)), o_(std::move(o)) {}
+  std::string name() const override { return name_; }
+  bool supports(const Problem& p) const override { return dynamic_cast<const AdaptiveRoutingProblem*>(&p) != nullptr; }
+  SolveSummary solve(Problem& p, const SolveOptions& so) override { return solve_routing(p, so, o_); }
+
+ private:
+  std::string name_;
+  RoutingTrainOptions o_;
+};
+
+}  // namespace
+
+SolverInfo routing_solver_info(const std::string& name, const std::string& summary, routing::Rule rule) {
+  return {name, summary, {DecisionSpace::Policy}, routing_param_specs(rule),
+          [name, rule](const Params& p) -> std::unique_ptr<Solver> {
+            return std::make_unique<RouteSolver>(name, routing_options(rule, p));
+          }};
 }
 
 }  // namespace areabench::solvers

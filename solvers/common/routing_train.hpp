@@ -1,12 +1,13 @@
 #pragma once
 // Shared by the adaptive_routing solvers (kernel_q, knn, static, oracle; thesis Ch. 7.4): the
 // candidate tree (base path + branches, Fig. 7-15), offline training on simulated truths (Q
-// factors by backward recursion, Eq. 7.6-7.7) and the policy file. Each solver is a thin
-// SolverInfo around solve_routing() with its rule.
+// factors by backward recursion, Eq. 7.6-7.7) and the policy file. Each solver is
+// routing_solver_info(name, summary, rule): a thin SolverInfo around solve_routing().
 #include <string>
 #include <vector>
 
 #include "areabench/params.hpp"
+#include "areabench/registry.hpp"
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/routing/policy.hpp"
 #include "areabench/solver.hpp"
@@ -20,7 +21,8 @@ struct RoutingTrainOptions {
   int offset_levels = 1;    // generated branches: graph levels off the base path
   int length_stages = 2;    // generated branches: segments before rejoining the base
   int lookback_n = 2;       // base path: n-step look-back on linear_tl_path
-  std::string base = "auto";  // auto (routing.base_path_m, else look-back) | lookback | yoyo | predetermined
+  std::string base = "auto";  // auto (routing.base_path_m, else look-back) | lookback | yoyo | predetermined | best
+  int validation_truths = 40; // base=best: truths t = kValidationTruthBase + i scoring the non-adaptive paths
   // Training.
   int train_truths = 100;   // T_train
   int groups = 4;           // g: feature groups per segment
@@ -35,9 +37,11 @@ RoutingTrainOptions routing_options(routing::Rule rule, const Params& p);
 
 struct RoutingTree {
   std::vector<std::vector<double>> candidates;  // [0] = base path
-  std::string base_source;                      // "instance" or "lookback:n=<n>"
+  std::string base_source;                      // "instance", "lookback:n=<n>", "yoyo" or "predetermined"
+  std::string base_selection_json;              // base=best: the validation scores (JSON object), else empty
 };
 // Base path and branches. Throws InputError naming routing.branches[i] for an infeasible branch.
+// base=best simulates the non-adaptive paths on o.validation_truths validation truths first.
 RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const RoutingTrainOptions& o);
 // Branches of a base path on the graph: `stages` x `offsets`, each `length` segments long
 // (clamped to the levels; infeasible, duplicate or base-equal ones dropped); at most max_count.
@@ -52,5 +56,9 @@ routing::Policy train_policy(const RoutingSimulation& train, const std::vector<s
 
 // The whole solve: tree, training simulation (kernel_q, knn), policy, test evaluation.
 SolveSummary solve_routing(Problem& p, const SolveOptions& so, const RoutingTrainOptions& o);
+
+// The registry entry of a routing solver: its parameters (routing_param_specs(rule)) and a Solver
+// that supports adaptive_routing and runs solve_routing() with the rule.
+SolverInfo routing_solver_info(const std::string& name, const std::string& summary, routing::Rule rule);
 
 }  // namespace areabench::solvers

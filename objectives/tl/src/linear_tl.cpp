@@ -1,6 +1,8 @@
 #include "areabench/tl/linear_tl.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "areabench/registry.hpp"
 #include "areabench/oa/correlation.hpp"
@@ -82,6 +84,44 @@ Eigen::VectorXd LinearTlObjective::posterior_variance_map(const oa::DataSet& d) 
   Eigen::MatrixXd post = prior_cov_ - model_->ur(d);
   post.diagonal().array() += inst_->svp.unresolved_variance;
   return (J_->A * post).cwiseProduct(J_->A).rowwise().sum();
+}
+
+RelinearisedTl::RelinearisedTl(const Instance& inst, JacobianOptions opt)
+    : inst_(std::make_shared<const Instance>(inst)),
+      model_(std::make_shared<const oa::OaModel>(*inst_)),
+      setup_(make_pe_setup(*inst_)),
+      opt_(opt) {
+  opt_.use_cache = false;
+  prior_cov_ = prior_covariance(*model_);
+}
+
+PeSetup RelinearisedTl::setup_at(const Eigen::VectorXd& c_svp) const {
+  if (c_svp.size() != model_->size())
+    throw std::invalid_argument("relinearised TL: " + std::to_string(c_svp.size()) + " sound speeds for " +
+                                std::to_string(model_->size()) + " SVP points: expected one per SVP point");
+  PeSetup s = setup_;
+  auto& g = std::get<pe::SoundSpeedGrid>(s.problem.environment.water_field);
+  for (int i = 0; i < model_->size(); ++i) g.c_mps[model_->svp_grid_index(i)] = c_svp[i];
+  return s;
+}
+
+Jacobian RelinearisedTl::jacobian_at(const Eigen::VectorXd& c_svp) const {
+  return compute_jacobian(*inst_, setup_at(c_svp), *model_, opt_);
+}
+
+RelinearisedTl::Result RelinearisedTl::posterior_total(const oa::DataSet& d, const Eigen::VectorXd& c_svp) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Jacobian J = jacobian_at(c_svp);
+  // As LinearTlObjective: B = W^½ A, prior (B Λc(-)) ∘ B summed, reduction ||L⁻¹ G Bᵀ||², Λc2 ||B||².
+  const Eigen::MatrixXd B = setup_.grid.weights.cwiseSqrt().asDiagonal() * J.A;
+  Result r;
+  r.prior_total = (B * prior_cov_).cwiseProduct(B).sum();
+  r.unresolved_total = inst_->svp.unresolved_variance * B.squaredNorm();
+  r.reduction = model_->trace_reduction(d, Eigen::VectorXd(), B);
+  r.value = r.prior_total - r.reduction + r.unresolved_total;
+  r.jacobian_s = J.seconds;
+  r.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 const ParamSet<JacobianOptions>& jacobian_params() {

@@ -247,25 +247,13 @@ McTruthResult MonteCarloTl::posterior_given_data(const oa::DataSet& d, const Eig
                                                  std::uint64_t stream_seed, Field field) const {
   if (R < 2) throw std::invalid_argument("mc_tl posterior_given_data: realizations = " + std::to_string(R) +
                                          ": expected >= 2");
-  if (values.size() != static_cast<Eigen::Index>(d.size()))
-    throw std::invalid_argument("mc_tl posterior_given_data: " + std::to_string(values.size()) +
-                                " datum values for " + std::to_string(d.size()) + " data: expected one per datum");
-  const oa::OaModel& M = *model_;
   McPrepared p;
   p.unresolved_sd = opt_.unresolved ? std::sqrt(inst_->svp.unresolved_variance) : 0.0;
   p.own_stream = true;
   p.stream_seed = stream_seed;
-  Eigen::VectorXd cplus = M.prior_mean();
+  std::shared_ptr<const Gain> g;
+  const Eigen::VectorXd cplus = cplus_given_data(d, values, &g);
   if (!d.empty()) {
-    const auto g = gain_cache_->get(d, [&] {
-      Gain out;
-      oa_gain(M, d, out.K, out.noise_sd);
-      return out;
-    });
-    Eigen::VectorXd innov(static_cast<Eigen::Index>(d.size()));
-    for (std::size_t a = 0; a < d.size(); ++a)
-      innov[static_cast<Eigen::Index>(a)] = values[static_cast<Eigen::Index>(a)] - M.node_mean(d[a].node);
-    cplus.noalias() += g->K * innov;
     p.data = d;
     p.gain = g->K;
     p.noise_sd = g->noise_sd;
@@ -273,6 +261,31 @@ McTruthResult MonteCarloTl::posterior_given_data(const oa::DataSet& d, const Eig
   p.cplus.assign(1, cplus);
   const McResult r = run(p, R, field, false, nullptr, nullptr);
   return {r.value, r.std_error, r.pe_runs};
+}
+
+Eigen::VectorXd MonteCarloTl::cplus_given_data(const oa::DataSet& d, const Eigen::VectorXd& values,
+                                               std::shared_ptr<const Gain>* gain) const {
+  if (values.size() != static_cast<Eigen::Index>(d.size()))
+    throw std::invalid_argument("mc_tl posterior_given_data: " + std::to_string(values.size()) +
+                                " datum values for " + std::to_string(d.size()) + " data: expected one per datum");
+  const oa::OaModel& M = *model_;
+  Eigen::VectorXd cplus = M.prior_mean();
+  if (d.empty()) return cplus;
+  auto g = gain_cache_->get(d, [&] {
+    Gain out;
+    oa_gain(M, d, out.K, out.noise_sd);
+    return out;
+  });
+  Eigen::VectorXd innov(static_cast<Eigen::Index>(d.size()));
+  for (std::size_t a = 0; a < d.size(); ++a)
+    innov[static_cast<Eigen::Index>(a)] = values[static_cast<Eigen::Index>(a)] - M.node_mean(d[a].node);
+  cplus.noalias() += g->K * innov;
+  if (gain) *gain = std::move(g);
+  return cplus;
+}
+
+Eigen::VectorXd MonteCarloTl::posterior_mean_given_data(const oa::DataSet& d, const Eigen::VectorXd& values) const {
+  return cplus_given_data(d, values, nullptr);
 }
 
 McResult MonteCarloTl::run(const McPrepared& p, int R, Field field, bool keep, Eigen::VectorXd* tl_map,

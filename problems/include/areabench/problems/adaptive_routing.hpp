@@ -4,11 +4,17 @@
 // candidate tree; objective = mean terminal cost g_N = tr{var(TLr|data) ∘ W} (Eq. 6.4) over
 // held-out test truths, dB²·m² (or dB² with uniform TL weights), minimised.
 //
-// Terminal cost (per truth and candidate): the Monte-Carlo posterior TLr variance given that
-// truth's CTD data (tl::MonteCarloTl::posterior_given_data: c(+) from the data, `realizations`
-// posterior draws through the PE). The linearised cost with A at the principal estimate would
-// make every policy static (the posterior covariance does not depend on the data), so it is not
-// offered; TL re-linearised at c(+) is not implemented (one Jacobian per truth and candidate).
+// Terminal cost (per truth and candidate; problem parameter terminal_cost):
+// - mc_tl (default): the Monte-Carlo posterior TLr variance given that truth's CTD data
+//   (tl::MonteCarloTl::posterior_given_data: c(+) from the data, `realizations` posterior draws
+//   through the PE).
+// - relin_tl: the TL re-linearised at the posterior mean of that truth (tl::RelinearisedTl):
+//   c(+) from the data as above, A(c(+)) = ∂TLr/∂c by the tangent PE at c(+), cost
+//   tr(W A(c(+)) Λc(+) A(c(+))ᵀ) + Λc2 tr(W A(c(+)) A(c(+))ᵀ), the linear_tl posterior total with A
+//   moved to c(+) (equal to it when c(+) = c̄). One tangent Jacobian per (truth, candidate); no
+//   realizations (cost_se = 0).
+// The linearised cost with A at the principal estimate would make every policy static (the
+// posterior covariance does not depend on the data), so it is not offered.
 //
 // Simulation (shared by training in the solvers and evaluation here): truths from sim::TruthSet
 // (test truths t = 0..T_test-1, training truths from t = kTrainTruthBase on: disjoint seeds of
@@ -31,12 +37,17 @@ namespace routing {
 struct Policy;
 }
 
-inline constexpr int kTrainTruthBase = 1000000;  // training truth t = kTrainTruthBase + i
+inline constexpr int kTrainTruthBase = 1000000;       // training truth t = kTrainTruthBase + i (i < 10^6)
+inline constexpr int kValidationTruthBase = 2000000;  // base-path validation truth t = kValidationTruthBase + i
+
+enum class TerminalCost { McTl, RelinTl };
+const char* to_string(TerminalCost c);  // "mc_tl" | "relin_tl"
 
 struct RoutingSimOptions {
   int realizations = 20;       // MC posterior realizations per (truth, candidate), >= 2
   std::uint64_t seed = 1;      // truth and realization streams
-  int threads = 0;             // MC threads (0: hardware concurrency)
+  int threads = 0;             // MC / tangent threads (0: hardware concurrency)
+  TerminalCost terminal_cost = TerminalCost::McTl;
 };
 
 // Features and terminal costs of a set of truths flown on every candidate of a tree.
@@ -44,7 +55,7 @@ struct RoutingSimulation {
   int truths = 0, candidates = 0, groups = 0;
   std::vector<int> truth_ids;
   std::vector<double> cost;      // truths x candidates, terminal-cost unit
-  std::vector<double> cost_se;   // jackknife SE over the realizations, same layout
+  std::vector<double> cost_se;   // jackknife SE over the realizations, same layout (0 for relin_tl)
   // Distinct segments of the tree: (stage s, z_{s-1}, z_s); raw group features per truth.
   struct Segment {
     int stage = 0;
@@ -53,7 +64,9 @@ struct RoutingSimulation {
   std::vector<Segment> segments;
   std::vector<double> features;  // truths x segments x groups, m/s
   std::vector<int> regime;       // per truth: index into routing.truth_regimes (-1: none)
-  long long pe_runs = 0;
+  long long pe_runs = 0;         // mc_tl: PE runs of the realizations
+  long long jacobians = 0;       // relin_tl: tangent Jacobians (one per truth and candidate)
+  double jacobian_seconds = 0;   // relin_tl: wall seconds in them
   double seconds = 0;
   double c(int t, int cand) const { return cost[static_cast<size_t>(t) * candidates + cand]; }
   int segment_index(int stage, double z_from, double z_to) const;  // -1 if absent
@@ -101,7 +114,9 @@ class AdaptiveRoutingProblem : public Problem {
   int test_truths() const { return test_truths_; }
   const RoutingSimOptions& sim_options() const { return sim_; }
   std::string unit() const;
-  std::string terminal_cost_kind() const { return "mc_tl"; }
+  std::string terminal_cost_kind() const { return to_string(sim_.terminal_cost); }
+  // One line for the policy file / JSON: what the terminal cost is.
+  std::string terminal_cost_what() const;
 
  private:
   struct Impl;

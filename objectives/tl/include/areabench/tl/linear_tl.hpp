@@ -75,6 +75,43 @@ class LinearTlObjective : public Objective {
   std::shared_ptr<oa::DataSetCache<double>> cache_ = std::make_shared<oa::DataSetCache<double>>(64);
 };
 
+// TL re-linearised at another sound-speed background (issue 10's optional terminal cost of
+// adaptive routing, thesis Ch. 6.1: A at the posterior mean of a truth instead of the principal
+// estimate). For sound speeds c at the SVP points of the model (m/s; c = c̄ + ĉ, e.g. the OA
+// posterior mean c(+) of one truth's data), A(c) = ∂TLr/∂c at c by the tangent PE (the PE water
+// field of make_pe_setup with c at the SVP grid nodes of the model; nodes below the seabed keep
+// c̄), and
+//   posterior_total(d, c) = tr(W A(c) Λc(-) A(c)ᵀ) - tr(W A(c) UR(d) A(c)ᵀ) + Λc2 tr(W A(c) A(c)ᵀ),
+// the three terms of LinearTlObjective's posterior_total computed by the same expressions in the
+// same order, so c = c̄ (model().prior_mean()) gives that figure bit for bit
+// (tests/tl/test_relin_tl.cpp).
+// Cost: one tangent Jacobian per call (about 1 + 1.5·(mean active columns) PE marches) plus
+// O(q·n²) for the prior term. A(ĉ) bypasses the disk cache: its key would differ per background
+// (jacobian_key hashes the PE water field, so c̄ + ĉ never reads the file of c̄), but every truth
+// and candidate has its own ĉ and would leave a q x n file behind. Thread-safe.
+class RelinearisedTl {
+ public:
+  RelinearisedTl(const Instance& inst, JacobianOptions opt);
+  const oa::OaModel& model() const { return *model_; }
+  const PeSetup& setup() const { return setup_; }
+  // The PE set-up with c in the water (one value per model SVP point, m/s).
+  PeSetup setup_at(const Eigen::VectorXd& c_svp) const;
+  Jacobian jacobian_at(const Eigen::VectorXd& c_svp) const;  // uncached
+  struct Result {
+    double value = 0;                 // posterior total, dB²·m² (or dB²)
+    double prior_total = 0, reduction = 0, unresolved_total = 0;
+    double jacobian_s = 0, total_s = 0;  // wall seconds: the tangent PE, the whole call
+  };
+  Result posterior_total(const oa::DataSet& d, const Eigen::VectorXd& c_svp) const;
+
+ private:
+  std::shared_ptr<const Instance> inst_;
+  std::shared_ptr<const oa::OaModel> model_;
+  PeSetup setup_;
+  JacobianOptions opt_;
+  Eigen::MatrixXd prior_cov_;
+};
+
 // Parameters shared by the TL objectives and problems: field, method, step, sigma_step, cache
 // (declared once in jacobian_params(); the two functions below are its specs() and read()).
 const ParamSet<JacobianOptions>& jacobian_params();

@@ -144,11 +144,18 @@ class MonteCarloTl {
   // in every truth and pays the Cholesky of Cov(d', d') once. Runs on options().threads threads.
   McTruthResult posterior_given_data(const oa::DataSet& d, const Eigen::VectorXd& datum_values, int realizations,
                                      std::uint64_t stream_seed, Field field = Field::Tlr) const;
+  // c(+) at the SVP points (m/s) exactly as posterior_given_data forms it (same cached gain, same
+  // arithmetic): the background of the re-linearised terminal cost (RelinearisedTl).
+  Eigen::VectorXd posterior_mean_given_data(const oa::DataSet& d, const Eigen::VectorXd& datum_values) const;
   long long gain_cache_hits() const { return gain_cache_->hits(); }
 
  private:
   McResult run(const McPrepared& p, int realizations, Field field, bool keep, Eigen::VectorXd* tl_map,
                Eigen::VectorXd* tlr_map) const;
+  struct Gain;
+  // c(+) = c̄ + K (values - c̄_d); the gain of d (cached) in *gain when d is not empty.
+  Eigen::VectorXd cplus_given_data(const oa::DataSet& d, const Eigen::VectorXd& values,
+                                   std::shared_ptr<const Gain>* gain) const;
   std::shared_ptr<const Instance> inst_;
   std::shared_ptr<const oa::OaModel> model_;
   PeSetup setup_;
