@@ -203,3 +203,85 @@ TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
   // knn reads the same features; it must at least not lose to the base path beyond 1 SE.
   EXPECT_LT(ev[kn].diff_mean, ev[kn].diff_se);
 }
+
+// base=best (issue 10): the non-adaptive paths (instance base, look-back, predetermined, yoyo) are
+// scored on validation truths t = 2000000 + i with the problem's terminal cost; the smallest mean
+// becomes candidate 0, its scores are in the policy's meta and reproduce from a separate flight.
+TEST(RoutingTree, BaseBestIsTheSmallestValidationMean) {
+  const Instance inst = bundled("thermocline-regimes");
+  auto prob = make_problem("adaptive_routing:test_truths=2,realizations=4", inst);
+  auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
+  const SolveSummary s = make_solver("static:base=best,validation_truths=6")->solve(*prob, SolveOptions{});
+  ASSERT_EQ(s.status, SolveStatus::Feasible) << s.message;
+  const Policy pol = parse_policy(s.solution.policy_json, "best");
+  const nlohmann::json meta = nlohmann::json::parse(pol.meta_json);
+  ASSERT_TRUE(meta.contains("base_selection"));
+  const auto& sel = meta["base_selection"];
+  EXPECT_EQ(sel["validation_truths"], 6);
+  EXPECT_EQ(sel["first_truth"], kValidationTruthBase);
+  EXPECT_EQ(sel["terminal_cost"], "mc_tl");
+  const auto& c = sel["candidates"];
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[0]["base"], "instance");
+  EXPECT_EQ(c[1]["base"], "lookback:n=2");
+  EXPECT_EQ(c[2]["base"], "predetermined");
+  EXPECT_EQ(c[3]["base"], "yoyo");
+  size_t best = 0;
+  for (size_t i = 0; i < c.size(); ++i)
+    if (c[i]["mean"].get<double>() < c[best]["mean"].get<double>()) best = i;
+  EXPECT_EQ(sel["chosen"], c[best]["base"]);
+  EXPECT_EQ(meta["base_path"], c[best]["base"]);
+  const auto path = c[best]["path_m"].get<std::vector<double>>();
+  EXPECT_EQ(pol.candidates[0], path);
+  // The instance's own branches belong to its base path; another base gets generated ones.
+  if (c[best]["base"] != "instance") EXPECT_NE(pol.candidates, regime_tree(inst));
+  // The recorded means are those of the path flown alone on the validation truths.
+  for (size_t i = 0; i < c.size(); ++i) {
+    const RoutingSimulation v = rp.simulate({c[i]["path_m"].get<std::vector<double>>()}, 4, kValidationTruthBase, 6);
+    double m = 0;
+    for (int t = 0; t < 6; ++t) m += v.c(t, 0) / 6;
+    EXPECT_NEAR(c[i]["mean"].get<double>(), m, 1e-12 * m) << c[i]["base"];
+  }
+  // Validation truths are not test truths: the test evaluation is untouched.
+  const RoutingEvaluation e = rp.evaluate_policy(pol);
+  EXPECT_EQ(rp.test_simulation(pol).truth_ids, (std::vector<int>{0, 1}));
+  EXPECT_DOUBLE_EQ(e.policy_mean, e.base_mean);
+}
+
+// terminal_cost=relin_tl: one tangent Jacobian per (truth, candidate) at the truth's posterior
+// mean, no realizations; the trained policy says which cost it was trained on. (The value at
+// c(+) = c̄ is the linear_tl posterior total exactly: tests/tl/test_relin_tl.cpp.)
+TEST(RoutingProblem, RelinearisedTerminalCost) {
+  const Instance inst = bundled("fig7-10");
+  auto prob = make_problem("adaptive_routing:test_truths=3,terminal_cost=relin_tl", inst);
+  auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
+  EXPECT_EQ(rp.terminal_cost_kind(), "relin_tl");
+  const SolveSummary s = make_solver("kernel_q:T_train=4,candidates=3")->solve(*prob, SolveOptions{});
+  ASSERT_EQ(s.status, SolveStatus::Feasible) << s.message;
+  const Policy pol = parse_policy(s.solution.policy_json, "relin");
+  ASSERT_EQ(pol.candidates.size(), 3u);
+  const nlohmann::json meta = nlohmann::json::parse(pol.meta_json);
+  EXPECT_EQ(meta["terminal_cost"]["kind"], "relin_tl");
+  EXPECT_FALSE(meta["terminal_cost"].contains("realizations"));
+  EXPECT_EQ(meta["training"]["jacobians"], 4 * 3);
+  EXPECT_EQ(meta["training"]["pe_runs"], 0);
+  const RoutingSimulation& ts = rp.test_simulation(pol);
+  EXPECT_EQ(ts.jacobians, 3 * 3);
+  EXPECT_EQ(ts.pe_runs, 0);
+  std::printf("fig7-10 relin_tl: %.3f s per (truth, candidate) Jacobian\n", ts.jacobian_seconds / ts.jacobians);
+  for (int t = 0; t < ts.truths; ++t)
+    for (int c = 0; c < ts.candidates; ++c) {
+      EXPECT_GT(ts.c(t, c), 0.0);
+      EXPECT_EQ(ts.cost_se[static_cast<size_t>(t) * ts.candidates + c], 0.0);
+    }
+  // The MC cost of the same tree and truths is another number (same unit, same order).
+  auto mc = make_problem("adaptive_routing:test_truths=3,realizations=4", inst);
+  const RoutingSimulation& ms = dynamic_cast<AdaptiveRoutingProblem&>(*mc).test_simulation(pol);
+  EXPECT_EQ(ms.jacobians, 0);
+  for (int t = 0; t < ts.truths; ++t) {
+    EXPECT_NE(ms.c(t, 0), ts.c(t, 0));
+    EXPECT_LT(ts.c(t, 0), 10 * ms.c(t, 0));
+    EXPECT_GT(ts.c(t, 0), 0.1 * ms.c(t, 0));
+    for (int g = 0; g < ts.groups; ++g) EXPECT_EQ(ms.segment_features(t, 0)[g], ts.segment_features(t, 0)[g]);
+  }
+}

@@ -1,10 +1,12 @@
 # test_tl: instance -> PE adapter, A = dTLr/dc (tangent vs finite differences), linear and
-# Monte-Carlo TL objectives, the linear_tl_path problem, the tl CLI.
+# Monte-Carlo TL objectives, TL re-linearised at another background, the linear_tl_path problem,
+# the tl CLI.
 add_executable(test_tl
   test_jacobian.cpp
   test_objectives.cpp
   test_thesis.cpp
   test_cli_tl.cpp
+  test_relin_tl.cpp
 )
 target_link_libraries(test_tl PRIVATE areabench_all areabench_tl nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_tl PRIVATE
