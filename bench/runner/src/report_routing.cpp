@@ -93,6 +93,18 @@ std::map<int, double> per_truth(const StoredRun& r, const char* field = "policy_
   return out;
 }
 
+// The terminal cost the runs were scored with (meta.terminal_cost.kind of a stored policy;
+// problems/routing/README.md): "mc_tl" when no run says otherwise.
+std::string terminal_cost_of(const std::vector<const StoredRun*>& runs) {
+  for (const auto* r : runs) {
+    const json pol = policy_of(*r);
+    if (!pol.is_null() && pol.contains("meta") && pol["meta"].contains("terminal_cost") &&
+        pol["meta"]["terminal_cost"].contains("kind") && pol["meta"]["terminal_cost"]["kind"].is_string())
+      return pol["meta"]["terminal_cost"]["kind"].get<std::string>();
+  }
+  return "mc_tl";
+}
+
 }  // namespace
 
 std::vector<ReportSection> routing_sections(ReportContext& ctx) {
@@ -111,6 +123,7 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
     const std::string base = "routing-" + slug(inst_name) + "-" + key.substr(0, 8) + "-" + slug(M.front()->problem);
     sec.id = base;
     const std::string unit = M.front()->unit;
+    const bool relin = terminal_cost_of(M) == "relin_tl";
     // Bars: one per solver (first run), in the thesis order, then the oracle bound.
     std::map<std::string, const StoredRun*> first;
     for (const auto* r : M)
@@ -175,11 +188,14 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
       std::ostringstream b;
       b << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nset xtics rotate by -25 left noenhanced\n";
       b << "set ylabel 'mean posterior tr{var(TLr) W} (" << unit << ")'\nset grid ytics\nset yrange [0:*]\nset offsets 0.5,0.5,0,0\n";
-      b << "set title \"" << qname << ": MC terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
+      b << "set title \"" << qname << (relin ? ": re-linearised TL" : ": MC")
+        << " terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
       b << "plot '" << f << "' u 0:2:(0.7) w boxes lc rgb '#4686fb' notitle, '' u 0:2:3:xtic(1) w yerrorbars lc rgb '#000000' pt 0 lw 1.5 title '± 1 SE'\n";
       render(base + "-bars", 900, 520, b.str());
       sec.figures.push_back({base + "-bars", "Fig. 9-15 / 9-17 style comparison",
-                             "Mean Monte-Carlo posterior TLr variance (Eq. 6.4) over the held-out test truths, ± 1 standard error, all "
+                             std::string(relin ? "Mean posterior TLr variance re-linearised at each truth's posterior mean (relin_tl)"
+                                               : "Mean Monte-Carlo posterior TLr variance (Eq. 6.4)") +
+                                 " over the held-out test truths, ± 1 standard error, all "
                              "on the same truths, noise and realization streams (common random numbers). predetermined / yoyo / base path: "
                              "the static rule with that path; the routing policies; the oracle (best candidate in hindsight per truth)."});
     }
