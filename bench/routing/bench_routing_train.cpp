@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "areabench/instance.hpp"
 #include "areabench/problems/adaptive_routing.hpp"
@@ -63,8 +64,21 @@ void terminal_cost(benchmark::State& state, const std::string& name, TerminalCos
   SolveContext ctx(p, sopt);
   const auto tree = solvers::build_tree(ctx, p, o);
   RoutingSimulation sim;
-  for (auto _ : state) sim = p.simulate(tree.candidates, o.groups, kTrainTruthBase, truths);
+  // Process CPU (all threads) of the simulation alone: the set-up above (look-back base path,
+  // the PE / OA models) is outside.
+  auto cpu_s = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  double cpu = 0;
+  for (auto _ : state) {
+    const double c0 = cpu_s();
+    sim = p.simulate(tree.candidates, o.groups, kTrainTruthBase, truths);
+    cpu = cpu_s() - c0;
+  }
   const double pairs = static_cast<double>(truths) * tree.candidates.size();
+  state.counters["cpu_s_per_pair"] = cpu / pairs;
   state.counters["candidates"] = static_cast<double>(tree.candidates.size());
   state.counters["pairs"] = pairs;
   state.counters["s_per_pair"] = sim.seconds / pairs;

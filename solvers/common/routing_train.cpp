@@ -171,8 +171,6 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
       index_of[i] = static_cast<int>(it - distinct.begin());
       if (it == distinct.end()) distinct.push_back(paths[i]);
     }
-    std::vector<std::vector<int>> alone(distinct.size());
-    for (size_t i = 0; i < distinct.size(); ++i) alone[i] = {static_cast<int>(i)};
     const RoutingSimulation v = p.simulate(distinct, o.groups, kValidationTruthBase, o.validation_truths, [&](int, int) {
       if (ctx.out_of_budget()) throw OutOfBudget{};
     });
@@ -194,13 +192,14 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
     source = names[best].rfind("lookback", 0) == 0 ? "lookback" : names[best];
     base = paths[best];
     t.base_selection_json = json{{"rule", "best mean terminal cost over the validation truths"},
-                        {"validation_truths", o.validation_truths},
-                        {"first_truth", kValidationTruthBase},
-                        {"terminal_cost", p.terminal_cost_kind()},
-                        {"unit", p.unit()},
-                        {"seconds", v.seconds},
-                        {"candidates", scored},
-                        {"chosen", names[best]}}.dump();
+                                 {"validation_truths", o.validation_truths},
+                                 {"first_truth", kValidationTruthBase},
+                                 {"terminal_cost", p.terminal_cost_kind()},
+                                 {"unit", p.unit()},
+                                 {"seconds", v.seconds},
+                                 {"candidates", scored},
+                                 {"chosen", names[best]}}
+                                .dump();
   } else {
     base = base_path_of(ctx, inst, source, o.lookback_n);
   }
