@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates the reference report in results/reference/: a full run of the default suite, of the
-# proofs suite (bnb with 60 s per instance, for proven optima) and of the graded families suite
-# on this machine (fresh database), then `compare` (Markdown, CSV, JSON)
+# proofs suite (bnb with 60 s per instance, for proven optima), of the graded families suite and
+# of routing over one of its family points, on this machine (fresh database), then `compare`
+# (Markdown, CSV, JSON)
 # and `report` (HTML, figures, the significance section with critical-difference diagrams).
 #
 #   scripts/reference_report.sh [--quick] [BUILD_DIR]   (default build/)
 #
 # On 2 cores: the default suite about 5 minutes, proofs about 4, the families suite about 35
-# minutes (its budgets are evaluations, so load changes its times, not its results); --quick runs
+# minutes (its budgets are evaluations, so load changes its times, not its results), the routing
+# family about 15 CPU-minutes; --quick runs
 # the default and proofs suites only. Run it on a quiet machine: the report's times are wall times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +23,10 @@ DB=results/reference.sqlite
 rm -f "$DB" "$DB-wal" "$DB-shm"
 "$AB" run instances/suites/default.json --db "$DB" --no-progress-bar
 "$AB" run instances/suites/proofs.json --db "$DB" --no-progress-bar
-if ((QUICK == 0)); then "$AB" run instances/suites/families.json --db "$DB" --no-progress-bar; fi
+if ((QUICK == 0)); then
+  "$AB" run instances/suites/families.json --db "$DB" --no-progress-bar
+  "$AB" run instances/suites/routing-family.json --db "$DB" --no-progress-bar
+fi
 rm -rf results/reference
 "$AB" report --db "$DB" --out results/reference
 "$AB" compare --db "$DB" --format md > results/reference/compare.md

@@ -134,7 +134,7 @@ TEST(Suite, BundledSuitesParse) {
   EXPECT_EQ(d.instances.size(), bundled);
   EXPECT_EQ(d.problems, (std::vector<std::string>{"svp_path", "linear_tl_path"}));
   EXPECT_GE(d.solvers.size(), solver_registry().all().size());
-  for (const char* f : {"smoke.json", "generated.json", "thesis.json", "families.json", "proofs.json"}) EXPECT_FALSE(expand_runs(load_suite(kInstances + "/suites/" + f)).empty()) << f;
+  for (const char* f : {"smoke.json", "generated.json", "thesis.json", "families.json", "proofs.json", "routing-family.json"}) EXPECT_FALSE(expand_runs(load_suite(kInstances + "/suites/" + f)).empty()) << f;
 }
 
 TEST(Suite, SeedsDependOnEveryPart) {
