@@ -12,6 +12,7 @@ void add_report(CLI::App& app) {
   struct Opts {
     std::string db = "results/areabench.sqlite", out;
     double solved_gap = 0.01;
+    int family_figures = 1;
     runner::RunFilter filter;
   };
   auto o = std::make_shared<Opts>();
@@ -19,12 +20,16 @@ void add_report(CLI::App& app) {
   c->add_option("--out,-o", o->out, "output folder (index.html, summary.md, figures)")->required();
   c->add_option("--solved-gap", o->solved_gap, "time profile: gap (fraction) that counts as solved (default 0.01)")
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--family-figures", o->family_figures,
+                "per-instance figures for the first N instances of each generated family and problem (default 1; -1: all)")
+      ->check(CLI::Range(-1, 1000000));
   add_run_filter_options(*c, o->filter);
   c->callback([=] {
     runner::Database db(o->db, true);
     runner::ReportOptions ro;
     ro.out_dir = o->out;
     ro.compare.solved_gap = o->solved_gap;
+    ro.family_figures = o->family_figures;
     ro.experiments = runner::load_experiments(db);
     ro.database = o->db;
     const auto files = runner::write_report(runner::load_runs(db, o->filter), ro);

@@ -91,5 +91,28 @@ TEST(Report, CriticalDifferenceCliques) {
   EXPECT_EQ(cd_cliques({1.0, 2.0, 3.0}, 5.0), (std::vector<std::pair<int, int>>{{0, 2}}));
 }
 
+// Generated family members: only the first --family-figures N of each (family, problem) get a
+// section with figures, the first of them says how many are left out; -1 draws all.
+TEST(Report, FamilyFiguresDrawsTheFirstNOfEachFamily) {
+  const std::string dir = test::temp_dir("report-family");
+  const std::string suite = dir + "/suite.json";
+  test::write_file(suite, R"({"instances": [")" + test::instance_path("fig7-10.json") +
+                              R"(", {"generate": "size-1", "count": 3, "seed": 2}], "solvers": ["yoyo", "predetermined"]})");
+  ASSERT_EQ(test::cli("run '" + suite + "' --db '" + dir + "/db.sqlite'").code, 0);
+  auto sections = [&](const std::string& extra) {
+    const auto r = test::cli("report --db '" + dir + "/db.sqlite' --out '" + dir + "/out" + extra + "' " + extra);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const std::string html = test::read_file(dir + "/out" + extra + "/index.html");
+    int n = 0;
+    for (size_t p = html.find("<h2 id=\"g-size-1-2-"); p != std::string::npos; p = html.find("<h2 id=\"g-size-1-2-", p + 1)) ++n;
+    EXPECT_NE(html.find("<h2 id=\"g-fig7-10"), std::string::npos);  // bundled: always drawn
+    return std::make_pair(n, html.find("Family <code>size-1</code>: 3 instances") != std::string::npos);
+  };
+  EXPECT_EQ(sections(""), std::make_pair(1, true));
+  EXPECT_EQ(sections("--family-figures 2"), std::make_pair(2, true));
+  EXPECT_EQ(sections("--family-figures -1"), std::make_pair(3, false));
+  EXPECT_EQ(sections("--family-figures 0"), std::make_pair(0, false));
+}
+
 }  // namespace
 }  // namespace areabench::runner

@@ -121,7 +121,9 @@ TEST(Suite, WildcardSkipsSolversOfOtherDecisionSpacesExplicitOnesRun) {
   // Every wildcard solver takes some space of each problem it runs on.
   for (const auto& r : expand_runs(s)) {
     const SuiteSolver& v = s.solvers[r.solver];
-    if (v.wildcard) EXPECT_TRUE(solver_takes_problem(solver_registry().get(v.spec), problem_registry().get(r.problem))) << v.spec;
+    if (v.wildcard) {
+      EXPECT_TRUE(solver_takes_problem(solver_registry().get(v.spec), problem_registry().get(r.problem))) << v.spec;
+    }
   }
 }
 

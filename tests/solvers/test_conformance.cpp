@@ -246,7 +246,9 @@ TEST(RegistrySpaces, DeclaredSpacesMatchProblemsAndSolvers) {
       ++made;
       EXPECT_EQ(prob->spaces(), pi.spaces) << pi.name << " on " << inst;
       for (const auto& si : solver_registry().all())
-        if (!solver_takes_problem(si, pi)) EXPECT_FALSE(make_solver(si.name)->supports(*prob)) << si.name << " on " << pi.name;
+        if (!solver_takes_problem(si, pi)) {
+          EXPECT_FALSE(make_solver(si.name)->supports(*prob)) << si.name << " on " << pi.name;
+        }
     }
     EXPECT_GT(made, 0) << pi.name << " applies to none of the conformance instances";
   }

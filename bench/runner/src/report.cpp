@@ -23,6 +23,7 @@
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/version.hpp"
 #include "areabench/runner/context.hpp"
+#include "areabench/runner/significance.hpp"
 #include "report_yoyo.hpp"
 
 namespace areabench::runner {
@@ -329,6 +330,16 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   }
 
   // --- Per group --------------------------------------------------------------------------
+  // Members of a generated family beyond the first o.family_figures per (family, problem) get no
+  // section of their own: their numbers are in the tables, compare.csv and the significance
+  // section (a 120-instance families suite would otherwise draw ~900 files, ~150 MB).
+  std::map<std::pair<std::string, std::string>, int> family_groups, family_drawn;
+  auto group_family = [&](const CompareGroup& G) {
+    for (const auto& r : runs)
+      if (r.instance_hash == G.instance_hash) return instance_family(r);
+    return std::string("bundled");
+  };
+  for (const auto& G : C.groups) ++family_groups[{group_family(G), G.problem}];
   std::vector<Section> group_sections;
   for (size_t gi = 0; gi < C.groups.size(); ++gi) {
     const CompareGroup& G = C.groups[gi];
@@ -336,8 +347,19 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     for (const auto& r : runs)
       if (r.instance_hash == G.instance_hash && r.problem == G.problem) M.push_back(&r);
     if (M.empty()) continue;
+    const std::string family = group_family(G);
+    std::string family_note;
+    if (family != "bundled" && o.family_figures >= 0) {
+      const std::pair<std::string, std::string> fk{family, G.problem};
+      if (family_drawn[fk] >= o.family_figures) continue;
+      if (++family_drawn[fk] == 1 && family_groups[fk] > o.family_figures)
+        family_note = "<p>Family <code>" + html_escape(family) + "</code>: " + std::to_string(family_groups[fk]) +
+                      " instances; the figures of the first " + std::to_string(o.family_figures) +
+                      " are drawn (<code>report --family-figures N</code>), the others are in the tables, the "
+                      "significance section and compare.csv.</p>\n";
+    }
     const std::string base = uslug("group\n" + G.instance_hash + "\n" + G.problem, G.instance + "-" + G.problem);
-    Section sec{"g-" + base, G.instance + " / " + G.problem, "", {}};
+    Section sec{"g-" + base, G.instance + " / " + G.problem, family_note, {}};
     std::vector<ReportFigure>& figs = sec.figures;
     const std::string unit = typeset_unit(G.unit);
     // Best run with a path per solver.

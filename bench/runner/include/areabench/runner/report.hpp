@@ -25,6 +25,9 @@ struct ReportOptions {
   CompareOptions compare;
   std::vector<StoredExperiment> experiments;  // provenance (load_experiments); may be empty
   std::string database;                       // shown in the provenance
+  // Per-instance figure sections drawn per (generated family, problem): the first N instances
+  // (bundled instances are always drawn); -1: all.
+  int family_figures = 1;
 };
 
 struct ReportFiles {
