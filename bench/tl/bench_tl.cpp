@@ -4,14 +4,23 @@
 //   BM_JacobianFD         A by central differences (Eq. 5.30, 2 PE runs per SVP point), 1 and 2 threads
 //   BM_McRealizations     Monte-Carlo TL throughput (realizations/s) on 2 threads
 //   BM_LinearTlEvaluate   one linear_tl evaluation of a path (A cached)
+//   BM_PeRunTl            one solve_tl on a reused solver (the PE run of an MC realization):
+//                         CPU time, heap allocations and minor page faults per run
+//   BM_McRealization      MonteCarloTl::posterior_given_data, 1 thread, R realizations per call
+//                         (the yoyo MC evaluator's / routing trainer's call): the same counters
+//                         per realization (PE run + realization draw + field assembly)
 // Study mode (not timed): `bench_tl --tl_study[=quick]` prints
 //   1. a-priori linear vs MC tr(W var) for TL and TLr (thesis Ch. 5.4.2) with relative errors,
 //   2. MC convergence tables (estimate ± standard error vs realizations, Fig. 5-8c), a priori and
 //      posterior for one path,
 //   3. Spearman rank correlation of linear vs MC posterior over 24 random paths (Fig. 5-9e, 9-15).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstddef>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,7 +37,53 @@
 namespace tl = areabench::tl;
 using areabench::Instance;
 
+// Counts heap allocations of the whole process (glibc: the binary's malloc interposes the
+// library's), as in bench/micro/bench_oa.cpp.
+std::atomic<long long> g_allocs{0};
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(std::size_t n, std::size_t s) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, s);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+
 namespace {
+
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);  // the process: worker threads included
+  return u.ru_minflt;
+}
+
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Heap allocations, minor page faults and process CPU ms per unit (PE run / realization) over the
+// timed loop, after the warm-up call done by the caller.
+struct AllocProbe {
+  long long a0 = g_allocs.load();
+  long f0 = minor_faults();
+  double c0 = process_cpu_s();
+  void report(benchmark::State& st, double units_per_iteration) const {
+    const double u =
+        units_per_iteration * static_cast<double>(std::max<benchmark::IterationCount>(1, st.iterations()));
+    st.counters["allocs_per_run"] = static_cast<double>(g_allocs.load() - a0) / u;
+    st.counters["page_faults_per_run"] = static_cast<double>(minor_faults() - f0) / u;
+    st.counters["cpu_ms_per_run"] = 1e3 * (process_cpu_s() - c0) / u;
+  }
+};
 
 const Instance& mb06() {
   static const Instance inst = areabench::load_instance(std::string(AREABENCH_INSTANCES) + "/mb06-b5.json");
@@ -95,6 +150,45 @@ void BM_McRealizations(benchmark::State& st) {
   st.counters["realizations_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
 }
 
+// The PE run of one MC realization: SVP-grid values in, TL/TLr at the TL points out.
+void BM_PeRunTl(benchmark::State& st) {
+  const tl::PeSetup s = tl::make_pe_setup(mb06());
+  areabench::pe::Solver solver(s.problem);
+  areabench::pe::Result r;
+  const auto& g = std::get<areabench::pe::SoundSpeedGrid>(s.problem.environment.water_field);
+  const std::vector<double> c = g.c_mps;
+  tl::TlField f;
+  f = tl::solve_tl(solver, s, c, r);  // warm-up
+  const AllocProbe probe;
+  for (auto _ : st) {
+    f = tl::solve_tl(solver, s, c, r);
+    benchmark::DoNotOptimize(f.tlr_db.data());
+  }
+  probe.report(st, 1.0);
+  st.counters["tl_points"] = s.grid.size();
+}
+
+// posterior_given_data as the yoyo MC evaluator calls it (1 thread per call, R realizations) and,
+// with the second argument 2, on 2 threads per call (the routing trainer with threads = 2).
+void BM_McRealization(benchmark::State& st) {
+  tl::McOptions o;
+  o.truths = 1;
+  o.realizations = static_cast<int>(st.range(0));
+  o.threads = static_cast<int>(st.range(1));
+  const tl::MonteCarloTl mc(mb06(), o);
+  const areabench::PathGraph g(mb06());
+  std::mt19937_64 rng(3);
+  const auto z = random_path(g, rng);
+  const tl::McPrepared prep = mc.prepare(&z, 1, o.unresolved);
+  std::uint64_t seed = 1;
+  benchmark::DoNotOptimize(mc.posterior_given_data(prep.data, prep.data_values[0], o.realizations, seed).value);
+  const AllocProbe probe;
+  for (auto _ : st)
+    benchmark::DoNotOptimize(mc.posterior_given_data(prep.data, prep.data_values[0], o.realizations, ++seed).value);
+  probe.report(st, o.realizations);
+  st.counters["data_nodes"] = static_cast<double>(prep.data.size());
+}
+
 void BM_LinearTlEvaluate(benchmark::State& st) {
   tl::LinearTlObjective obj(mb06(), tl::JacobianOptions{});
   const areabench::PathGraph g(mb06());
@@ -109,6 +203,8 @@ BENCHMARK_CAPTURE(BM_Jacobian, tangent, tl::Method::Tangent)->Arg(1)->Arg(2)->It
 BENCHMARK_CAPTURE(BM_Jacobian, central_differences, tl::Method::CentralDifference)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_McRealizations)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_LinearTlEvaluate)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PeRunTl)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_McRealization)->Args({2, 1})->Args({8, 1})->Args({8, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 
 double now_s() {
