@@ -238,3 +238,34 @@ TEST(MonteCarlo, SeededAndThreadIndependent) {
 
 }  // namespace
 }  // namespace areabench::tl
+
+namespace areabench::tl {
+namespace {
+
+// The per-thread workspaces (issue 13) change no bit: these values were computed by the code
+// before the workspaces (commit "bench_tl: BM_PeRunTl ..."), Release build, g++ 12, x86-64.
+// Repeated calls on one object (workspaces warm) and a second object must give them again.
+TEST(MonteCarlo, WorkspacesKeepEveryBit) {
+  const Instance inst = test::bundled("fig7-10.json");
+  const std::vector<double> z = zigzag(inst);
+  for (int threads : {1, 2}) {
+    McOptions o;
+    o.truths = 2;
+    o.realizations = 6;
+    o.threads = threads;
+    const MonteCarloTl mc(inst, o);
+    const McPrepared prep = mc.prepare(&z, 1, o.unresolved);
+    for (int rep = 0; rep < 2; ++rep) {
+      const McResult r = mc.posterior(z);
+      EXPECT_EQ(r.value, 0x1.523288468940cp+3) << "threads " << threads << ", call " << rep;
+      EXPECT_EQ(r.std_error, 0x1.f0f083e47075p+0);
+      const McTruthResult g = mc.posterior_given_data(prep.data, prep.data_values[0], 5, 77);
+      EXPECT_EQ(g.value, 0x1.f002b700184fap+2) << "threads " << threads << ", call " << rep;
+      EXPECT_EQ(g.std_error, 0x1.ef67e537004cdp+0);
+      EXPECT_EQ(mc.prior(3, Field::Tl).value, 0x1.091b17e1633cep+12) << "threads " << threads << ", call " << rep;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace areabench::tl
