@@ -158,10 +158,10 @@ void BM_PeRunTl(benchmark::State& st) {
   const auto& g = std::get<areabench::pe::SoundSpeedGrid>(s.problem.environment.water_field);
   const std::vector<double> c = g.c_mps;
   tl::TlField f;
-  f = tl::solve_tl(solver, s, c, r);  // warm-up
+  tl::solve_tl(solver, s, c, r, f);  // warm-up
   const AllocProbe probe;
   for (auto _ : st) {
-    f = tl::solve_tl(solver, s, c, r);
+    tl::solve_tl(solver, s, c, r, f);
     benchmark::DoNotOptimize(f.tlr_db.data());
   }
   probe.report(st, 1.0);

@@ -82,6 +82,10 @@ Solver::Solver(Problem problem) : problem_(std::move(problem)) {
   bathy_.push_back({std::max(2.0 * c.max_range_m, bathy_.back().range_m + c.dr_m),
                     bathy_.back().depth_m});
   set_water_field(problem_.environment.water_field);
+  pade_division_ = PadeCoefficients{{cplx(0.0)}, {cplx(-1.0)}};
+  pade_self_ = pade_coefficients(c.pade_terms, c.stability_constraints, PadeKind::kSelfStarter, grid_.k0, c.dr_m);
+  pade_prop_ = pade_coefficients(c.pade_terms, c.stability_constraints, PadeKind::kPropagator, grid_.k0, c.dr_m);
+  pade_prop0_ = pade_coefficients(c.pade_terms, 0, PadeKind::kPropagator, grid_.k0, c.dr_m);
 }
 
 void Solver::set_water_field(WaterField field) {
@@ -232,14 +236,14 @@ void Solver::start() {
 
   // Divide by (1-X)^2 for a smooth right side, then apply
   // (1-X)^2 (1+X)^{-1/4} exp(i k0 dr (sqrt(1+X)-1)) (Collins 1992 self-starter).
-  starter_.assemble(pc_, PadeCoefficients{{cplx(0.0)}, {cplx(-1.0)}}, k0, dz, iz_, 2, n - 1);
+  starter_.assemble(pc_, pade_division_, k0, dz, iz_, 2, n - 1);
   march_stages(0, starter_);
   march_stages(0, starter_);
-  pade_ = pade_coefficients(c.pade_terms, ns_, PadeKind::kSelfStarter, k0, c.dr_m);
+  pade_ = pade_self_;  // ns_ = c.stability_constraints here; copies reuse pade_'s storage
   mats_.assemble(pc_, pade_, k0, dz, iz_, 2, n - 1);
   march_stages(1, mats_);
 
-  pade_ = pade_coefficients(c.pade_terms, ns_, PadeKind::kPropagator, k0, c.dr_m);
+  pade_ = pade_prop_;
   mats_.assemble(pc_, pade_, k0, dz, iz_, 2, n - 1);
   step_ = 1;
 }
@@ -277,7 +281,7 @@ void Solver::step() {
   if (r >= rs_) {
     ns_ = 0;
     rs_ = std::numeric_limits<double>::infinity();
-    pade_ = pade_coefficients(c.pade_terms, 0, PadeKind::kPropagator, grid_.k0, dr);
+    pade_ = pade_prop0_;
     full = true;
   }
   if (full) {
@@ -319,18 +323,30 @@ void Solver::run(const OutputRequest& req, Result& out) {
   const double dr = grid_.dr_m;
   constexpr double kEps = 1e-20;  // RAM's guard inside the logarithm
 
-  // Receivers and windows, prepared before the march so a bad request fails early.
-  std::vector<DepthSampler> rd;
-  rd.reserve(req.receiver_depths_m.size());
+  // Receivers and windows, prepared before the march so a bad request fails early. The
+  // windows depend on the receiver ranges and α only: kept from the last run when they match.
+  std::vector<DepthSampler>& rd = run_rd_;
+  rd.clear();
   for (double z : req.receiver_depths_m) rd.push_back(sampler(z));
-  std::vector<RangeWindow> w_tl, w_tlr;
-  for (double r0 : req.receiver_ranges_m) {
-    w_tl.push_back(interpolation_window(r0, dr, ns));
-    if (req.range_average_alpha > 0.0)
-      w_tlr.push_back(range_average_window(r0, req.range_average_alpha, req.range_average_nsigma, dr, ns));
+  if (req.receiver_ranges_m != win_ranges_ || req.range_average_alpha != win_alpha_ ||
+      req.range_average_nsigma != win_nsigma_) {
+    win_ranges_.clear();  // invalid until the windows are complete (a bad range throws)
+    win_tl_.clear();
+    win_tlr_.clear();
+    for (double r0 : req.receiver_ranges_m) {
+      win_tl_.push_back(interpolation_window(r0, dr, ns));
+      if (req.range_average_alpha > 0.0)
+        win_tlr_.push_back(range_average_window(r0, req.range_average_alpha, req.range_average_nsigma, dr, ns));
+    }
+    win_ranges_ = req.receiver_ranges_m;
+    win_alpha_ = req.range_average_alpha;
+    win_nsigma_ = req.range_average_nsigma;
   }
+  const std::vector<RangeWindow>& w_tl = win_tl_;
+  const std::vector<RangeWindow>& w_tlr = win_tlr_;
   const DepthSampler line = sampler(c.receiver_depth_m);
-  std::vector<int> snap_k;
+  std::vector<int>& snap_k = run_snap_k_;
+  snap_k.clear();
   for (double r : req.field_ranges_m)
     snap_k.push_back(std::clamp(static_cast<int>(std::lround(r / dr)), 1, ns));
 
@@ -338,7 +354,8 @@ void Solver::run(const OutputRequest& req, Result& out) {
   out.line_tl_db.clear();
   out.grid_range_m.clear();
   out.grid_depth_m.clear();
-  std::vector<int> gpts;
+  std::vector<int>& gpts = run_gpts_;
+  gpts.clear();
   if (req.ram_grid)
     for (int i = c.ndz; i <= grid_.nzplt; i += c.ndz) {
       gpts.push_back(i);
@@ -351,9 +368,10 @@ void Solver::run(const OutputRequest& req, Result& out) {
     out.line_tl_db.reserve(ns);
   }
   out.grid_range_m.reserve(n_grid_r);
-  out.fields.assign(snap_k.size(), FieldSnapshot{});
+  out.fields.resize(snap_k.size());  // every snapshot is overwritten by record()
   const std::size_t nd = rd.size();
-  std::vector<double> ihist(nd * static_cast<std::size_t>(ns));
+  std::vector<double>& ihist = run_ihist_;
+  ihist.resize(nd * static_cast<std::size_t>(ns));  // every entry is written by record(1..ns)
 
   auto record = [&](int k) {
     const double r = k * dr;

@@ -7,6 +7,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <mutex>
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
@@ -115,11 +117,18 @@ PriorSampler::PriorSampler(const oa::OaModel& model) : model_(model) {
 }
 
 void PriorSampler::sample(std::mt19937_64& rng, Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd Z, SZ;
+  sample(rng, X, Z, SZ);
+}
+
+void PriorSampler::sample(std::mt19937_64& rng, Eigen::MatrixXd& X, Eigen::MatrixXd& Z, Eigen::MatrixXd& SZ) const {
   std::normal_distribution<double> nd;
-  Eigen::MatrixXd Z(Sr_.rows(), Sz_.rows());
+  Z.resize(Sr_.rows(), Sz_.rows());
   for (Eigen::Index j = 0; j < Z.cols(); ++j)
     for (Eigen::Index i = 0; i < Z.rows(); ++i) Z(i, j) = nd(rng);
-  X.noalias() = Sr_ * Z * Sz_.transpose();
+  // Sr Z Sz': the same two products Eigen forms for the nested expression (tests: bit-identical).
+  SZ.noalias() = Sr_ * Z;
+  X.noalias() = SZ * Sz_.transpose();
 }
 
 double PriorSampler::node(const Eigen::MatrixXd& X, int node) const {
@@ -151,9 +160,11 @@ McEstimate mc_estimate(const McResult& r, const Eigen::VectorXd& w, int count) {
     std::vector<double> loo(count);
     double lm = 0;
     const int m = count - 1;
+    Eigen::RowVectorXd a(S.cols()), b(S.cols()), var(S.cols());  // reused: no allocation per k
     for (int k = 0; k < count; ++k) {
-      const Eigen::RowVectorXd a = s1 - S.row(k), b = s2 - S.row(k).cwiseAbs2();
-      const Eigen::RowVectorXd var = ((b - a.cwiseAbs2() / m) / (m - 1)).cwiseMax(0.0);
+      a = s1 - S.row(k);
+      b = s2 - S.row(k).cwiseAbs2();
+      var = ((b - a.cwiseAbs2() / m) / (m - 1)).cwiseMax(0.0);
       loo[k] = m >= 2 ? var.dot(w.transpose()) : 0.0;
       lm += loo[k];
     }
@@ -165,12 +176,60 @@ McEstimate mc_estimate(const McResult& r, const Eigen::VectorXd& w, int count) {
   return e;
 }
 
+// One thread's PE workspace. Between calls c keeps the set-up's values c̄ at the grid entries
+// that are no SVP point (run() overwrites exactly the SVP entries in every realization).
+struct McWorker {
+  pe::Solver solver;
+  pe::Result res;
+  TlField field;
+  std::vector<double> c;
+  McScratch scratch;
+  Eigen::VectorXd ck;
+};
+
+struct MonteCarloTl::WorkerPool {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<McWorker>> idle;
+};
+
+namespace {
+// A worker leased from the pool for one thread of run(); returned when the thread is done.
+class WorkerLease {
+ public:
+  WorkerLease(std::mutex& m, std::vector<std::unique_ptr<McWorker>>& idle, const PeSetup& setup) : mutex_(m), idle_(idle) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!idle_.empty()) {
+        w_ = std::move(idle_.back());
+        idle_.pop_back();
+      }
+    }
+    if (!w_) {
+      const auto& g0 = std::get<pe::SoundSpeedGrid>(setup.problem.environment.water_field);
+      w_ = std::make_unique<McWorker>(McWorker{pe::Solver(setup.problem), pe::Result{}, TlField{}, g0.c_mps, {}, {}});
+    }
+  }
+  WorkerLease(WorkerLease&&) = delete;
+  ~WorkerLease() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    idle_.push_back(std::move(w_));
+  }
+  McWorker& operator*() const { return *w_; }
+
+ private:
+  std::mutex& mutex_;
+  std::vector<std::unique_ptr<McWorker>>& idle_;
+  std::unique_ptr<McWorker> w_;
+};
+}  // namespace
+
 MonteCarloTl::MonteCarloTl(const Instance& inst, McOptions opt)
     : inst_(std::make_shared<const Instance>(inst)),
       model_(std::make_shared<const oa::OaModel>(*inst_)),
       setup_(make_pe_setup(*inst_)),
       sampler_(*model_),
-      opt_(opt) {
+      opt_(opt),
+      workers_(std::make_shared<WorkerPool>()) {
   if (opt_.truths < 1) throw std::invalid_argument("mc_tl: truths = " + std::to_string(opt_.truths) + ": expected >= 1");
   if (opt_.realizations < 2)
     throw std::invalid_argument("mc_tl: realizations = " + std::to_string(opt_.realizations) + ": expected >= 2");
@@ -228,18 +287,27 @@ McPrepared MonteCarloTl::prepare(const std::vector<double>* depths, int T, bool 
 }
 
 void MonteCarloTl::realization(const McPrepared& p, int t, int k, Eigen::VectorXd& ck, Eigen::MatrixXd& X) const {
+  McScratch s;
+  s.X.swap(X);
+  realization(p, t, k, ck, s);
+  X.swap(s.X);
+}
+
+void MonteCarloTl::realization(const McPrepared& p, int t, int k, Eigen::VectorXd& ck, McScratch& s) const {
   const int n = model_->size(), m = static_cast<int>(p.data.size());
   auto rng = p.own_stream ? stream(p.stream_seed, 0, k, 1) : stream(opt_.seed, t, k, 1);
   std::normal_distribution<double> nd;
-  sampler_.sample(rng, X);
+  Eigen::MatrixXd& X = s.X;
+  sampler_.sample(rng, X, s.Z, s.SZ);
   ck.resize(n);
   for (int i = 0; i < n; ++i) ck[i] = p.cplus[t][i] + sampler_.svp(X, i);
   if (p.unresolved_sd > 0)
     for (int i = 0; i < n; ++i) ck[i] += p.unresolved_sd * nd(rng);
   if (m > 0) {
-    Eigen::VectorXd xd(m);
+    Eigen::VectorXd& xd = s.xd;
+    xd.resize(m);
     for (int a = 0; a < m; ++a) xd[a] = sampler_.node(X, p.data[a].node) + p.noise_sd[a] * nd(rng);
-    ck.noalias() -= p.gain * xd;
+    ck.noalias() -= p.gain_matrix() * xd;
   }
 }
 
@@ -255,7 +323,7 @@ McTruthResult MonteCarloTl::posterior_given_data(const oa::DataSet& d, const Eig
   const Eigen::VectorXd cplus = cplus_given_data(d, values, &g);
   if (!d.empty()) {
     p.data = d;
-    p.gain = g->K;
+    p.gain_view = &g->K;  // g keeps the cache entry alive through run()
     p.noise_sd = g->noise_sd;
   }
   p.cplus.assign(1, cplus);
@@ -301,24 +369,17 @@ McResult MonteCarloTl::run(const McPrepared& p, int R, Field field, bool keep, E
   std::vector<Eigen::MatrixXd> S_other;  // the other field, for the a-priori maps
   const bool both = tl_map != nullptr || tlr_map != nullptr;
   if (both) S_other.assign(T, Eigen::MatrixXd(R, q));
-  const auto& g0 = std::get<pe::SoundSpeedGrid>(setup_.problem.environment.water_field);
   const int jobs = T * R;
-  // One PE solver, field copy and realization buffers per thread; a job is one (truth, realization).
-  struct Worker {
-    pe::Solver solver;
-    pe::Result res;
-    std::vector<double> c;
-    Eigen::MatrixXd X;
-    Eigen::VectorXd ck;
-  };
+  // One leased PE workspace per thread (WorkerPool); a job is one (truth, realization).
   parallel_jobs(
-      jobs, resolve_threads(opt_.threads),
-      [&] { return Worker{pe::Solver(setup_.problem), pe::Result{}, g0.c_mps, Eigen::MatrixXd(), Eigen::VectorXd(n)}; },
-      [&](Worker& w, int job) {
+      jobs, resolve_threads(opt_.threads), [&] { return WorkerLease(workers_->mutex, workers_->idle, setup_); },
+      [&](WorkerLease& lease, int job) {
+        McWorker& w = *lease;
         const int t = job / R, k = job % R;
-        realization(p, t, k, w.ck, w.X);
+        realization(p, t, k, w.ck, w.scratch);
         for (int i = 0; i < n; ++i) w.c[M.svp_grid_index(i)] = w.ck[i];
-        const TlField f = solve_tl(w.solver, setup_, w.c, w.res);
+        solve_tl(w.solver, setup_, w.c, w.res, w.field);
+        const TlField& f = w.field;
         S[t].row(k) = (field == Field::Tlr ? f.tlr_db : f.tl_db).transpose();
         if (both) S_other[t].row(k) = (field == Field::Tlr ? f.tl_db : f.tlr_db).transpose();
       });

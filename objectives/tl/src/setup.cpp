@@ -203,6 +203,11 @@ std::string PeSetup::describe() const {
 
 TlField tl_points(const TlGrid& g, const pe::Result& r) {
   TlField f;
+  tl_points(g, r, f);
+  return f;
+}
+
+void tl_points(const TlGrid& g, const pe::Result& r, TlField& f) {
   const int q = g.size();
   f.tl_db.resize(q);
   f.tlr_db.resize(q);
@@ -212,13 +217,19 @@ TlField tl_points(const TlGrid& g, const pe::Result& r) {
     f.tl_db[k] = r.tl_db(d, i);
     f.tlr_db[k] = has_tlr ? r.tlr_db(d, i) : r.tl_db(d, i);
   }
-  return f;
 }
 
 TlField solve_tl(pe::Solver& solver, const PeSetup& setup, const std::vector<double>& c_grid, pe::Result& scratch) {
   solver.set_water_grid_values(c_grid);
   solver.run(setup.request, scratch);
   return tl_points(setup.grid, scratch);
+}
+
+void solve_tl(pe::Solver& solver, const PeSetup& setup, const std::vector<double>& c_grid, pe::Result& scratch,
+              TlField& out) {
+  solver.set_water_grid_values(c_grid);
+  solver.run(setup.request, scratch);
+  tl_points(setup.grid, scratch, out);
 }
 
 }  // namespace areabench::tl

@@ -13,7 +13,10 @@
 // ends at the first r_k = k·dr >= rmax (n_steps() outputs, RAM's loop).
 //
 // Thread safety: a Solver is not shared between threads; distinct Solver objects are fully
-// independent (no global state). step() does not allocate.
+// independent (no global state). step() does not allocate; run(request, out) does not allocate
+// after its first call when the request keeps its sizes and out is reused (the receivers' range
+// windows are recomputed only when the receiver ranges or α change): the Monte-Carlo loops run
+// thousands of PE solves on one solver (issue 13).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +26,7 @@
 
 #include "areabench/pe/input.hpp"
 #include "areabench/pe/pade.hpp"
+#include "areabench/pe/range_average.hpp"
 #include "areabench/pe/tridiag.hpp"
 
 namespace areabench::pe {
@@ -154,6 +158,9 @@ class Solver {
   std::vector<double> wz_w_;
   PointCoefficients pc_;
   PadeCoefficients pade_;
+  // The coefficient sets start()/step() switch between, computed once (they depend on the
+  // config only): starter division, self-starter, propagator with ns and with ns = 0.
+  PadeCoefficients pade_division_, pade_self_, pade_prop_, pade_prop0_;
   StageMatrices mats_, starter_;
   std::vector<cplx> u_, v_, u_prev_;
   std::vector<BathymetryPoint> bathy_;  // with RAM's sentinel at 2·rmax
@@ -163,6 +170,14 @@ class Solver {
   double rs_ = 0.0;
   bool has_field_ = false;
   StageObserver* observer_ = nullptr;
+  // run() scratch, kept between runs: receiver samplers, the range windows of the last request
+  // (valid when win_ranges_ / win_alpha_ / win_nsigma_ match it), intensity history nd x ns.
+  std::vector<DepthSampler> run_rd_;
+  std::vector<RangeWindow> win_tl_, win_tlr_;
+  std::vector<double> win_ranges_;
+  double win_alpha_ = -1.0, win_nsigma_ = -1.0;
+  std::vector<int> run_snap_k_, run_gpts_;
+  std::vector<double> run_ihist_;
 };
 
 }  // namespace areabench::pe

@@ -57,6 +57,8 @@ class PriorSampler {
   // X (union ranges x union depths) with Cov(X(a), X(b)) = ρ(a, b); uses nr·nz normals of rng.
   // Thread-safe (no state besides rng).
   void sample(std::mt19937_64& rng, Eigen::MatrixXd& X) const;
+  // The same with caller-kept scratch Z (the normals) and SZ (Sr Z): no allocation once sized.
+  void sample(std::mt19937_64& rng, Eigen::MatrixXd& X, Eigen::MatrixXd& Z, Eigen::MatrixXd& SZ) const;
   // Prior perturbation C1 = σ·X at SVP point i / at OA node `node`, m/s.
   double svp(const Eigen::MatrixXd& X, int i) const { return model_.sigma()[i] * X(svp_r_[i], svp_z_[i]); }
   double node(const Eigen::MatrixXd& X, int node) const;
@@ -107,6 +109,17 @@ struct McPrepared {
   // (posterior_given_data); else from (options().seed, t, k).
   bool own_stream = false;
   std::uint64_t stream_seed = 0;
+  // When set, used instead of gain (posterior_given_data: the cached gain, not copied per call);
+  // must outlive the use of this McPrepared.
+  const Eigen::MatrixXd* gain_view = nullptr;
+  const Eigen::MatrixXd& gain_matrix() const { return gain_view != nullptr ? *gain_view : gain; }
+};
+
+// Scratch of one realization (the prior field, its normals, Sr·Z, the perturbation at the data),
+// reused so that a realization allocates nothing once the sizes are reached.
+struct McScratch {
+  Eigen::MatrixXd X, Z, SZ;
+  Eigen::VectorXd xd;
 };
 
 // One truth's Monte-Carlo posterior (posterior_given_data).
@@ -132,6 +145,8 @@ class MonteCarloTl {
   McPrepared prepare(const std::vector<double>* depths_m, int truths, bool unresolved) const;
   // Realization k of truth t at the SVP points (m/s); deterministic in (seed, t, k).
   void realization(const McPrepared& p, int t, int k, Eigen::VectorXd& c_svp, Eigen::MatrixXd& scratch) const;
+  // The same on a reused McScratch (bit-identical).
+  void realization(const McPrepared& p, int t, int k, Eigen::VectorXd& c_svp, McScratch& scratch) const;
 
   // Per-truth entry point (issue 9: when the vehicle adapts, the data depend on the truth).
   // d: the data set of a track (sim::project_track), datum_values: the mean measured c per datum
@@ -166,6 +181,12 @@ class MonteCarloTl {
     Eigen::VectorXd noise_sd;  // m
   };
   std::shared_ptr<oa::DataSetCache<Gain>> gain_cache_ = std::make_shared<oa::DataSetCache<Gain>>(32);
+  // Per-thread PE workspaces (solver, result, field copy, realization scratch) kept between
+  // calls: a thread of run() leases one and gives it back, so the yoyo / routing hot loops
+  // (thousands of posterior_given_data calls, fresh threads each) construct no solver after
+  // warm-up. Shared by copies (same set-up). mc_tl.cpp.
+  struct WorkerPool;
+  std::shared_ptr<WorkerPool> workers_;
 };
 
 class McTlObjective : public Objective {

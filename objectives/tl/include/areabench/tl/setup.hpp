@@ -64,9 +64,14 @@ struct TlField {
 };
 // Extracts the TL points from a full-rectangle PE result.
 TlField tl_points(const TlGrid& g, const pe::Result& r);
+// The same into out's storage (no allocation once out has the size).
+void tl_points(const TlGrid& g, const pe::Result& r, TlField& out);
 
 // Solves with the given SVP-grid water values (row-major ir * nz_svp + iz, m/s) on a reusable
 // solver (built from setup.problem). Not thread-safe per solver.
 TlField solve_tl(pe::Solver& solver, const PeSetup& setup, const std::vector<double>& c_grid, pe::Result& scratch);
+// The same into out (the Monte-Carlo hot loop: no allocation after the first run on a solver).
+void solve_tl(pe::Solver& solver, const PeSetup& setup, const std::vector<double>& c_grid, pe::Result& scratch,
+              TlField& out);
 
 }  // namespace areabench::tl
