@@ -10,7 +10,11 @@
 #include <vector>
 #include <string>
 
+#include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/oa/lookback_kernel.hpp"
+#include "areabench/oa/svp_variance.hpp"
+#include "areabench/problem.hpp"
 #include "areabench/registry.hpp"
 
 namespace areabench {
@@ -207,6 +211,86 @@ void BM_LookbackFastVsGeneric(benchmark::State& state) {
   state.counters["speedup_vs_generic"] = generic / fast;
 }
 BENCHMARK(BM_LookbackFastVsGeneric)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Why the look-back has no exact window pruning (issue 13). Pruning a window (a history of n arcs
+// ending at u, plus one child arc out of u) needs an upper bound on its arc length — the child's
+// marginal reduction given the n history segments — that is cheaper than the length itself and
+// close enough to prune. The cheap candidate is diminishing returns: "a longer history never
+// raises a segment's marginal", gain(c | h_n..h_1) <= gain(c | h_{n-1}..h_1), with the shorter
+// history's value already known from the shared middle segments. That is submodularity of the
+// variance reduction, which Gaussian conditioning does not give (data can explain each other
+// away); monotonicity (bnb.cpp header) only bounds the reduction of a data SET, not a marginal.
+// This benchmark counts, on mb06-b5, every (history, child) pair with history length n = 1, 2 and
+// the pairs where the longer history gives the larger marginal (relative excess > 1e-9, above
+// rounding): `violations` > 0 means the bound is false here and a pruning built on it would not
+// be exact. `max_excess_rel` is the largest excess relative to the shorter-history marginal.
+void BM_LookbackMarginalBound(benchmark::State& state) {
+  static const Instance inst = load("mb06-b5");
+  const int n = static_cast<int>(state.range(0));
+  auto prob = make_problem("svp_path", inst);
+  auto* pp = dynamic_cast<PathProblem*>(prob.get());
+  auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&prob->objective());
+  if (!pp || !svp) {
+    state.SkipWithError("svp_path is not an SVP-variance path problem");
+    return;
+  }
+  const PathGraph& g = pp->graph();
+  oa::SegmentBlockSet set(svp->model(), svp->model().weights().cwiseSqrt());
+  const int nn = g.node_count();
+  std::vector<std::vector<std::pair<int, int>>> succ(nn), pred(nn);  // (node, block id)
+  for (int u = 0; u < nn; ++u) {
+    if (u == g.end()) continue;
+    for (int v : g.successors(u)) {
+      if (v == g.end()) continue;
+      const double r0 = g.stage_range(g.nodes()[u].stage), r1 = g.stage_range(g.nodes()[v].stage);
+      const int id = set.add(r0, g.nodes()[u].depth_m, r1, g.nodes()[v].depth_m, r1 >= inst.section.max_range_m - 1e-9);
+      succ[u].push_back({v, id});
+      pred[v].push_back({u, id});
+    }
+  }
+  oa::BlockWindow w(set);
+  long long pairs = 0, violations = 0;
+  double max_excess = 0;
+  for (auto _ : state) {
+    pairs = violations = 0;
+    max_excess = 0;
+    // hist: block ids of the history walking back from the window's end node u, newest first;
+    // the marginal of each child arc out of u given the n newest against the n - 1 newest.
+    std::vector<int> hist;
+    for (int u = 0; u < nn; ++u)
+      if (u != g.end() && !succ[u].empty()) {
+        auto walk = [&](auto&& self, int x, int depth) -> void {
+          if (depth == n) {
+            for (const auto& [v, child] : succ[u]) {
+              (void)v;
+              for (int i = n - 2; i >= 0; --i) w.push(hist[i]);
+              const double shorter = w.push(child);
+              w.clear();
+              for (int i = n - 1; i >= 0; --i) w.push(hist[i]);
+              const double longer = w.push(child);
+              w.clear();
+              ++pairs;
+              const double excess = (longer - shorter) / std::max(std::abs(shorter), 1e-300);
+              if (excess > 1e-9) ++violations;
+              max_excess = std::max(max_excess, excess);
+            }
+            return;
+          }
+          for (const auto& [p, seg] : pred[x]) {
+            hist.push_back(seg);
+            self(self, p, depth + 1);
+            hist.pop_back();
+          }
+        };
+        walk(walk, u, 0);
+      }
+  }
+  state.counters["pairs"] = static_cast<double>(pairs);
+  state.counters["violations"] = static_cast<double>(violations);
+  state.counters["violation_share"] = pairs > 0 ? static_cast<double>(violations) / static_cast<double>(pairs) : 0.0;
+  state.counters["max_excess_rel"] = max_excess;
+}
+BENCHMARK(BM_LookbackMarginalBound)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Exhaustive search on small.json (4183 paths): paths per second.
 void BM_ExhaustiveSmall(benchmark::State& state) {

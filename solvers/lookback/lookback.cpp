@@ -287,16 +287,21 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
   std::vector<char> ends_path(segs.size());
   for (size_t s = 0; s < segs.size(); ++s) ends_path[s] = segs[s].r1 >= max_range - 1e-9;
 
+  int nthreads = resolve_thread_count(o.threads);
   std::unique_ptr<oa::SegmentBlockSet> blocks;
   auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&obj);
+  const auto t_blocks = std::chrono::steady_clock::now();
   if (o.fast && svp) {
     blocks = std::make_unique<oa::SegmentBlockSet>(svp->model(), svp->model().weights().cwiseSqrt());
-    for (size_t s = 0; s < segs.size(); ++s) {
-      // The block precomputation can take most of a short budget: check it here too.
-      if ((s & 63) == 0 && ctx.out_of_budget()) return PassResult{};
-      blocks->add(segs[s].r0, segs[s].z0, segs[s].r1, segs[s].z1, ends_path[s]);
-    }
+    // One block per segment, built on the pool (it was a serial 5-8 % of a one-thread n=2 run and
+    // so up to 15 % of the wall time on 2 cores); the blocks are the same as built one by one.
+    std::vector<oa::SegmentSpec> specs;
+    specs.reserve(segs.size());
+    for (size_t s = 0; s < segs.size(); ++s) specs.push_back({segs[s].r0, segs[s].z0, segs[s].r1, segs[s].z1, ends_path[s] != 0});
+    // The block precomputation can take most of a short budget: check it here too.
+    if (!blocks->add_all(specs, nthreads, [&] { return ctx.out_of_budget(); })) return PassResult{};
   }
+  const double blocks_s = seconds_since(t_blocks);
 
   // Work units: one per window end node v (layer k < N). The children (arcs out of v) are fixed
   // first, then the history is pushed backwards (the arc into v, the one before, ...) down to
@@ -399,7 +404,6 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
     back(back, 0);
     ev->end_children();
   };
-  int nthreads = resolve_thread_count(o.threads);
   nthreads = std::max(1, std::min<int>(nthreads, static_cast<int>(units.size())));
   parallel_jobs(static_cast<int>(units.size()), nthreads, make_state, body);
 
@@ -407,7 +411,8 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
   long long arc_costs = 0;
   for (const auto& r : records) arc_costs += static_cast<long long>(r.size());
   const double arc_s = seconds_since(t_arcs);
-  res.stats["arc_cost_s"] = arc_s;
+  res.stats["arc_cost_s"] = arc_s;  // includes blocks_s
+  res.stats["blocks_s"] = blocks_s;
   res.stats["arc_costs"] = static_cast<double>(arc_costs);
   res.stats["arc_costs_per_s"] = arc_s > 0 ? arc_costs / arc_s : 0.0;
   res.stats["threads"] = nthreads;

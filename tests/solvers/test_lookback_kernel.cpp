@@ -113,6 +113,50 @@ void check_children(const std::string& name, int trials) {
   }
 }
 
+// add_all (blocks built on 2 threads) against add() one by one: every arc of the graph, the same
+// block interval and bit-identical increments on a random window stack; a stop request leaves the
+// set unchanged and returns false.
+void check_add_all(const std::string& name) {
+  const Instance inst = load(name);
+  const PathGraph g(inst);
+  oa::SvpVarianceObjective obj(inst);
+  oa::SegmentBlockSet one(obj.model(), obj.model().weights().cwiseSqrt());
+  oa::SegmentBlockSet all(obj.model(), obj.model().weights().cwiseSqrt());
+  const double rmax = inst.section.max_range_m;
+  std::vector<oa::SegmentSpec> specs;
+  for (int u = 0; u < g.node_count(); ++u) {
+    if (u == g.end()) continue;
+    for (int v : g.successors(u)) {
+      if (v == g.end()) continue;
+      const double r0 = g.stage_range(g.nodes()[u].stage), r1 = g.stage_range(g.nodes()[v].stage);
+      specs.push_back({r0, g.nodes()[u].depth_m, r1, g.nodes()[v].depth_m, r1 >= rmax - 1e-9});
+    }
+  }
+  for (const auto& s : specs) one.add(s.r0, s.z0, s.r1, s.z1, s.include_end);
+  EXPECT_FALSE(all.add_all(specs, 2, [] { return true; }));
+  EXPECT_EQ(all.size(), 0);
+  ASSERT_TRUE(all.add_all(specs, 2));
+  ASSERT_EQ(all.size(), one.size());
+  for (int b = 0; b < one.size(); ++b) {
+    EXPECT_EQ(all.block_rows(b), one.block_rows(b)) << name << " block " << b;
+    EXPECT_EQ(all.block_c0(b), one.block_c0(b));
+    EXPECT_EQ(all.block_c1(b), one.block_c1(b));
+  }
+  oa::BlockWindow wa(all), wo(one);
+  std::mt19937_64 rng(3);
+  int nonzero = 0;
+  for (int t = 0; t < 40; ++t) {
+    const int b = static_cast<int>(rng() % static_cast<unsigned>(one.size()));
+    const double a = wa.push(b), o = wo.push(b);
+    EXPECT_EQ(a, o) << name << " push " << t << " block " << b;  // bit-identical, not just close
+    nonzero += o > 0;
+    if (wa.depth() > 6) wa.clear(), wo.clear();
+  }
+  EXPECT_GT(nonzero, 10);  // the stack saw real data
+}
+
+TEST(LookbackKernel, AddAllMatchesAddSmall) { check_add_all("small"); }
+TEST(LookbackKernel, AddAllMatchesAddMb06) { check_add_all("mb06-b5"); }
 TEST(LookbackKernel, ChildrenBelowHistoryMb06) { check_children("mb06-b5", 6); }
 TEST(LookbackKernel, ChildrenBelowHistorySmall) { check_children("small", 10); }
 

@@ -2,11 +2,13 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
 #include "areabench/errors.hpp"
 #include "areabench/oa/correlation.hpp"
+#include "areabench/parallel.hpp"
 
 #include "dense_kernels.hpp"
 
@@ -38,13 +40,40 @@ SegmentBlockSet::SegmentBlockSet(const OaModel& model, Eigen::VectorXd b_diag, d
 }
 
 int SegmentBlockSet::add(double r0, double z0, double r1, double z1, bool include_end) {
+  blocks_.push_back(make_block(r0, z0, r1, z1, include_end, scratch_));
+  return static_cast<int>(blocks_.size()) - 1;
+}
+
+bool SegmentBlockSet::add_all(const std::vector<SegmentSpec>& segs, int threads, const std::function<bool()>& stop) {
+  const size_t base = blocks_.size();
+  std::vector<Block> made(segs.size());
+  std::atomic<bool> stopped{false};
+  parallel_jobs(
+      static_cast<int>(segs.size()), threads, [] { return DataSet{}; },
+      [&](DataSet& scratch, int job) {
+        if (stopped) return;
+        if (stop && stop()) {
+          stopped = true;
+          return;
+        }
+        const SegmentSpec& s = segs[job];
+        made[job] = make_block(s.r0, s.z0, s.r1, s.z1, s.include_end, scratch);
+      });
+  if (stopped) return false;
+  blocks_.reserve(base + made.size());
+  for (Block& b : made) blocks_.push_back(std::move(b));
+  return true;
+}
+
+SegmentBlockSet::Block SegmentBlockSet::make_block(double r0, double z0, double r1, double z1, bool include_end,
+                                                   DataSet& scratch) const {
   const OaGrid& g = model_.grid();
-  scratch_.clear();
-  project_segment(g, r0, z0, r1, z1, model_.instance().auv.sample_spacing_m(), include_end, scratch_);
+  scratch.clear();
+  project_segment(g, r0, z0, r1, z1, model_.instance().auv.sample_spacing_m(), include_end, scratch);
   Block b;
-  const int m = static_cast<int>(scratch_.size());
+  const int m = static_cast<int>(scratch.size());
   double rmin = 1e300, rmax = -1e300;
-  for (const Datum& d : scratch_) {
+  for (const Datum& d : scratch) {
     b.ir.push_back(g.ir(d.node));
     b.iz.push_back(g.iz(d.node));
     b.sig.push_back(model_.node_sigma(d.node));
@@ -55,7 +84,7 @@ int SegmentBlockSet::add(double r0, double z0, double r1, double z1, bool includ
   for (int j = 0; j < m; ++j)
     for (int i = 0; i < m; ++i)
       b.K(i, j) = b.sig[i] * b.sig[j] * rr_[std::abs(b.ir[i] - b.ir[j])] * rz_[std::abs(b.iz[i] - b.iz[j])];
-  for (int i = 0; i < m; ++i) b.K(i, i) += model_.noise_variance(scratch_[i]);
+  for (int i = 0; i < m; ++i) b.K(i, i) += model_.noise_variance(scratch[i]);
   if (m > 0) {
     b.c0 = static_cast<int>(std::lower_bound(col_r_.begin(), col_r_.end(), rmin - cut_r_m_) - col_r_.begin());
     b.c1 = static_cast<int>(std::upper_bound(col_r_.begin(), col_r_.end(), rmax + cut_r_m_) - col_r_.begin());
@@ -64,10 +93,9 @@ int SegmentBlockSet::add(double r0, double z0, double r1, double z1, bool includ
   for (int c = b.c0; c < b.c1; ++c) {
     const int i = cols_[c];
     const double s = model_.sigma()[i] * b_[i];
-    for (int j = 0; j < m; ++j) b.H(j, c - b.c0) = s * b.sig[j] * model_.rho_svp_node(i, scratch_[j].node);
+    for (int j = 0; j < m; ++j) b.H(j, c - b.c0) = s * b.sig[j] * model_.rho_svp_node(i, scratch[j].node);
   }
-  blocks_.push_back(std::move(b));
-  return static_cast<int>(blocks_.size()) - 1;
+  return b;
 }
 
 BlockWindow::BlockWindow(const SegmentBlockSet& set) : set_(set) { reserve(128); }

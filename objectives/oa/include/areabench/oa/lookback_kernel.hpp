@@ -11,11 +11,18 @@
 // A linearised-TL objective (dense B) does not use this file; it goes through
 // Objective::incremental().
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "areabench/oa/oa.hpp"
 
 namespace areabench::oa {
+
+// A segment for SegmentBlockSet::add_all: (r0,z0)->(r1,z1) in metres, include_end as for add().
+struct SegmentSpec {
+  double r0, z0, r1, z1;
+  bool include_end;
+};
 
 // Immutable once built; share one set between threads, give each thread its own BlockWindow.
 class SegmentBlockSet {
@@ -26,6 +33,13 @@ class SegmentBlockSet {
   // convention as OaPathEvaluator: true for the segment that ends at the maximum range).
   // Returns the block id. Not thread-safe.
   int add(double r0, double z0, double r1, double z1, bool include_end);
+  // Adds every segment in order (ids size() .. size() + segs.size() - 1), the blocks computed on
+  // `threads` threads of parallel.hpp's pool. A block depends only on its segment and the model,
+  // so the set is bit-identical to the one add() builds one by one. `stop` (optional, called from
+  // the worker threads, must be thread-safe) is polled per segment; when it returns true the
+  // remaining blocks are skipped and add_all returns false, leaving the set unchanged.
+  // Not thread-safe with other calls on the set.
+  bool add_all(const std::vector<SegmentSpec>& segs, int threads, const std::function<bool()>& stop = {});
   int size() const { return static_cast<int>(blocks_.size()); }
   int block_rows(int id) const { return static_cast<int>(blocks_[id].ir.size()); }
   int columns() const { return static_cast<int>(cols_.size()); }  // SVP points kept after the depth cut
@@ -35,6 +49,8 @@ class SegmentBlockSet {
 
  private:
   friend class BlockWindow;
+  struct Block;
+  Block make_block(double r0, double z0, double r1, double z1, bool include_end, DataSet& scratch) const;
   struct Block {
     std::vector<int> ir, iz;    // OA-grid indices of the data
     std::vector<double> sig;    // σ at the data nodes, m/s
