@@ -288,6 +288,33 @@ TEST(LookbackExact, EqualsExhaustive) {
     }
 }
 
+// The arc costs are computed on the pool (the segment blocks, then the window units): one and two
+// threads give the same path bit for bit and the same look-back estimate and objective, on
+// fig7-10, small and mb06-b5 with n = 1, 2 and on the small round trip.
+TEST(LookbackThreads, OneAndTwoThreadsGiveTheSamePath) {
+  for (const std::string inst : {"fig7-10", "small", "mb06-b5"})
+    for (const std::string n : {"1", "2"}) {
+      SCOPED_TRACE(inst + " n=" + n);
+      auto prob = make_problem("svp_path", instance(inst));
+      const SolveSummary a = make_solver("lookback:threads=1,n=" + n)->solve(*prob, SolveOptions{});
+      const SolveSummary b = make_solver("lookback:threads=2,n=" + n)->solve(*prob, SolveOptions{});
+      ASSERT_EQ(a.status, SolveStatus::Feasible) << a.message;
+      ASSERT_EQ(b.status, SolveStatus::Feasible) << b.message;
+      EXPECT_EQ(a.solution.depths_m, b.solution.depths_m);
+      const double ea = a.stats.at("lookback_estimate"), eb = b.stats.at("lookback_estimate");
+      EXPECT_NEAR(ea, eb, 1e-12 * std::abs(ea));
+      EXPECT_GT(ea, 0.0);
+      EXPECT_NEAR(prob->report(a.solution).front().value, prob->report(b.solution).front().value,
+                  1e-12 * std::abs(prob->report(a.solution).front().value));
+    }
+  auto prob = make_problem("svp_path", instance("small"));
+  const SolveSummary a = make_solver("lookback:threads=1,n=1,round_trip=true")->solve(*prob, SolveOptions{});
+  const SolveSummary b = make_solver("lookback:threads=2,n=1,round_trip=true")->solve(*prob, SolveOptions{});
+  EXPECT_EQ(a.solution.depths_m, b.solution.depths_m);
+  EXPECT_EQ(a.solution.return_depths_m, b.solution.return_depths_m);
+  EXPECT_FALSE(a.solution.return_depths_m.empty());
+}
+
 // Fig. 7-10: the augmented 1-step graph has one state per arc of the original graph plus the start
 // and the sink (Fig. 7-13), and one arc per pair of consecutive arcs plus the start arcs.
 TEST(LookbackGraph, Fig710SizesForOneStep) {
