@@ -6,6 +6,7 @@
 
 #include <time.h>
 
+#include <chrono>
 #include <cmath>
 #include <vector>
 #include <string>
@@ -211,6 +212,35 @@ void BM_LookbackFastVsGeneric(benchmark::State& state) {
   state.counters["speedup_vs_generic"] = generic / fast;
 }
 BENCHMARK(BM_LookbackFastVsGeneric)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Segment blocks built on the pool against the serial build (parallel_blocks=false, the code
+// before issue 13's change), in the same run, default threads, wall time: speedup_vs_serial_blocks
+// (> 1 on 2 idle cores; about 1 on one core or a saturated machine: the blocks are 5-10 % of a
+// one-thread n=2 run, less at n=3). Same path and value (tests: LookbackThreads, AddAllMatchesAdd).
+void BM_LookbackParallelBlocks(benchmark::State& state) {
+  static const Instance inst = load("mb06-b5");
+  const std::string n = std::to_string(state.range(0));
+  double par = 0, ser = 0, blocks_par = 0, blocks_ser = 0;
+  auto wall = [&](const std::string& spec, double& blocks_s) {
+    auto p = make_problem("svp_path", inst);
+    auto solver = make_solver(spec);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SolveSummary s = solver->solve(*p, SolveOptions{});
+    blocks_s = s.stats.count("blocks_s") ? s.stats.at("blocks_s") : 0.0;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  wall("lookback:n=" + n, blocks_par);  // warm-up: the first run pays the page faults of the heap
+  for (auto _ : state) {
+    ser = wall("lookback:parallel_blocks=false,n=" + n, blocks_ser);
+    par = wall("lookback:n=" + n, blocks_par);
+  }
+  state.counters["wall_s"] = par;
+  state.counters["serial_blocks_wall_s"] = ser;
+  state.counters["blocks_s"] = blocks_par;
+  state.counters["serial_blocks_s"] = blocks_ser;
+  state.counters["speedup_vs_serial_blocks"] = ser / par;
+}
+BENCHMARK(BM_LookbackParallelBlocks)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // Why the look-back has no exact window pruning (issue 13). Pruning a window (a history of n arcs
 // ending at u, plus one child arc out of u) needs an upper bound on its arc length — the child's

@@ -13,6 +13,24 @@
 // objective a precomputed-block kernel (objectives/oa lookback_kernel) replaces the generic
 // evaluator; it gives the same increments to ~1e-10 relative (fast=false selects the generic one).
 //
+// The segment blocks of the fast kernel are built on the pool too (SegmentBlockSet::add_all; one
+// block per segment, independent of the others, so the set is bit-identical to a serial build;
+// parallel_blocks=false builds them serially, the baseline of bench_lookback
+// BM_LookbackParallelBlocks).
+//
+// No pruning of windows (issue 13 asked for an exact one). A window's arc length is the child's
+// marginal reduction given the n history segments; skipping it needs a bound on that marginal,
+// cheaper than the marginal itself, that proves the arc cannot be the best into its to-state (the
+// DP's max over the oldest waypoint). Monotonicity in the data counts (solvers/bnb/bnb.cpp) bounds
+// the reduction of a data set, not a marginal: R(H ∪ c) − R(H) <= R(H ∪ c ∪ E) − R(H) for any
+// extra data E (e.g. every competing oldest segment), which needs a factorization larger than
+// the window's own, so it cannot save work. The cheap bound, "a longer history never raises a marginal" (the value with n − 1
+// segments, shared by the window's middle segments, bounding the one with n), is submodularity,
+// which Gaussian conditioning does not have (data explain each other away), and it is false
+// here: bench_lookback BM_LookbackMarginalBound/2 finds 2359 of the 46656 (history, child) pairs
+// of mb06-b5 (5.1 %) whose 2-segment marginal exceeds the 1-segment one, by up to 12.3 %
+// (n = 1 against n = 0: none of 5913). A pruning on it would change paths; none is done.
+//
 // Round trip (round_trip=true, end of Ch. 7.3.2): outbound look-back; then the return leg from the
 // turn point back to the start, its arcs scored with the outbound data already in the evaluator
 // (the outbound posterior is the prior); then the outbound leg again with the return leg as prior,
@@ -299,7 +317,7 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
     specs.reserve(segs.size());
     for (size_t s = 0; s < segs.size(); ++s) specs.push_back({segs[s].r0, segs[s].z0, segs[s].r1, segs[s].z1, ends_path[s] != 0});
     // The block precomputation can take most of a short budget: check it here too.
-    if (!blocks->add_all(specs, nthreads, [&] { return ctx.out_of_budget(); })) return PassResult{};
+    if (!blocks->add_all(specs, o.parallel_blocks ? nthreads : 1, [&] { return ctx.out_of_budget(); })) return PassResult{};
   }
   const double blocks_s = seconds_since(t_blocks);
 
@@ -541,6 +559,9 @@ const ParamSet<LookbackConfig>& lookback_params() {
         .range(0, 256)
         .limit_env("AREABENCH_MAX_THREADS");
     s.add("fast", &LookbackConfig::fast, "use the precomputed-block SVP kernel when the objective is svp_variance");
+    s.add("parallel_blocks", &LookbackConfig::parallel_blocks,
+          "fast kernel: build the segment blocks on the arc-cost threads (false: serially, the baseline of "
+          "bench_lookback BM_LookbackParallelBlocks; same result)");
     s.add("max_windows", &LookbackConfig::max_windows, "refuse when the arc costs need more window pushes than this")
         .above(0);
     s.add("round_trip", &LookbackConfig::round_trip, "also plan the return leg (outbound/return iterations, Ch. 7.3.2)");

@@ -16,6 +16,7 @@ struct LookbackOptions {
   int threads = 0;           // arc-cost threads; 0: hardware concurrency
   bool fast = true;          // SVP-variance fast kernel when the objective allows it
   double max_windows = 1e8;  // refuse when more arc-cost windows than this would be evaluated
+  bool parallel_blocks = true;  // fast kernel: build the segment blocks on the pool (false: serially)
 };
 
 struct LookbackResult {
