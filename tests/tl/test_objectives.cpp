@@ -248,6 +248,12 @@ namespace {
 TEST(MonteCarlo, WorkspacesKeepEveryBit) {
   const Instance inst = test::bundled("fig7-10.json");
   const std::vector<double> z = zigzag(inst);
+  // Values of the code before the workspaces (x86-64, g++ 12, Release, this machine's kernels):
+  // compared to 1e-9 relative, since another CPU may pick another dense kernel (AREABENCH_KERNEL)
+  // and round differently; every call and thread count must then agree with the first to the bit.
+  const double want[] = {0x1.523288468940cp+3, 0x1.f0f083e47075p+0, 0x1.f002b700184fap+2, 0x1.ef67e537004cdp+0,
+                         0x1.091b17e1633cep+12};
+  std::vector<double> first;
   for (int threads : {1, 2}) {
     McOptions o;
     o.truths = 2;
@@ -257,12 +263,13 @@ TEST(MonteCarlo, WorkspacesKeepEveryBit) {
     const McPrepared prep = mc.prepare(&z, 1, o.unresolved);
     for (int rep = 0; rep < 2; ++rep) {
       const McResult r = mc.posterior(z);
-      EXPECT_EQ(r.value, 0x1.523288468940cp+3) << "threads " << threads << ", call " << rep;
-      EXPECT_EQ(r.std_error, 0x1.f0f083e47075p+0);
       const McTruthResult g = mc.posterior_given_data(prep.data, prep.data_values[0], 5, 77);
-      EXPECT_EQ(g.value, 0x1.f002b700184fap+2) << "threads " << threads << ", call " << rep;
-      EXPECT_EQ(g.std_error, 0x1.ef67e537004cdp+0);
-      EXPECT_EQ(mc.prior(3, Field::Tl).value, 0x1.091b17e1633cep+12) << "threads " << threads << ", call " << rep;
+      const std::vector<double> got{r.value, r.std_error, g.value, g.std_error, mc.prior(3, Field::Tl).value};
+      if (first.empty()) {
+        first = got;
+        for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-9 * std::abs(want[i])) << i;
+      }
+      for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], first[i]) << "threads " << threads << ", call " << rep << ", " << i;
     }
   }
 }
