@@ -68,7 +68,7 @@ constexpr Claim kClaims[] = {
     {"adaptive_routing", "9-15, 9-17", "kernel_q", "static:base=yoyo", ">=", true},
 };
 
-// The problem name of a run's problem spec ("adaptive_routing:test_truths=16" -> "adaptive_routing").
+// The name before the first ':' of a problem or solver spec ("adaptive_routing:test_truths=16" -> "adaptive_routing").
 std::string bare_name(const std::string& spec) { return spec.substr(0, spec.find(':')); }
 
 bool claim_holds(double a, double b, const std::string& kind, Sense sense) {
