@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <limits>
 
 #include "areabench/errors.hpp"
@@ -10,6 +12,14 @@
 namespace areabench::io {
 
 namespace {
+
+// Degrees in messages as a person writes them (6 significant digits).
+std::string deg(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
@@ -34,9 +44,9 @@ bool GriddedField::contains(LatLon p) const {
 std::vector<double> GriddedField::column(int m, LatLon p) const {
   if (!contains(p))
     throw InputError(file, variable,
-                     "points inside the grid (latitude " + std::to_string(lat.front()) + ".." + std::to_string(lat.back()) +
-                         ", longitude " + std::to_string(lon.front()) + ".." + std::to_string(lon.back()) + "), got (" +
-                         std::to_string(p.lat_deg) + ", " + std::to_string(p.lon_deg) + ")");
+                     "points inside the grid (latitude " + deg(lat.front()) + ".." + deg(lat.back()) + ", longitude " +
+                         deg(lon.front()) + ".." + deg(lon.back()) + "), got (" + deg(p.lat_deg) + ", " + deg(p.lon_deg) +
+                         ")");
   auto bracket = [](const std::vector<double>& a, double x, int& i0, double& t) {
     if (a.size() == 1) {
       i0 = 0, t = 0;

@@ -67,6 +67,7 @@
 // window root bound 211321 (0.44 %). The window bound keeps the path integral where it matters
 // (near each column) and relaxes only far away, where the correlation (Lr) is small.
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -87,6 +88,13 @@
 
 namespace areabench::solvers {
 namespace {
+
+// A relative gap in messages as a person writes it: "4.14 %".
+std::string gap_text(double gap) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g %%", 100 * gap);
+  return b;
+}
 
 struct BnbOptions {
   std::string bound = "window";
@@ -296,7 +304,7 @@ class BranchAndBound : public Solver {
     // rel_tol > 0 prunes subtrees that may hold a path up to rel_tol better: feasible, not optimal.
     const SolveStatus status = stop ? SolveStatus::Timeout : rel_tol_ > 0 ? SolveStatus::Feasible : SolveStatus::Optimal;
     SolveSummary s = ctx.finish(
-        status, stop               ? "budget exhausted: best path with the root bound (relative gap " + std::to_string(gap) + ")"
+        status, stop               ? "budget exhausted: best path with the root bound (relative gap " + gap_text(gap) + ")"
                 : rel_tol_ > 0 ? "within rel_tol of the optimum (every other subtree's bound is below (1 + rel_tol) x the incumbent)"
                                : "optimal: every other subtree pruned by the monotonicity bound");
     s.stats["nodes_explored"] = static_cast<double>(nodes);
@@ -411,7 +419,7 @@ class BranchAndBound : public Solver {
     const SolveStatus status = stop ? SolveStatus::Timeout : gap > 0 ? SolveStatus::Feasible : SolveStatus::Optimal;
     SolveSummary s = ctx.finish(
         status, stop         ? "budget exhausted: best path with the window bound of the open subtrees (relative gap " +
-                                   std::to_string(gap) + ")"
+                                   gap_text(gap) + ")"
                 : gap > 0 ? "within rel_tol of the optimum (every open subtree's window bound is below (1 + rel_tol) x the incumbent)"
                           : "optimal: every other subtree pruned by the window bound");
     s.stats["nodes_explored"] = static_cast<double>(expanded);

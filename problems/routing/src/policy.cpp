@@ -15,6 +15,15 @@
 
 namespace areabench::routing {
 
+namespace {
+// A number in messages as a person writes it (6 significant digits, no trailing zeros).
+std::string short_num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
+
 using json = nlohmann::json;
 
 const char* to_string(Rule r) {
@@ -275,8 +284,8 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
     if (i > 0 && s.r_m < samples[i - 1].r_m - 1e-9)
       throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": expected samples in flight order (range not decreasing)");
     if (s.r_m < -1e-9 || s.r_m > N * dr + 1e-6)
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": range " + std::to_string(s.r_m) +
-                                  " m is outside the section [0, " + std::to_string(N * dr) + "] m");
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": range " + short_num(s.r_m) +
+                                  " m is outside the section [0, " + short_num(N * dr) + "] m");
   }
   if (!samples.empty()) {
     const double r = samples.back().r_m;
@@ -299,9 +308,9 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
       zp = res.path_m[k];  // the first sample of the next segment sits at waypoint k
     }
     if (std::abs(s.z_m - zp) > p.depth_tolerance_m)
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + " at r = " + std::to_string(s.r_m) +
-                                  " m: depth " + std::to_string(s.z_m) + " m is " + std::to_string(std::abs(s.z_m - zp)) +
-                                  " m off the policy's path (tolerance " + std::to_string(p.depth_tolerance_m) +
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + " at r = " + short_num(s.r_m) + " m: depth " +
+                                  short_num(s.z_m) + " m is " + short_num(std::abs(s.z_m - zp)) +
+                                  " m off the policy's path (tolerance " + short_num(p.depth_tolerance_m) +
                                   " m); the data do not follow this policy");
   }
   res.stage = k;
