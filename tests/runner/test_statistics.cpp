@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 
+#include <fmt/format.h>
+
 #include "areabench/runner/statistics.hpp"
 
 namespace st = areabench::runner::stats;
@@ -305,4 +307,60 @@ TEST(Significance, RoutingClaimsMatchBareSolverNamesOnTheirProblemOnly) {
   const auto s2 = areabench::runner::significance(areabench::runner::compare(runs), runs);
   for (const auto& c : s2.claims) EXPECT_EQ(c.instances, 7) << c.claim;
   EXPECT_NE(areabench::runner::format_significance_markdown(s).find("| 9-15, 9-17 |"), std::string::npos);
+}
+
+// Fig. 9-18 / 9-19 across evaluators: the (p, gamma) a cheap evaluator's grid run chooses, scored
+// by the Monte-Carlo grid run of the same instance, against the instance's own empirical pair
+// (scored the same way), and whether it is the MC optimum. MC grid f: (30, 0.9) = 90 (optimum),
+// (20, 0.5) = 100, (10, 0.5) = 110, others 120. Instance 3's empirical pair is (30, 0.9), instance
+// 4's (25, 0.5) is off the grid (left out of the first claim), instance 5 has no MC run.
+TEST(Significance, YoyoClaimsScoreTheCheapChoiceByMonteCarlo) {
+  std::vector<areabench::runner::StoredRun> runs;
+  auto grid_run = [&](int inst, const std::string& problem, double p, double g, double value) {
+    auto r = make_run(inst, "grid", 0, value);
+    r.problem = problem;
+    r.objective = "yoyo.posterior";
+    r.unit = "dB^2*m^2";
+    r.sense = areabench::Sense::Minimize;
+    r.objectives = {{r.objective, value, r.unit}};
+    r.params = {p, g};
+    auto in = std::make_shared<areabench::Instance>();
+    if (inst == 3) in->yoyo.empirical_p = 30, in->yoyo.empirical_gamma_per_s = 0.9;
+    if (inst == 4) in->yoyo.empirical_p = 25;
+    r.parsed = in;
+    return r;
+  };
+  const std::string mc = "yoyo_params:evaluator=mc,realizations=5,truths=20";
+  const double choice[6][2] = {{30, 0.9}, {10, 0.5}, {20, 0.5}, {20, 0.5}, {30, 0.9}, {30, 0.9}};
+  for (int i = 0; i < 6; ++i) {
+    runs.push_back(grid_run(i, "yoyo_params", choice[i][0], choice[i][1], 1.0));
+    if (i == 5) continue;
+    auto m = grid_run(i, mc, 30, 0.9, 90);
+    for (double p : {10, 20, 30})
+      for (double g : {0.5, 0.9}) {
+        const double f = p == 30 && g == 0.9 ? 90 : p == 20 && g == 0.5 ? 100 : p == 10 && g == 0.5 ? 110 : 120;
+        m.stats[fmt::format("f(p={},gamma={})", p, g)] = f;
+        m.stats[fmt::format("se(p={},gamma={})", p, g)] = 5;
+      }
+    runs.push_back(m);
+  }
+  runs.push_back(grid_run(0, "yoyo_params:evaluator=svp", 10, 0.5, 1.0));
+  const auto s = areabench::runner::significance(areabench::runner::compare(runs), runs);
+  std::map<std::string, areabench::runner::ClaimResult> by;
+  for (const auto& c : s.claims) by[c.claim] = c;
+  ASSERT_EQ(by.size(), 4u);
+  const auto& emp = by["grid[linear] >= empirical, scored by mc"];
+  EXPECT_EQ(emp.instances, 4);
+  EXPECT_EQ(emp.holds, 2);
+  EXPECT_EQ(emp.family, "fam");
+  EXPECT_EQ(emp.problem, "yoyo_params -> " + mc);
+  EXPECT_EQ(emp.figure, "9-18, 9-19");
+  EXPECT_LT(emp.lo, 0.5);
+  EXPECT_GT(emp.hi, 0.5);
+  const auto& opt = by["grid[linear] = grid[mc] (chooses the mc optimum)"];
+  EXPECT_EQ(opt.instances, 5);
+  EXPECT_EQ(opt.holds, 2);
+  EXPECT_EQ(by["grid[svp] >= empirical, scored by mc"].instances, 1);
+  EXPECT_EQ(by["grid[svp] >= empirical, scored by mc"].holds, 0);
+  EXPECT_NE(areabench::runner::format_significance_markdown(s).find("| 9-18, 9-19 |"), std::string::npos);
 }

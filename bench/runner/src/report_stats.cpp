@@ -221,10 +221,10 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
     md << "![" << title << "](" << name << ".png)\n\n*" << title << ".* " << caption << "\n\n";
   }
   if (!S.claims.empty()) {
-    h << "<h3>Robustness of the thesis's orderings (Fig. 9-13, 9-15, 9-16, 9-17)</h3>\n<p>Fraction of a family's instances on which each "
+    h << "<h3>Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)</h3>\n<p>Fraction of a family's instances on which each "
          "ordering holds, with its Wilson " << show(100 * (1 - S.options.alpha), "{:g}") << " % interval; <code>&gt;&gt;</code>: at least 10 % better.</p>\n"
       << "<table><tr><th>family</th><th>problem</th><th>ordering</th><th>thesis figure</th><th>holds</th><th>fraction [CI]</th></tr>\n";
-    md << "### Robustness of the thesis's orderings (Fig. 9-13, 9-15, 9-16, 9-17)\n\n| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
+    md << "### Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)\n\n| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
     for (const auto& c : S.claims) {
       const std::string frac = pct(c.instances ? static_cast<double>(c.holds) / c.instances : NAN) + " [" + pct(c.lo) + ", " + pct(c.hi) + "]";
       const std::string holds = std::to_string(c.holds) + "/" + std::to_string(c.instances);

@@ -45,6 +45,21 @@ double half(const std::vector<double>& a, size_t i, bool lower) {
 
 }  // namespace
 
+std::map<std::pair<double, double>, std::pair<double, double>> yoyo_grid_values(const StoredRun& run) {
+  std::map<std::pair<double, double>, std::pair<double, double>> f;
+  std::map<std::pair<double, double>, double> se;
+  for (const auto& [k, v] : run.stats) {
+    double p, g;
+    if (parse_key(k, "f", p, g) && std::isfinite(v))
+      f[{p, g}] = {v, std::nan("")};
+    else if (parse_key(k, "se", p, g))
+      se[{p, g}] = v;
+  }
+  for (auto& [x, v] : f)
+    if (se.count(x)) v.second = se[x];
+  return f;
+}
+
 std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, const Instance* inst,
                                      const std::string& base, const ReportDataWriter& data, const ReportRenderer& render) {
   std::vector<YoyoFigure> figs;
@@ -69,17 +84,11 @@ std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, 
   double opt_p = std::nan(""), opt_g = std::nan("");
   const std::string objective = runs.front()->objective, unit = runs.front()->unit;
   if (grid) {
-    std::map<std::pair<double, double>, std::pair<double, double>> f;  // (p, gamma) -> (value, se)
+    const auto f = yoyo_grid_values(*grid);  // (p, gamma) -> (value, se)
     std::vector<double> ps, gs;
-    for (const auto& [k, v] : grid->stats) {
-      double p, g;
-      if (parse_key(k, "f", p, g) && std::isfinite(v)) {
-        f[{p, g}].first = v;
-        ps.push_back(p);
-        gs.push_back(g);
-      } else if (parse_key(k, "se", p, g)) {
-        f[{p, g}].second = v;
-      }
+    for (const auto& [x, v] : f) {
+      ps.push_back(x.first);
+      gs.push_back(x.second);
     }
     std::sort(ps.begin(), ps.end());
     ps.erase(std::unique(ps.begin(), ps.end()), ps.end());
@@ -96,7 +105,9 @@ std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, 
         d << ps[i] << " " << gs[j] << " " << ps[i] - half(ps, i, true) << " " << ps[i] + half(ps, i, false) << " "
           << gs[j] - half(gs, j, true) << " " << gs[j] + half(gs, j, false) << " " << it->second.first << "\n";
         if (ps.size() * gs.size() <= 64) {
-          const std::string t = fmt::format("{:.4g}\\n±{:.2g}", it->second.first, it->second.second);
+          const std::string t = std::isfinite(it->second.second)
+                                    ? fmt::format("{:.4g}\\n±{:.2g}", it->second.first, it->second.second)
+                                    : fmt::format("{:.4g}", it->second.first);
           lab << "set label \"" << t << "\" at " << ps[i] << "," << gs[j] << " center front font ',8' textcolor rgb '#ffffff'\n";
         }
       }

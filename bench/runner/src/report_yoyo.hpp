@@ -4,7 +4,9 @@
 // every solver's choice marked; and flown tracks (grid optimum, empirical pair, gamma = inf) over
 // the sound-speed field of truth 0. Called by report.cpp once per (instance, problem) group.
 #include <functional>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "areabench/instance.hpp"
@@ -19,6 +21,10 @@ struct YoyoFigure {
 using ReportDataWriter = std::function<std::string(const std::string& name, const std::string& content)>;
 // Renders gnuplot commands to NAME.svg and NAME.png.
 using ReportRenderer = std::function<void(const std::string& name, int w, int h, const std::string& body)>;
+
+// The grid values a param solver recorded in a run's stats: (p, gamma) -> (f, se) from the keys
+// "f(p=..,gamma=..)" and "se(p=..,gamma=..)" (se NaN when absent). Empty for runs without them.
+std::map<std::pair<double, double>, std::pair<double, double>> yoyo_grid_values(const StoredRun& run);
 
 // Empty unless the runs are of problem yoyo_params. inst may be null (then no tracks figure).
 std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, const Instance* inst,

@@ -10,6 +10,7 @@
 
 #include "areabench/runner/statistics.hpp"
 #include "areabench/runner/suite.hpp"
+#include "report_yoyo.hpp"
 
 namespace areabench::runner {
 
@@ -43,8 +44,9 @@ struct Key {
 // routing policy, which beats its base path and the yoyo (295.3 >= 295.0 and 292.6; 196.8 >=
 // 195.8 and 158.2). `bare`: b and a match a run's solver by its name before ':' when exactly one
 // configuration of it ran on the instance (the routing suites set T_train etc.).
-// Fig. 9-18 / 9-19 (the grid optimum of (p, gamma) beats the empirical (20, 0.5)) is no claim
-// here: it holds by construction for every yoyo solver, which searches a set containing it.
+// Fig. 9-18 / 9-19 (the grid optimum of (p, gamma) beats the empirical (20, 0.5)) holds by
+// construction for a solver that searches a set containing the empirical pair on the evaluator
+// that scores it; the non-trivial form is across evaluators (yoyo_claims below).
 struct Claim {
   const char* problem;
   const char* figure;
@@ -78,6 +80,89 @@ bool claim_holds(double a, double b, const std::string& kind, Sense sense) {
   // ">>": at least 10 % better relative to b.
   const double rel = minimizing(sense) ? (b - a) / std::max(std::abs(b), 1e-300) : (a - b) / std::max(std::abs(b), 1e-300);
   return rel >= 0.1;
+}
+
+// The evaluator of a yoyo_params problem spec ("yoyo_params:evaluator=mc,truths=20" -> "mc";
+// the default is linear).
+std::string yoyo_evaluator(const std::string& problem) {
+  const auto k = problem.find("evaluator=");
+  if (k == std::string::npos) return "linear";
+  const auto e = problem.find(',', k);
+  return problem.substr(k + 10, e == std::string::npos ? std::string::npos : e - k - 10);
+}
+
+// The value a grid run recorded at (p, gamma) (1e-9 relative match), NaN when it has none.
+double grid_value_at(const std::map<std::pair<double, double>, std::pair<double, double>>& f, double p, double g) {
+  for (const auto& [x, v] : f)
+    if (std::abs(x.first - p) <= 1e-9 * std::max(1.0, std::abs(p)) &&
+        (x.second == g || std::abs(x.second - g) <= 1e-9 * std::max(1.0, std::abs(g))))
+      return v.first;
+  return kNaN;
+}
+
+// Fig. 9-18 / 9-19 across evaluators, per family: the thesis picks (p, gamma) on a cheap
+// evaluator (the linearised TL, Eq. 5.29) and shows it beats the empirical pair, the truth being
+// Monte-Carlo PE (Eq. 5.23). For every cheap yoyo_params problem (evaluator linear or svp) and
+// every mc problem with grid runs on one instance: (1) the cheap grid optimum, scored by the mc
+// grid run's value at that point, is at least as good as the instance's empirical pair scored
+// the same way; (2) the cheap evaluator chooses the mc grid optimum. An instance counts when both
+// grid runs exist and the mc run recorded the values at both points (first repetition).
+void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& o, Significance& S) {
+  namespace st = stats;
+  std::map<std::pair<std::string, std::string>, const StoredRun*> grid;  // (hash, problem)
+  std::map<std::string, const StoredRun*> any_of;                        // by hash
+  for (const auto& r : runs) {
+    if (bare_name(r.problem) != "yoyo_params" || bare_name(r.solver) != "grid" || !r.has_value || r.params.size() != 2)
+      continue;
+    auto& g = grid[{r.instance_hash, r.problem}];
+    if (!g || r.repetition < g->repetition) g = &r;
+    any_of[r.instance_hash] = &r;
+  }
+  struct Tally {
+    int n1 = 0, h1 = 0, n2 = 0, h2 = 0;
+  };
+  std::map<std::tuple<std::string, std::string, std::string>, Tally> tally;  // (family, cheap, mc)
+  for (const auto& [key, cheap] : grid) {
+    if (yoyo_evaluator(key.second) == "mc") continue;
+    for (const auto& [key2, mc] : grid) {
+      if (key2.first != key.first || yoyo_evaluator(key2.second) != "mc") continue;
+      Tally& t = tally[{instance_family(*cheap), key.second, key2.second}];
+      const auto f = yoyo_grid_values(*mc);
+      const double at_choice = grid_value_at(f, cheap->params[0], cheap->params[1]);
+      if (!std::isfinite(at_choice)) continue;
+      ++t.n2;
+      t.h2 += compare_values(at_choice, mc->value, mc->sense) >= 0;
+      if (!mc->parsed) continue;
+      const YoyoSpec& Y = mc->parsed->yoyo;
+      const double at_emp = grid_value_at(f, Y.empirical_p, Y.empirical_gamma_per_s);
+      if (!std::isfinite(at_emp)) continue;
+      ++t.n1;
+      t.h1 += compare_values(at_choice, at_emp, mc->sense) >= 0;
+    }
+  }
+  for (const auto& [k, t] : tally) {
+    const auto& [family, cheap, mc] = k;
+    const std::string ev = yoyo_evaluator(cheap);
+    auto add = [&, &family = family, &cheap = cheap, &mc = mc](const std::string& a, const std::string& b, const std::string& claim,
+                                                             int n, int h) {
+      if (n == 0) return;
+      ClaimResult r;
+      r.family = family;
+      r.problem = cheap + " -> " + mc;
+      r.figure = "9-18, 9-19";
+      r.a = a;
+      r.b = b;
+      r.claim = claim;
+      r.instances = n;
+      r.holds = h;
+      const auto w = st::wilson_interval(h, n, o.alpha);
+      r.lo = w.lo;
+      r.hi = w.hi;
+      S.claims.push_back(r);
+    };
+    add("grid[" + ev + "]", "empirical", "grid[" + ev + "] >= empirical, scored by mc", t.n1, t.h1);
+    add("grid[" + ev + "]", "grid[mc]", "grid[" + ev + "] = grid[mc] (chooses the mc optimum)", t.n2, t.h2);
+  }
 }
 
 }  // namespace
@@ -310,6 +395,7 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
       S.family_tests.push_back(tests[i]);
     }
   }
+  yoyo_claims(runs, o, S);
   return S;
 }
 
@@ -367,7 +453,7 @@ std::string format_significance_markdown(const Significance& S) {
     }
   }
   if (!S.claims.empty()) {
-    out += "### Robustness of the thesis's orderings (Fig. 9-13, 9-15, 9-16, 9-17)\n\n";
+    out += "### Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)\n\n";
     out += "`>>` means at least 10 % better. Fraction of a family's instances on which the ordering holds, Wilson interval.\n\n";
     out += "| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
     for (const auto& c : S.claims)
