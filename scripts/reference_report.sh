@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates the reference report in results/reference/: a full run of the default suite, of the
-# proofs suite (bnb with 60 s per instance, for proven optima), of the graded families suite and
-# of routing over one of its family points, on this machine (fresh database), then `compare`
-# (Markdown, CSV, JSON)
-# and `report` (HTML, figures, the significance section with critical-difference diagrams).
+# proofs suite (bnb with 60 s per instance, for proven optima), of the graded families suite, of
+# routing and of the yoyo parameter grid (linear, SVP, Monte-Carlo) over one of its family points,
+# on this machine (fresh database), then `compare` (Markdown, CSV, JSON) and `report` (HTML,
+# figures, the significance section with critical-difference diagrams).
 #
 #   scripts/reference_report.sh [--quick] [BUILD_DIR]   (default build/)
 #
 # On 2 cores: the default suite about 5 minutes, proofs about 4, the families suite about 35
 # minutes (its budgets are evaluations, so load changes its times, not its results), the routing
-# family about 15 CPU-minutes; --quick runs
+# family about 15 CPU-minutes, the yoyo family about 6 minutes; --quick runs
 # the default and proofs suites only. Run it on a quiet machine: the report's times are wall times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +26,7 @@ rm -f "$DB" "$DB-wal" "$DB-shm"
 if ((QUICK == 0)); then
   "$AB" run instances/suites/families.json --db "$DB" --no-progress-bar
   "$AB" run instances/suites/routing-family.json --db "$DB" --no-progress-bar
+  "$AB" run instances/suites/yoyo-family.json --db "$DB" --no-progress-bar
 fi
 rm -rf results/reference
 "$AB" report --db "$DB" --out results/reference

@@ -7,6 +7,9 @@
 //   BM_BnbMb06Monotone: the previous bound (bound=monotone) with a 60-s budget: its proven gap.
 //   BM_WindowBoundTables/before/after: the tables alone on mb06-b5; root_bound and its size.
 //   BM_BnbSmallVsExhaustive: bnb and exhaustive search on small.json (4183 paths), same optimum.
+//   BM_ParallelJobsCall/threads: the cost of one parallel_jobs call (threads started and joined per
+//     call, core/include/areabench/parallel.hpp) with 8 empty jobs (bnb hands out its leaves in
+//     batches of 4·threads); the wall time per call times leaves / 8 is a run's thread start-up cost.
 //   build/bench/bnb/bench_bnb --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
@@ -14,10 +17,12 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/oa/svp_variance.hpp"
+#include "areabench/parallel.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/solvers/bnb_bound.hpp"
 
@@ -118,6 +123,16 @@ void BM_BnbSmallVsExhaustive(benchmark::State& state) {
   state.counters["proven"] = b.s.status == SolveStatus::Optimal ? 1 : 0;
 }
 BENCHMARK(BM_BnbSmallVsExhaustive)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+void BM_ParallelJobsCall(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  std::vector<double> out(8);
+  for (auto _ : state) {
+    parallel_jobs(8, threads, [] { return 0; }, [&](int&, int j) { out[j] = j; });
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_ParallelJobsCall)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace areabench
