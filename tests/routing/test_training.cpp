@@ -234,7 +234,9 @@ TEST(RoutingTree, BaseBestIsTheSmallestValidationMean) {
   const auto path = c[best]["path_m"].get<std::vector<double>>();
   EXPECT_EQ(pol.candidates[0], path);
   // The instance's own branches belong to its base path; another base gets generated ones.
-  if (c[best]["base"] != "instance") EXPECT_NE(pol.candidates, regime_tree(inst));
+  if (c[best]["base"] != "instance") {
+    EXPECT_NE(pol.candidates, regime_tree(inst));
+  }
   // The recorded means are those of the path flown alone on the validation truths.
   for (size_t i = 0; i < c.size(); ++i) {
     const RoutingSimulation v = rp.simulate({c[i]["path_m"].get<std::vector<double>>()}, 4, kValidationTruthBase, 6);

@@ -112,6 +112,15 @@ std::vector<std::vector<int>> all_paths(const PathGraph& g) {
 
 // path_bound >= R(path) for the paths (every `stride`-th), root() = the largest path bound >= the
 // optimum, and the prefix decomposition step + completion agrees with the DP.
+// The window sizes and table threads; max_tuples and stop at their defaults.
+solvers::WindowBoundOptions window(int before, int after, int threads) {
+  solvers::WindowBoundOptions o;
+  o.before = before;
+  o.after = after;
+  o.threads = threads;
+  return o;
+}
+
 void expect_valid_window_bound(const Instance& inst, const solvers::WindowBoundOptions& o, int stride,
                                const std::string& label) {
   const PathGraph g(inst);
@@ -143,7 +152,7 @@ TEST(Bnb, WindowBoundIsExactWhenTheWindowIsThePath) {
     const Instance inst = load(name);
     const PathGraph g(inst);
     const oa::SvpVarianceObjective obj(inst);
-    const solvers::WindowBound wb(g, obj.model(), {g.stages(), g.stages(), 1});
+    const solvers::WindowBound wb(g, obj.model(), window(g.stages(), g.stages(), 1));
     const std::vector<std::vector<int>> paths = all_paths(g);
     for (size_t i = 0; i < paths.size(); i += name == "small" ? 97 : 1) {
       const double r = obj.reduction(g.depths_of(paths[i]));
@@ -155,13 +164,13 @@ TEST(Bnb, WindowBoundIsExactWhenTheWindowIsThePath) {
 TEST(Bnb, WindowBoundAboveEveryPathOnRandomisedInstances) {
   std::mt19937 rng(20261218);
   std::uniform_real_distribution<double> u(0, 1);
-  expect_valid_window_bound(load("small"), {2, 2, 2}, 13, "small 2/2");
+  expect_valid_window_bound(load("small"), window(2, 2, 2), 13, "small 2/2");
   for (int trial = 0; trial < 8; ++trial) {
     Instance inst = load("fig7-10");
     inst.svp.Lr_m *= 0.3 + 2.7 * u(rng);
     inst.svp.Lz_m *= 0.3 + 2.7 * u(rng);
     inst.svp.noise_variance *= std::pow(10.0, -2 + 3 * u(rng));
-    const solvers::WindowBoundOptions o{trial % 3, 1 + trial % 2, 1};
+    const solvers::WindowBoundOptions o = window(trial % 3, 1 + trial % 2, 1);
     expect_valid_window_bound(inst, o, 1,
                               "trial " + std::to_string(trial) + " window " + std::to_string(o.before) + "/" +
                                   std::to_string(o.after));
@@ -174,7 +183,7 @@ TEST(Bnb, StoppedTablesFallBackToTheMonotoneRoot) {
   const Instance inst = load("small");
   const PathGraph g(inst);
   const oa::SvpVarianceObjective obj(inst);
-  solvers::WindowBoundOptions o{2, 2, 1};
+  solvers::WindowBoundOptions o = window(2, 2, 1);
   o.stop = [] { return true; };
   const solvers::WindowBound wb(g, obj.model(), o);
   EXPECT_FALSE(wb.complete());
@@ -191,7 +200,7 @@ TEST(Bnb, WindowsNarrowToTheTupleLimit) {
   const Instance inst = load("small");
   const PathGraph g(inst);
   const oa::SvpVarianceObjective obj(inst);
-  solvers::WindowBoundOptions o{3, 3, 1};
+  solvers::WindowBoundOptions o = window(3, 3, 1);
   o.max_tuples = 1;  // nothing fits: narrowed to the one-segment minimum
   const solvers::WindowBound wb(g, obj.model(), o);
   EXPECT_EQ(wb.before() + wb.after(), 1);
