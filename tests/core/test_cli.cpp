@@ -1,15 +1,14 @@
 // End-to-end tests of the areabench binary: exit codes, messages, JSON contract.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sys/stat.h>
-#include <sys/wait.h>
 
 #include "helpers.hpp"
+#include "scratch.hpp"
 
 namespace {
 
@@ -19,14 +18,8 @@ struct Result {
 };
 
 Result run(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(AREABENCH_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  const auto c = areabench::test::capture(std::string(AREABENCH_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null"));
+  return {c.code, c.out};
 }
 
 std::string inst(const char* name) { return areabench::test::instance_path(name); }

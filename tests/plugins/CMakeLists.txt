@@ -21,6 +21,7 @@ set_target_properties(test_plugin_bad_abi PROPERTIES PREFIX "" OUTPUT_NAME areab
 
 add_executable(test_plugins test_plugins.cpp)
 target_link_libraries(test_plugins PRIVATE areabench_all GTest::gtest_main)
+target_include_directories(test_plugins PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)
 target_compile_definitions(test_plugins PRIVATE
   AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances"
   AREABENCH_CLI="$<TARGET_FILE:areabench>"

@@ -4,7 +4,6 @@
 // with what needed it, the file and the fix (exit 2).
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,13 +11,13 @@
 #include <functional>
 #include <iterator>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 #include "areabench/instance.hpp"
 #include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/solvers/ga.hpp"
+#include "scratch.hpp"
 
 namespace areabench {
 namespace {
@@ -183,14 +182,8 @@ struct CliRun {
 
 // Runs the command with `env` (VAR=value ...) in front, stdout and stderr merged.
 CliRun cli(const std::string& env, const std::string& args) {
-  const std::string cmd = "env " + env + " " + AREABENCH_CLI + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  const auto c = areabench::test::capture("env " + env + " " + AREABENCH_CLI + " " + args + " 2>&1");
+  return {c.code, c.out};
 }
 
 TEST(PluginsCli, CommandsWithoutHeavySolversLoadNoHeavyLibrary) {

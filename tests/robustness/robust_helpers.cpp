@@ -8,43 +8,15 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
+
+#include "scratch.hpp"
 
 namespace areabench::robust {
 
-namespace fs = std::filesystem;
-
-namespace {
-std::vector<fs::path>& created() {
-  static std::vector<fs::path> v;
-  return v;
-}
-void remove_created() {
-  std::error_code ec;
-  for (const auto& p : created()) fs::remove_all(p, ec);
-}
-}  // namespace
-
-std::string temp_dir(const std::string& tag) {
-  if (created().empty()) std::atexit(remove_created);
-  const fs::path p = fs::temp_directory_path() / ("areabench-robust-" + std::to_string(getpid()) + "-" + tag);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  created().push_back(p);
-  return p.string();
-}
-
-void write_file(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string temp_dir(const std::string& tag) { return areabench::test::scratch_dir("robust-" + tag); }
+void write_file(const std::string& path, const std::string& text) { areabench::test::write_text(path, text); }
+std::string read_file(const std::string& path) { return areabench::test::read_text(path); }
 
 std::string source_path(const std::string& rel) { return std::string(AREABENCH_SOURCE_DIR) + "/" + rel; }
 

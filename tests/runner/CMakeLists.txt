@@ -2,8 +2,9 @@
 add_executable(test_runner test_suite.cpp test_sweep.cpp test_compare.cpp test_report.cpp test_export.cpp test_helpers.cpp
   test_statistics.cpp)
 target_link_libraries(test_runner PRIVATE areabench_runner SQLite::SQLite3 nlohmann_json::nlohmann_json GTest::gtest_main)
-# report_stats.hpp: a private header of the runner (bench/runner/src), tested directly.
-target_include_directories(test_runner PRIVATE ${PROJECT_SOURCE_DIR}/bench/runner/src)
+# report_stats.hpp: a private header of the runner (bench/runner/src), tested directly;
+# tests/core/scratch.hpp: temporary folders and command capture shared by the test folders.
+target_include_directories(test_runner PRIVATE ${PROJECT_SOURCE_DIR}/bench/runner/src ${PROJECT_SOURCE_DIR}/tests/core)
 target_compile_definitions(test_runner PRIVATE
   AREABENCH_CLI="$<TARGET_FILE:areabench>"
   AREABENCH_SOURCE_DIR="${AREABENCH_SOURCE_DIR}")
