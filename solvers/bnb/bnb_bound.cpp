@@ -166,6 +166,26 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     targets.push_back(pts);
   }
 
+  // Dominating data of the stages outside [lo, hi) (lo = hi: of every stage): per stage and node
+  // the largest count any arc of the stage puts on the node, summed over those stages.
+  auto dominating = [&](int lo, int hi) {
+    std::vector<double> cnt(M.grid().size(), 0.0), mx(M.grid().size(), 0.0);
+    for (int k = 0; k < N_; ++k) {
+      if (k >= lo && k < hi) continue;
+      std::vector<int> touched;
+      for (const Arc& a : arcs[k])
+        for (const oa::Datum& d : a.d) {
+          if (mx[d.node] == 0) touched.push_back(d.node);
+          mx[d.node] = std::max(mx[d.node], d.count);
+        }
+      for (int x : touched) cnt[x] += mx[x], mx[x] = 0;
+    }
+    oa::DataSet D;
+    for (int x = 0; x < M.grid().size(); ++x)
+      if (cnt[x] > 0) D.push_back({x, cnt[x]});
+    return D;
+  };
+
   const Eigen::VectorXd sw = M.weights().cwiseSqrt();
   std::vector<long long> evaluated(cols_.size(), 0);
   std::vector<char> done(cols_.size(), 0);
@@ -177,21 +197,7 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
         Column& c = cols_[ci];
         const std::vector<int>& tg = targets[ci];
         const int q = static_cast<int>(tg.size());
-        // Dominating data outside the window: per stage the largest count any arc puts on a node.
-        std::vector<double> cnt(M.grid().size(), 0.0), mx(M.grid().size(), 0.0);
-        for (int k = 0; k < N_; ++k) {
-          if (k >= c.lo && k < c.hi) continue;
-          std::vector<int> touched;
-          for (const Arc& a : arcs[k])
-            for (const oa::Datum& d : a.d) {
-              if (mx[d.node] == 0) touched.push_back(d.node);
-              mx[d.node] = std::max(mx[d.node], d.count);
-            }
-          for (int x : touched) cnt[x] += mx[x], mx[x] = 0;
-        }
-        oa::DataSet O;
-        for (int x = 0; x < M.grid().size(); ++x)
-          if (cnt[x] > 0) O.push_back({x, cnt[x]});
+        const oa::DataSet O = dominating(c.lo, c.hi);
         // Nodes the window's arcs can sample.
         std::vector<int> xi(M.grid().size(), -1), X;
         for (int k = c.lo; k < c.hi; ++k)
@@ -267,19 +273,7 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
   incomplete_ = static_cast<int>(std::count(done.begin(), done.end(), 0));
   if (incomplete_ > 0) {
     // R_c(U), U = every stage's dominating data: >= T_c of every window tuple (monotonicity).
-    std::vector<double> cnt(M.grid().size(), 0.0), mx(M.grid().size(), 0.0);
-    for (int k = 0; k < N_; ++k) {
-      std::vector<int> touched;
-      for (const Arc& a : arcs[k])
-        for (const oa::Datum& d : a.d) {
-          if (mx[d.node] == 0) touched.push_back(d.node);
-          mx[d.node] = std::max(mx[d.node], d.count);
-        }
-      for (int x : touched) cnt[x] += mx[x], mx[x] = 0;
-    }
-    oa::DataSet U;
-    for (int x = 0; x < M.grid().size(); ++x)
-      if (cnt[x] > 0) U.push_back({x, cnt[x]});
+    const oa::DataSet U = dominating(0, 0);
     const Eigen::VectorXd ur = M.ur_diagonal(U);
     for (size_t ci = 0; ci < cols_.size(); ++ci) {
       if (done[ci]) continue;
