@@ -2,10 +2,8 @@
 //   export waypoints INSTANCE --path z0,..,zN | --solution RESULT.json [--format moos|csv|geojson] [--out F]
 //   export ram-in INSTANCE [--field prior|posterior --path ... --data SAMPLES.csv] [--out ram.in]
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include "areabench/instance.hpp"
@@ -21,24 +19,7 @@ void write_text(const std::string& path, const std::string& text) {
     std::cout << text;
     return;
   }
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Exit{kExitBadInput, "--out " + path + ": cannot write the file"};
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Exit{kExitBadInput, "--out " + path + ": cannot rename the temporary file into place"};
-  }
+  write_file_atomic(path, text);
 }
 
 std::vector<double> path_of(const std::string& path, const std::string& solution) {

@@ -2,10 +2,7 @@
 // salinity, or sound speed; bathymetry or relief) between two geographic points, written as a
 // validated instance file (atomically). See io/README.md.
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include "areabench/instance.hpp"
@@ -68,24 +65,7 @@ io::FieldSource source(const std::string& spec, const std::string& def) {
 void write_checked(const std::string& path, const std::string& text) {
   // Validate with the instance parser first: only a valid instance reaches `path`.
   parse_instance(text, path);
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Exit{kExitBadInput, "--out " + path + ": cannot write the file"};
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Exit{kExitBadInput, "--out " + path + ": cannot rename the temporary file into place"};
-  }
+  write_file_atomic(path, text);
 }
 
 }  // namespace

@@ -1,9 +1,7 @@
 // Parameter (IntegerReal) problems in `evaluate` and `solve`: --params p=20,gamma=0.5, the JSON
 // "params" object and, for yoyo_params, --tracks FILE (the flown track of each truth).
 #include <cmath>
-#include <filesystem>
 #include <sstream>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -88,17 +86,6 @@ json tracks_json(const YoyoParamsProblem& yp, const std::vector<double>& x) {
   return out;
 }
 
-void write_atomically(const std::string& file, const std::string& text) {
-  const std::string tmp = file + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw Exit{kExitBadInput, "--tracks: cannot write '" + file + "'"};
-    f << text;
-    if (!f) throw Exit{kExitFailure, "--tracks: write to '" + tmp + "' failed"};
-  }
-  std::filesystem::rename(tmp, file);
-}
-
 }  // namespace
 
 void evaluate_param_problem(const Instance& inst, const std::string& file, Problem& problem,
@@ -114,7 +101,7 @@ void evaluate_param_problem(const Instance& inst, const std::string& file, Probl
   if (!tracks_file.empty()) {
     if (!yp) throw Exit{kExitBadInput, "--tracks: only the yoyo_params problem flies tracks"};
     json t = {{"instance", inst.name}, {"params", params_object(*pp, x)}, {"tracks", tracks_json(*yp, x)}};
-    write_atomically(tracks_file, t.dump());
+    write_file_atomic(tracks_file, t.dump(), "--tracks");
   }
   if (as_json) {
     json j = {{"instance", inst.name}, {"file", file}, {"problem", problem.name()}, {"params", params_object(*pp, x)},
