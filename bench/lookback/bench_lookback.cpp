@@ -4,13 +4,12 @@
 //   build-s1/bench/lookback/bench_lookback --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
-#include <time.h>
-
 #include <chrono>
 #include <cmath>
 #include <vector>
 #include <string>
 
+#include "areabench/bench/scaling.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/oa/lookback_kernel.hpp"
@@ -94,26 +93,11 @@ BENCHMARK(BM_LookbackPitch)
 // levels, N stages, l levels reachable per stage). Each benchmark runs the whole family itself,
 // single-threaded, timed by thread CPU time (robust to other load on the machine), and reports the
 // least-squares slope of log(cost) against log(size) beside the expected exponent, for CPU time
-// and for arc costs (the count of window evaluations). t_<size>_s are the measured points.
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double loglog_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(x.size());
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double a = std::log(x[i]), b = std::log(y[i]);
-    sx += a, sy += b, sxx += a * a, sxy += a * b;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
-struct Point {
-  double size, cpu_s, arcs;
-};
+// and for arc costs (the count of window evaluations). t_<size>_s are the measured points
+// (helpers: bench/common/include/areabench/bench/scaling.hpp).
+using bench::report_fit;
+using bench::thread_cpu_s;
+using Point = bench::ScalingPoint;  // size, CPU s, arc costs
 
 double time_lookback_spec(const Instance& inst, const std::string& spec) {
   auto p = make_problem("svp_path", inst);
@@ -129,17 +113,6 @@ Point time_lookback(const Instance& inst, int n, double size) {
   const double t0 = thread_cpu_s();
   const SolveSummary s = solver->solve(*p, SolveOptions{});
   return {size, thread_cpu_s() - t0, s.stats.count("arc_costs") ? s.stats.at("arc_costs") : 0.0};
-}
-
-void report_fit(benchmark::State& state, const std::vector<Point>& pts, double expected) {
-  std::vector<double> x, t, a;
-  for (const Point& q : pts) {
-    x.push_back(q.size), t.push_back(q.cpu_s), a.push_back(q.arcs);
-    state.counters["t_" + std::to_string(static_cast<int>(q.size)) + "_s"] = q.cpu_s;
-  }
-  state.counters["fitted_exponent_time"] = loglog_slope(x, t);
-  state.counters["fitted_exponent_arcs"] = loglog_slope(x, a);
-  state.counters["expected_exponent"] = expected;
 }
 
 // Against M = levels, all reachable in one stage (l = M): expected exponent n + 2.

@@ -3,7 +3,7 @@
 // Run: build/bench/micro/bench_oa [--benchmark_format=json]
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
-#include <time.h>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstddef>
 
+#include "areabench/bench/scaling.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
@@ -63,12 +64,6 @@ const Instance& mb06() {
   return i;
 }
 
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 // The textbook dense evaluation with fresh Eigen matrices per call (the evaluator before the
 // workspaces and kernels): the baseline measured in the same run.
 double reference_reduction(const oa::OaModel& M, const oa::DataSet& d, const Eigen::VectorXd& b) {
@@ -79,19 +74,10 @@ double reference_reduction(const oa::OaModel& M, const oa::DataSet& d, const Eig
   return H.squaredNorm();
 }
 
-// Thread CPU seconds per call of f, over at least min_s.
+// Thread CPU seconds per call (areabench/bench/scaling.hpp), over at least 0.3 s.
 template <class F>
-double cpu_per_call(F&& f, double min_s = 0.3) {
-  f();
-  int n = 0;
-  const double t0 = thread_cpu_s();
-  double t = t0;
-  while (t - t0 < min_s) {
-    f();
-    ++n;
-    t = thread_cpu_s();
-  }
-  return (t - t0) / n;
+double cpu_per_call(F&& f) {
+  return bench::cpu_per_call(std::forward<F>(f), 0.3);
 }
 
 // Full evaluation: projection, Cov(d',d') assembly, Cholesky, Σ w UR_ii (Eq. 5.19).

@@ -241,6 +241,7 @@ std::vector<double> many_targets() {
 struct Section {
   std::string id, title, html;
   std::vector<ReportFigure> figures;
+  std::string markdown;  // before the figures in summary.md (extra sections)
 };
 
 }  // namespace
@@ -302,7 +303,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
 
   // --- Provenance ---------------------------------------------------------------------------
   {
-    Section s{"provenance", "Provenance", "", {}};
+    Section s{"provenance", "Provenance", "", {}, ""};
     std::set<long long> used;
     for (const auto& r : runs) used.insert(r.experiment_id);
     std::ostringstream h;
@@ -359,7 +360,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
                       "significance section and compare.csv.</p>\n";
     }
     const std::string base = uslug("group\n" + G.instance_hash + "\n" + G.problem, G.instance + "-" + G.problem);
-    Section sec{"g-" + base, G.instance + " / " + G.problem, family_note, {}};
+    Section sec{"g-" + base, G.instance + " / " + G.problem, family_note, {}, ""};
     std::vector<ReportFigure>& figs = sec.figures;
     const std::string unit = typeset_unit(G.unit);
     // Best run with a path per solver.
@@ -590,7 +591,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   }
 
   // --- Summary figures ----------------------------------------------------------------------
-  Section summary{"summary", "Summary", "", {}};
+  Section summary{"summary", "Summary", "", {}, ""};
   auto steps_plot = [&](const std::string& name, const std::vector<Curve1D>& curves, double x0, double x1) {
     std::string plot;
     for (const auto& c : curves) {
@@ -703,7 +704,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   {
     ReportContext ctx{runs, C, P, color};
     for (const auto& make : extra_report_sections())
-      for (auto& s : make(ctx)) sections.push_back({s.id, s.title, s.html, s.figures});
+      for (auto& s : make(ctx)) sections.push_back({s.id, s.title, s.html, s.figures, s.markdown});
   }
 
   // --- HTML and Markdown --------------------------------------------------------------------
@@ -730,7 +731,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     if (s.figures.empty() && s.html.empty()) continue;
     toc << "<li><a href=\"#" << s.id << "\">" << html_escape(s.title) << "</a></li>\n";
     body << "<h2 id=\"" << s.id << "\">" << html_escape(s.title) << "</h2>\n" << s.html;
-    md << "## " << s.title << "\n\n";
+    md << "## " << s.title << "\n\n" << s.markdown;
     for (const auto& f : s.figures) {
       body << "<figure id=\"fig-" << f.name << "\"><img src=\"" << f.name << ".svg\" alt=\"" << html_escape(f.title)
            << "\"><figcaption><b>" << html_escape(f.title) << ".</b> " << html_escape(f.caption) << " (<a href=\"" << f.name

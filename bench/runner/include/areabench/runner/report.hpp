@@ -50,6 +50,7 @@ struct ReportSection {
   std::string id, title;             // id: the HTML anchor (letters, digits, '-', '_')
   std::string html;                  // optional HTML before the figures (escaped by the maker)
   std::vector<ReportFigure> figures;
+  std::string markdown;              // optional Markdown before the figures in summary.md
 };
 class ReportPlotter {
  public:
