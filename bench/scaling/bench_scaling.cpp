@@ -99,6 +99,9 @@ void report_oa(benchmark::State& state, const std::vector<OaPoint>& pts, int siz
   report_fit(state, sp, loglog_slope(x, c), "");
   state.counters["m_first"] = pts.front().m, state.counters["m_last"] = pts.back().m;
   state.counters["n_first"] = pts.front().n, state.counters["n_last"] = pts.back().n;
+  // Flop rate of the cost model at the ends: small factorizations run slower per flop, which
+  // lowers the fitted exponent below the model's.
+  state.counters["gflops_first"] = 1e-9 * oa_flops(pts.front().m, pts.front().n) / pts.front().cpu_s;
   state.counters["gflops_last"] = 1e-9 * oa_flops(pts.back().m, pts.back().n) / pts.back().cpu_s;
 }
 
@@ -170,7 +173,11 @@ BENCHMARK(BM_ScalingOaStages)->Unit(benchmark::kMillisecond)->Iterations(1);
 // Thesis Eq. 5.2-5.3: O(M·N·l^(n+1)) windows, each an incremental push whose cost is set by the
 // data within the correlation footprint of the window (constant once N·Δr exceeds it), so the
 // cost grows as N^1 for long sections (bench_lookback's BM_ScalingLookbackStages, N = 4..10,
-// is still inside the footprint). predicted_t_50_s = t_10_s · 5 (expected exponent 1).
+// is still inside the footprint). predicted_t_50_s = t_10_s · 5 (expected exponent 1);
+// marginal_s_per_stage: the least-squares slope of t against N, the cost of each added stage.
+// The first n stages have fewer windows (one start node) and the windows near the two ends see
+// a truncated footprint, so t ≈ a·N − b with b > 0 and the log-log slope over N = 10..50 is
+// somewhat above 1 although the growth is linear.
 void BM_ScalingLookbackLongStages(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const std::vector<int> N = n == 1 ? std::vector<int>{10, 20, 30, 40, 50} : std::vector<int>{10, 20, 30, 50};
@@ -193,6 +200,12 @@ void BM_ScalingLookbackLongStages(benchmark::State& state) {
   }
   report_fit(state, pts, 1, "arcs");
   state.counters["predicted_t_50_s"] = pts.front().cpu_s * 50.0 / pts.front().size;
+  // Least-squares slope of t against N (linear axes): the CPU seconds each added stage costs.
+  double mx = 0, mt = 0, sxx = 0, sxt = 0;
+  for (const ScalingPoint& q : pts) mx += q.size / pts.size(), mt += q.cpu_s / pts.size();
+  for (const ScalingPoint& q : pts) sxx += (q.size - mx) * (q.size - mx), sxt += (q.size - mx) * (q.cpu_s - mt);
+  state.counters["marginal_s_per_stage"] = sxt / sxx;
+  state.counters["arcs_first"] = pts.front().count, state.counters["arcs_last"] = pts.back().count;
 }
 BENCHMARK(BM_ScalingLookbackLongStages)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -1,8 +1,8 @@
 # test_runner: suites, sweeps (isolation, resume after SIGKILL, MPI), database, compare, report, generator.
-add_executable(test_runner test_suite.cpp test_sweep.cpp test_compare.cpp test_report.cpp test_export.cpp test_helpers.cpp
+add_executable(test_runner test_suite.cpp test_sweep.cpp test_compare.cpp test_report.cpp test_report_scaling.cpp test_export.cpp test_helpers.cpp
   test_statistics.cpp)
 target_link_libraries(test_runner PRIVATE areabench_runner SQLite::SQLite3 nlohmann_json::nlohmann_json GTest::gtest_main)
-# report_stats.hpp: a private header of the runner (bench/runner/src), tested directly.
+# report_stats.hpp, report_scaling.hpp: private headers of the runner (bench/runner/src), tested directly.
 target_include_directories(test_runner PRIVATE ${PROJECT_SOURCE_DIR}/bench/runner/src)
 target_compile_definitions(test_runner PRIVATE
   AREABENCH_CLI="$<TARGET_FILE:areabench>"
