@@ -158,7 +158,7 @@ void BM_ScalingLookbackDepth(benchmark::State& state) {
   }
   for (const Point& q : pts) state.counters["t_n" + std::to_string(static_cast<int>(q.size) - 1) + "_s"] = q.cpu_s;
   state.counters["time_ratio_per_n"] = std::sqrt(pts[2].cpu_s / pts[0].cpu_s);
-  state.counters["arcs_ratio_per_n"] = std::sqrt(pts[2].arcs / pts[0].arcs);
+  state.counters["arcs_ratio_per_n"] = std::sqrt(pts[2].count / pts[0].count);
   state.counters["expected_ratio_per_n"] = 9;
 }
 BENCHMARK(BM_ScalingLookbackDepth)->Unit(benchmark::kMillisecond)->Iterations(1);
