@@ -24,6 +24,7 @@
 #include "areabench/version.hpp"
 #include "areabench/runner/context.hpp"
 #include "areabench/runner/significance.hpp"
+#include "report_text.hpp"
 #include "report_yoyo.hpp"
 
 namespace areabench::runner {
@@ -80,11 +81,7 @@ const char* kColors[] = {"#e41a1c", "#377eb8", "#4daf4a", "#984ea3", "#ff7f00", 
                          "#999999", "#000000", "#17becf", "#bcbd22", "#1f3a93"};
 std::string color_at(size_t i) { return kColors[i % (sizeof kColors / sizeof kColors[0])]; }
 
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
-  return o;
-}
+std::string slug(const std::string& s) { return file_slug(s, '_'); }
 std::string gq(const std::string& s) { return gnuplot_quote(s); }
 // Text in a gnuplot data file column: double-quoted there, so no quotes or control characters.
 std::string data_text(const std::string& s) {

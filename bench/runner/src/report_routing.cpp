@@ -17,6 +17,7 @@
 
 #include "areabench/instance.hpp"
 #include "gnuplot_run.hpp"
+#include "report_text.hpp"
 
 namespace areabench::runner {
 
@@ -55,11 +56,7 @@ std::string label(const std::string& solver) {
   }
 }
 
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
-  return o;
-}
+std::string slug(const std::string& s) { return file_slug(s, '-'); }
 
 // The policy object of a stored solution ({"policy": {...}}), or null.
 json policy_of(const StoredRun& r) {

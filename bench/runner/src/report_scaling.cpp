@@ -19,6 +19,7 @@
 #include "areabench/runner/significance.hpp"
 #include "areabench/runner/statistics.hpp"
 #include "gnuplot_run.hpp"
+#include "report_text.hpp"
 
 namespace areabench::runner {
 
@@ -68,11 +69,7 @@ bool split_family(const std::string& fam, std::string& series, int& level) {
 
 bool completed(SolveStatus s) { return s == SolveStatus::Optimal || s == SolveStatus::Feasible || s == SolveStatus::Timeout; }
 
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
-  return o;
-}
+std::string slug(const std::string& s) { return file_slug(s, '-'); }
 
 std::string num(double v, const char* f = "%.3g") {
   if (!std::isfinite(v)) return "-";

@@ -1,6 +1,8 @@
 #include "report_stats.hpp"
 
+#include "areabench/runner/report.hpp"
 #include "gnuplot_run.hpp"
+#include "report_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,25 +25,11 @@ std::string show(double v, fmt::format_string<double> f) {
 
 std::string pct(double v) { return std::isfinite(v) ? show(100 * v, "{:.3g}") + " %" : "-"; }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return html_escape(s); }
 
 std::string gq(const std::string& s) { return gnuplot_plain_quote(s); }
 
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
-  return o;
-}
+std::string slug(const std::string& s) { return file_slug(s, '_'); }
 
 // Pairs (i < j in rank order) whose mean ranks differ by more than the CD.
 struct Decision {

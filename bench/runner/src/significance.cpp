@@ -1,6 +1,7 @@
 #include "areabench/runner/significance.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -91,13 +92,15 @@ std::string yoyo_evaluator(const std::string& problem) {
   return problem.substr(k + 10, e == std::string::npos ? std::string::npos : e - k - 10);
 }
 
-// The value a grid run recorded at (p, gamma) (1e-9 relative match), NaN when it has none.
-double grid_value_at(const std::map<std::pair<double, double>, std::pair<double, double>>& f, double p, double g) {
+// The (value, standard error) a grid run recorded at (p, gamma) (1e-9 relative match), NaN when
+// it has none.
+std::pair<double, double> grid_value_at(const std::map<std::pair<double, double>, std::pair<double, double>>& f, double p,
+                                        double g) {
   for (const auto& [x, v] : f)
     if (std::abs(x.first - p) <= 1e-9 * std::max(1.0, std::abs(p)) &&
         (x.second == g || std::abs(x.second - g) <= 1e-9 * std::max(1.0, std::abs(g))))
-      return v.first;
-  return kNaN;
+      return v;
+  return {kNaN, kNaN};
 }
 
 // Fig. 9-18 / 9-19 across evaluators, per family: the thesis picks (p, gamma) on a cheap
@@ -106,7 +109,11 @@ double grid_value_at(const std::map<std::pair<double, double>, std::pair<double,
 // every mc problem with grid runs on one instance: (1) the cheap grid optimum, scored by the mc
 // grid run's value at that point, is at least as good as the instance's empirical pair scored
 // the same way; (2) the cheap evaluator chooses the mc grid optimum. An instance counts when both
-// grid runs exist and the mc run recorded the values at both points (first repetition).
+// grid runs exist and the mc run recorded the values at both points (first repetition). (3) as
+// (1), decided: the difference is at least z = Φ⁻¹(1 − alpha/2) unpaired standard errors,
+// sqrt(se_choice² + se_empirical²). The two values share their truths and noise, so their
+// covariance is positive and the unpaired error overstates the paired one: (3) is conservative.
+// Instances without both standard errors are left out of (3).
 void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& o, Significance& S) {
   namespace st = stats;
   std::map<std::pair<std::string, std::string>, const StoredRun*> grid;  // (hash, problem)
@@ -119,8 +126,9 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
     any_of[r.instance_hash] = &r;
   }
   struct Tally {
-    int n1 = 0, h1 = 0, n2 = 0, h2 = 0;
+    int n1 = 0, h1 = 0, n2 = 0, h2 = 0, n3 = 0, h3 = 0;
   };
+  const double z = boost::math::quantile(boost::math::normal(), 1 - o.alpha / 2);
   std::map<std::tuple<std::string, std::string, std::string>, Tally> tally;  // (family, cheap, mc)
   for (const auto& [key, cheap] : grid) {
     if (yoyo_evaluator(key.second) == "mc") continue;
@@ -128,16 +136,20 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
       if (key2.first != key.first || yoyo_evaluator(key2.second) != "mc") continue;
       Tally& t = tally[{instance_family(*cheap), key.second, key2.second}];
       const auto f = yoyo_grid_values(*mc);
-      const double at_choice = grid_value_at(f, cheap->params[0], cheap->params[1]);
+      const auto [at_choice, se_choice] = grid_value_at(f, cheap->params[0], cheap->params[1]);
       if (!std::isfinite(at_choice)) continue;
       ++t.n2;
       t.h2 += compare_values(at_choice, mc->value, mc->sense) >= 0;
       if (!mc->parsed) continue;
       const YoyoSpec& Y = mc->parsed->yoyo;
-      const double at_emp = grid_value_at(f, Y.empirical_p, Y.empirical_gamma_per_s);
+      const auto [at_emp, se_emp] = grid_value_at(f, Y.empirical_p, Y.empirical_gamma_per_s);
       if (!std::isfinite(at_emp)) continue;
       ++t.n1;
       t.h1 += compare_values(at_choice, at_emp, mc->sense) >= 0;
+      if (!(se_choice >= 0 && se_emp >= 0)) continue;  // NaN: not recorded
+      ++t.n3;
+      const double gain = minimizing(mc->sense) ? at_emp - at_choice : at_choice - at_emp;
+      t.h3 += gain > 0 && gain >= z * std::hypot(se_choice, se_emp);
     }
   }
   for (const auto& [k, t] : tally) {
@@ -162,6 +174,8 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
     };
     add("grid[" + ev + "]", "empirical", "grid[" + ev + "] >= empirical, scored by mc", t.n1, t.h1);
     add("grid[" + ev + "]", "grid[mc]", "grid[" + ev + "] = grid[mc] (chooses the mc optimum)", t.n2, t.h2);
+    add("grid[" + ev + "]", "empirical",
+        "grid[" + ev + "] > empirical by >= " + show(z, "{:.3g}") + " unpaired se, scored by mc", t.n3, t.h3);
   }
 }
 
