@@ -9,33 +9,14 @@
 #include <cmath>
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 
+#include "areabench/bench/allocations.hpp"
 #include "areabench/bench/scaling.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/solvers/baselines.hpp"
-
-// Counts heap allocations of the whole process (glibc: the binary's malloc interposes the
-// library's), for the allocs_per_eval counters.
-std::atomic<long long> g_allocs{0};
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t s) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, s);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
 
 namespace {
 
@@ -50,11 +31,11 @@ long minor_faults() {
 // Heap allocations and minor page faults per iteration of the timed loop (after one warm-up
 // call done by the caller before the loop).
 struct AllocProbe {
-  long long a0 = g_allocs.load();
+  long long a0 = bench::heap_allocations();
   long f0 = minor_faults();
   void report(benchmark::State& st) const {
     const double it = static_cast<double>(std::max<benchmark::IterationCount>(1, st.iterations()));
-    st.counters["allocs_per_eval"] = static_cast<double>(g_allocs.load() - a0) / it;
+    st.counters["allocs_per_eval"] = static_cast<double>(bench::heap_allocations() - a0) / it;
     st.counters["page_faults_per_eval"] = static_cast<double>(minor_faults() - f0) / it;
   }
 };

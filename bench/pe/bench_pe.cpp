@@ -1,13 +1,12 @@
 // bench_pe: one PE range step and full solves of areabench_pe.
-// Environment (RAM-test-like, scaled to a 1200 m grid): bathymetry 200 m at r = 0 sloping to
-// 400 m at 10 km, RAM's test water profile, seabed 1700 m/s, 1.5 g/cm³, 0.5 dB/λ to 800 m,
-// absorbing ramp to 10 dB/λ at 1100 m; c0 = 1500 m/s, 6 Padé terms, 1 stability constraint.
+// Environment: areabench/bench/pe_shelf.hpp (RAM-test-like, 1200 m grid), 12 km.
 // Cases: 100 Hz, 12 km, dr 20 m, dz 0.5 m (RAM 1.5, single precision -O2: ~0.2 s) and
 // 400 Hz, dr 5 m, dz 0.25 m (RAM: ~0.9 s).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "areabench/bench/pe_shelf.hpp"
 #include "areabench/pe/solver.hpp"
 #include "areabench/pe/tangent.hpp"
 
@@ -16,28 +15,7 @@ namespace pe = areabench::pe;
 namespace {
 
 pe::Problem make_problem(double f, double dr, double dz, bool field2d) {
-  pe::Problem p;
-  auto& c = p.config;
-  c.frequency_hz = f;
-  c.source_depth_m = 50.0;
-  c.receiver_depth_m = 50.0;
-  c.max_range_m = 12000.0;
-  c.dr_m = dr;
-  c.max_depth_m = 1200.0;
-  c.dz_m = dz;
-  c.ndz = 1;
-  c.plot_max_depth_m = 500.0;
-  c.c0_mps = 1500.0;
-  c.pade_terms = 6;
-  c.stability_constraints = 1;
-  c.stability_range_m = 0.0;
-  p.environment.bathymetry = {{0.0, 200.0}, {10000.0, 400.0}};
-  pe::RangeProfiles s;
-  s.water_c = {{0.0, 1480.0}, {100.0, 1520.0}, {400.0, 1530.0}};
-  s.seabed_c = {{0.0, 1700.0}};
-  s.seabed_rho = {{0.0, 1.5}};
-  s.seabed_attn = pe::ram_absorbing_layer(0.5, 800.0, 1100.0);
-  p.environment.profiles = {s};
+  pe::Problem p = areabench::bench::pe_shelf_problem(f, dr, dz, 12000.0);
   if (field2d) {
     // 21 x 41 SVP grid with a range-dependent thermocline, updated at every range step.
     pe::SoundSpeedGrid g;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "areabench/bench/pe_shelf.hpp"
 #include "areabench/bench/scaling.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
@@ -214,31 +215,8 @@ BENCHMARK(BM_ScalingLookbackLongStages)->Arg(1)->Arg(2)->Unit(benchmark::kMillis
 // algorithm, O(n) each) after an O(changed points) update of the coefficients; the self-starter
 // is a fixed number of such solves. Cost O(steps · n · np): expected exponent 1 against the
 // range steps (fixed dz) and 1 against the depth points (fixed range).
-pe::Problem pe_problem(double max_range_m, double dz_m) {
-  pe::Problem p;
-  auto& c = p.config;
-  c.frequency_hz = 100.0;
-  c.source_depth_m = 50.0;
-  c.receiver_depth_m = 50.0;
-  c.max_range_m = max_range_m;
-  c.dr_m = 20.0;
-  c.max_depth_m = 1200.0;
-  c.dz_m = dz_m;
-  c.ndz = 1;
-  c.plot_max_depth_m = 500.0;
-  c.c0_mps = 1500.0;
-  c.pade_terms = 6;
-  c.stability_constraints = 1;
-  c.stability_range_m = 0.0;
-  p.environment.bathymetry = {{0.0, 200.0}, {10000.0, 400.0}};
-  pe::RangeProfiles s;
-  s.water_c = {{0.0, 1480.0}, {100.0, 1520.0}, {400.0, 1530.0}};
-  s.seabed_c = {{0.0, 1700.0}};
-  s.seabed_rho = {{0.0, 1.5}};
-  s.seabed_attn = pe::ram_absorbing_layer(0.5, 800.0, 1100.0);
-  p.environment.profiles = {s};
-  return p;
-}
+// The shelf case of bench_pe (areabench/bench/pe_shelf.hpp) at 100 Hz, dr 20 m.
+pe::Problem pe_problem(double max_range_m, double dz_m) { return bench::pe_shelf_problem(100.0, 20.0, dz_m, max_range_m); }
 
 ScalingPoint time_pe(double max_range_m, double dz_m, bool depth_axis) {
   pe::Solver solver(pe_problem(max_range_m, dz_m));

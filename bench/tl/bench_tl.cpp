@@ -19,7 +19,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <chrono>
 #include <cmath>
@@ -29,6 +28,7 @@
 #include <random>
 #include <string>
 
+#include "areabench/bench/allocations.hpp"
 #include "areabench/stats.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/tl/linear_tl.hpp"
@@ -36,25 +36,6 @@
 
 namespace tl = areabench::tl;
 using areabench::Instance;
-
-// Counts heap allocations of the whole process (glibc: the binary's malloc interposes the
-// library's), as in bench/micro/bench_oa.cpp.
-std::atomic<long long> g_allocs{0};
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t s) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, s);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
 
 namespace {
 
@@ -73,13 +54,13 @@ double process_cpu_s() {
 // Heap allocations, minor page faults and process CPU ms per unit (PE run / realization) over the
 // timed loop, after the warm-up call done by the caller.
 struct AllocProbe {
-  long long a0 = g_allocs.load();
+  long long a0 = areabench::bench::heap_allocations();
   long f0 = minor_faults();
   double c0 = process_cpu_s();
   void report(benchmark::State& st, double units_per_iteration) const {
     const double u =
         units_per_iteration * static_cast<double>(std::max<benchmark::IterationCount>(1, st.iterations()));
-    st.counters["allocs_per_run"] = static_cast<double>(g_allocs.load() - a0) / u;
+    st.counters["allocs_per_run"] = static_cast<double>(areabench::bench::heap_allocations() - a0) / u;
     st.counters["page_faults_per_run"] = static_cast<double>(minor_faults() - f0) / u;
     st.counters["cpu_ms_per_run"] = 1e3 * (process_cpu_s() - c0) / u;
   }
