@@ -117,13 +117,11 @@ std::pair<double, double> grid_value_at(const std::map<std::pair<double, double>
 void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& o, Significance& S) {
   namespace st = stats;
   std::map<std::pair<std::string, std::string>, const StoredRun*> grid;  // (hash, problem)
-  std::map<std::string, const StoredRun*> any_of;                        // by hash
   for (const auto& r : runs) {
     if (bare_name(r.problem) != "yoyo_params" || bare_name(r.solver) != "grid" || !r.has_value || r.params.size() != 2)
       continue;
     auto& g = grid[{r.instance_hash, r.problem}];
     if (!g || r.repetition < g->repetition) g = &r;
-    any_of[r.instance_hash] = &r;
   }
   struct Tally {
     int n1 = 0, h1 = 0, n2 = 0, h2 = 0, n3 = 0, h3 = 0;
