@@ -22,6 +22,15 @@ std::vector<double> YoyoParamsProblem::default_point() const {
   return {static_cast<double>(Y.empirical_p), Y.empirical_gamma_per_s};
 }
 
+std::vector<double> YoyoParamsProblem::samples(const std::vector<double>& x) const {
+  if (x.size() != 2) return {};
+  const yoyo::YoyoScore sc = objective_->score(static_cast<int>(x[0]), x[1]);
+  std::vector<double> v;
+  v.reserve(sc.per_truth.size());
+  for (const auto& t : sc.per_truth) v.push_back(t.posterior);
+  return v;
+}
+
 void YoyoParamsProblem::check(const Solution& s) const {
   if (s.params.size() != 2)
     throw InfeasibleSolution("yoyo_params: expected params {p, gamma} (2 values), got " + std::to_string(s.params.size()));

@@ -59,8 +59,8 @@ std::size_t ParamEvaluator::default_memo_bytes() {
 }
 
 ParamEvaluator::ParamEvaluator(SolveContext& ctx, const ParamProblem& p, std::size_t memo_bytes)
-    : ctx_(ctx), p_(p), memo_(memo_bytes, [](const std::vector<double>& x, const Scored&) {
-        return sizeof(std::vector<double>) + x.capacity() * sizeof(double) + sizeof(Scored);
+    : ctx_(ctx), p_(p), memo_(memo_bytes, [](const std::vector<double>& x, const Scored& r) {
+        return sizeof(std::vector<double>) + x.capacity() * sizeof(double) + sizeof(Scored) + r.samples.capacity() * sizeof(double);
       }) {}
 
 double ParamEvaluator::operator()(const std::vector<double>& x) {
@@ -76,6 +76,7 @@ double ParamEvaluator::operator()(const std::vector<double>& x) {
       r.std_error = d.value;
       break;
     }
+  r.samples = p_.samples(x);
   memo_.put(x, r);
   ++distinct_;
   ctx_.offer(s, r.value);
@@ -83,10 +84,22 @@ double ParamEvaluator::operator()(const std::vector<double>& x) {
 }
 
 void ParamEvaluator::write_stats(std::map<std::string, double>& stats) const {
+  const std::vector<double> x0 = snap_params(p_, p_.default_point());
+  const std::vector<double>* s0 = nullptr;
+  memo_.for_each([&](const std::vector<double>& x, const Scored& r) {
+    if (x == x0 && r.samples.size() >= 2) s0 = &r.samples;
+  });
   memo_.for_each([&](const std::vector<double>& x, const Scored& r) {
     const std::string label = params_label(p_, x);
     stats["f(" + label + ")"] = r.value;
     if (!std::isnan(r.std_error)) stats["se(" + label + ")"] = r.std_error;
+    if (s0 && r.samples.size() == s0->size()) {
+      const double n = static_cast<double>(s0->size());
+      double mean = 0, ss = 0;
+      for (size_t t = 0; t < s0->size(); ++t) mean += (r.samples[t] - (*s0)[t]) / n;
+      for (size_t t = 0; t < s0->size(); ++t) ss += std::pow(r.samples[t] - (*s0)[t] - mean, 2);
+      stats["dse(" + label + ")"] = std::sqrt(ss / (n - 1) / n);
+    }
   });
   const long long evicted = memo_.stats().evictions;
   if (evicted > 0) stats["memo_evicted"] = static_cast<double>(evicted);

@@ -314,7 +314,7 @@ TEST(Significance, RoutingClaimsMatchBareSolverNamesOnTheirProblemOnly) {
 // (scored the same way), and whether it is the MC optimum. MC grid f: (30, 0.9) = 90 (optimum),
 // (20, 0.5) = 100, (10, 0.5) = 110, others 120. Instance 3's empirical pair is (30, 0.9), instance
 // 4's (25, 0.5) is off the grid (left out of the first claim), instance 5 has no MC run. Standard
-// errors 2 at every point (none on instance 2): a gain of 10 is 3.5 unpaired se, above 1.96.
+// errors 2 at every point (none on instance 2); a paired one (dse) on instance 0 only.
 TEST(Significance, YoyoClaimsScoreTheCheapChoiceByMonteCarlo) {
   std::vector<areabench::runner::StoredRun> runs;
   auto grid_run = [&](int inst, const std::string& problem, double p, double g, double value) {
@@ -343,13 +343,14 @@ TEST(Significance, YoyoClaimsScoreTheCheapChoiceByMonteCarlo) {
         m.stats[fmt::format("f(p={},gamma={})", p, g)] = f;
         if (i != 2) m.stats[fmt::format("se(p={},gamma={})", p, g)] = 2;
       }
+    if (i == 0) m.stats["dse(p=30,gamma=0.9)"] = 3;  // paired: a gain of 10 is 3.3 se
     runs.push_back(m);
   }
   runs.push_back(grid_run(0, "yoyo_params:evaluator=svp", 10, 0.5, 1.0));
   const auto s = areabench::runner::significance(areabench::runner::compare(runs), runs);
   std::map<std::string, areabench::runner::ClaimResult> by;
   for (const auto& c : s.claims) by[c.claim] = c;
-  ASSERT_EQ(by.size(), 6u);
+  ASSERT_EQ(by.size(), 7u);
   const auto& emp = by["grid[linear] >= empirical, scored by mc"];
   EXPECT_EQ(emp.instances, 4);
   EXPECT_EQ(emp.holds, 2);
@@ -361,10 +362,14 @@ TEST(Significance, YoyoClaimsScoreTheCheapChoiceByMonteCarlo) {
   const auto& opt = by["grid[linear] = grid[mc] (chooses the mc optimum)"];
   EXPECT_EQ(opt.instances, 5);
   EXPECT_EQ(opt.holds, 2);
-  // Decided: only instance 0 gains (10 > 1.96 x sqrt(2² + 2²) = 5.5); instance 2 has no se.
-  const auto& dec = by["grid[linear] > empirical by >= 1.96 unpaired se, scored by mc"];
-  EXPECT_EQ(dec.instances, 3);
-  EXPECT_EQ(dec.holds, 1);
+  // Decided: instance 0 by its paired se (10 > 1.96 x 3); instances 1 and 3 (no dse) by the
+  // unpaired sqrt(2² + 2²), both losing; instance 2 has no se at all.
+  const auto& paired = by["grid[linear] > empirical by >= 1.96 paired se, scored by mc"];
+  EXPECT_EQ(paired.instances, 1);
+  EXPECT_EQ(paired.holds, 1);
+  const auto& unpaired = by["grid[linear] > empirical by >= 1.96 unpaired se, scored by mc"];
+  EXPECT_EQ(unpaired.instances, 2);
+  EXPECT_EQ(unpaired.holds, 0);
   EXPECT_EQ(by["grid[svp] >= empirical, scored by mc"].instances, 1);
   EXPECT_EQ(by["grid[svp] >= empirical, scored by mc"].holds, 0);
   EXPECT_NE(areabench::runner::format_significance_markdown(s).find("| 9-18, 9-19 |"), std::string::npos);

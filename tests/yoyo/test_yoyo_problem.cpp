@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "areabench/problems/yoyo_params.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/sim/track.hpp"
 #include "areabench/sim/truth.hpp"
 #include "areabench/sim/vehicle.hpp"
+#include "areabench/solvers/param_solver.hpp"
 #include "areabench/stats.hpp"
 #include "helpers.hpp"
 
@@ -48,6 +50,41 @@ TEST(YoyoParams, GridOptimumAtLeastAsGoodAsEmpirical) {
     EXPECT_EQ(s.stats.count("f(p=20,gamma=0.5)"), 1u);
     EXPECT_DOUBLE_EQ(s.stats.at("f(p=20,gamma=0.5)"), f_emp);  // common random numbers: reproducible
   }
+}
+
+// The grid's paired standard errors "dse(..)" of f(x) − f(empirical): recomputed from the
+// problem's per-truth samples (their mean is f) at each of the 15 other points, and 0 at the
+// empirical pair itself. Linear, 12 truths, mb06-b5.
+TEST(YoyoParams, GridRecordsPairedStandardErrorsAgainstTheEmpiricalPair) {
+  const Instance inst = test::bundled("mb06-b5.json");
+  auto problem = yoyo_problem(inst, "evaluator=linear,truths=12");
+  const SolveSummary s = make_solver("grid")->solve(*problem, SolveOptions{});
+  ASSERT_EQ(s.status, SolveStatus::Feasible) << s.message;
+  const auto& pp = dynamic_cast<const ParamProblem&>(*problem);
+  const std::vector<double> s0 = pp.samples({20, 0.5});
+  ASSERT_EQ(s0.size(), 12u);
+  double mean0 = 0;
+  for (double v : s0) mean0 += v / 12;
+  EXPECT_NEAR(mean0, s.stats.at("f(p=20,gamma=0.5)"), 1e-9 * mean0);
+  EXPECT_EQ(s.stats.at("dse(p=20,gamma=0.5)"), 0.0);
+  int points = 0;
+  for (double p : inst.yoyo.grid_p)
+    for (double g : inst.yoyo.grid_gamma_per_s) {
+      if (p == 20 && g == 0.5) continue;
+      const std::string label = "(" + solvers::params_label(pp, {p, g}) + ")";
+      ASSERT_EQ(s.stats.count("dse" + label), 1u) << label;
+      const std::vector<double> sx = pp.samples({p, g});
+      ASSERT_EQ(sx.size(), 12u);
+      std::vector<double> d(12);
+      for (int t = 0; t < 12; ++t) d[t] = sx[t] - s0[t];
+      const double m = std::accumulate(d.begin(), d.end(), 0.0) / 12;
+      double ss = 0;
+      for (double v : d) ss += (v - m) * (v - m);
+      EXPECT_NEAR(s.stats.at("dse" + label), std::sqrt(ss / 11 / 12), 1e-9 * (1 + std::abs(m))) << label;
+      EXPECT_GT(s.stats.at("dse" + label), 0.0) << label;
+      ++points;
+    }
+  EXPECT_EQ(points, 15);
 }
 
 // Depth band where the truth's |dc/dz| >= gamma within `tol` metres of z at range r.

@@ -45,18 +45,23 @@ double half(const std::vector<double>& a, size_t i, bool lower) {
 
 }  // namespace
 
-std::map<std::pair<double, double>, std::pair<double, double>> yoyo_grid_values(const StoredRun& run) {
-  std::map<std::pair<double, double>, std::pair<double, double>> f;
-  std::map<std::pair<double, double>, double> se;
+std::map<std::pair<double, double>, double> yoyo_grid_stat(const StoredRun& run, const std::string& prefix) {
+  std::map<std::pair<double, double>, double> m;
   for (const auto& [k, v] : run.stats) {
     double p, g;
-    if (parse_key(k, "f", p, g) && std::isfinite(v))
-      f[{p, g}] = {v, std::nan("")};
-    else if (parse_key(k, "se", p, g))
-      se[{p, g}] = v;
+    if (parse_key(k, prefix, p, g)) m[{p, g}] = v;
   }
-  for (auto& [x, v] : f)
-    if (se.count(x)) v.second = se[x];
+  return m;
+}
+
+std::map<std::pair<double, double>, std::pair<double, double>> yoyo_grid_values(const StoredRun& run) {
+  std::map<std::pair<double, double>, std::pair<double, double>> f;
+  const auto se = yoyo_grid_stat(run, "se");
+  for (const auto& [x, v] : yoyo_grid_stat(run, "f")) {
+    if (!std::isfinite(v)) continue;
+    const auto it = se.find(x);
+    f[x] = {v, it == se.end() ? std::nan("") : it->second};
+  }
   return f;
 }
 

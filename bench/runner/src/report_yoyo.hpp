@@ -25,6 +25,8 @@ using ReportRenderer = std::function<void(const std::string& name, int w, int h,
 // The grid values a param solver recorded in a run's stats: (p, gamma) -> (f, se) from the keys
 // "f(p=..,gamma=..)" and "se(p=..,gamma=..)" (se NaN when absent). Empty for runs without them.
 std::map<std::pair<double, double>, std::pair<double, double>> yoyo_grid_values(const StoredRun& run);
+// One recorded figure per grid point, e.g. prefix "dse": (p, gamma) -> the value of "dse(p=..,gamma=..)".
+std::map<std::pair<double, double>, double> yoyo_grid_stat(const StoredRun& run, const std::string& prefix);
 
 // Empty unless the runs are of problem yoyo_params. inst may be null (then no tracks figure).
 std::vector<YoyoFigure> yoyo_figures(const std::vector<const StoredRun*>& runs, const Instance* inst,

@@ -92,15 +92,23 @@ std::string yoyo_evaluator(const std::string& problem) {
   return problem.substr(k + 10, e == std::string::npos ? std::string::npos : e - k - 10);
 }
 
-// The (value, standard error) a grid run recorded at (p, gamma) (1e-9 relative match), NaN when
-// it has none.
+// Whether the grid point x is (p, gamma), to 1e-9 relative (gamma may be inf).
+bool same_point(const std::pair<double, double>& x, double p, double g) {
+  return std::abs(x.first - p) <= 1e-9 * std::max(1.0, std::abs(p)) &&
+         (x.second == g || std::abs(x.second - g) <= 1e-9 * std::max(1.0, std::abs(g)));
+}
+
+// What a grid run recorded at (p, gamma): (value, standard error) or one figure; NaN when absent.
 std::pair<double, double> grid_value_at(const std::map<std::pair<double, double>, std::pair<double, double>>& f, double p,
                                         double g) {
   for (const auto& [x, v] : f)
-    if (std::abs(x.first - p) <= 1e-9 * std::max(1.0, std::abs(p)) &&
-        (x.second == g || std::abs(x.second - g) <= 1e-9 * std::max(1.0, std::abs(g))))
-      return v;
+    if (same_point(x, p, g)) return v;
   return {kNaN, kNaN};
+}
+double grid_value_at(const std::map<std::pair<double, double>, double>& f, double p, double g) {
+  for (const auto& [x, v] : f)
+    if (same_point(x, p, g)) return v;
+  return kNaN;
 }
 
 // Fig. 9-18 / 9-19 across evaluators, per family: the thesis picks (p, gamma) on a cheap
@@ -110,10 +118,12 @@ std::pair<double, double> grid_value_at(const std::map<std::pair<double, double>
 // grid run's value at that point, is at least as good as the instance's empirical pair scored
 // the same way; (2) the cheap evaluator chooses the mc grid optimum. An instance counts when both
 // grid runs exist and the mc run recorded the values at both points (first repetition). (3) as
-// (1), decided: the difference is at least z = Φ⁻¹(1 − alpha/2) unpaired standard errors,
-// sqrt(se_choice² + se_empirical²). The two values share their truths and noise, so their
-// covariance is positive and the unpaired error overstates the paired one: (3) is conservative.
-// Instances without both standard errors are left out of (3).
+// (1), decided: the gain is at least z = Φ⁻¹(1 − alpha/2) standard errors of the difference —
+// paired over the truths ("dse(..)", written by the param solvers when the empirical pair is the
+// problem's default point and was scored), else, for runs recorded without it, unpaired,
+// sqrt(se_choice² + se_empirical²), which ignores the correlation of the two points' per-truth
+// values (it can be larger or smaller than the paired error: measured both ways on mb06-b5);
+// each kind is its own claim row. Instances with neither are left out of (3).
 void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& o, Significance& S) {
   namespace st = stats;
   std::map<std::pair<std::string, std::string>, const StoredRun*> grid;  // (hash, problem)
@@ -124,7 +134,7 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
     if (!g || r.repetition < g->repetition) g = &r;
   }
   struct Tally {
-    int n1 = 0, h1 = 0, n2 = 0, h2 = 0, n3 = 0, h3 = 0;
+    int n1 = 0, h1 = 0, n2 = 0, h2 = 0, n3 = 0, h3 = 0, n4 = 0, h4 = 0;  // 3: paired, 4: unpaired
   };
   const double z = boost::math::quantile(boost::math::normal(), 1 - o.alpha / 2);
   std::map<std::tuple<std::string, std::string, std::string>, Tally> tally;  // (family, cheap, mc)
@@ -144,10 +154,15 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
       if (!std::isfinite(at_emp)) continue;
       ++t.n1;
       t.h1 += compare_values(at_choice, at_emp, mc->sense) >= 0;
-      if (!(se_choice >= 0 && se_emp >= 0)) continue;  // NaN: not recorded
-      ++t.n3;
       const double gain = minimizing(mc->sense) ? at_emp - at_choice : at_choice - at_emp;
-      t.h3 += gain > 0 && gain >= z * std::hypot(se_choice, se_emp);
+      const double paired = grid_value_at(yoyo_grid_stat(*mc, "dse"), cheap->params[0], cheap->params[1]);
+      if (paired >= 0) {
+        ++t.n3;
+        t.h3 += gain > 0 && gain >= z * paired;
+      } else if (se_choice >= 0 && se_emp >= 0) {
+        ++t.n4;
+        t.h4 += gain > 0 && gain >= z * std::hypot(se_choice, se_emp);
+      }
     }
   }
   for (const auto& [k, t] : tally) {
@@ -173,7 +188,9 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
     add("grid[" + ev + "]", "empirical", "grid[" + ev + "] >= empirical, scored by mc", t.n1, t.h1);
     add("grid[" + ev + "]", "grid[mc]", "grid[" + ev + "] = grid[mc] (chooses the mc optimum)", t.n2, t.h2);
     add("grid[" + ev + "]", "empirical",
-        "grid[" + ev + "] > empirical by >= " + show(z, "{:.3g}") + " unpaired se, scored by mc", t.n3, t.h3);
+        "grid[" + ev + "] > empirical by >= " + show(z, "{:.3g}") + " paired se, scored by mc", t.n3, t.h3);
+    add("grid[" + ev + "]", "empirical",
+        "grid[" + ev + "] > empirical by >= " + show(z, "{:.3g}") + " unpaired se, scored by mc", t.n4, t.h4);
   }
 }
 

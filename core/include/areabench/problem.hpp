@@ -55,6 +55,14 @@ class ParamProblem : public Problem {
   virtual const std::vector<ParamVariable>& variables() const = 0;
   // A reference point inside the bounds (the yoyo problem: the thesis's empirical (20, 0.5)).
   virtual std::vector<double> default_point() const = 0;
+  // The parts of the objective at params x whose mean is its value, paired across points (the
+  // same random draws at every x: the yoyo problem's per-truth values), for paired standard
+  // errors of differences; empty when the objective is not such a mean. Call after the objective
+  // has evaluated x (it may read the objective's memo; it counts no evaluation).
+  virtual std::vector<double> samples(const std::vector<double>& x) const {
+    (void)x;
+    return {};
+  }
 };
 
 }  // namespace areabench

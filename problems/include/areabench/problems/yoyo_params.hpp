@@ -26,6 +26,8 @@ class YoyoParamsProblem : public ParamProblem {
   std::vector<ObjectiveValue> report(const Solution& s) override;
   const std::vector<ParamVariable>& variables() const override { return vars_; }
   std::vector<double> default_point() const override;
+  // Per-truth posterior totals at {p, gamma} (the truths and noise are common to every point).
+  std::vector<double> samples(const std::vector<double>& x) const override;
 
  private:
   std::unique_ptr<yoyo::YoyoObjective> objective_;

@@ -43,6 +43,9 @@ class ParamEvaluator {
   // Writes "f(p=..,gamma=..)" (objective unit) and "se(p=..,gamma=..)" (its standard error, when the
   // objective reports a ".std_error" figure) for every point in the memo: the grid the report
   // draws (every point scored unless the cap evicted some; then also "memo_evicted", their count).
+  // When the problem gives paired samples (ParamProblem::samples) and the default point was
+  // scored: "dse(p=..,gamma=..)", the standard error of f(x) − f(default point) paired over the
+  // samples, sd(s(x) − s(x0)) / √T (0 at the default point itself).
   void write_stats(std::map<std::string, double>& stats) const;
   static std::size_t default_memo_bytes();
 
@@ -50,6 +53,7 @@ class ParamEvaluator {
   struct Scored {
     double value = 0;
     double std_error = std::nan("");  // NaN: the objective reports no ".std_error"
+    std::vector<double> samples;      // ParamProblem::samples (empty: none)
   };
   SolveContext& ctx_;
   const ParamProblem& p_;
