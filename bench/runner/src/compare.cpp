@@ -535,8 +535,11 @@ std::string format_json(const Comparison& C) {
       if (!c.best_params.empty()) {
         const auto names = param_names(G.problem);
         json bp = json::object();
-        for (size_t i = 0; i < c.best_params.size(); ++i)
-          bp[i < names.size() ? names[i] : "x" + std::to_string(i)] = jnum(c.best_params[i]);
+        for (size_t i = 0; i < c.best_params.size(); ++i) {
+          std::string key = "x";
+          key += std::to_string(i);  // not "x" + to_string(i): a GCC 12 -Wrestrict false positive
+          bp[i < names.size() ? names[i] : key] = jnum(c.best_params[i]);
+        }
         g["solvers"].back()["best_params"] = bp;
       }
     }
