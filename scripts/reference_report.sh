@@ -7,10 +7,10 @@
 #
 #   scripts/reference_report.sh [--quick] [BUILD_DIR]   (default build/)
 #
-# On 2 cores: the default suite about 5 minutes, proofs about 4, the families suite about 35
-# minutes (its budgets are evaluations, so load changes its times, not its results), the routing
-# family about 15 CPU-minutes, the yoyo family about 6 minutes; --quick runs
-# the default and proofs suites only. Run it on a quiet machine: the report's times are wall times.
+# On 2 quiet cores (measured 2026-12-19): the default suite 3.3 minutes, proofs 1.6, the families
+# suite 31 (its budgets are evaluations, so load changes its times, not its results), the routing
+# family 8, the yoyo family 7: about 52 minutes; --quick runs the default and proofs suites only.
+# Run it on a quiet machine: the report's times are wall times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 QUICK=0
