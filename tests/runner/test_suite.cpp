@@ -99,6 +99,14 @@ TEST(Suite, DeterministicSolversRunOnceUnlessTheirEntrySetsRepetitions) {
   for (const auto& v : s.solvers)
     if (!v.wildcard || solver_takes_problem(solver_registry().get(v.spec), problem_registry().get("svp_path"))) runs += v.repetitions;
   EXPECT_EQ(expand_runs(s).size(), runs);
+  // A suite that sets no "repetitions": 10 runs per stochastic solver (issue 14), still 1 for a
+  // deterministic one.
+  const Suite d = parse_suite(R"({"instances": ["fig7-10.json"], "solvers": ["yoyo", "ga"]})", kInstances + "/suite.json");
+  std::map<std::string, int> dreps;
+  for (const auto& v : d.solvers) dreps[v.spec] = v.repetitions;
+  EXPECT_EQ(dreps.at("ga"), 10);
+  EXPECT_EQ(dreps.at("yoyo"), 1);
+  EXPECT_EQ(expand_runs(d).size(), 11u);
 }
 
 TEST(Suite, WildcardSkipsSolversOfOtherDecisionSpacesExplicitOnesRun) {
@@ -136,7 +144,8 @@ TEST(Suite, BundledSuitesParse) {
   EXPECT_EQ(d.instances.size(), bundled);
   EXPECT_EQ(d.problems, (std::vector<std::string>{"svp_path", "linear_tl_path"}));
   EXPECT_GE(d.solvers.size(), solver_registry().all().size());
-  for (const char* f : {"smoke.json", "generated.json", "thesis.json", "families.json", "proofs.json", "routing-family.json"}) EXPECT_FALSE(expand_runs(load_suite(kInstances + "/suites/" + f)).empty()) << f;
+  for (const char* f : {"smoke.json", "generated.json", "thesis.json", "families.json", "proofs.json", "routing-family.json",
+                        "yoyo-family.json"}) EXPECT_FALSE(expand_runs(load_suite(kInstances + "/suites/" + f)).empty()) << f;
 }
 
 TEST(Suite, SeedsDependOnEveryPart) {

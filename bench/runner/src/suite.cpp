@@ -91,7 +91,9 @@ Suite parse_suite(const std::string& text, const std::string& file) {
     if (x < 0) v->fail("expected a non-negative integer");
     s.seed = static_cast<std::uint64_t>(x);
   }
-  int reps = 1;
+  // Runs per stochastic solver when the suite does not say (issue 14: enough for the signed-rank
+  // and Friedman statistics of compare; deterministic solvers run once regardless).
+  int reps = kDefaultRepetitions;
   if (auto v = root.opt("repetitions")) reps = read_repetitions(*v);
   Budget budget;
   double hard = -1;

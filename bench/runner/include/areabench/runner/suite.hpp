@@ -17,6 +17,9 @@ struct SuiteInstance {
   std::string source;  // file path, or "generate:FAMILY/seed/index" for generated instances
 };
 
+// Repetitions of a stochastic solver when a suite file sets none.
+inline constexpr int kDefaultRepetitions = 10;
+
 struct SuiteSolver {
   std::string spec;       // canonical "name:k=v" (parameters equal to their defaults dropped)
   int repetitions = 1;
