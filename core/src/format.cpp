@@ -4,6 +4,6 @@
 
 namespace areabench {
 
-std::string num(double v) { return fmt::format("{:.10g}", v); }
+std::string num(double v, int significant) { return fmt::format("{:.{}g}", v, significant); }
 
 }  // namespace areabench

@@ -1,9 +1,10 @@
 #include "json_reader.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include "areabench/format.hpp"
 
 namespace areabench::detail {
 
@@ -77,18 +78,10 @@ double JNode::nonnegative() const {
   return v;
 }
 
-namespace {
-std::string fmt_g(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
-
 double JNode::in_range(double lo, double hi, const std::string& unit, bool lo_open) const {
   const double v = number();
   if (lo_open ? !(v > lo && v <= hi) : !(v >= lo && v <= hi))
-    fail(std::string("expected a number in ") + (lo_open ? "(" : "[") + fmt_g(lo) + ", " + fmt_g(hi) + "]" +
+    fail(std::string("expected a number in ") + (lo_open ? "(" : "[") + num(lo, 6) + ", " + num(hi, 6) + "]" +
          (unit.empty() ? "" : " " + unit) + ", got " + j_->dump());
   return v;
 }

@@ -2,23 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <limits>
 
 #include "areabench/errors.hpp"
+#include "areabench/format.hpp"
 #include "areabench/plugin.hpp"
 
 namespace areabench::io {
 
 namespace {
-
-// Degrees in messages as a person writes them (6 significant digits).
-std::string deg(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
@@ -44,8 +37,8 @@ bool GriddedField::contains(LatLon p) const {
 std::vector<double> GriddedField::column(int m, LatLon p) const {
   if (!contains(p))
     throw InputError(file, variable,
-                     "points inside the grid (latitude " + deg(lat.front()) + ".." + deg(lat.back()) + ", longitude " +
-                         deg(lon.front()) + ".." + deg(lon.back()) + "), got (" + deg(p.lat_deg) + ", " + deg(p.lon_deg) +
+                     "points inside the grid (latitude " + num(lat.front(), 6) + ".." + num(lat.back(), 6) + ", longitude " +
+                         num(lon.front(), 6) + ".." + num(lon.back(), 6) + "), got (" + num(p.lat_deg, 6) + ", " + num(p.lon_deg, 6) +
                          ")");
   auto bracket = [](const std::vector<double>& a, double x, int& i0, double& t) {
     if (a.size() == 1) {

@@ -12,17 +12,9 @@
 #include <stdexcept>
 
 #include "areabench/errors.hpp"
+#include "areabench/format.hpp"
 
 namespace areabench::routing {
-
-namespace {
-// A number in messages as a person writes it (6 significant digits, no trailing zeros).
-std::string short_num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
 
 using json = nlohmann::json;
 
@@ -284,8 +276,8 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
     if (i > 0 && s.r_m < samples[i - 1].r_m - 1e-9)
       throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": expected samples in flight order (range not decreasing)");
     if (s.r_m < -1e-9 || s.r_m > N * dr + 1e-6)
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": range " + short_num(s.r_m) +
-                                  " m is outside the section [0, " + short_num(N * dr) + "] m");
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": range " + num(s.r_m, 6) +
+                                  " m is outside the section [0, " + num(N * dr, 6) + "] m");
   }
   if (!samples.empty()) {
     const double r = samples.back().r_m;
@@ -308,9 +300,9 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
       zp = res.path_m[k];  // the first sample of the next segment sits at waypoint k
     }
     if (std::abs(s.z_m - zp) > p.depth_tolerance_m)
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + " at r = " + short_num(s.r_m) + " m: depth " +
-                                  short_num(s.z_m) + " m is " + short_num(std::abs(s.z_m - zp)) +
-                                  " m off the policy's path (tolerance " + short_num(p.depth_tolerance_m) +
+      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + " at r = " + num(s.r_m, 6) + " m: depth " +
+                                  num(s.z_m, 6) + " m is " + num(std::abs(s.z_m - zp), 6) +
+                                  " m off the policy's path (tolerance " + num(p.depth_tolerance_m, 6) +
                                   " m); the data do not follow this policy");
   }
   res.stage = k;
