@@ -61,12 +61,5 @@ inline constexpr std::uint64_t kPluginHeadersHash = 0x${hash}ULL;
 inline constexpr int kPluginHeadersCount = ${count};
 }  // namespace areabench
 ")
-  if(EXISTS "${OUT}")
-    file(READ "${OUT}" old)
-  else()
-    set(old "")
-  endif()
-  if(NOT old STREQUAL text)
-    file(WRITE "${OUT}" "${text}")
-  endif()
+  file(CONFIGURE OUTPUT "${OUT}" CONTENT "${text}" @ONLY)  # leaves an unchanged file untouched
 endif()
