@@ -1,12 +1,31 @@
 #pragma once
 #include <string>
+#include <vector>
 
+#include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 
 namespace areabench::test {
 
 inline std::string instance_path(const std::string& name) { return std::string(AREABENCH_INSTANCES) + "/" + name; }
 inline Instance bundled(const std::string& name) { return load_instance(instance_path(name)); }
+
+// A feasible non-trivial graph path: bounce between the shallowest and deepest reachable levels.
+inline std::vector<double> zigzag(const Instance& inst) {
+  const PathGraph g(inst);
+  std::vector<double> z{g.start_depth()};
+  bool down = true;
+  for (int k = 1; k <= g.stages(); ++k) {
+    double best = z.back();
+    for (double c : g.levels_m()) {
+      if (!g.segment_feasible((k - 1) * g.stage_spacing(), z.back(), k * g.stage_spacing(), c, nullptr)) continue;
+      if (down ? c > best : c < best) best = c;
+    }
+    if (best == z.back()) down = !down;
+    z.push_back(best);
+  }
+  return z;
+}
 
 // A small flat-bottom instance in text form; `extra` replaces fields by simple substitution.
 inline std::string tiny_instance_text(double lr = 500, double lz = 5, double rw = 0.04) {

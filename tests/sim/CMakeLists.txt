@@ -7,5 +7,6 @@ add_executable(test_sim
 )
 target_link_libraries(test_sim PRIVATE areabench_sim areabench_core GTest::gtest_main)
 target_compile_definitions(test_sim PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
+target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)  # helpers.hpp
 areabench_warnings(test_sim)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

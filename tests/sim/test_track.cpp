@@ -10,7 +10,7 @@
 #include "areabench/sim/truth.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
-#include "sim_helpers.hpp"
+#include "helpers.hpp"
 
 namespace areabench::sim {
 namespace {

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "areabench/sim/vehicle.hpp"
-#include "sim_helpers.hpp"
+#include "helpers.hpp"
 
 namespace areabench::sim {
 namespace {

@@ -14,5 +14,6 @@ target_compile_definitions(test_tl PRIVATE
   AREABENCH_RAM_STANDARD="${PROJECT_SOURCE_DIR}/tests/pe/data"
   AREABENCH_CLI="$<TARGET_FILE:areabench>")
 add_dependencies(test_tl areabench)
+target_include_directories(test_tl PRIVATE ${PROJECT_SOURCE_DIR}/tests/core)  # helpers.hpp
 areabench_warnings(test_tl)
 gtest_discover_tests(test_tl DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "tl_helpers.hpp"
+#include "helpers.hpp"
 
 namespace {
 

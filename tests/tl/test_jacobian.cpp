@@ -5,10 +5,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "areabench/errors.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/tl/jacobian.hpp"
 #include "areabench/tl/setup.hpp"
-#include "tl_helpers.hpp"
+#include "helpers.hpp"
 
 namespace areabench::tl {
 namespace {

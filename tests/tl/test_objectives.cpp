@@ -10,29 +10,10 @@
 #include "areabench/registry.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
-#include "tl_helpers.hpp"
+#include "helpers.hpp"
 
 namespace areabench::tl {
 namespace {
-
-// A feasible non-trivial path: bounce between the shallowest and deepest reachable levels.
-std::vector<double> zigzag(const Instance& inst) {
-  const PathGraph g(inst);
-  std::vector<double> z{g.start_depth()};
-  bool down = true;
-  for (int k = 1; k <= g.stages(); ++k) {
-    const auto& lv = g.levels_m();
-    double best = z.back();
-    for (double c : lv) {
-      std::string why;
-      if (!g.segment_feasible((k - 1) * g.stage_spacing(), z.back(), k * g.stage_spacing(), c, &why)) continue;
-      if (down ? c > best : c < best) best = c;
-    }
-    if (best == z.back()) down = !down;
-    z.push_back(best);
-  }
-  return z;
-}
 
 double dense_reduction(const LinearTlObjective& obj, const std::vector<double>& z) {
   const auto& M = obj.model();
@@ -47,7 +28,7 @@ TEST(LinearTl, EqualsDenseTraceAndIncremental) {
     SCOPED_TRACE(name);
     const Instance inst = test::bundled(name);
     LinearTlObjective obj(inst, JacobianOptions{});
-    const std::vector<double> z = zigzag(inst);
+    const std::vector<double> z = test::zigzag(inst);
     Solution s;
     s.depths_m = z;
     const double v = obj.evaluate(s);
@@ -121,7 +102,7 @@ TEST(LinearTlPath, ExhaustiveAndLookbackFindTheBruteForceOptimum) {
   }
   // report(): linear TL first, then the SVP-variance figures.
   Solution s;
-  s.depths_m = zigzag(inst);
+  s.depths_m = test::zigzag(inst);
   const auto rep = prob->report(s);
   ASSERT_GE(rep.size(), 8u);
   EXPECT_EQ(rep[0].name, "linear_tl.reduction");
@@ -184,7 +165,7 @@ TEST(MonteCarlo, PosteriorRealizationsHaveTheOaPosteriorCovariance) {
   McOptions o;
   o.truths = 1;
   const MonteCarloTl mc(inst, o);
-  const std::vector<double> z = zigzag(inst);
+  const std::vector<double> z = test::zigzag(inst);
   const McPrepared p = mc.prepare(&z, 1, true);
   const oa::OaModel& M = mc.model();
   Eigen::MatrixXd post = prior_covariance(M) - M.ur(p.data);
@@ -225,7 +206,7 @@ TEST(MonteCarlo, SeededAndThreadIndependent) {
   const MonteCarloTl a(inst, o);
   o.threads = 2;
   const MonteCarloTl b(inst, o);
-  const std::vector<double> z = zigzag(inst);
+  const std::vector<double> z = test::zigzag(inst);
   const McResult ra = a.posterior(z), rb = b.posterior(z);
   EXPECT_EQ(ra.value, rb.value);
   EXPECT_GT(ra.value, 0.0);
@@ -247,7 +228,7 @@ namespace {
 // Repeated calls on one object (workspaces warm) and a second object must give them again.
 TEST(MonteCarlo, WorkspacesKeepEveryBit) {
   const Instance inst = test::bundled("fig7-10.json");
-  const std::vector<double> z = zigzag(inst);
+  const std::vector<double> z = test::zigzag(inst);
   // Values of the code before the workspaces (x86-64, g++ 12, Release, this machine's kernels):
   // compared to 1e-9 relative, since another CPU may pick another dense kernel (AREABENCH_KERNEL)
   // and round differently; every call and thread count must then agree with the first to the bit.

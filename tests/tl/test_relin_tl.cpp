@@ -9,27 +9,10 @@
 #include "areabench/graph.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/tl/linear_tl.hpp"
-#include "tl_helpers.hpp"
+#include "helpers.hpp"
 
 namespace areabench::tl {
 namespace {
-
-// A path that bounces between the shallowest and deepest reachable levels.
-std::vector<double> bounce(const Instance& inst) {
-  const PathGraph g(inst);
-  std::vector<double> z{g.start_depth()};
-  bool down = true;
-  for (int k = 1; k <= g.stages(); ++k) {
-    double best = z.back();
-    for (double c : g.levels_m()) {
-      if (!g.segment_feasible((k - 1) * g.stage_spacing(), z.back(), k * g.stage_spacing(), c, nullptr)) continue;
-      if (down ? c > best : c < best) best = c;
-    }
-    if (best == z.back()) down = !down;
-    z.push_back(best);
-  }
-  return z;
-}
 
 double value_of(const std::vector<ObjectiveValue>& v, const std::string& name) {
   for (const auto& o : v)
@@ -53,7 +36,7 @@ TEST(RelinearisedTl, AtThePrincipalEstimateEqualsLinearTlPosteriorTotalExactly) 
     jo.use_cache = false;
     const LinearTlObjective lin(inst, jo);
     const RelinearisedTl rel(inst, jo);
-    const std::vector<double> z = bounce(inst);
+    const std::vector<double> z = test::zigzag(inst);
     const oa::DataSet d = oa::project_path(inst, rel.model().grid(), z);
     ASSERT_FALSE(d.empty());
     const RelinearisedTl::Result r = rel.posterior_total(d, rel.model().prior_mean());
@@ -91,7 +74,7 @@ TEST(RelinearisedTl, AnotherBackgroundIsTheDerivativeThereWithItsOwnKey) {
   EXPECT_LE((A1.A - F.A).norm(), 1e-4 * F.A.norm());
   EXPECT_GT((A0.A - F.A).norm(), 10 * (A1.A - F.A).norm());
   // The total is the dense formula tr(W A (Λ(-) - UR + Λc2 I) Aᵀ) with that A.
-  const oa::DataSet d = oa::project_path(inst, M.grid(), bounce(inst));
+  const oa::DataSet d = oa::project_path(inst, M.grid(), test::zigzag(inst));
   Eigen::MatrixXd P = prior_covariance(M) - M.ur(d);
   P.diagonal().array() += inst.svp.unresolved_variance;
   const double dense = (rel.setup().grid.weights.asDiagonal() * A1.A * P * A1.A.transpose()).trace();

@@ -11,7 +11,7 @@
 #include "areabench/graph.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
-#include "tl_helpers.hpp"
+#include "helpers.hpp"
 
 namespace areabench::tl {
 namespace {

@@ -71,7 +71,8 @@ TEST(YoyoParams, GridRecordsPairedStandardErrorsAgainstTheEmpiricalPair) {
   for (double p : inst.yoyo.grid_p)
     for (double g : inst.yoyo.grid_gamma_per_s) {
       if (p == 20 && g == 0.5) continue;
-      const std::string label = "(" + solvers::params_label(pp, {p, g}) + ")";
+      std::string label = "(";  // appended, not "(" + ...: a GCC 12 -Wrestrict false positive
+      label += solvers::params_label(pp, {p, g}) + ")";
       ASSERT_EQ(s.stats.count("dse" + label), 1u) << label;
       const std::vector<double> sx = pp.samples({p, g});
       ASSERT_EQ(sx.size(), 12u);
