@@ -83,6 +83,7 @@
 #include "areabench/params.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/solvers/bnb_bound.hpp"
+#include "areabench/solvers/greedy.hpp"
 #include "areabench/solvers/lookback.hpp"
 #include "areabench/solvers/path_solver.hpp"
 
@@ -165,22 +166,9 @@ class BranchAndBound : public Solver {
     const int N = g.stages(), nn = g.node_count();
     const double h = M.instance().auv.sample_spacing_m();
 
-    // Live nodes: on some start-end path.
-    std::vector<char> fwd(nn, 0), bwd(nn, 0);
-    fwd[g.start()] = 1;
-    for (int k = 0; k < N; ++k)
-      for (int u : g.stage_nodes(k))
-        if (fwd[u])
-          for (int v : g.successors(u))
-            if (v != g.end()) fwd[v] = 1;
-    for (int v : g.stage_nodes(N))
-      for (int w : g.successors(v))
-        if (w == g.end()) bwd[v] = 1;
-    for (int k = N - 1; k >= 0; --k)
-      for (int u : g.stage_nodes(k))
-        for (int v : g.successors(u))
-          if (v != g.end() && bwd[v]) bwd[u] = 1;
-    auto live = [&](int v) { return v != g.end() && fwd[v] && bwd[v]; };
+    // Live nodes: on some start-end path (the graph keeps only nodes reachable from the start).
+    const std::vector<char> reaches = reaches_last_stage(g);
+    auto live = [&](int v) { return v != g.end() && reaches[v]; };
 
     // Samples of every live arc (the last stage's arcs include the final waypoint's sample).
     std::map<std::pair<int, int>, oa::DataSet> arc_data;

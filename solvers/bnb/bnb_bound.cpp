@@ -12,6 +12,7 @@
 
 #include "areabench/errors.hpp"
 #include "areabench/parallel.hpp"
+#include "areabench/solvers/greedy.hpp"
 
 namespace areabench::solvers {
 namespace {
@@ -82,20 +83,10 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
   const int nn = g.node_count();
   const double h = M.instance().auv.sample_spacing_m(), noise = M.instance().svp.noise_variance;
 
-  // Live nodes (on some start-end path) and their index within the stage.
-  std::vector<char> fwd(nn, 0), bwd(nn, 0);
-  fwd[g.start()] = 1;
-  for (int k = 0; k < N_; ++k)
-    for (int u : g.stage_nodes(k))
-      if (fwd[u])
-        for (int v : g.successors(u))
-          if (v != g.end()) fwd[v] = 1;
-  for (int v : g.stage_nodes(N_)) bwd[v] = 1;
-  for (int k = N_ - 1; k >= 0; --k)
-    for (int u : g.stage_nodes(k))
-      for (int v : g.successors(u))
-        if (v != g.end() && bwd[v]) bwd[u] = 1;
-  auto live = [&](int v) { return v != g.end() && fwd[v] && bwd[v]; };
+  // Live nodes (on some start-end path; the graph keeps only nodes reachable from the start) and
+  // their index within the stage.
+  const std::vector<char> reaches = reaches_last_stage(g);
+  auto live = [&](int v) { return v != g.end() && reaches[v]; };
   pos_.assign(nn, -1);
   width_.assign(N_ + 1, 0);
   for (int k = 0; k <= N_; ++k) {
