@@ -8,7 +8,6 @@
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
-#include "areabench/routing/policy.hpp"
 #include "cmd_yoyo.hpp"
 #include "common.hpp"
 
@@ -80,41 +79,12 @@ void add_solve(CLI::App& app) {
     const RunOutcome run = run_solver(*problem, *solver, so);
     const SolveSummary& s = run.summary;
     // adaptive_routing: the policy file and the per-test-truth outcome.
-    json routing_json;
-    if (auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(problem.get()); rp && !s.solution.policy_json.empty() &&
-                                                                         s.status != SolveStatus::Invalid) {
-      if (!o->policy_out.empty()) write_file_atomic(o->policy_out, s.solution.policy_json, "--policy-out");
-      const routing::Policy pol = routing::parse_policy(s.solution.policy_json, "(policy)");
-      const RoutingEvaluation e = rp->evaluate_policy(pol);
-      const RoutingSimulation& sim = rp->test_simulation(pol);
-      routing_json = {{"rule", routing::to_string(pol.rule)},
-                      {"policy_file", o->policy_out.empty() ? json(nullptr) : json(o->policy_out)},
-                      {"terminal_cost", rp->terminal_cost_kind()},
-                      {"unit", rp->unit()},
-                      {"candidates_m", pol.candidates},
-                      {"test_truths", sim.truth_ids},
-                      {"regime", sim.regime},
-                      {"chosen", e.chosen},
-                      {"policy_cost", e.policy_cost},
-                      {"base_cost", e.base_cost},
-                      {"oracle_cost", e.oracle_cost},
-                      {"candidate_mean_cost", e.candidate_mean},
-                      {"left_base_fraction", e.left_base_fraction}};
-      // Provenance of the base path (candidate 0) from the policy's meta: its source and, for
-      // base=best, the validation scores of every non-adaptive path.
-      const json meta = json::parse(pol.meta_json.empty() ? "{}" : pol.meta_json, nullptr, false);
-      if (meta.is_object() && meta.contains("base_path")) routing_json["base_path"] = meta["base_path"];
-      if (meta.is_object() && meta.contains("base_selection")) routing_json["base_selection"] = meta["base_selection"];
-    }
+    if (dynamic_cast<AdaptiveRoutingProblem*>(problem.get()) && !s.solution.policy_json.empty() &&
+        s.status != SolveStatus::Invalid && !o->policy_out.empty())
+      write_file_atomic(o->policy_out, s.solution.policy_json, "--policy-out");
+    const json routing_json = runner::routing_json(*problem, s, o->policy_out);
     if (o->json) {
-      json j = summary_json(s);
-      j["solver"] = o->solver;
-      j["problem"] = problem->name();
-      j["instance"] = inst.name;
-      j["seed"] = so.seed;
-      j["objectives"] = objectives_json(run.objectives);
-      if (param_problem) j["params"] = params_object(*param_problem, s.solution.params);
-      if (!routing_json.is_null()) j["routing"] = routing_json;
+      const json j = runner::solve_json(*problem, o->solver, so.seed, run, routing_json);
       print_json(j);
     } else {
       std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";

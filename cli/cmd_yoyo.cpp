@@ -48,17 +48,6 @@ std::vector<double> parse_param_values(const ParamProblem& p, const std::string&
   return x;
 }
 
-json params_object(const ParamProblem& p, const std::vector<double>& x) {
-  json j = json::object();
-  const auto& vars = p.variables();
-  for (size_t i = 0; i < vars.size() && i < x.size(); ++i) {
-    if (vars[i].integer && std::isfinite(x[i])) j[vars[i].name] = static_cast<long long>(std::llround(x[i]));
-    else if (std::isfinite(x[i])) j[vars[i].name] = x[i];
-    else j[vars[i].name] = x[i] > 0 ? "inf" : "-inf";  // JSON has no infinity
-  }
-  return j;
-}
-
 namespace {
 
 json tracks_json(const YoyoParamsProblem& yp, const std::vector<double>& x) {

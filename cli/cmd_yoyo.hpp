@@ -13,8 +13,7 @@ namespace areabench::cli {
 // "p=20,gamma=0.5" -> values in variable order; every variable required; checked by the problem.
 // Throws Exit{2} naming `option`, the parameter and what was expected.
 std::vector<double> parse_param_values(const ParamProblem& p, const std::string& text, const std::string& option);
-// {"p": 20, "gamma": 0.5}: integers as integers, +inf as the string "inf".
-json params_object(const ParamProblem& p, const std::vector<double>& x);
+using runner::params_object;  // {"p": 20, "gamma": 0.5} (areabench/runner/solve_json.hpp)
 void evaluate_param_problem(const Instance& inst, const std::string& file, Problem& problem,
                             const std::string& params_text, const std::string& tracks_file, bool as_json);
 

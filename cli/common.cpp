@@ -55,26 +55,6 @@ std::uint64_t parse_seed_option(const std::string& option, const std::string& te
       parse_int_option(option, text, 0, std::numeric_limits<long long>::max(), "a random seed"));
 }
 
-json objectives_json(const std::vector<ObjectiveValue>& v) {
-  json j = json::object();
-  for (const auto& o : v) j[o.name] = {{"value", o.value}, {"unit", o.unit}};
-  return j;
-}
-
-json summary_json(const SolveSummary& s) {
-  json j;
-  j["status"] = to_string(s.status);
-  j["message"] = s.message;
-  j["path_m"] = s.solution.depths_m;
-  if (!s.solution.return_depths_m.empty()) j["return_path_m"] = s.solution.return_depths_m;
-  if (!s.solution.params.empty()) j["params"] = s.solution.params;
-  j["wall_s"] = s.wall_s;
-  j["evaluations"] = s.evaluations;
-  j["segment_evaluations"] = s.segment_evaluations;
-  j["stats"] = s.stats;
-  return j;
-}
-
 std::string format_value(double v) { return fmt::format("{:.6g}", v); }
 
 void print_json(const json& j) { std::cout << j.dump(2) << "\n"; }

@@ -8,6 +8,7 @@
 
 #include "areabench/objective.hpp"
 #include "areabench/runner/database.hpp"
+#include "areabench/runner/solve_json.hpp"
 #include "areabench/solver.hpp"
 
 namespace areabench::cli {
@@ -35,8 +36,9 @@ double parse_seconds_option(const std::string& option, const std::string& text);
 long long parse_int_option(const std::string& option, const std::string& text, long long lo, long long hi,
                            const std::string& meaning = "");
 std::uint64_t parse_seed_option(const std::string& option, const std::string& text);  // [0, 2^63-1]
-json objectives_json(const std::vector<ObjectiveValue>& v);   // {"name": {"value": x, "unit": u}}
-json summary_json(const SolveSummary& s);
+// The `solve --json` pieces live in the runner library (shared with the Python module).
+using runner::objectives_json;
+using runner::summary_json;
 std::string format_value(double v);  // 6 significant digits
 // Prints JSON to stdout with a trailing newline.
 void print_json(const json& j);

@@ -1,0 +1,85 @@
+#include "areabench/runner/solve_json.hpp"
+
+#include <nlohmann/json.hpp>
+#include <cmath>
+
+#include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/routing/policy.hpp"
+
+namespace areabench::runner {
+
+using json = nlohmann::json;
+
+json objectives_json(const std::vector<ObjectiveValue>& v) {
+  json j = json::object();
+  for (const auto& o : v) j[o.name] = {{"value", o.value}, {"unit", o.unit}};
+  return j;
+}
+
+json summary_json(const SolveSummary& s) {
+  json j;
+  j["status"] = to_string(s.status);
+  j["message"] = s.message;
+  j["path_m"] = s.solution.depths_m;
+  if (!s.solution.return_depths_m.empty()) j["return_path_m"] = s.solution.return_depths_m;
+  if (!s.solution.params.empty()) j["params"] = s.solution.params;
+  j["wall_s"] = s.wall_s;
+  j["evaluations"] = s.evaluations;
+  j["segment_evaluations"] = s.segment_evaluations;
+  j["stats"] = s.stats;
+  return j;
+}
+
+json params_object(const ParamProblem& p, const std::vector<double>& x) {
+  json j = json::object();
+  const auto& vars = p.variables();
+  for (size_t i = 0; i < vars.size() && i < x.size(); ++i) {
+    if (vars[i].integer && std::isfinite(x[i])) j[vars[i].name] = static_cast<long long>(std::llround(x[i]));
+    else if (std::isfinite(x[i])) j[vars[i].name] = x[i];
+    else j[vars[i].name] = x[i] > 0 ? "inf" : "-inf";  // JSON has no infinity
+  }
+  return j;
+}
+
+json routing_json(Problem& problem, const SolveSummary& s, const std::string& policy_file) {
+  auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(&problem);
+  if (!rp || s.solution.policy_json.empty() || s.status == SolveStatus::Invalid) return nullptr;
+  const routing::Policy pol = routing::parse_policy(s.solution.policy_json, "(policy)");
+  const RoutingEvaluation e = rp->evaluate_policy(pol);
+  const RoutingSimulation& sim = rp->test_simulation(pol);
+  json r = {{"rule", routing::to_string(pol.rule)},
+            {"policy_file", policy_file.empty() ? json(nullptr) : json(policy_file)},
+            {"terminal_cost", rp->terminal_cost_kind()},
+            {"unit", rp->unit()},
+            {"candidates_m", pol.candidates},
+            {"test_truths", sim.truth_ids},
+            {"regime", sim.regime},
+            {"chosen", e.chosen},
+            {"policy_cost", e.policy_cost},
+            {"base_cost", e.base_cost},
+            {"oracle_cost", e.oracle_cost},
+            {"candidate_mean_cost", e.candidate_mean},
+            {"left_base_fraction", e.left_base_fraction}};
+  // Provenance of the base path (candidate 0) from the policy's meta: its source and, for
+  // base=best, the validation scores of every non-adaptive path.
+  const json meta = json::parse(pol.meta_json.empty() ? "{}" : pol.meta_json, nullptr, false);
+  if (meta.is_object() && meta.contains("base_path")) r["base_path"] = meta["base_path"];
+  if (meta.is_object() && meta.contains("base_selection")) r["base_selection"] = meta["base_selection"];
+  return r;
+}
+
+json solve_json(Problem& problem, const std::string& solver_spec, std::uint64_t seed, const RunOutcome& run,
+                const json& routing) {
+  const SolveSummary& s = run.summary;
+  json j = summary_json(s);
+  j["solver"] = solver_spec;
+  j["problem"] = problem.name();
+  j["instance"] = problem.instance().name;
+  j["seed"] = seed;
+  j["objectives"] = objectives_json(run.objectives);
+  if (auto* pp = dynamic_cast<ParamProblem*>(&problem)) j["params"] = params_object(*pp, s.solution.params);
+  if (!routing.is_null()) j["routing"] = routing;
+  return j;
+}
+
+}  // namespace areabench::runner
