@@ -8,8 +8,11 @@ target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json:
 # once installed, this build tree, the configured install prefix.
 set(_areabench_plugin_full ${CMAKE_INSTALL_PREFIX}/${AREABENCH_PLUGIN_INSTALL_DIR})
 file(RELATIVE_PATH _areabench_plugin_rel ${CMAKE_INSTALL_FULL_BINDIR} ${_areabench_plugin_full})
+# ... and relative to the installed Python package (python/), for the module's own .so.
+file(RELATIVE_PATH _areabench_module_plugin_rel ${CMAKE_INSTALL_PREFIX}/${AREABENCH_PYTHON_INSTALL_DIR}/areabench
+     ${_areabench_plugin_full})
 set_source_files_properties(src/plugin.cpp PROPERTIES COMPILE_DEFINITIONS
-  "AREABENCH_PLUGIN_REL_DIR=\"${_areabench_plugin_rel}\";AREABENCH_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";AREABENCH_BUILD_PLUGIN_DIR=\"${AREABENCH_PLUGIN_BUILD_DIR}\";AREABENCH_INSTALL_PLUGIN_DIR=\"${_areabench_plugin_full}\"")
+  "AREABENCH_PLUGIN_REL_DIR=\"${_areabench_plugin_rel}\";AREABENCH_MODULE_PLUGIN_REL_DIR=\"${_areabench_module_plugin_rel}\";AREABENCH_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";AREABENCH_BUILD_PLUGIN_DIR=\"${AREABENCH_PLUGIN_BUILD_DIR}\";AREABENCH_INSTALL_PLUGIN_DIR=\"${_areabench_plugin_full}\"")
 areabench_warnings(areabench_core)
 # areabench/version.hpp: the version from project(); build_info.cpp: the commit being built,
 # regenerated on every build by cmake/BuildInfo.cmake (rewritten only when it changes).

@@ -28,6 +28,17 @@ bool inside(const fs::path& file, const fs::path& dir) {
   return !rel.empty() && *rel.begin() != "..";
 }
 
+// The file of the shared object that holds this code (dladdr), when it is not the executable:
+// the Python module (python/), whose process's /proc/self/exe is the interpreter. Empty otherwise.
+fs::path code_object() {
+  Dl_info info{};
+  if (!dladdr(reinterpret_cast<const void*>(&code_object), &info) || !info.dli_fname) return {};
+  std::error_code ec;
+  const fs::path self = fs::canonical(info.dli_fname, ec);
+  if (ec || self == fs::canonical("/proc/self/exe", ec)) return {};
+  return self;
+}
+
 std::string fix(const std::string& plugin) {
   return "put the folder that holds " + file_name(plugin) +
          " of this areabench build first in AREABENCH_PLUGIN_DIR (folders separated by ':'), or rebuild"
@@ -143,6 +154,12 @@ std::vector<std::string> plugin_search_path() {
     add(exe.parent_path() / AREABENCH_PLUGIN_REL_DIR);
     const fs::path build = fs::weakly_canonical(AREABENCH_BUILD_DIR, ec);
     if (!ec && inside(exe, build)) add(AREABENCH_BUILD_PLUGIN_DIR);
+  }
+  // The same two for the Python module: next to its installed package, or this build tree.
+  if (const fs::path so = code_object(); !so.empty()) {
+    add(so.parent_path() / AREABENCH_MODULE_PLUGIN_REL_DIR);
+    const fs::path build = fs::weakly_canonical(AREABENCH_BUILD_DIR, ec);
+    if (!ec && inside(so, build)) add(AREABENCH_BUILD_PLUGIN_DIR);
   }
   add(AREABENCH_INSTALL_PLUGIN_DIR);
   return dirs;
