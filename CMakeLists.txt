@@ -25,6 +25,14 @@ option(AREABENCH_WITH_IPOPT "Build the ipopt solver (Ipopt)" ON)
 option(AREABENCH_WITH_PAGMO "Build the ga solver (pagmo2)" ON)
 option(AREABENCH_WITH_NLOPT "Build the nlopt solver (NLopt)" ON)
 option(AREABENCH_WITH_MPI "Build the MPI back end of `areabench run` (OpenMPI)" ON)
+# The Python module `areabench` (python/README.md): AUTO builds it when the Python 3 development
+# files and pybind11 are found, ON fails without them, OFF skips it.
+set(AREABENCH_WITH_PYTHON AUTO CACHE STRING "Build the Python module areabench (AUTO, ON, OFF)")
+set_property(CACHE AREABENCH_WITH_PYTHON PROPERTY STRINGS AUTO ON OFF)
+# Where `cmake --install` puts the package folder areabench/, relative to the prefix (a
+# site-packages-like folder: /usr's is on Debian's sys.path, any other goes into PYTHONPATH).
+set(AREABENCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Install folder of the Python package areabench, relative to the prefix")
 include(GNUInstallDirs)
 # The solvers of pagmo2, OMPL, Ipopt and NLopt are plugins (MODULE libraries, solvers/), dlopen()ed
 # when first made (core/include/areabench/plugin.hpp): here in the build tree, and under the
@@ -52,6 +60,7 @@ add_subdirectory(problems)
 add_subdirectory(solvers)
 add_subdirectory(bench)
 add_subdirectory(cli)
+add_subdirectory(python)
 if(AREABENCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

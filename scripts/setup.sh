@@ -10,7 +10,8 @@ packages=(build-essential cmake ninja-build ccache pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libsqlite3-dev sqlite3 libopenmpi-dev openmpi-bin python3-jsonschema
   libnetcdf-dev netcdf-bin ferret-datasets
-  chromium-headless-shell)  # the report is checked in headless Chromium (tests/report)
+  chromium-headless-shell  # the report is checked in headless Chromium (tests/report)
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest)  # python/
 # gnuplot without its X11/Qt recommendations: reports render SVG/PNG offline.
 packages_norec=(gnuplot-nox)
 

@@ -1,0 +1,189 @@
+"""areabench: benchmark optimization solvers on the AUV sampling problems of Wang (MIT 2007).
+
+The same library code as the ``areabench`` command: instances, problems, the shared objectives
+(every value computed by areabench, never by the caller), the registered solvers and the SQLite
+results database. Reference: python/README.md.
+
+    import areabench
+    inst = areabench.load_instance("instances/mb06-b5.json")
+    prob = areabench.Problem(inst, "svp_path")
+    prob.evaluate([5, 80, 5, 80, 5, 80, 5, 80, 5, 80, 5])["value"]
+    areabench.solve(prob, "lookback:n=2", time_limit=10, seed=1)["status"]
+"""
+
+import json as _json
+import math as _math
+import os as _os
+import tempfile as _tempfile
+
+from ._areabench import (  # noqa: F401  (re-exported)
+    Error,
+    InfeasibleError,
+    InputError,
+    Instance,
+    NumericalError,
+    build_commit,
+    load_instance,
+    plugin_search_path,
+    version,
+)
+from . import _areabench
+
+__version__ = version()
+
+__all__ = [
+    "Error", "InputError", "InfeasibleError", "NumericalError", "Instance", "Problem",
+    "load_instance", "solve", "list_solvers", "list_problems", "list_objectives", "spec",
+    "version", "build_commit", "plugin_search_path",
+]
+
+
+def _spec_value(key, v):
+    """A keyword argument as the text of a spec value (NAME:key=value,...)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not _math.isfinite(v):
+            raise InputError(f"{key} = {v!r}: expected a finite number")
+        return repr(v)
+    if isinstance(v, str):
+        if any(c in v for c in ",:="):
+            raise InputError(f"{key} = {v!r}: a spec value cannot contain ',', ':' or '='")
+        return v
+    raise InputError(f"{key} = {v!r}: expected a bool, an int, a float or a str")
+
+
+def spec(name, **params):
+    """The spec text NAME[:key=value,...] of a solver, problem or objective with parameters.
+
+    A name that already carries parameters ("lookback:n=2") is extended by the keywords."""
+    if not isinstance(name, str) or not name:
+        raise InputError(f"spec: expected a non-empty name, got {name!r}")
+    if not params:
+        return name
+    items = ",".join(f"{k}={_spec_value(k, v)}" for k, v in params.items())
+    return name + ("," if ":" in name else ":") + items
+
+
+class Problem:
+    """A problem on an instance: ``Problem(inst, "svp_path" | "linear_tl_path" | "yoyo_params" |
+    "adaptive_routing", **params)``; ``inst`` may also be a path to an instance file.
+
+    The keywords are the problem's parameters (``areabench list problems``), e.g.
+    ``Problem(inst, "yoyo_params", evaluator="mc", truths=10)``. A problem that does not apply to
+    the instance, an unknown name or parameter raises InputError with the CLI's message.
+    """
+
+    def __init__(self, instance, name="svp_path", **params):
+        if isinstance(instance, (str, _os.PathLike)):
+            instance = load_instance(_os.fspath(instance))
+        if not isinstance(instance, Instance):
+            raise InputError(f"Problem: expected an areabench.Instance or an instance file, got {type(instance).__name__}")
+        self._p = _areabench._Problem(instance, spec(name, **params))
+
+    # Description -------------------------------------------------------------------------
+    name = property(lambda self: self._p.name, doc="problem name (svp_path, ...)")
+    spec = property(lambda self: self._p.spec, doc="the spec it was built from (name:key=value,...)")
+    instance = property(lambda self: self._p.instance, doc="the Instance")
+    sense = property(lambda self: self._p.sense, doc='"max" or "min": the way the primary objective is optimised')
+    objective = property(lambda self: self._p.objective, doc="name of the primary objective")
+    unit = property(lambda self: self._p.unit, doc="unit of the primary objective")
+    space = property(lambda self: self._p.space, doc="native decision space (graph_path, integer_real, policy)")
+    spaces = property(lambda self: self._p.spaces, doc="every decision space a solution may be given in")
+    graph = property(lambda self: self._p.graph, doc="path problems: the path graph (dict of arrays), else None")
+    levels_m = property(lambda self: self._p.levels_m, doc="path problems: the graph's depth levels (m), else None")
+    bounds = property(lambda self: self._p.bounds,
+                      doc="(lower, upper) arrays: path problems z0..zN (z0 fixed, then [UB, LB]); "
+                          "parameter problems one entry per variable; None for policies")
+    variables = property(lambda self: self._p.variables,
+                         doc="parameter problems: [{name, unit, integer, lower, upper, grid}]")
+    default_point = property(lambda self: self._p.default_point,
+                             doc="parameter problems: a reference point (yoyo: the empirical (20, 0.5))")
+    evaluations = property(lambda self: self._p.evaluations,
+                           doc="objective evaluations counted by the library on this problem (evaluate and solve)")
+
+    def check(self, x):
+        """Raise InfeasibleError naming the broken constraint, or return None."""
+        self._p.check(x)
+
+    def evaluate(self, x):
+        """Score x by the shared objective code; one counted evaluation.
+
+        x: a path z0..zN in metres (path problems, graph levels or continuous depths), the
+        parameters (a sequence in variable order or a dict by name; yoyo_params) or the policy
+        file's JSON text (adaptive_routing). Returns {"objective", "value", "unit",
+        "objectives": {name: {"value", "unit"}}}, the primary figure first as in
+        ``areabench evaluate --json``. An infeasible x raises InfeasibleError (not counted)."""
+        if self._p.space == "policy" and isinstance(x, dict):
+            x = _json.dumps(x)
+        return self._p.evaluate(x)
+
+    def __repr__(self):
+        return f"<areabench.Problem {self.spec} on '{self.instance.name}'>"
+
+
+def _problem(p):
+    if isinstance(p, Problem):
+        return p._p
+    raise InputError(f"expected an areabench.Problem, got {type(p).__name__}")
+
+
+def _write_atomic(path, text):
+    path = _os.fspath(path)
+    folder = _os.path.dirname(path) or "."
+    _os.makedirs(folder, exist_ok=True)
+    fd, tmp = _tempfile.mkstemp(dir=folder, prefix=_os.path.basename(path) + ".tmp.")
+    try:
+        with _os.fdopen(fd, "w") as f:
+            f.write(text)
+        _os.chmod(tmp, 0o644)
+        _os.replace(tmp, path)
+    except BaseException:
+        if _os.path.exists(tmp):
+            _os.unlink(tmp)
+        raise
+
+
+def solve(problem, solver, time_limit=0, max_evals=-1, seed=1, init=None, policy_out=None, **params):
+    """Run a registered solver (``areabench list solvers``) through the run protocol.
+
+    ``solver`` is a spec ("lookback:n=2"); keywords not named here are its parameters
+    (``solve(prob, "ga", pop=40)``). time_limit in seconds (0: none), max_evals (-1: none),
+    seed, init (a warm start as for evaluate). Returns the dict of ``areabench solve --json``
+    (status, message, path_m, wall_s, evaluations, objectives, stats, ...). A solver that fails
+    is a result (status error / invalid / unsupported), not an exception; bad input raises
+    InputError. policy_out (adaptive_routing): write the policy file there (atomic)."""
+    p = _problem(problem)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed > 2**63 - 1:
+        raise InputError(f"seed = {seed!r}: expected an integer in [0, 2^63-1]")
+    if isinstance(max_evals, bool) or not isinstance(max_evals, int):
+        raise InputError(f"max_evals = {max_evals!r}: expected an integer >= 1, or -1 for none")
+    try:
+        time_limit = float(time_limit)
+    except (TypeError, ValueError):
+        raise InputError(f"time_limit = {time_limit!r}: expected a finite number of seconds >= 0 (0: no limit)") from None
+    if p.space == "policy" and isinstance(init, dict):
+        init = _json.dumps(init)
+    text, policy = p._solve(spec(solver, **params), time_limit, max_evals, seed, init)
+    out = _json.loads(text)
+    if policy_out is not None:
+        if not policy:
+            raise InputError("policy_out: only the adaptive_routing problem produces a policy (and only a valid one)")
+        _write_atomic(policy_out, policy)
+        out["routing"]["policy_file"] = _os.fspath(policy_out)
+    return out
+
+
+def list_solvers():
+    """Names of the registered solvers (plugin solvers included)."""
+    return _areabench._list("solvers")
+
+
+def list_problems():
+    return _areabench._list("problems")
+
+
+def list_objectives():
+    return _areabench._list("objectives")
