@@ -229,18 +229,14 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
     const int t = first + ti;
     out.truth_ids[ti] = t;
     const sim::TruthField field = impl_->truths->truth(t);
-    double shift = 0;
-    if (!shifts.empty()) {
-      out.regime[ti] = static_cast<int>(splitmix64(sim_.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
-      shift = shifts[out.regime[ti]];
-    }
+    out.regime[ti] = regime_of(t);
+    const double shift = out.regime[ti] < 0 ? 0.0 : shifts[out.regime[ti]];
     for (int g = 0; g < G; ++g) {
       measured[g] = seg_samples[g];
       buf.resize(measured[g].size());
       for (size_t i = 0; i < measured[g].size(); ++i) {
         auto& s = measured[g][i];
-        const double truth = shifts.empty() ? field.c(s.r_m, s.z_m) : field.mean(s.r_m, std::max(0.0, s.z_m - shift)) + field.c1(s.r_m, s.z_m);
-        s.c_m_s = truth + impl_->truths->noise_at(t, s.r_m, s.z_m);
+        s.c_m_s = measured_c(field, t, shift, s.r_m, s.z_m);
         buf[i] = {s.r_m, s.z_m, s.c_m_s};
       }
       routing::segment_features(buf.data(), static_cast<int>(buf.size()), groups,
@@ -267,6 +263,30 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
     if (progress) progress(ti + 1, count);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+int AdaptiveRoutingProblem::regime_of(int t) const {
+  const auto& shifts = impl_->inst.routing ? impl_->inst.routing->regime_shift_m : std::vector<double>{};
+  if (shifts.empty()) return -1;
+  return static_cast<int>(splitmix64(sim_.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
+}
+
+double AdaptiveRoutingProblem::measured_c(const sim::TruthField& field, int t, double shift, double r_m, double z_m) const {
+  const bool regimes = impl_->inst.routing && !impl_->inst.routing->regime_shift_m.empty();
+  const double truth = regimes ? field.mean(r_m, std::max(0.0, z_m - shift)) + field.c1(r_m, z_m) : field.c(r_m, z_m);
+  return truth + impl_->truths->noise_at(t, r_m, z_m);
+}
+
+std::vector<routing::CtdSample> AdaptiveRoutingProblem::measure_path(const std::vector<double>& path, int t) const {
+  check_candidates({path});
+  const sim::TruthField field = impl_->truths->truth(t);
+  const int regime = regime_of(t);
+  const double shift = regime < 0 ? 0.0 : impl_->inst.routing->regime_shift_m[regime];
+  const sim::Track track = sim::path_track(impl_->inst, path);
+  std::vector<routing::CtdSample> out;
+  out.reserve(track.samples.size());
+  for (const auto& s : track.samples) out.push_back({s.r_m, s.z_m, measured_c(field, t, shift, s.r_m, s.z_m)});
   return out;
 }
 

@@ -34,7 +34,7 @@ __version__ = version()
 __all__ = [
     "Error", "InputError", "InfeasibleError", "NumericalError", "Instance", "Problem",
     "load_instance", "solve", "list_solvers", "list_problems", "list_objectives", "spec",
-    "version", "build_commit", "plugin_search_path",
+    "version", "build_commit", "plugin_search_path", "RoutingEnv",
 ]
 
 
@@ -187,3 +187,60 @@ def list_problems():
 
 def list_objectives():
     return _areabench._list("objectives")
+
+
+class RoutingEnv:
+    """The adaptive_routing problem as an environment: fly a candidate tree on one truth.
+
+    ``RoutingEnv(problem_or_instance, candidates=None, policy=None, **problem_params)``: an
+    ``adaptive_routing`` Problem (or an Instance / file, then built with ``problem_params``, e.g.
+    ``test_truths=16, realizations=4``). The tree is ``candidates`` (paths z0..zN, [0] the base
+    path), else the candidates of a policy file's JSON text ``policy`` (e.g. kernel_q's, from
+    ``solve(..., policy_out=...)``), else the tree the routing solvers build by default.
+
+    ``obs = env.reset(truth)`` flies truth ``truth`` (the test truths are 0..test_truths-1, the
+    ones ``solve`` scores kernel_q on) to the first decision node; ``obs, cost, done =
+    env.step(z)`` flies to the next waypoint ``z`` (one of ``obs["choices_m"]``) and on to the next
+    decision node. ``obs``: ``truth``, ``stage`` (waypoints flown), ``path_m``, ``samples`` ((n, 3)
+    array of r_m, z_m, c_m_s: every CTD sample so far, in flight order, truth plus noise),
+    ``new_samples`` (how many of them are new), ``choices_m``, ``candidates`` (still possible).
+    ``cost`` is 0 until ``done``, then the problem's terminal cost of the path flown on that truth
+    (``unit``), the number kernel_q's test evaluation uses for it."""
+
+    def __init__(self, problem, candidates=None, policy=None, **problem_params):
+        if not isinstance(problem, Problem):
+            problem = Problem(problem, "adaptive_routing", **problem_params)
+        elif problem_params:
+            raise InputError("RoutingEnv: problem parameters go to Problem(...) when a Problem is given")
+        if isinstance(policy, dict):
+            policy = _json.dumps(policy)
+        self.problem = problem
+        self._e = _areabench._RoutingEnv(problem._p, candidates, policy)
+
+    candidates = property(lambda self: self._e.candidates, doc="the tree's candidate paths z0..zN ([0]: base)")
+    base_source = property(lambda self: self._e.base_source, doc="where the tree comes from")
+    test_truths = property(lambda self: self._e.test_truths, doc="the problem's test truths: 0..test_truths-1")
+    unit = property(lambda self: self._e.unit, doc="unit of the cost")
+    done = property(lambda self: self._e.done)
+    cost = property(lambda self: self._e.cost, doc="the terminal cost once done, else None")
+
+    def reset(self, truth):
+        return self._e.reset(truth)
+
+    def step(self, z):
+        return self._e.step(float(z))
+
+    def score(self, policy, truths=None):
+        """Mean cost ± standard error of ``policy(obs) -> next waypoint`` over the test truths
+        (default 0..test_truths-1); returns {"mean", "se", "costs", "unit"}."""
+        truths = range(self.test_truths) if truths is None else truths
+        costs = []
+        for t in truths:
+            obs = self.reset(t)
+            while not self.done:
+                obs, _, _ = self.step(policy(obs))
+            costs.append(self.cost)
+        n = len(costs)
+        mean = sum(costs) / n if n else 0.0
+        se = (sum((c - mean) ** 2 for c in costs) / (n - 1) / n) ** 0.5 if n >= 2 else 0.0
+        return {"mean": mean, "se": se, "costs": costs, "unit": self.unit}

@@ -440,4 +440,5 @@ PYBIND11_MODULE(_areabench, m) {
   m.attr("BudgetExhausted") = py::handle(g_budget);
   py::register_exception_translator(&raise_translated);
   bind_core(m);
+  bind_routing(m);
 }

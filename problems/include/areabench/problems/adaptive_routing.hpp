@@ -35,6 +35,10 @@ namespace areabench {
 
 namespace routing {
 struct Policy;
+struct CtdSample;
+}
+namespace sim {
+class TruthField;
 }
 
 inline constexpr int kTrainTruthBase = 1000000;       // training truth t = kTrainTruthBase + i (i < 10^6)
@@ -108,6 +112,12 @@ class AdaptiveRoutingProblem : public Problem {
   // total) after each truth (may be empty). Thread-safe w.r.t. other const calls.
   RoutingSimulation simulate(const std::vector<std::vector<double>>& candidates, int groups, int first, int count,
                              const std::function<void(int, int)>& progress = {}) const;
+  // The CTD samples (r, z, measured c) that truth t gives on a graph path z0..zN, in flight order:
+  // the values simulate() measures there (same truth, regime shift and noise). The Python
+  // RoutingEnv flies a tree step by step with them (python/README.md).
+  std::vector<routing::CtdSample> measure_path(const std::vector<double>& path, int t) const;
+  // The regime of truth t (index into routing.regime_shift_m), -1 without regimes.
+  int regime_of(int t) const;
   // The test-truth evaluation of a policy (test simulation cached per tree and group count).
   RoutingEvaluation evaluate_policy(const routing::Policy& p);
   const RoutingSimulation& test_simulation(const routing::Policy& p);
@@ -119,6 +129,8 @@ class AdaptiveRoutingProblem : public Problem {
   std::string terminal_cost_what() const;
 
  private:
+  // A sample's measured sound speed on truth t (truth, regime shift, noise), m/s.
+  double measured_c(const sim::TruthField& field, int t, double shift, double r_m, double z_m) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   RoutingSimOptions sim_;
