@@ -34,12 +34,20 @@ x = np.array([float(v) for v in a.path.split(",")])
 prob.evaluate(x)  # warm-up: the OA model's caches
 _areabench._time_cpp_evaluate(prob._p, x, a.calls)
 py_t, cpp_t = [], []
-for _ in range(a.blocks):
+def python_block():
     t0 = time.perf_counter()
     for _ in range(a.calls):
         prob.evaluate(x)
     py_t.append((time.perf_counter() - t0) / a.calls)
+
+
+def cpp_block():
     cpp_t.append(_areabench._time_cpp_evaluate(prob._p, x, a.calls) / a.calls)
+
+
+for b in range(a.blocks):  # the order alternates: neither side always runs first
+    for block in ((python_block, cpp_block) if b % 2 == 0 else (cpp_block, python_block)):
+        block()
 py_med, cpp_med = statistics.median(py_t), statistics.median(cpp_t)
 out = {
     "instance": prob.instance.name,
