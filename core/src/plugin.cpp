@@ -149,17 +149,13 @@ std::vector<std::string> plugin_search_path() {
     }
   }
   std::error_code ec;
-  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  // In the Python module the executable is the interpreter: its folders are those of the module.
+  const fs::path so = code_object();
+  const fs::path exe = so.empty() ? fs::canonical("/proc/self/exe", ec) : so;
   if (!ec) {
-    add(exe.parent_path() / AREABENCH_PLUGIN_REL_DIR);
+    add(exe.parent_path() / (so.empty() ? AREABENCH_PLUGIN_REL_DIR : AREABENCH_MODULE_PLUGIN_REL_DIR));
     const fs::path build = fs::weakly_canonical(AREABENCH_BUILD_DIR, ec);
     if (!ec && inside(exe, build)) add(AREABENCH_BUILD_PLUGIN_DIR);
-  }
-  // The same two for the Python module: next to its installed package, or this build tree.
-  if (const fs::path so = code_object(); !so.empty()) {
-    add(so.parent_path() / AREABENCH_MODULE_PLUGIN_REL_DIR);
-    const fs::path build = fs::weakly_canonical(AREABENCH_BUILD_DIR, ec);
-    if (!ec && inside(so, build)) add(AREABENCH_BUILD_PLUGIN_DIR);
   }
   add(AREABENCH_INSTALL_PLUGIN_DIR);
   return dirs;

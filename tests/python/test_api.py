@@ -1,6 +1,7 @@
 # The Python module against the command: the same numbers, keys and messages (python/README.md).
 import json
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -93,6 +94,17 @@ def test_solve_summary_like_cli():
     assert best["objectives"]["svp_variance.reduction"]["value"] >= out["objectives"]["svp_variance.reduction"]["value"]
 
 
+@pytest.mark.parametrize("solver", ["nlopt", "ompl", "ipopt"])
+def test_other_plugin_solvers_from_python(solver):
+    if solver not in areabench.list_solvers():
+        pytest.skip(f"{solver} is not built (AREABENCH_WITH_* off)")
+    prob = areabench.Problem(instance_file("fig7-10.json"), "svp_path")
+    out = areabench.solve(prob, solver, time_limit=3, seed=1)
+    assert out["status"] in ("feasible", "timeout", "optimal"), out["message"]
+    assert out["objectives"]["svp_variance.reduction"]["value"] > 0
+    prob.check(out["path_m"])
+
+
 def test_plugin_solver_from_python():
     # ga lives in a plugin: the module finds the build tree's plugins through its own location.
     prob = areabench.Problem(instance_file("fig7-10.json"), "svp_path")
@@ -173,3 +185,13 @@ def test_gil_released_during_evaluate(mb06):
     for t in ts:
         t.join()
     assert vals == [ref] * 4
+
+
+def test_plugin_search_path_is_the_modules():
+    # The interpreter's folder says nothing about areabench: the module's own file places it (here
+    # the build tree, whose plugin folder holds the ga plugin).
+    dirs = areabench.plugin_search_path()
+    exe_rel = os.path.normpath(os.path.join(os.path.dirname(os.path.realpath(sys.executable)), "..", "lib",
+                                            "areabench", "plugins"))
+    assert exe_rel not in dirs
+    assert any(os.path.isfile(os.path.join(d, "areabench_plugin_pagmo.so")) for d in dirs)
