@@ -8,6 +8,7 @@
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/runner/external.hpp"
 #include "cmd_yoyo.hpp"
 #include "common.hpp"
 
@@ -35,17 +36,58 @@ json params_json(const std::vector<ParamSpec>& ps) {
 }
 }  // namespace
 
+// solve --external: the ask-tell pipe (bench/runner/include/areabench/runner/external.hpp).
+template <class Opts>
+void solve_external(const Opts& o, const SolveOptions& so) {
+  runner::ExternalSolver x;
+  x.name = o.external_name;
+  x.version = o.external_version;
+  x.grace_s = parse_seconds_option("--grace", o.grace);
+  try {
+    x.command = runner::split_command(o.external);
+    runner::external_solver_spec(x.name, x.version);
+  } catch (const std::invalid_argument& e) {
+    throw Exit{kExitBadInput, std::string("--external: ") + e.what()};
+  }
+  const Instance inst = load_instance(o.file);
+  runner::AskTellTask task(inst, o.problem, so.budget, so.seed, x.name, x.version);
+  const runner::RunResult& r = runner::run_external(task, x);
+  if (o.json) {
+    print_json(json::parse(task.summary_json()));
+  } else {
+    std::cout << "solver     " << task.spec().solver_spec << "\nstatus     " << to_string(r.status) << "  " << r.message
+              << "\n";
+    if (!r.path_m.empty()) {
+      std::cout << "path_m    ";
+      for (double z : r.path_m) std::cout << " " << format_value(z);
+      std::cout << "\n";
+    }
+    for (const auto& v : r.objectives) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+    std::cout << "wall_s     " << format_value(r.wall_s) << "\nevaluations " << r.evaluations << "\n";
+  }
+  if (r.status == SolveStatus::Error) throw Exit{kExitFailure, "solver error: " + r.message};
+  if (r.status == SolveStatus::Invalid) throw Exit{kExitFailure, "the solver's solution is invalid: " + r.message};
+  if (r.status == SolveStatus::Unsupported) throw Exit{kExitUnsupported, ""};
+}
+
 void add_solve(CLI::App& app) {
   auto* c = app.add_subcommand("solve", "Run one solver on an instance; the result is re-scored by the shared objectives. "
                                "Exit 3 when the solver does not handle the problem (status unsupported)");
   struct Opts {
-    std::string file, solver, problem = "svp_path", init, policy_out;
+    std::string file, solver, problem = "svp_path", init, policy_out, external, external_name = "external",
+        external_version, grace = "5";
     std::string time_limit = "0", max_evals = "-1", seed = "1";  // parsed strictly in the callback
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   c->add_option("FILE", o->file, "instance file")->required();
-  c->add_option("--solver", o->solver, "solver spec NAME[:key=value,...] (see `areabench list solvers`)")->required();
+  c->add_option("--solver", o->solver, "solver spec NAME[:key=value,...] (see `areabench list solvers`)");
+  c->add_option("--external", o->external,
+                "instead of --solver: run this command (split on spaces, quotes group, no shell) as a solver speaking "
+                "the ask-tell pipe protocol (docs/protocol/README.md)");
+  c->add_option("--external-name", o->external_name, "--external: the solver's name in the result (default external)");
+  c->add_option("--external-version", o->external_version, "--external: its version string (letters, digits, _ - . +)");
+  c->add_option("--grace", o->grace, "--external: seconds after the budget for the final answer (default 5)");
   c->add_option("--problem", o->problem, "problem spec (default svp_path)");
   c->add_option("--time-limit", o->time_limit, "wall-time budget in seconds, finite, >= 0 (0: none)");
   c->add_option("--max-evals", o->max_evals, "objective-evaluation budget, >= 1 (-1: none)");
@@ -63,6 +105,14 @@ void add_solve(CLI::App& app) {
     if (so.budget.max_evaluations == 0)
       throw Exit{kExitBadInput, "--max-evals = '0': expected an evaluation budget >= 1, or -1 for none"};
     so.seed = parse_seed_option("--seed", o->seed);
+    if (o->solver.empty() == o->external.empty())
+      throw Exit{kExitBadInput, "solve: expected exactly one of --solver SPEC and --external CMD"};
+    if (!o->external.empty()) {
+      if (!o->init.empty() || !o->policy_out.empty())
+        throw Exit{kExitBadInput, "--init and --policy-out do not apply to --external solvers"};
+      solve_external(*o, so);
+      return;
+    }
     const Instance inst = load_instance(o->file);
     // The run protocol (core/include/areabench/protocol.hpp): applicability, problem, solver,
     // solve with exceptions caught, re-scoring by the shared objective.

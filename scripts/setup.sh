@@ -8,7 +8,7 @@ build="${AREABENCH_BUILD_DIR:-$here/build}"
 packages=(build-essential cmake ninja-build ccache pkg-config git
   libeigen3-dev libboost-graph-dev libompl-dev libnlopt-cxx-dev coinor-libipopt-dev libpagmo-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libsqlite3-dev sqlite3 libopenmpi-dev openmpi-bin python3-jsonschema
+  libsqlite3-dev sqlite3 libopenmpi-dev openmpi-bin python3-jsonschema python3-numpy
   libnetcdf-dev netcdf-bin ferret-datasets
   chromium-headless-shell  # the report is checked in headless Chromium (tests/report)
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest)  # python/

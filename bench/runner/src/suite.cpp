@@ -9,6 +9,7 @@
 #include <set>
 
 #include "areabench/registry.hpp"
+#include "areabench/runner/ask_tell.hpp"
 #include "areabench/runner/generate.hpp"
 #include "json_reader.hpp"
 
@@ -58,6 +59,30 @@ int read_repetitions(const JNode& n) {
   return static_cast<int>(r);
 }
 
+// {"name", "command", "version", "cwd", "grace_s", "idle_timeout_s"} (instances/suites/README.md).
+// A relative cwd is relative to the suite file's folder, which is also the default cwd.
+ExternalSolver read_external(const JNode& n, const fs::path& dir) {
+  n.only({"name", "command", "version", "cwd", "grace_s", "idle_timeout_s"});
+  ExternalSolver x;
+  x.name = n.at("name").string();
+  x.version = n.string_or("version", "");
+  JNode cmd = n.at("command");
+  if (!cmd.is_array() || cmd.size() == 0) cmd.fail("expected a non-empty array of strings (argv; no shell)");
+  for (size_t i = 0; i < cmd.size(); ++i) {
+    x.command.push_back(cmd[i].string());
+    if (x.command.back().empty() || x.command.back().find('\0') != std::string::npos)
+      cmd[i].fail("expected a non-empty string without NUL characters");
+  }
+  const std::string cwd = n.string_or("cwd", ".");
+  x.cwd = fs::path(cwd).is_absolute() ? cwd : (dir / cwd).lexically_normal().string();
+  if (x.cwd.empty()) x.cwd = ".";
+  std::error_code ec;
+  if (!fs::is_directory(x.cwd, ec)) (n.has("cwd") ? n.at("cwd") : n).fail("expected an existing folder as the working directory, '" + x.cwd + "' is not one");
+  if (auto g = n.opt("grace_s")) x.grace_s = g->in_range(0, 3600, "s");
+  if (auto t = n.opt("idle_timeout_s")) x.idle_timeout_s = t->in_range(0, 1e6, "s", true);
+  return x;
+}
+
 std::vector<std::string> glob_files(const std::string& pattern) {
   glob_t g{};
   std::vector<std::string> out;
@@ -76,6 +101,13 @@ std::uint64_t run_seed(std::uint64_t suite_seed, const std::string& instance_has
                        int repetition) {
   const std::string key = std::to_string(suite_seed) + "|" + instance_hash + "|" + solver_spec + "|" + std::to_string(repetition);
   return detail::fnv1a64(key) & 0x7fffffffffffffffull;
+}
+
+std::string run_key(const std::string& instance_hash, const std::string& problem, const std::string& solver_spec,
+                    const Budget& budget, std::uint64_t suite_seed, int repetition) {
+  const std::string b = fmt::format("t={:.17g},e={}", budget.time_limit_s, budget.max_evaluations);
+  return instance_hash + "|" + problem + "|" + solver_spec + "|" + b + "|seed=" + std::to_string(suite_seed) +
+         "|rep=" + std::to_string(repetition);
 }
 
 Suite parse_suite(const std::string& text, const std::string& file) {
@@ -99,6 +131,9 @@ Suite parse_suite(const std::string& text, const std::string& file) {
   double hard = -1;
   if (auto b = root.opt("budget")) budget = read_budget(*b, budget, &hard);
   if (hard < 0) hard = default_hard_limit(budget);
+  s.budget = budget;
+  s.repetitions = reps;
+  s.hard_limit_s = hard;
   const fs::path dir = fs::path(file).parent_path();
 
   // instances
@@ -174,7 +209,8 @@ Suite parse_suite(const std::string& text, const std::string& file) {
   }
 
   // solvers: "spec", "*" (every registered solver with default parameters), or
-  // {"spec": ..., "repetitions": n, "budget": {...}, "exclude": [names] (only with "*")}.
+  // {"spec": ..., "repetitions": n, "budget": {...}, "exclude": [names] (only with "*")}, or
+  // {"external": {...}, "repetitions": n, "budget": {...}} (a process over the ask-tell pipe).
   {
     JNode list = root.at("solvers");
     if (list.size() == 0) list.fail("expected at least one solver spec");
@@ -191,8 +227,18 @@ Suite parse_suite(const std::string& text, const std::string& file) {
       if (e.is_string()) {
         spec = e.string();
       } else if (e.is_object()) {
-        e.only({"spec", "repetitions", "budget", "exclude"});
-        spec = e.at("spec").string();
+        e.only({"spec", "external", "repetitions", "budget", "exclude"});
+        if (auto x = e.opt("external")) {
+          if (e.has("spec")) e.fail("expected either \"spec\" or \"external\", not both");
+          base.external = read_external(*x, dir);
+          try {
+            spec = external_solver_spec(base.external.name, base.external.version);
+          } catch (const std::invalid_argument& ex) {
+            x->at("name").fail(ex.what());
+          }
+        } else {
+          spec = e.at("spec").string();
+        }
         if (auto r = e.opt("repetitions")) {
           base.repetitions = read_repetitions(*r);
           own_reps = true;
@@ -211,7 +257,7 @@ Suite parse_suite(const std::string& text, const std::string& file) {
           }
         }
       } else {
-        e.fail("expected a solver spec string (\"name:k=v\", or \"*\") or an object with \"spec\"");
+        e.fail("expected a solver spec string (\"name:k=v\", or \"*\") or an object with \"spec\" or \"external\"");
       }
       if (spec == "*") {
         for (const auto& info : solver_registry().all()) {
@@ -222,6 +268,11 @@ Suite parse_suite(const std::string& text, const std::string& file) {
           if (!own_reps && !info.stochastic) w.repetitions = 1;
           wild.push_back(w);
         }
+        continue;
+      }
+      if (base.is_external()) {
+        base.spec = spec;  // not registered: stochastic for the repetitions
+        expl.push_back(base);
         continue;
       }
       try {
@@ -274,8 +325,7 @@ std::vector<RunSpec> expand_runs(const Suite& s) {
           x.repetition = r;
           const std::string& h = s.instances[i].instance.content_hash;
           x.seed = run_seed(s.seed, h, sv.spec, r);
-          const std::string budget = fmt::format("t={:.17g},e={}", sv.budget.time_limit_s, sv.budget.max_evaluations);
-          x.key = h + "|" + p + "|" + sv.spec + "|" + budget + "|seed=" + std::to_string(s.seed) + "|rep=" + std::to_string(r);
+          x.key = run_key(h, p, sv.spec, sv.budget, s.seed, r);
           runs.push_back(std::move(x));
         }
       }

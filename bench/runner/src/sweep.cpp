@@ -21,6 +21,7 @@
 
 #include "areabench/runner/database.hpp"
 #include "areabench/runner/execute.hpp"
+#include "areabench/runner/external.hpp"
 #include "areabench/runner/mpi.hpp"
 
 namespace areabench::runner {
@@ -159,8 +160,11 @@ class ForkPool : public Pool {
     auto live = [fd](const ProgressEvent& e) {
       write_all(fd, fmt::format("P {:.17g} {} {:.17g}\n", e.elapsed_s, e.evaluations, e.best_value));
     };
-    RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, live, false,
-                                [fd] { write_all(fd, "S\n"); });
+    RunResult res = sv.is_external()
+                        ? execute_external_run(job_.suite->instances[r.instance], r, sv, job_.suite->seed, live,
+                                               [fd] { write_all(fd, "S\n"); })
+                        : execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, live, false,
+                                      [fd] { write_all(fd, "S\n"); });
     res.rank = job_.rank;
     res.progress.clear();  // streamed already
     write_all(fd, "R " + result_to_json(res) + "\n");
@@ -254,7 +258,8 @@ class ThreadPool : public Pool {
     threads_.emplace(index, std::thread([this, index] {
       const RunSpec& r = (*job_.runs)[index];
       const SuiteSolver& sv = job_.solver(index);
-      RunResult res = execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, {}, true);
+      RunResult res = sv.is_external() ? execute_external_run(job_.suite->instances[r.instance], r, sv, job_.suite->seed, {})
+                                       : execute_run(job_.instance(index), r.problem, sv.spec, sv.budget, r.seed, {}, true);
       res.rank = job_.rank;
       std::lock_guard<std::mutex> g(m_);
       done_.push_back({index, std::move(res)});

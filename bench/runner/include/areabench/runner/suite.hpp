@@ -20,14 +20,27 @@ struct SuiteInstance {
 // Repetitions of a stochastic solver when a suite file sets none.
 inline constexpr int kDefaultRepetitions = 10;
 
+// A solver outside the binary: a process speaking the ask-tell protocol on its stdin/stdout
+// (docs/protocol/README.md), from a suite entry {"external": {...}} or `solve --external`.
+struct ExternalSolver {
+  std::string name, version;
+  std::vector<std::string> command;  // argv, no shell; command[0] searched on PATH when it has no '/'
+  std::string cwd;                   // working directory of the process ("": the runner's)
+  double grace_s = 5;                // after the time budget (or the stop message): time to answer, s
+  double idle_timeout_s = 300;       // without a time budget: longest silence between messages, s
+};
+
 struct SuiteSolver {
-  std::string spec;       // canonical "name:k=v" (parameters equal to their defaults dropped)
+  std::string spec;       // canonical "name:k=v" (parameters equal to their defaults dropped);
+                          // external solvers: external_solver_spec(name, version)
   int repetitions = 1;
   Budget budget;
   double hard_limit_s = 0;  // wall time after which the run's process is killed; 0: none
   // From "*": runs only on the suite's problems whose decision spaces the solver takes
   // (solver_takes_problem); a solver named explicitly runs on every problem.
   bool wildcard = false;
+  ExternalSolver external;  // set (name non-empty) for an {"external": ...} entry
+  bool is_external() const { return !external.name.empty(); }
 };
 
 struct Suite {
@@ -36,6 +49,10 @@ struct Suite {
   std::vector<SuiteInstance> instances;
   std::vector<std::string> problems;  // problem specs, canonical
   std::vector<SuiteSolver> solvers;
+  // The suite-level defaults every solver entry starts from.
+  Budget budget;
+  int repetitions = kDefaultRepetitions;
+  double hard_limit_s = 0;
 };
 
 struct RunSpec {
@@ -54,6 +71,10 @@ Suite parse_suite(const std::string& text, const std::string& file);
 
 // Every (instance, problem, solver, repetition) of the suite, in a fixed order.
 std::vector<RunSpec> expand_runs(const Suite& s);
+
+// The run key: INSTANCE_HASH|PROBLEM|SOLVER_SPEC|t=TIME,e=EVALS|seed=SUITE_SEED|rep=R.
+std::string run_key(const std::string& instance_hash, const std::string& problem, const std::string& solver_spec,
+                    const Budget& budget, std::uint64_t suite_seed, int repetition);
 
 // "name:k=v" with keys sorted and values equal to the registered defaults dropped; throws
 // std::invalid_argument for an unknown solver or parameter.
