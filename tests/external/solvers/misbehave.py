@@ -1,5 +1,6 @@
 #!/usr/bin/python3
 """Test solver for the ask-tell pipe: one well-behaved or misbehaving mode per argv[1].
+(AREABENCH_PIPE_RECORD=FILE appends every message, both ways, to FILE.)
 ok           shallowest path, a few mutations, final answer (like the example)
 hang         reads the problem, then sleeps ignoring SIGTERM (the runner must SIGKILL it)
 crash        evaluates once, writes to stderr, dies of SIGSEGV
@@ -15,16 +16,30 @@ import json, os, signal, sys, time
 
 mode = sys.argv[1]
 
+record = os.environ.get("AREABENCH_PIPE_RECORD")  # every message, both ways, as JSON lines
+
+def log(direction, text):
+    if record:
+        with open(record, "a") as f:
+            f.write(json.dumps({"from": direction, "message": json.loads(text)}) + "\n")
+
 def send(m):
-    sys.stdout.write(json.dumps(m) + "\n")
+    text = json.dumps(m)
+    log("process", text)
+    sys.stdout.write(text + "\n")
     sys.stdout.flush()
+
+def receive():
+    line = sys.stdin.readline()
+    if line:
+        log("runner", line)
+    return json.loads(line) if line else None
 
 def ask(m):
     send(m)
-    line = sys.stdin.readline()
-    return json.loads(line) if line else None
+    return receive()
 
-problem = json.loads(sys.stdin.readline())
+problem = receive()
 lo = problem["path"]["lower_m"]
 hi = problem["path"]["upper_m"]
 x = list(lo)
