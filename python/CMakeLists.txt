@@ -29,7 +29,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 set(AREABENCH_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "interpreter of the areabench module")
 
-pybind11_add_module(areabench_python_module MODULE src/module.cpp src/routing_env.cpp)
+pybind11_add_module(areabench_python_module MODULE src/module.cpp src/tasks.cpp src/routing_env.cpp)
 set_target_properties(areabench_python_module PROPERTIES OUTPUT_NAME _areabench
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/areabench)
 target_link_libraries(areabench_python_module PRIVATE areabench_all areabench_runner nlohmann_json::nlohmann_json)

@@ -17,6 +17,7 @@ import os as _os
 import tempfile as _tempfile
 
 from ._areabench import (  # noqa: F401  (re-exported)
+    BudgetExhausted,
     Error,
     InfeasibleError,
     InputError,
@@ -34,7 +35,7 @@ __version__ = version()
 __all__ = [
     "Error", "InputError", "InfeasibleError", "NumericalError", "Instance", "Problem",
     "load_instance", "solve", "list_solvers", "list_problems", "list_objectives", "spec",
-    "version", "build_commit", "plugin_search_path", "RoutingEnv",
+    "version", "build_commit", "plugin_search_path", "RoutingEnv", "Suite", "Task", "BudgetExhausted",
 ]
 
 
@@ -244,3 +245,77 @@ class RoutingEnv:
         mean = sum(costs) / n if n else 0.0
         se = (sum((c - mean) ** 2 for c in costs) / (n - 1) / n) ** 0.5 if n >= 2 else 0.0
         return {"mean": mean, "se": se, "costs": costs, "unit": self.unit}
+
+
+class Task:
+    """One run of a suite for a solver written in Python (``Suite(...).tasks(...)``).
+
+    The problem is described as by Problem (``sense``, ``space``, ``bounds``, ``graph``,
+    ``levels_m``, ``variables``, ...); ``instance``, ``problem`` (spec), ``budget``
+    ({max_evaluations, time_limit_s}), ``seed``, ``repetition``, ``key``, ``solver`` (the stored
+    spec ``name`` or ``name:version=V``). ``evaluate(x)`` scores a candidate (the float primary
+    value; ``objectives=True``: the dict of ``last`` with every figure): counted, budget enforced
+    (BudgetExhausted once it is spent: refused, not counted), the anytime curve recorded;
+    InfeasibleError for a candidate that breaks a constraint (counted). ``finish(x=None)`` ends
+    the run with the solver's answer x (or the best candidate evaluated), re-scored by areabench,
+    writes it into the results database and returns the ``solve --json`` dict (plus
+    ``"recorded"``)."""
+
+    def __init__(self, spec, solver, version, recorder):
+        self._t = _areabench._Task(spec, solver, version, recorder)
+        self._summary = None
+
+    def __getattr__(self, name):  # the description and the counters of the compiled task
+        if name.startswith("_"):
+            raise AttributeError(name)
+        return getattr(self._t, name)
+
+    def evaluate(self, x, objectives=False):
+        if self._t.space == "policy" and isinstance(x, dict):
+            x = _json.dumps(x)
+        return self._t.evaluate(x, objectives)
+
+    def finish(self, x=None):
+        if self._summary is None:
+            if self._t.space == "policy" and isinstance(x, dict):
+                x = _json.dumps(x)
+            text, recorded = self._t.finish(x)
+            self._summary = _json.loads(text)
+            self._summary["recorded"] = recorded
+        return self._summary
+
+    def __repr__(self):
+        return f"<areabench.Task {self.solver} on '{self.instance.name}' {self.problem} rep {self.repetition}>"
+
+
+class Suite:
+    """A benchmark suite file (instances/suites/README.md) for a solver written in Python.
+
+    ``for task in Suite(path, db=None).tasks("my_de", version="0.1"): ...`` yields one Task per
+    (instance, problem, repetition), with the budget, repetitions and seeds ``areabench run``
+    gives a solver entry of that name (the suite's ``{"external": ...}`` entry of the name, else the
+    suite's own budget and repetitions). Runs already in the database are skipped (resume;
+    ``resume=False`` yields them again, and their second record is refused). A task left
+    unfinished when the loop moves on is finished with its best candidate. The database is
+    ``db``, else ``$AREABENCH_DB``, else ``results/areabench.sqlite`` (as ``areabench run``);
+    ``areabench compare --db DB`` then shows the solver beside the built-in ones."""
+
+    def __init__(self, path, db=None):
+        self._s = _areabench._Suite(_os.fspath(path))
+        self.db = _os.fspath(db) if db is not None else _os.environ.get("AREABENCH_DB", "results/areabench.sqlite")
+
+    name = property(lambda self: self._s.name)
+    file = property(lambda self: self._s.file)
+    seed = property(lambda self: self._s.seed)
+    problems = property(lambda self: self._s.problems)
+    instances = property(lambda self: self._s.instances, doc="instance names")
+
+    def tasks(self, solver, version="", resume=True):
+        recorder = self._s.recorder(self.db)
+        for spec in self._s.task_specs(solver, version):
+            if resume and recorder.recorded(spec.key):
+                continue
+            task = Task(spec, solver, version, recorder)
+            yield task
+            if not task.finished:
+                task.finish()

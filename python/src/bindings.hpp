@@ -1,6 +1,8 @@
 #pragma once
 // Shared pieces of the Python module's translation units (module.cpp, tasks.cpp, routing_env.cpp).
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>  // in every translation unit alike (pybind11: one set of type casters)
 
 #include <exception>
 #include <memory>

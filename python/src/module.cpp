@@ -440,5 +440,6 @@ PYBIND11_MODULE(_areabench, m) {
   m.attr("BudgetExhausted") = py::handle(g_budget);
   py::register_exception_translator(&raise_translated);
   bind_core(m);
+  bind_tasks(m);
   bind_routing(m);
 }

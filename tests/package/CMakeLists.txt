@@ -7,5 +7,7 @@ add_test(NAME package.install_and_consume
                  -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                  -DWITH_PAGMO=${AREABENCH_WITH_PAGMO} -DPLUGIN_DIR=${AREABENCH_PLUGIN_INSTALL_DIR}
                  -DBUILD_PLUGIN_DIR=${AREABENCH_PLUGIN_BUILD_DIR}
+                 "-DPYTHON=$<$<TARGET_EXISTS:areabench_python_module>:${AREABENCH_PYTHON_EXECUTABLE}>"
+                 -DPYTHON_DIR=${AREABENCH_PYTHON_INSTALL_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

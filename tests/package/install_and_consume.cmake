@@ -77,3 +77,21 @@ if(WITH_PAGMO)
     message(FATAL_ERROR "the installed areabench did not load ${prefix}/${PLUGIN_DIR}/areabench_plugin_pagmo.so")
   endif()
 endif()
+
+# The installed Python module (python/README.md): the same value as the installed command, and
+# the installed plugins found from the module's own location (no AREABENCH_PLUGIN_DIR).
+if(PYTHON)
+  set(script "import areabench, json, sys
+p = areabench.Problem(sys.argv[1])
+v = p.evaluate([5, 25, 45, 65, 45, 25, 5])['value']
+assert v == float(sys.argv[2]), (v, sys.argv[2])
+d = [x for x in areabench.plugin_search_path()][0]
+assert d == sys.argv[3], (d, sys.argv[3])
+if sys.argv[4] in ('ON', 'TRUE', '1'):
+    r = areabench.solve(p, 'ga', pop=10, max_evals=60)
+    assert r['status'] in ('feasible', 'timeout'), r
+print('python module ok', v, d)")
+  run(${CMAKE_COMMAND} -E env --unset=AREABENCH_PLUGIN_DIR PYTHONPATH=${prefix}/${PYTHON_DIR}
+      ${PYTHON} -c "${script}" ${INSTANCE} ${cli_value} ${prefix}/${PLUGIN_DIR} ${WITH_PAGMO})
+  message(STATUS "${out}")
+endif()
