@@ -77,6 +77,10 @@ install(TARGETS areabench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff ${PROJECT_SOURCE_DIR}/CHANGELOG.md
               ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/instances/ DESTINATION ${CMAKE_INSTALL_DATADIR}/areabench/instances)
+# The pipe example beside the instances (suites/byo-smoke.json runs ../../examples/pipe/...), and
+# the protocol it speaks.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/pipe/ DESTINATION ${CMAKE_INSTALL_DATADIR}/areabench/examples/pipe)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/protocol/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/protocol)
 
 set(_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/areabench)
 install(EXPORT areabenchTargets NAMESPACE areabench:: DESTINATION ${_cmake_dir})
