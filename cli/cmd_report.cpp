@@ -1,4 +1,6 @@
-// areabench report --out DIR: static HTML + Markdown report with gnuplot figures (SVG and PNG).
+// areabench report --out DIR: an interactive offline HTML report (leaderboards, per-problem
+// profiles and ECDFs, an explorer; ECharts embedded), summary.md, leaderboard.json, and gnuplot
+// print figures (SVG).
 #include <iostream>
 
 #include "areabench/runner/database.hpp"
@@ -8,11 +10,12 @@
 namespace areabench::cli {
 
 void add_report(CLI::App& app) {
-  auto* c = app.add_subcommand("report", "Write an offline HTML report with gnuplot figures from the results database");
+  auto* c = app.add_subcommand("report", "Write an interactive offline HTML report (leaderboards, profiles, ECDFs, explorer) from the results database");
   struct Opts {
     std::string db = "results/areabench.sqlite", out;
     double solved_gap = 0.01;
     int family_figures = 1;
+    std::string figures = "summary";
     runner::RunFilter filter;
   };
   auto o = std::make_shared<Opts>();
@@ -23,6 +26,9 @@ void add_report(CLI::App& app) {
   c->add_option("--family-figures", o->family_figures,
                 "per-instance figures for the first N instances of each generated family and problem (default 1; -1: all)")
       ->check(CLI::Range(-1, 1000000));
+  c->add_option("--figures", o->figures,
+                "gnuplot print figures (SVG): summary (per problem, default) or all (also every drawn group's maps, gaps, anytime)")
+      ->check(CLI::IsMember({"summary", "all"}));
   add_run_filter_options(*c, o->filter);
   c->callback([=] {
     runner::Database db(o->db, true);
@@ -30,10 +36,11 @@ void add_report(CLI::App& app) {
     ro.out_dir = o->out;
     ro.compare.solved_gap = o->solved_gap;
     ro.family_figures = o->family_figures;
+    ro.figures = o->figures;
     ro.experiments = runner::load_experiments(db);
     ro.database = o->db;
     const auto files = runner::write_report(runner::load_runs(db, o->filter), ro);
-    std::cout << files.html << "\n" << files.markdown << "\n" << files.figures.size() << " figures (SVG + PNG)\n";
+    std::cout << files.html << "\n" << files.markdown << "\n" << files.figures.size() << " print figures (SVG)\n";
   });
 }
 

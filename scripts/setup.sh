@@ -35,6 +35,19 @@ else
   echo "setup: all Debian packages present"
 fi
 
+# The HTML report's front-end (ECharts) and its browser test (puppeteer-core) come from the npm
+# registry (bench/runner/web/package.json; `npm ci` runs at configure time into the build tree).
+# Node.js with npm is on the machine images we use (NodeSource's nodejs package); where it is not,
+# Debian's nodejs and npm.
+if ! command -v npm > /dev/null; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "setup: installing nodejs npm (the report's front-end comes from the npm registry)"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq nodejs npm
+fi
+
 jobs="${AREABENCH_JOBS:-$(nproc)}"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$jobs"

@@ -14,3 +14,12 @@ add_test(NAME report.browser_check_routing
                  ${PROJECT_SOURCE_DIR}/instances ${CMAKE_CURRENT_BINARY_DIR}/work-routing
                  ${PROJECT_SOURCE_DIR}/instances/suites/routing-smoke.json routing-)
 set_tests_properties(report.browser_check_routing PROPERTIES TIMEOUT 300)
+
+# The interactive report (issue 21) driven by puppeteer-core (bench/runner/web/package.json,
+# installed into the build tree by the runner's configure step): sorting, filtering, hover values,
+# no network request, a non-blank first screen, one leaderboard row per (instance, problem).
+add_test(NAME report.interactive
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interactive_check.sh $<TARGET_FILE:areabench>
+                 ${PROJECT_SOURCE_DIR}/instances ${CMAKE_CURRENT_BINARY_DIR}/work-interactive
+                 ${CMAKE_BINARY_DIR}/web/node_modules)
+set_tests_properties(report.interactive PROPERTIES TIMEOUT 300)

@@ -38,10 +38,18 @@ ExperimentContext current_context() {
     }
   c.cores = static_cast<int>(std::thread::hardware_concurrency());
   c.date_utc = now_utc_iso();
+  c.load_avg = load_average();
   std::ifstream cmd("/proc/self/cmdline", std::ios::binary);
   std::string arg;
   while (std::getline(cmd, arg, '\0')) c.command += (c.command.empty() ? "" : " ") + arg;
   return c;
+}
+
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  if (!(f >> a >> b >> c)) return "";
+  return a + " " + b + " " + c;
 }
 
 }  // namespace areabench::runner

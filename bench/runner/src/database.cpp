@@ -29,7 +29,7 @@ CREATE TABLE IF NOT EXISTS experiments (
   id INTEGER PRIMARY KEY,
   suite TEXT, suite_file TEXT, suite_seed INTEGER,
   git_commit TEXT, build_type TEXT, compiler TEXT, host TEXT, cpu TEXT, cores INTEGER,
-  date TEXT, command TEXT, jobs INTEGER, ranks INTEGER);
+  date TEXT, command TEXT, jobs INTEGER, ranks INTEGER, load_avg TEXT);
 CREATE TABLE IF NOT EXISTS instances (
   id INTEGER PRIMARY KEY,
   name TEXT NOT NULL, content_hash TEXT NOT NULL UNIQUE, source TEXT,
@@ -93,6 +93,15 @@ ALTER TABLE runs ADD COLUMN solution_json TEXT;
 CREATE TABLE IF NOT EXISTS claims (
   run_key TEXT PRIMARY KEY, host TEXT NOT NULL, pid INTEGER NOT NULL, claimed TEXT NOT NULL);
 )SQL";
+
+// experiments.load_avg (the 1-, 5- and 15-minute load averages when the run started, for the
+// report's provenance) is an additive column: added to a database that lacks it, read as "" there.
+bool has_column(sqlite3* db, const std::string& table, const std::string& column) {
+  Stmt q(db, ("PRAGMA table_info(" + table + ")").c_str());
+  while (q.step())
+    if (q.text(1) == column) return true;
+  return false;
+}
 
 std::string host_name() {
   char buf[256] = {0};
@@ -200,6 +209,7 @@ Database::Database(const std::string& path, bool read_only) : path_(path) {
       } else if (now == 1) {
         exec(kMigrate1to2);
       }
+      if (!has_column(db_, "experiments", "load_avg")) exec("ALTER TABLE experiments ADD COLUMN load_avg TEXT");
       exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
       t.commit();
       version_ = kSchemaVersion;
@@ -238,10 +248,10 @@ void Database::exec(const std::string& sql) {
 long long Database::add_experiment(const ExperimentContext& c, const Suite& s, int jobs, int ranks) {
   Transaction t(*this);
   Stmt q(db_, "INSERT INTO experiments(suite, suite_file, suite_seed, git_commit, build_type, compiler, host, cpu,"
-              " cores, date, command, jobs, ranks) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
+              " cores, date, command, jobs, ranks, load_avg) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   q.bind(1, s.name).bind(2, s.file).bind(3, static_cast<long long>(s.seed)).bind(4, c.git_commit).bind(5, c.build_type)
       .bind(6, c.compiler).bind(7, c.host).bind(8, c.cpu).bind(9, c.cores).bind(10, c.date_utc).bind(11, c.command)
-      .bind(12, jobs).bind(13, ranks);
+      .bind(12, jobs).bind(13, ranks).bind(14, c.load_avg);
   q.step();
   const long long id = sqlite3_last_insert_rowid(db_);
   t.commit();
@@ -382,8 +392,11 @@ bool RunFilter::matches(const StoredRun& r) const {
 
 std::vector<StoredExperiment> load_experiments(Database& db) {
   std::vector<StoredExperiment> out;
-  Stmt q(db.handle(), "SELECT id, suite, suite_file, suite_seed, git_commit, build_type, compiler, host, cpu, cores, date,"
-                      " command, jobs, ranks FROM experiments ORDER BY id");
+  const bool load = has_column(db.handle(), "experiments", "load_avg");
+  const std::string sql = std::string("SELECT id, suite, suite_file, suite_seed, git_commit, build_type, compiler, host, cpu,"
+                                      " cores, date, command, jobs, ranks") +
+                          (load ? ", load_avg" : "") + " FROM experiments ORDER BY id";
+  Stmt q(db.handle(), sql.c_str());
   while (q.step()) {
     StoredExperiment e;
     e.id = q.i64(0);
@@ -400,6 +413,7 @@ std::vector<StoredExperiment> load_experiments(Database& db) {
     e.command = q.text(11);
     e.jobs = static_cast<int>(q.i64(12));
     e.ranks = static_cast<int>(q.i64(13));
+    if (load) e.load_avg = q.text(14);
     out.push_back(std::move(e));
   }
   return out;

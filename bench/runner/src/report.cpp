@@ -3,9 +3,14 @@
 #include <unistd.h>
 
 #include "gnuplot_run.hpp"
+#include "report_assets.hpp"
+#include "report_data.hpp"
 #include "report_stats.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -30,6 +35,7 @@
 namespace areabench::runner {
 
 namespace fs = std::filesystem;
+using json = nlohmann::json;
 
 std::string html_escape(const std::string& s) {
   std::string o;
@@ -77,12 +83,10 @@ std::string gnuplot_quote(const std::string& s) {
 
 namespace {
 
-const char* kColors[] = {"#e41a1c", "#377eb8", "#4daf4a", "#984ea3", "#ff7f00", "#a65628", "#f781bf",
-                         "#999999", "#000000", "#17becf", "#bcbd22", "#1f3a93"};
-std::string color_at(size_t i) { return kColors[i % (sizeof kColors / sizeof kColors[0])]; }
-
 std::string slug(const std::string& s) { return file_slug(s, '_'); }
 std::string gq(const std::string& s) { return gnuplot_quote(s); }
+// Key entries: the keys are noenhanced, so names go in plain (printed as written, no backslashes).
+std::string kq(const std::string& s) { return gnuplot_plain_quote(s); }
 // Text in a gnuplot data file column: double-quoted there, so no quotes or control characters.
 std::string data_text(const std::string& s) {
   std::string o;
@@ -136,16 +140,16 @@ std::string md_to_html(const std::string& md, std::vector<std::pair<std::string,
   bool table = false, header = false;
   while (std::getline(in, line)) {
     if (!line.empty() && line[0] == '|') {
-      if (!table) out << "<table>\n", table = true, header = true;
+      if (!table) out << "<table class=\"static\">\n", table = true, header = true;
       auto cells = split_row(line);
       if (!cells.empty() && cells[0].find("---") != std::string::npos) continue;
-      out << "<tr>";
+      out << (header ? "<thead><tr>" : "<tr>");
       for (const auto& c : cells) out << (header ? "<th>" : "<td>") << inline_md(c) << (header ? "</th>" : "</td>");
-      out << "</tr>\n";
+      out << (header ? "</tr></thead><tbody>\n" : "</tr>\n");
       header = false;
       continue;
     }
-    if (table) out << "</table>\n", table = false;
+    if (table) out << "</tbody></table>\n", table = false;
     if (line.rfind("## ", 0) == 0) {
       const std::string id = "t-" + slug(line.substr(3));
       out << "<h3 id=\"" << id << "\">" << inline_md(line.substr(3)) << "</h3>\n";
@@ -156,10 +160,39 @@ std::string md_to_html(const std::string& md, std::vector<std::pair<std::string,
       out << "<p>" << inline_md(line) << "</p>\n";
     }
   }
-  if (table) out << "</table>\n";
+  if (table) out << "</tbody></table>\n";
   return out.str();
 }
 
+}  // namespace
+
+// A report file written whole or not at all: a temporary file beside it, then rename(). Throws
+// std::runtime_error naming the file and the system's reason (a full disk among them).
+void write_text_file(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("report: cannot write " + tmp + ": " + std::strerror(errno));
+    f.write(content.data(), static_cast<std::streamsize>(content.size()));
+    f.flush();
+    if (!f) {
+      const int e = errno;
+      std::remove(tmp.c_str());
+      throw std::runtime_error("report: cannot write " + path + ": " + std::strerror(e));
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error("report: cannot move " + tmp + " to " + path + ": " + std::strerror(e));
+  }
+}
+
+namespace {
+
+// Print figures: gnuplot to NAME.svg only (one vector format). A figure whose SVG is byte for byte
+// one drawn before (e.g. the same yoyo tracks under three evaluators) is not kept twice: the file
+// is removed and file(NAME) names the first one.
 class Plotter : public ReportPlotter {
  public:
   Plotter(std::string gnuplot, std::string dir) : gnuplot_(std::move(gnuplot)), dir_(std::move(dir)) {
@@ -167,28 +200,39 @@ class Plotter : public ReportPlotter {
   }
   std::string data(const std::string& name, const std::string& content) override {
     const std::string rel = "data/" + name;
-    std::ofstream f(fs::path(dir_) / rel);
-    f << content;
+    write_text_file((fs::path(dir_) / rel).string(), content);
     return rel;
   }
-  // Renders `body` (gnuplot commands, run in dir_) to NAME.svg and NAME.png.
   void render(const std::string& name, int w, int h, const std::string& body) override {
     std::ostringstream s;
     s << "set encoding utf8\n";
     s << "set terminal svg size " << w << "," << h << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\n";
-    s << "set output '" << name << ".svg'\n" << body << "\nunset multiplot\nset output\nreset\n";
-    s << "set terminal pngcairo size " << w << "," << h << " enhanced font 'Helvetica,10' background '#ffffff'\n";
-    s << "set output '" << name << ".png'\n" << body << "\nunset multiplot\nset output\n";
+    s << "set output '" << name << ".svg'\n" << body << "\nunset multiplot\nset output\n";
     const std::string script = data(name + ".gp", s.str());  // kept for re-plotting by hand
     const std::string log = (fs::path(dir_) / "data" / (name + ".log")).string();
     const int rc = run_gnuplot(gnuplot_, dir_, s.str(), log);
-    if (rc != 0 || !fs::exists(fs::path(dir_) / (name + ".svg")) || !fs::exists(fs::path(dir_) / (name + ".png")))
+    const fs::path svg = fs::path(dir_) / (name + ".svg");
+    if (rc != 0 || !fs::exists(svg))
       throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
                                dir_ + "/" + script + ", log " + log + ")");
+    std::ifstream in(svg, std::ios::binary);
+    const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto [it, fresh] = by_content_.emplace(content, name);
+    if (!fresh) {
+      fs::remove(svg);
+      alias_[name] = it->second;
+    }
+  }
+  // The figure's file base name: NAME, or the earlier figure it duplicates.
+  std::string file(const std::string& name) const {
+    const auto it = alias_.find(name);
+    return it == alias_.end() ? name : it->second;
   }
 
  private:
   std::string gnuplot_, dir_;
+  std::map<std::string, std::string> by_content_;  // SVG text -> first figure name
+  std::map<std::string, std::string> alias_;
 };
 
 const char* kPalette = "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b5', 3 '#a4fc3c', 4 '#fbb938', 5 '#e4460a', 6 '#7a0403')\n";
@@ -196,11 +240,6 @@ const char* kPalette = "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b
 // Gaps on log axes: a gap of 0 (the reference itself) is drawn at this floor, in percent.
 constexpr double kGapFloorPct = 1e-4;
 double gap_pct_for_log(double gap) { return std::max(kGapFloorPct, 100 * gap); }
-
-double paths_number(const std::string& s) {
-  if (s.empty()) return std::nan("");
-  return std::strtod(s.c_str(), nullptr);  // exact digits; double is enough for a log axis
-}
 
 std::string num(double v, int digits = 4) {
   std::ostringstream s;
@@ -227,20 +266,6 @@ double quantile(const std::vector<double>& sorted, double q) {
   return frac > 0 ? sorted[lo] + frac * (sorted[hi] - sorted[lo]) : sorted[lo];
 }
 
-// COCO-style targets: gap fractions 10^0, 10^-0.2, ..., 10^-6 (31 targets) and exactly 0.
-std::vector<double> many_targets() {
-  std::vector<double> t;
-  for (int k = 0; k <= 30; ++k) t.push_back(std::pow(10.0, -k / 5.0));
-  t.push_back(0.0);
-  return t;
-}
-
-struct Section {
-  std::string id, title, html;
-  std::vector<ReportFigure> figures;
-  std::string markdown;  // before the figures in summary.md (extra sections)
-};
-
 }  // namespace
 
 std::string find_gnuplot(const std::string& hint) {
@@ -259,11 +284,158 @@ std::string find_gnuplot(const std::string& hint) {
   return "";
 }
 
+
+namespace {
+
+// Per problem (all its groups), the print versions of the page's profiles and ECDFs, from the
+// same curves the data file holds.
+std::vector<ReportFigure> problem_print_figures(const json& problem, Plotter& P,
+                                                const std::map<std::string, SolverStyle>& styles) {
+  std::vector<ReportFigure> out;
+  if (problem["curves"].empty()) return out;
+  const json& c = problem["curves"][0];
+  const std::string name = problem["name"].get<std::string>();
+  const std::string slugged = file_slug(name, '_');
+  auto steps = [&](const std::string& fig, const json& curves, double x0, double xscale, double x1) {
+    std::string plot;
+    for (const auto& cv : curves) {
+      const std::string s = cv["solver"].get<std::string>();
+      std::ostringstream d;
+      d << x0 << " 0\n";
+      double last = 0;
+      for (const auto& p : cv["points"]) {
+        if (!p[0].is_number() || !p[1].is_number()) continue;
+        d << std::max(x0, xscale * p[0].get<double>()) << " " << p[1].get<double>() << "\n";
+        last = p[1].get<double>();
+      }
+      d << x1 << " " << last << "\n";
+      const std::string f = P.data(fig + "-" + file_slug(s, '_') + ".dat", d.str());
+      const SolverStyle& st = styles.at(s);
+      plot += std::string(plot.empty() ? "plot " : ", ") + "'" + f + "' u 1:2 w steps lw 2 lc rgb '" + st.color + "' dt " +
+              std::to_string(st.gnuplot_dashtype()) + " title \"" + kq(s) + "\"";
+    }
+    return plot;
+  };
+  auto xmax_of = [](const json& curves, double scale) {
+    double m = 1;
+    for (const auto& cv : curves)
+      for (const auto& p : cv["points"])
+        if (p[0].is_number()) m = std::max(m, scale * p[0].get<double>());
+    return m;
+  };
+  auto fig = [&](const std::string& key, const std::string& title, const std::string& xlabel, bool logx, double x0,
+                 double scale, const std::string& caption) {
+    const json& curves = c[key];
+    const double xmax = logx ? xmax_of(curves, scale) * 2 : 1 + (xmax_of(curves, scale) - 1) * 1.1 + 1e-3;
+    const std::string figname = slugged + "-" + file_slug(key, '-');
+    const std::string plot = steps(figname, curves, x0, scale, xmax);
+    if (plot.empty()) return;
+    std::ostringstream b;
+    b << (logx ? "set logscale x\nset format x '10^{%L}'\n" : "") << "set xlabel \"" << gq(xlabel) << "\"\n"
+      << "set ylabel 'share'\nset yrange [0:1.05]\nset xrange [" << x0 << ":" << xmax << "]\nset grid\n"
+      << "set key outside right top noenhanced\nset title \"" << kq(title + " (" + name + ")") << "\" noenhanced\n";
+    P.render(figname, 900, 480, b.str() + plot + "\n");
+    out.push_back({figname, title + " (" + name + ")", caption});
+  };
+  fig("quality_profile", "Performance profile: solution quality", "τ (ratio to the best mean objective)", false, 1, 1,
+      "Dolan-Moré profile over the " + name + " groups only: share of groups on which a solver's mean objective is within ratio τ of the best solver's.");
+  fig("time_profile", "Performance profile: wall time", "τ (ratio to the fastest solving solver)", true, 1, 1,
+      "Share of " + name + " groups solved (mean gap within the solved gap) within τ times the fastest solving solver's wall time.");
+  fig("ecdf_evaluations", "Fixed target: ECDF over evaluations", "objective evaluations", true, 1, 1,
+      "COCO-style runtime distribution over the " + name + " groups: share of (run, target) pairs whose best-so-far gap reached the target within x evaluations.");
+  fig("ecdf_time", "Fixed target: ECDF over time", "wall time (s)", true, 1e-6, 1,
+      "Share of (run, target) pairs of the " + name + " groups whose best-so-far gap reached the target by wall time t.");
+  fig("final_gap", "Fixed budget: ECDF of the final gap", "final gap to the reference (%)", true, 1e-4, 100,
+      "Share of the runs of each solver on the " + name + " groups whose final gap is at most x (a gap of 0 is drawn at 1e-4 %).");
+  return out;
+}
+
+// Markdown text: characters that Markdown or HTML would read as markup are escaped, so a name
+// such as "<script>" prints as written in summary.md.
+std::string md_text(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '|': o += "\\|"; break;
+      case '*': case '_': case '`': case '[': case ']': case '\\': o += '\\'; o += c; break;
+      default: o += (static_cast<unsigned char>(c) < 0x20 ? ' ' : c);
+    }
+  }
+  return o;
+}
+
+std::string leaderboard_markdown(const json& data) {
+  std::ostringstream md;
+  for (const auto& p : data["problems"]) {
+    md << "## Leaderboard: " << md_text(p["name"].get<std::string>()) << "\n\n" << md_text(p["summary"].get<std::string>())
+       << "\n\nCells: median gap to the reference (★ a run proved optimality; **bold**: best of the row).\n\n| instance | problem | reference |";
+    for (const auto& s : p["solvers"]) md << " " << md_text(s.get<std::string>()) << " |";
+    md << "\n|---|---|---:|";
+    for (size_t i = 0; i < p["solvers"].size(); ++i) md << "---:|";
+    md << "\n";
+    for (const auto& id : p["rows"]) {
+      const json& g = data["groups"][id.get<std::string>()];
+      md << "| " << md_text(g["instance"].get<std::string>()) << " | " << md_text(g["problem"].get<std::string>()) << " | "
+         << (g["reference"].is_number() ? num(g["reference"].get<double>(), 8) : std::string("-"))
+         << (g["proven_optimal"].get<bool>() ? " (proven)" : "") << " |";
+      for (const auto& s : p["solvers"]) {
+        const std::string sn = s.get<std::string>();
+        if (!g["cells"].contains(sn)) {
+          md << " |";
+          continue;
+        }
+        const json& c = g["cells"][sn];
+        const json gap = c.contains("gap_median") && c["gap_median"].is_number() ? c["gap_median"] : c["gap_mean"];
+        std::string t = gap.is_number() ? num(100 * gap.get<double>(), 3) + " %" : std::string("no value");
+        if (c["optimal"].get<bool>()) t = "★ " + t;
+        if (c["best"].get<bool>()) t = "**" + t + "**";
+        md << " " << t << " |";
+      }
+      md << "\n";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+std::string provenance_html(const json& prov) {
+  std::ostringstream h;
+  h << "<table class=\"static prov\"><thead><tr><th>experiment</th><th>suite</th><th>date (UTC)</th><th>commit of the binary</th>"
+       "<th>build</th><th>host</th><th>CPU (cores)</th><th>load average at start</th><th>jobs × ranks</th><th>command</th></tr></thead><tbody>\n";
+  for (const auto& e : prov["experiments"]) {
+    const std::string commit = e["commit"].get<std::string>();
+    h << "<tr><td>" << e["id"].get<long long>() << "</td><td>" << html_escape(e["suite"].get<std::string>()) << " <code>"
+      << html_escape(e["suite_file"].get<std::string>()) << "</code> (seed " << e["seed"].get<long long>() << ")</td><td>"
+      << html_escape(e["date"].get<std::string>()) << "</td><td><code title=\"" << html_escape(commit) << "\">"
+      << html_escape(commit.substr(0, 12)) << "</code></td><td>" << html_escape(e["build"].get<std::string>()) << ", "
+      << html_escape(e["compiler"].get<std::string>()) << "</td><td>" << html_escape(e["host"].get<std::string>()) << "</td><td>"
+      << html_escape(e["cpu"].get<std::string>()) << " (" << e["cores"].get<int>() << ")</td><td>"
+      << html_escape(e["load_avg"].get<std::string>().empty() ? std::string("not recorded") : e["load_avg"].get<std::string>())
+      << "</td><td>" << e["jobs"].get<int>() << " × " << e["ranks"].get<int>() << "</td><td><code>"
+      << html_escape(e["command"].get<std::string>()) << "</code></td></tr>\n";
+  }
+  h << "</tbody></table>\n";
+  return h.str();
+}
+
+std::string figure_html(const std::string& file, const std::string& title, const std::string& caption) {
+  const std::string id = "fig-" + file.substr(0, file.size() - 4);  // NAME.svg -> fig-NAME
+  return "<figure id=\"" + html_escape(id) + "\"><img src=\"" + html_escape(file) + "\" alt=\"" + html_escape(title) + "\" loading=\"lazy\"><figcaption><b>" +
+         html_escape(title) + ".</b> " + html_escape(caption) + " (<a href=\"" + html_escape(file) + "\">SVG</a>)</figcaption></figure>\n";
+}
+
+}  // namespace
+
 ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions& o) {
   const std::string gp = find_gnuplot(o.gnuplot);
   if (gp.empty())
     throw std::runtime_error("gnuplot not found (needed for the report figures); install it with `apt-get install gnuplot-nox`");
   if (runs.empty()) throw std::invalid_argument("the results database holds no runs: nothing to report");
+  if (o.figures != "summary" && o.figures != "all")
+    throw std::invalid_argument("report --figures '" + o.figures + "': expected summary or all");
   {
     std::error_code ec;
     if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
@@ -276,14 +448,14 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   const std::string dir = fs::absolute(o.out_dir).string();
   Plotter P(gp, dir);
   const Comparison C = compare(runs, o.compare);
-  CompareOptions many = o.compare;
-  many.target_gaps = many_targets();
-  const Comparison CM = compare(runs, many);  // the ECDFs over many targets
-  std::map<std::string, size_t> solver_color;
-  for (size_t i = 0; i < C.solvers.size(); ++i) solver_color[C.solvers[i]] = i;
-  auto color = [&](const std::string& s) { return color_at(solver_color.count(s) ? solver_color[s] : 0); };
-  // File names from names and specs: one slug per distinct string, never shared (a figure of one
-  // instance must not overwrite another's: "a b" and "a_b" both slug to a_b).
+  const Significance S = significance(C, runs);
+  const std::map<std::string, SolverStyle> styles = solver_styles(C.solvers);
+  auto color = [&](const std::string& s) { return styles.count(s) ? styles.at(s).color : std::string("#000000"); };
+  auto dt = [&](const std::string& s) { return styles.count(s) ? styles.at(s).gnuplot_dashtype() : 1; };
+  auto pt = [&](const std::string& s) { return styles.count(s) ? styles.at(s).gnuplot_pointtype() : 7; };
+  const GroupKeys keys = group_keys(C, runs, o.family_figures);
+  const bool all_figures = o.figures == "all";
+  // File names from names and specs: one slug per distinct string, never shared.
   std::map<std::string, std::string> slug_of;
   std::set<std::string> slug_used;
   auto uslug = [&](const std::string& key, const std::string& readable) {
@@ -296,69 +468,17 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
   };
   auto sslug = [&](const std::string& solver) { return uslug("solver\n" + solver, solver); };
 
-  std::vector<Section> sections;
-
-  // --- Provenance ---------------------------------------------------------------------------
-  {
-    Section s{"provenance", "Provenance", "", {}, ""};
-    std::set<long long> used;
-    for (const auto& r : runs) used.insert(r.experiment_id);
-    std::ostringstream h;
-    h << "<p>Report written " << html_escape(now_utc_iso()) << " by areabench " << kVersion << " (commit <code>"
-      << html_escape(build_commit()) << "</code>, " << html_escape(kBuildType) << ") from "
-      << (o.database.empty() ? std::string("the results database") : "<code>" + html_escape(o.database) + "</code>") << ": "
-      << runs.size() << " runs, " << C.groups.size() << " (instance, problem) groups, " << C.solvers.size()
-      << " solver configurations.</p>\n";
-    if (!o.experiments.empty()) {
-      h << "<table class=\"prov\"><tr><th>experiment</th><th>suite</th><th>date (UTC)</th><th>commit of the binary</th>"
-           "<th>build</th><th>host</th><th>CPU (cores)</th><th>jobs × ranks</th><th>command</th></tr>\n";
-      for (const auto& e : o.experiments) {
-        if (!used.count(e.id)) continue;
-        h << "<tr><td>" << e.id << "</td><td>" << html_escape(e.suite) << " <code>" << html_escape(e.suite_file)
-          << "</code> (seed " << e.suite_seed << ")</td><td>" << html_escape(e.date) << "</td><td><code title=\""
-          << html_escape(e.git_commit) << "\">" << html_escape(e.git_commit.substr(0, 12)) << "</code></td><td>"
-          << html_escape(e.build_type) << ", " << html_escape(e.compiler) << "</td><td>" << html_escape(e.host) << "</td><td>"
-          << html_escape(e.cpu) << " (" << e.cores << ")</td><td>" << e.jobs << " × " << e.ranks << "</td><td><code>"
-          << html_escape(e.command) << "</code></td></tr>\n";
-      }
-      h << "</table>\n";
-    }
-    s.html = h.str();
-    sections.push_back(std::move(s));
-  }
-
-  // --- Per group --------------------------------------------------------------------------
-  // Members of a generated family beyond the first o.family_figures per (family, problem) get no
-  // section of their own: their numbers are in the tables, compare.csv and the significance
-  // section (a 120-instance families suite would otherwise draw ~900 files, ~150 MB).
-  std::map<std::pair<std::string, std::string>, int> family_groups, family_drawn;
-  auto group_family = [&](const CompareGroup& G) {
-    for (const auto& r : runs)
-      if (r.instance_hash == G.instance_hash) return instance_family(r);
-    return std::string("bundled");
-  };
-  for (const auto& G : C.groups) ++family_groups[{group_family(G), G.problem}];
-  std::vector<Section> group_sections;
+  // Print figures per drawn group (--figures all: maps, gaps, anytime; always: the yoyo grid).
+  std::map<std::string, std::vector<ReportFigure>> group_figs;
   for (size_t gi = 0; gi < C.groups.size(); ++gi) {
     const CompareGroup& G = C.groups[gi];
+    if (!keys.drawn[gi]) continue;
     std::vector<const StoredRun*> M;
     for (const auto& r : runs)
       if (r.instance_hash == G.instance_hash && r.problem == G.problem) M.push_back(&r);
     if (M.empty()) continue;
-    const std::string family = group_family(G);
-    std::string family_note;
-    if (family != "bundled" && o.family_figures >= 0) {
-      const std::pair<std::string, std::string> fk{family, G.problem};
-      if (family_drawn[fk] >= o.family_figures) continue;
-      if (++family_drawn[fk] == 1 && family_groups[fk] > o.family_figures)
-        family_note = "<p>Family <code>" + html_escape(family) + "</code>: " + std::to_string(family_groups[fk]) +
-                      " instances; the figures of the first " + std::to_string(o.family_figures) +
-                      " are drawn (<code>report --family-figures N</code>), the others are in the tables, the "
-                      "significance section and compare.csv.</p>\n";
-    }
     const std::string base = uslug("group\n" + G.instance_hash + "\n" + G.problem, G.instance + "-" + G.problem);
-    Section sec{"g-" + base, G.instance + " / " + G.problem, family_note, {}, ""};
-    std::vector<ReportFigure>& figs = sec.figures;
+    std::vector<ReportFigure>& figs = group_figs[keys.id[gi]];
     const std::string unit = typeset_unit(G.unit);
     // Best run with a path per solver.
     std::map<std::string, const StoredRun*> best;
@@ -408,7 +528,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       b << "plot '" << prior << "' u 1:2:3:4:5:6:7 w boxxyerror fc palette notitle, '" << bfile
         << "' u 1:2 w lines lw 3 lc rgb '#000000' title 'seabed'";
       for (const auto& [s, f] : pfile)
-        b << ", '" << f << "' u 1:2 w linespoints lw 2 pt 7 ps 0.5 lc rgb '" << color(s) << "' title \"" << gq(s) << "\"";
+        b << ", '" << f << "' u 1:2 w linespoints lw 2 pt " << pt(s) << " ps 0.5 lc rgb '" << color(s) << "' dt " << dt(s) << " title \"" << kq(s) << "\"";
       b << "\n";
       for (const auto& [s, r] : best) {
         const std::string post = panel_data(name + "-post-" + sslug(s) + ".dat", r);
@@ -417,13 +537,13 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
           << "\"\n";
         b << "plot '" << post << "' u 1:2:3:4:5:6:7 w boxxyerror fc palette notitle, '" << bfile
           << "' u 1:2 w lines lw 3 lc rgb '#000000' title 'seabed', '" << pfile[s] << "' u 1:2 w linespoints lw 2 pt 7 ps 0.5 lc rgb '"
-          << color(s) << "' title \"" << gq(s) << "\"\n";
+          << color(s) << "' dt " << dt(s) << " title \"" << kq(s) << "\"\n";
       }
       P.render(name, 1400, 330 * rows, b.str());
       figs.push_back({name, title, caption});
     };
 
-    if (inst && !best.empty()) {
+    if (all_figures && inst && !best.empty()) {
       const oa::SvpVarianceObjective obj(*inst);
       const auto& model = obj.model();
       const Field2D& S = inst->svp.sigma_m_s;
@@ -479,13 +599,13 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
                      "style): diag(A Λc(−) Aᵀ) a priori, then diag(A Λc(+) Aᵀ) after each solver's best path (Eq. 5.29), "
                      "with A = ∂TLr/∂c by the tangent-linear PE.");
         } catch (const std::exception& e) {
-          sec.html += "<p>var(TLr) maps unavailable: " + html_escape(e.what()) + "</p>\n";
+          std::fprintf(stderr, "report: no var(TLr) print figure for %s: %s\n", G.instance.c_str(), e.what());
         }
       }
     }
 
     // Gap to the reference per solver, log axis (bars from zero would hide 0.1 % differences).
-    if (G.has_reference) {
+    if (all_figures && G.has_reference) {
       std::ostringstream d;
       int n = 0;
       for (int ci : G.cells) {
@@ -521,7 +641,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
     }
 
     // Anytime curves: median and interquartile band of the best-so-far gap over the repetitions.
-    if (G.has_reference) {
+    if (all_figures && G.has_reference) {
       double tmin = std::numeric_limits<double>::infinity(), tmax = 0;
       for (const auto* r : M)
         if (!r->progress.empty()) {
@@ -560,8 +680,8 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
             plot += std::string(plot.empty() ? "plot " : ", ") + "'" + fb + "' u 1:2:3 w filledcurves fc rgb '" + color(s) +
                     "' fs transparent solid 0.2 notitle";
           if (!med.str().empty())
-            plot += std::string(plot.empty() ? "plot " : ", ") + "'" + fm + "' u 1:2 w lines lw 2 lc rgb '" + color(s) +
-                    "' title \"" + gq(s + " (" + std::to_string(R.size()) + " runs)") + "\"";
+            plot += std::string(plot.empty() ? "plot " : ", ") + "'" + fm + "' u 1:2 w lines lw 2 lc rgb '" + color(s) + "' dt " +
+                    std::to_string(dt(s)) + " title \"" + kq(s + " (" + std::to_string(R.size()) + " runs)") + "\"";
         }
         if (!plot.empty()) {
           std::ostringstream b;
@@ -584,172 +704,119 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
              M, inst, base, [&](const std::string& n, const std::string& c) { return P.data(n, c); },
              [&](const std::string& n, int w, int h, const std::string& b) { P.render(n, w, h, b); }))
       figs.push_back({f.name, f.title, f.caption});
-    group_sections.push_back(std::move(sec));
   }
+  for (auto& [id, figs] : group_figs)
+    for (auto& f : figs) f.name = P.file(f.name);
 
-  // --- Summary figures ----------------------------------------------------------------------
-  Section summary{"summary", "Summary", "", {}, ""};
-  auto steps_plot = [&](const std::string& name, const std::vector<Curve1D>& curves, double x0, double x1) {
-    std::string plot;
-    for (const auto& c : curves) {
-      std::ostringstream d;
-      d << x0 << " " << 0 << "\n";
-      for (const auto& [x, y] : c.points) d << std::max(x0, x) << " " << y << "\n";
-      d << x1 << " " << (c.points.empty() ? 0.0 : c.points.back().second) << "\n";
-      const std::string f = P.data(name + "-" + sslug(c.solver) + ".dat", d.str());
-      plot += std::string(plot.empty() ? "plot " : ", ") + "'" + f + "' u 1:2 w steps lw 2 lc rgb '" + color(c.solver) +
-              "' title \"" + gq(c.solver) + "\"";
-    }
-    return plot;
-  };
-  auto profile_fig = [&](const std::string& name, const std::vector<Curve1D>& prof, const std::string& xlabel,
-                         const std::string& title, bool logx, const std::string& caption) {
-    double xmax = 1;
-    for (const auto& c : prof)
-      for (const auto& p : c.points) xmax = std::max(xmax, p.first);
-    xmax = logx ? xmax * 2 : 1 + (xmax - 1) * 1.1 + 1e-3;
-    std::ostringstream b;
-    b << (logx ? "set logscale x\nset format x '10^{%L}'\n" : "") << "set xlabel '" << xlabel << "'\nset ylabel 'share of problems ρ(τ)'\n";
-    b << "set yrange [0:1.05]\nset xrange [1:" << xmax << "]\nset grid\nset key outside right top noenhanced\n";
-    b << "set title '" << title << "'\n";
-    const std::string plot = steps_plot(name, prof, 1, xmax);
-    if (plot.empty()) return;
-    P.render(name, 900, 480, b.str() + plot + "\n");
-    summary.figures.push_back({name, title, caption});
-  };
-  profile_fig("profile-quality", C.quality_profile, "τ (ratio to the best mean objective)", "Performance profile: solution quality",
-              false, "Dolan-Moré profile of solution quality: share of (instance, problem) groups on which a solver's mean objective is within ratio τ of the best solver's (1 + |best − mean|/|best|).");
-  profile_fig("profile-time", C.time_profile, "τ (ratio to the fastest solving solver wall time)", "Performance profile: wall time",
-              true, "Dolan-Moré profile of wall time: share of groups solved (mean gap ≤ " + num(100 * o.compare.solved_gap, 3) +
-                        " %) within τ times the fastest solving solver's time.");
-  const std::vector<double> targets = many_targets();
-  const std::string target_text = std::to_string(targets.size()) + " targets: gaps 10⁰, 10^−0.2, …, 10⁻⁶ and exactly 0";
-  // ECDF over evaluations (COCO style), as compare computes it (Comparison::ecdf_evaluations).
+  ReportDataOptions dopt;
+  dopt.report = &o;
+  dopt.report_commit = build_commit();
+  dopt.report_version = kVersion;
+  dopt.report_date = now_utc_iso();
+  dopt.report_load = load_average();
   {
-    const std::vector<Curve1D>& curves = C.ecdf_evaluations;
-    double emax = 1;
-    for (const auto& c : curves)
-      if (!c.points.empty()) emax = std::max(emax, c.points.back().first);
-    const std::vector<double>& et = C.options.evaluation_targets;
-    double tmax_gap = 0, tmin_gap = std::numeric_limits<double>::infinity();
-    size_t zeros = 0;
-    for (double t : et) {
-      if (t > 0) tmax_gap = std::max(tmax_gap, t), tmin_gap = std::min(tmin_gap, t);
-      else ++zeros;
-    }
-    const std::string eval_target_text = std::to_string(et.size()) + " targets: log-spaced gaps from " + num(100 * tmax_gap, 3) +
-                                         " % down to " + num(100 * tmin_gap, 3) + " %" + (zeros ? " and exactly 0" : "");
-    const std::string plot = steps_plot("ecdf-evals", curves, 1, emax * 2);
-    if (!plot.empty()) {
-      std::ostringstream b;
-      b << "set logscale x\nset format x '10^{%L}'\nset xlabel 'objective evaluations'\nset ylabel 'share of (run, target) pairs reached'\n";
-      b << "set yrange [0:1.05]\nset xrange [1:" << emax * 2 << "]\nset grid\nset key outside right top noenhanced\n";
-      b << "set title 'ECDF of evaluations to reach the target gaps'\n";
-      P.render("ecdf-evals", 900, 480, b.str() + plot + "\n");
-      summary.figures.push_back({"ecdf-evals", "ECDF over evaluations",
-                                 "COCO-style runtime distribution: share of (run, target) pairs whose best-so-far gap reached the "
-                                 "target within x objective evaluations (counted inside the objective), over every group with a "
-                                 "reference, " + eval_target_text + "."});
-    }
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    dopt.report_host = host;
   }
-  {
-    double tmax = 1e-3, tmin = 1e9;
-    for (const auto& c : CM.ecdf)
-      for (const auto& p : c.points) tmax = std::max(tmax, p.first), tmin = std::min(tmin, p.first);
-    tmin = std::max(1e-6, std::min(tmin, tmax) / 2);
-    const std::string plot = steps_plot("ecdf", CM.ecdf, tmin, tmax * 2);
-    if (!plot.empty()) {
-      std::ostringstream b;
-      b << "set logscale x\nset format x '10^{%L}'\nset xlabel 'time (s)'\nset ylabel 'share of (run, target) pairs reached'\nset yrange [0:1.05]\nset grid\n";
-      b << "set key outside right top noenhanced\nset title 'ECDF of wall time to reach the target gaps'\n";
-      b << "set xrange [" << tmin << ":" << tmax * 2 << "]\n";
-      P.render("ecdf", 900, 480, b.str() + plot + "\n");
-      summary.figures.push_back({"ecdf", "ECDF over time",
-                                 "Share of (run, target) pairs whose best-so-far gap reached the target by wall time t, " + target_text + "."});
-    }
-  }
-  {
-    std::ostringstream b;
-    b << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset xlabel 'start-end paths in the graph'\nset ylabel 'mean wall time (s)'\nset grid\n";
-    b << "set key outside right top noenhanced\nset title 'Wall time against problem size'\n";
-    std::string plot;
-    for (const auto& s : C.solvers) {
-      std::vector<std::pair<double, double>> pts;
-      for (const auto& G : C.groups)
-        for (int ci : G.cells)
-          if (C.cells[ci].solver == s && C.cells[ci].statuses.count("unsupported") == 0) {
-            const double x = paths_number(G.paths);
-            if (std::isfinite(x) && x > 0) pts.emplace_back(x, std::max(1e-6, C.cells[ci].wall_mean));
-          }
-      if (pts.empty()) continue;
-      std::sort(pts.begin(), pts.end());
-      std::ostringstream d;
-      for (const auto& [x, y] : pts) d << x << " " << y << "\n";
-      const std::string f = P.data("timing-" + sslug(s) + ".dat", d.str());
-      plot += std::string(plot.empty() ? "plot " : ", ") + "'" + f + "' u 1:2 w linespoints lw 1.5 pt 7 lc rgb '" + color(s) +
-              "' title \"" + gq(s) + "\"";
-    }
-    if (!plot.empty()) {
-      P.render("timing", 900, 480, b.str() + plot + "\n");
-      summary.figures.push_back({"timing", "Timing against problem size", "Mean wall time of each solver on each instance against the number of start-end paths of its graph (supported pairs)."});
-    }
-  }
-  sections.push_back(std::move(summary));
-  for (auto& s : group_sections) sections.push_back(std::move(s));
+  const json data = report_data(runs, C, S, keys, styles, group_figs, dopt);
 
-  // --- Extra sections (report_sections.cpp) -------------------------------------------------
+  // Static sections: per-problem print figures, significance, extra sections.
+  std::ostringstream stat_html, stat_md, nav_static;
+  ReportFiles files;
+  {
+    stat_html << "<section id=\"print\"><h2>Print figures (SVG)</h2>\n<p class=\"summary\">The profiles and ECDFs above as "
+                 "gnuplot SVG for papers, one set per problem; <code>report --figures all</code> adds each group's maps, gap "
+                 "bars and anytime curves.</p>\n";
+    stat_md << "## Print figures\n\n";
+    for (const auto& p : data["problems"])
+      for (const auto& f : problem_print_figures(p, P, styles)) {
+        const std::string file = P.file(f.name) + ".svg";
+        stat_html << figure_html(file, f.title, f.caption);
+        stat_md << "![" << md_text(f.title) << "](" << file << ")\n\n*" << md_text(f.title) << ".* " << md_text(f.caption) << "\n\n";
+        files.figures.push_back(P.file(f.name));
+      }
+    stat_html << "</section>\n";
+    nav_static << "<li><a href=\"#print\">Print figures</a></li>\n";
+  }
+  {
+    const StatsSection stats = significance_section(C, S, runs, gp, dir);  // report_stats.cpp
+    stat_html << "<section id=\"significance\">" << stats.html << "</section>\n";
+    stat_md << stats.markdown;
+    files.figures.insert(files.figures.end(), stats.figures.begin(), stats.figures.end());
+    nav_static << "<li><a href=\"#significance\">Significance</a></li>\n";
+  }
   {
     ReportContext ctx{runs, C, P, color};
     for (const auto& make : extra_report_sections())
-      for (auto& s : make(ctx)) sections.push_back({s.id, s.title, s.html, s.figures, s.markdown});
+      for (auto& s : make(ctx)) {
+        if (s.figures.empty() && s.html.empty()) continue;
+        nav_static << "<li><a href=\"#" << s.id << "\">" << html_escape(s.title) << "</a></li>\n";
+        stat_html << "<section id=\"" << s.id << "\"><h2>" << html_escape(s.title) << "</h2>\n" << s.html;
+        stat_md << "## " << md_text(s.title) << "\n\n" << s.markdown;
+        for (const auto& f : s.figures) {
+          const std::string file = P.file(f.name) + ".svg";
+          stat_html << figure_html(file, f.title, f.caption);
+          stat_md << "![" << md_text(f.title) << "](" << file << ")\n\n*" << md_text(f.title) << ".* " << md_text(f.caption) << "\n\n";
+          files.figures.push_back(P.file(f.name));
+        }
+        stat_html << "</section>\n";
+      }
   }
+  for (const auto& [id, figs] : group_figs)
+    for (const auto& f : figs) files.figures.push_back(f.name);
 
-  // --- HTML and Markdown --------------------------------------------------------------------
-  ReportFiles files;
+  // The page: assets, the data file, index.html, summary.md, leaderboard.json.
+  write_report_assets(dir);
+  write_text_file((fs::path(dir) / "data" / "report-data.js").string(),
+                  "// Written by areabench report; schema: bench/runner/README.md (Report data).\nwindow.AREABENCH_REPORT = " +
+                      data.dump(-1, ' ', false, json::error_handler_t::replace) + ";\n");
+  write_text_file((fs::path(dir) / "leaderboard.json").string(),
+                  leaderboard_only(data).dump(1, ' ', false, json::error_handler_t::replace) + "\n");
   const std::string md_tables = format_markdown(C);
   std::vector<std::pair<std::string, std::string>> table_toc;
   const std::string tables_html = md_to_html(md_tables, table_toc);
-  std::ostringstream html, md, toc;
+  const json& prov = data["provenance"];
+  std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>areabench report</title>\n<style>"
-          "body{font-family:Helvetica,Arial,sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222;line-height:1.4}"
-          "nav{background:#f6f6f6;border:1px solid #ddd;padding:.5em 1em;font-size:14px}nav ul{margin:.3em 0;padding-left:1.2em}"
-          "table{border-collapse:collapse;margin:1em 0;font-size:12px;max-width:100%}"
-          "td,th{border:1px solid #bbb;padding:3px 6px;text-align:right;overflow-wrap:anywhere;vertical-align:top}"
-          "th{background:#eee}td:first-child,th:first-child{text-align:left}table.prov td{text-align:left}"
-          "figure{margin:1.5em 0}img{max-width:100%;height:auto;border:1px solid #ddd}"
-          "figcaption{font-size:13px;color:#444;max-width:1000px}code{font-size:11px;overflow-wrap:anywhere}"
-          "h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}</style></head><body>\n"
-          "<h1 id=\"top\">areabench report</h1>\n";
-  toc << "<nav id=\"toc\"><b>Contents</b><ul>\n";
-  md << "# areabench report\n\nFigures: SVG and PNG beside this file; the HTML version is index.html.\n\n";
-  std::ostringstream body;
-  for (const auto& s : sections) {
-    if (s.figures.empty() && s.html.empty()) continue;
-    toc << "<li><a href=\"#" << s.id << "\">" << html_escape(s.title) << "</a></li>\n";
-    body << "<h2 id=\"" << s.id << "\">" << html_escape(s.title) << "</h2>\n" << s.html;
-    md << "## " << s.title << "\n\n" << s.markdown;
-    for (const auto& f : s.figures) {
-      body << "<figure id=\"fig-" << f.name << "\"><img src=\"" << f.name << ".svg\" alt=\"" << html_escape(f.title)
-           << "\"><figcaption><b>" << html_escape(f.title) << ".</b> " << html_escape(f.caption) << " (<a href=\"" << f.name
-           << ".png\">PNG</a>, <a href=\"" << f.name << ".svg\">SVG</a>)</figcaption></figure>\n";
-      md << "![" << f.title << "](" << f.name << ".png)\n\n*" << f.title << ".* " << f.caption << "\n\n";
-      files.figures.push_back(f.name);
-    }
+          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>areabench report</title>\n"
+          "<link rel=\"stylesheet\" href=\"assets/report.css\">\n<script src=\"assets/echarts.min.js\"></script>\n"
+          "<script src=\"data/report-data.js\"></script>\n</head><body>\n"
+          "<nav id=\"nav\"><b>areabench report</b><div id=\"nav-dynamic\"></div><b>Details</b><ul>\n"
+       << nav_static.str()
+       << "<li><a href=\"#tables\">Tables</a></li>\n<li><a href=\"#provenance\">Provenance</a></li>\n</ul></nav>"
+          "<button id=\"nav-toggle\" type=\"button\" aria-label=\"show or hide the navigation\">☰</button>\n<main>\n"
+          "<header id=\"top\"><h1>areabench report</h1>\n<p class=\"prov-line\">"
+       << runs.size() << " runs, " << C.groups.size() << " (instance, problem) groups, " << C.solvers.size()
+       << " solver configurations; report written " << html_escape(prov["report_date"].get<std::string>()) << " by areabench "
+       << html_escape(kVersion) << " commit <code>" << html_escape(std::string(build_commit()).substr(0, 12)) << "</code> on "
+       << html_escape(prov["report_host"].get<std::string>()) << " (load " << html_escape(prov["report_load_avg"].get<std::string>())
+       << ") from <code>" << html_escape(o.database.empty() ? std::string("the results database") : o.database)
+       << "</code>; runs by commit(s) ";
+  {
+    std::set<std::string> commits;
+    for (const auto& e : prov["experiments"]) commits.insert(e["commit"].get<std::string>().substr(0, 12));
+    bool first = true;
+    for (const auto& c : commits) html << (first ? "" : ", ") << "<code>" << html_escape(c) << "</code>", first = false;
+    if (commits.empty()) html << "unknown";
   }
-  const StatsSection stats = significance_section(C, runs, gp, dir);  // report_stats.cpp
-  md << stats.markdown;
-  files.figures.insert(files.figures.end(), stats.figures.begin(), stats.figures.end());
-  toc << "<li><a href=\"#tables\">Tables</a><ul>\n";
-  for (const auto& [id, title] : table_toc) toc << "<li><a href=\"#" << id << "\">" << inline_md(title) << "</a></li>\n";
-  toc << "</ul></li></ul></nav>\n";
-  html << toc.str() << body.str() << stats.html << "<h2 id=\"tables\">Tables</h2>\n" << tables_html
-       << "<p><a href=\"#top\">Back to the top</a></p></body></html>\n";
-  md << md_tables;
+  html << " (<a href=\"#provenance\">provenance</a>).</p>\n";
+  for (const auto& w : prov["warnings"]) html << "<p class=\"warning\">⚠ " << html_escape(w.get<std::string>()) << "</p>\n";
+  html << "</header>\n<div id=\"leaderboards\"></div>\n<div id=\"charts\"></div>\n<section id=\"explorer\"></section>\n"
+       << stat_html.str() << "<section id=\"tables\"><h2>Tables</h2><details><summary>Every comparison table of "
+       << "<code>areabench compare</code> (" << table_toc.size() << " tables; click to open; columns sort)</summary>\n"
+       << tables_html << "</details></section>\n<section id=\"provenance\"><h2>Provenance</h2>\n" << provenance_html(prov)
+       << "</section>\n</main>\n<script src=\"assets/report.js\"></script>\n</body></html>\n";
   files.html = (fs::path(dir) / "index.html").string();
   files.markdown = (fs::path(dir) / "summary.md").string();
-  std::ofstream(files.html) << html.str();
-  std::ofstream(files.markdown) << md.str();
+  std::ostringstream md;
+  md << "# areabench report\n\n" << runs.size() << " runs, " << C.groups.size() << " groups; written "
+     << md_text(prov["report_date"].get<std::string>()) << " by areabench " << kVersion << " commit "
+     << md_text(build_commit()) << ". Figures: SVG beside this file; the interactive version is index.html.\n\n";
+  for (const auto& w : prov["warnings"]) md << "**Warning:** " << md_text(w.get<std::string>()) << "\n\n";
+  md << leaderboard_markdown(data) << stat_md.str() << md_tables;
+  write_text_file(files.html, html.str());
+  write_text_file(files.markdown, md.str());
   return files;
 }
 

@@ -105,9 +105,10 @@ std::string significance_summary(const Significance& S) {
   return out;
 }
 
-StatsSection significance_section(const Comparison& C, const std::vector<StoredRun>& runs, const std::string& gnuplot,
-                                  const std::string& dir) {
-  const Significance S = significance(C, runs);
+StatsSection significance_section(const Comparison& C, const Significance& S, const std::vector<StoredRun>& runs,
+                                  const std::string& gnuplot, const std::string& dir) {
+  (void)C;
+  (void)runs;
   StatsSection out;
   fs::create_directories(fs::path(dir) / "data");
   std::ostringstream h, md;
@@ -185,8 +186,6 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
     s << "set encoding utf8\nset terminal svg size 900," << height
       << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\nset output '" << name << ".svg'\n"
       << b.str() << "set output\n";
-    s << "set terminal pngcairo size 900," << height << " enhanced font 'Helvetica,10' background '#ffffff'\nset output '"
-      << name << ".png'\nreplot\nset output\n";
     const std::string script = d + "/data/" + name + ".gp";  // kept for re-plotting by hand
     std::ofstream(script) << s.str();
     const std::string log = d + "/data/" + name + ".log";
@@ -194,8 +193,8 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
     if (rc != 0)
       throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
                                script + ", log " + log + ")");
-    if (!fs::exists(d + "/" + name + ".svg") || !fs::exists(d + "/" + name + ".png"))
-      throw std::runtime_error("gnuplot wrote no " + name + ".svg/.png (script " + script + ")");
+    if (!fs::exists(d + "/" + name + ".svg"))
+      throw std::runtime_error("gnuplot wrote no " + name + ".svg (script " + script + ")");
     out.figures.push_back(name);
     const std::string title = "Critical-difference diagram: " + f.family + " (" + f.problem + ")";
     const std::string caption = "Mean Friedman ranks over " + std::to_string(f.instances) +
@@ -205,8 +204,8 @@ StatsSection significance_section(const Comparison& C, const std::vector<StoredR
                                 "): they are not significantly different. Friedman chi2 = " + show(f.chi2, "{:.4g}") +
                                 ", p = " + show(f.p, "{:.3g}") + ".";
     h << "<figure><img src=\"" << name << ".svg\" alt=\"" << esc(title) << "\"><figcaption><b>" << esc(title) << ".</b> "
-      << esc(caption) << " (<a href=\"" << name << ".png\">PNG</a>, <a href=\"" << name << ".svg\">SVG</a>)</figcaption></figure>\n";
-    md << "![" << title << "](" << name << ".png)\n\n*" << title << ".* " << caption << "\n\n";
+      << esc(caption) << " (<a href=\"" << name << ".svg\">SVG</a>)</figcaption></figure>\n";
+    md << "![" << title << "](" << name << ".svg)\n\n*" << title << ".* " << caption << "\n\n";
   }
   if (!S.claims.empty()) {
     h << "<h3>Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)</h3>\n<p>Fraction of a family's instances on which each "

@@ -1,6 +1,6 @@
 #pragma once
 // The report's significance section (issue 14): per family a critical-difference diagram
-// (Friedman mean ranks, bars joining solvers within the Nemenyi CD; gnuplot, SVG and PNG), the
+// (Friedman mean ranks, bars joining solvers within the Nemenyi CD; gnuplot SVG), the
 // robustness of the thesis's orderings with Wilson intervals, and a summary sentence saying which
 // solver differences are significant and which are not. Private to the runner library.
 #include <string>
@@ -27,7 +27,7 @@ std::string significance_summary(const Significance& s);
 
 // Renders the CD diagrams with `gnuplot` (executable path, run without a shell) into dir.
 // Throws std::runtime_error naming the figure and its log when gnuplot fails.
-StatsSection significance_section(const Comparison& c, const std::vector<StoredRun>& runs, const std::string& gnuplot,
-                                  const std::string& dir);
+StatsSection significance_section(const Comparison& c, const Significance& s, const std::vector<StoredRun>& runs,
+                                  const std::string& gnuplot, const std::string& dir);
 
 }  // namespace areabench::runner

@@ -109,6 +109,7 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter = {});
 struct StoredExperiment {
   long long id = 0;
   std::string suite, suite_file, git_commit, build_type, compiler, host, cpu, date, command;
+  std::string load_avg;  // "1-min 5-min 15-min" when the run started; "" in databases before it was recorded
   long long suite_seed = 0;
   int cores = 0, jobs = 0, ranks = 0;
 };

@@ -1,12 +1,14 @@
 #pragma once
-// `areabench report`: one static HTML page (opens offline) with a table of contents and anchors:
-// provenance (build commit, build type, host, date, suite of every experiment), summary figures
-// (performance profiles, ECDFs over evaluations and over time with many targets, timing), then per
-// (instance, problem): prior and posterior σ maps with every solver's path (thesis Fig. 9-12
-// style), prior and posterior var(TLr) maps for the linear-TL problem (Fig. 5-6 style), the gap to
-// the reference per solver on a log axis, anytime curves (median and quartile band over the
-// repetitions), and the comparison tables. Figures in SVG and PNG (gnuplot); summary.md beside
-// index.html holds the tables and the figures.
+// `areabench report` (issue 21): an interactive page that opens offline from file:// (index.html,
+// assets/ with ECharts and our report.js, data/report-data.js: the one data file the page draws):
+// first a leaderboard per problem (rows (instance, problem), columns solvers, each cell the median
+// gap to the proven optimum or the best known with its bootstrap CI and statuses; a row of Friedman
+// mean ranks per family; a "what this shows" paragraph computed from the leaderboard, ranks and
+// claims), then per problem (never pooled across problems) the quality and time profiles and the
+// fixed-target / fixed-budget ECDFs, selectable per family; an explorer for one (instance, problem)
+// (anytime curves with zoom, per-run gaps, σ and var(TLr) maps with one colour scale per map);
+// provenance (commits of the runs and of the report, warning when they differ, hosts, load);
+// print figures in SVG (gnuplot), summary.md, and leaderboard.json (the leaderboard alone).
 //
 // Extra sections (e.g. the yoyo and routing problems) plug in through ReportSectionMaker: write a
 // function in your own .cpp and add one line to report_sections.cpp.
@@ -28,11 +30,14 @@ struct ReportOptions {
   // Per-instance figure sections drawn per (generated family, problem): the first N instances
   // (bundled instances are always drawn); -1: all.
   int family_figures = 1;
+  // gnuplot print figures (SVG): "summary" (per problem: profiles and ECDFs; the yoyo grid; the
+  // significance and extra sections) or "all" (also each drawn group's maps, gap bars, anytime).
+  std::string figures = "summary";
 };
 
 struct ReportFiles {
   std::string html, markdown;
-  std::vector<std::string> figures;  // base names (without .svg / .png), relative to out_dir
+  std::vector<std::string> figures;  // base names of the print figures (NAME.svg), relative to out_dir
 };
 
 // Throws std::runtime_error naming the Debian package (gnuplot-nox) when gnuplot is missing, and
