@@ -96,7 +96,7 @@ TEST(Report, WritesTheInteractivePageItsDataAndOneSvgPerPrintFigure) {
   const auto lb = nlohmann::json::parse(test::read_file(dir + "/out/leaderboard.json"));
   EXPECT_EQ(lb["groups"].size(), 2u);
   EXPECT_FALSE(lb["problems"][0].contains("curves"));
-  EXPECT_NE(md.find("## Leaderboard: svp_path"), std::string::npos);
+  EXPECT_NE(md.find("## Leaderboard: svp\\_path"), std::string::npos);  // Markdown-escaped name
   EXPECT_NE(html.find("Pairwise win rates"), std::string::npos);
 
   // --figures all: also each group's sigma map, gap bars and anytime curves.

@@ -752,7 +752,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       for (auto& s : make(ctx)) {
         if (s.figures.empty() && s.html.empty()) continue;
         nav_static << "<li><a href=\"#" << s.id << "\">" << html_escape(s.title) << "</a></li>\n";
-        stat_html << "<section id=\"" << s.id << "\"><h2>" << html_escape(s.title) << "</h2>\n" << s.html;
+        stat_html << "<section class=\"extra\"><h2 id=\"" << s.id << "\">" << html_escape(s.title) << "</h2>\n" << s.html;
         stat_md << "## " << md_text(s.title) << "\n\n" << s.markdown;
         for (const auto& f : s.figures) {
           const std::string file = P.file(f.name) + ".svg";
