@@ -8,6 +8,7 @@
 
 #include "areabench/instance.hpp"
 #include "areabench/io/export.hpp"
+#include "areabench/params.hpp"
 #include "common.hpp"
 
 namespace areabench::cli {
@@ -49,11 +50,29 @@ std::vector<Eigen::Vector3d> read_samples(const std::string& file) {
     ++no;
     if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (s.empty() && line.find("range") != std::string::npos) continue;
+    // Three decimal numbers (no hex, nan, inf), each in its physical range.
     Eigen::Vector3d v;
-    char c1 = 0, c2 = 0;
-    std::istringstream is(line);
-    if (!(is >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ',' || c2 != ',' || !v.allFinite())
-      throw Exit{kExitBadInput, file + ": line " + std::to_string(no) + ": expected range_m,depth_m,c_m_s"};
+    std::vector<std::string> cells;
+    for (size_t pos = 0;;) {
+      const size_t comma = line.find(',', pos);
+      std::string c = line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+      const auto a = c.find_first_not_of(" \t\r"), b = c.find_last_not_of(" \t\r");
+      cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+    const std::string at = file + ": line " + std::to_string(no) + ": ";
+    if (cells.size() != 3) throw Exit{kExitBadInput, at + "expected range_m,depth_m,c_m_s (3 decimal numbers)"};
+    static const char* const names[3] = {"range_m", "depth_m", "c_m_s"};
+    static const double lo[3] = {0, 0, 1300}, hi[3] = {1e7, 11000, 1800};
+    for (int q = 0; q < 3; ++q) {
+      const auto x = parse_number(cells[q]);
+      if (!x) throw Exit{kExitBadInput, at + names[q] + " = '" + cells[q] + "': expected a finite decimal number"};
+      if (!(*x >= lo[q] && *x <= hi[q]))
+        throw Exit{kExitBadInput, at + names[q] + " = " + cells[q] + ": expected a value in [" + format_value(lo[q]) + ", " +
+                                      format_value(hi[q]) + "] " + (q == 2 ? "m/s (sea water)" : "m")};
+      v[q] = *x;
+    }
     s.push_back(v);
   }
   if (s.empty()) throw Exit{kExitBadInput, file + ": expected at least one CTD sample line range_m,depth_m,c_m_s"};

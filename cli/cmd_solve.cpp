@@ -1,4 +1,5 @@
 // areabench solve | list
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -135,7 +136,8 @@ void add_solve(CLI::App& app) {
     const json routing_json = runner::routing_json(*problem, s, o->policy_out);
     if (o->json) {
       const json j = runner::solve_json(*problem, o->solver, so.seed, run, routing_json);
-      print_json(j);
+      // A failed run still reports (its figures may be missing); it exits 1 below.
+      print_json(j, !(s.status == SolveStatus::Error || s.status == SolveStatus::Invalid));
     } else {
       std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";
       if (!s.solution.depths_m.empty()) {
@@ -145,7 +147,9 @@ void add_solve(CLI::App& app) {
       }
       if (param_problem && !s.solution.params.empty())
         std::cout << "params     " << params_object(*param_problem, s.solution.params).dump() << "\n";
-      for (const auto& v : run.objectives) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+      for (const auto& v : run.objectives)
+        std::cout << v.name << " = " << (std::isfinite(v.value) || !(s.status == SolveStatus::Error || s.status == SolveStatus::Invalid) ? format_value(v.value) : "nan") << " "
+                  << v.unit << "\n";
       if (!routing_json.is_null() && !o->policy_out.empty()) std::cout << "policy     " << o->policy_out << "\n";
       std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
     }

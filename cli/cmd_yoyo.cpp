@@ -19,9 +19,19 @@ std::vector<double> parse_param_values(const ParamProblem& p, const std::string&
   std::vector<bool> given(vars.size(), false);
   std::string known;
   for (const auto& v : vars) known += (known.empty() ? "" : ", ") + v.name;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  // NAME=VALUE items separated by single commas: no empty item (",,", a leading or trailing
+  // comma), every name once.
+  std::vector<std::string> items;
+  for (size_t pos = 0;;) {
+    const size_t comma = text.find(',', pos);
+    items.push_back(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  for (const std::string& item : items) {
+    if (item.empty())
+      throw Exit{kExitBadInput, option + " '" + text + "': expected NAME=VALUE pairs (" + known +
+                                    ") separated by single commas, got an empty item (a leading, doubled or trailing comma)"};
     const auto eq = item.find('=');
     if (eq == std::string::npos)
       throw Exit{kExitBadInput, option + ": expected NAME=VALUE pairs (" + known + "), got '" + item + "'"};
@@ -29,6 +39,7 @@ std::vector<double> parse_param_values(const ParamProblem& p, const std::string&
     size_t i = 0;
     while (i < vars.size() && vars[i].name != key) ++i;
     if (i == vars.size()) throw Exit{kExitBadInput, option + ": unknown parameter '" + key + "'; expected " + known};
+    if (given[i]) throw Exit{kExitBadInput, option + " '" + text + "': parameter '" + key + "' given twice; expected each of " + known + " once"};
     // Decimal or scientific notation (params.hpp's strict parser); "inf" for gamma = +inf.
     const std::optional<double> parsed = val == "inf" ? std::optional<double>(HUGE_VAL) : parse_number(val);
     if (!parsed) throw Exit{kExitBadInput, option + ": " + key + ": expected a number (or inf), got '" + val + "'"};

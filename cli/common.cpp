@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include "areabench/errors.hpp"
 #include "areabench/params.hpp"
 
 #include <cmath>
@@ -55,9 +56,35 @@ std::uint64_t parse_seed_option(const std::string& option, const std::string& te
       parse_int_option(option, text, 0, std::numeric_limits<long long>::max(), "a random seed"));
 }
 
-std::string format_value(double v) { return fmt::format("{:.6g}", v); }
+std::string format_value(double v) {
+  if (!std::isfinite(v)) throw NumericalError("a figure to print is " + fmt::format("{}", v) + ", not a result");
+  return fmt::format("{:.6g}", v);
+}
 
-void print_json(const json& j) { std::cout << j.dump(2) << "\n"; }
+namespace {
+// The JSON path of the first non-finite number ("" if none); explicit nulls are fine.
+std::string non_finite_at(const json& j, const std::string& at) {
+  if (j.is_number_float()) return std::isfinite(j.get<double>()) ? "" : at;
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (std::string p = non_finite_at(it.value(), at + "." + it.key()); !p.empty()) return p;
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i)
+      if (std::string p = non_finite_at(j[i], at + "[" + std::to_string(i) + "]"); !p.empty()) return p;
+  }
+  return "";
+}
+}  // namespace
+
+void require_finite_json(const json& j, const std::string& what) {
+  if (const std::string at = non_finite_at(j, ""); !at.empty())
+    throw NumericalError(what + ": the figure " + (at[0] == '.' ? at.substr(1) : at) + " is not finite");
+}
+
+void print_json(const json& j, bool guard) {
+  if (guard) require_finite_json(j, "JSON output");
+  std::cout << j.dump(2) << "\n";
+}
 
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option) {
   namespace fs = std::filesystem;

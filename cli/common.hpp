@@ -39,9 +39,15 @@ std::uint64_t parse_seed_option(const std::string& option, const std::string& te
 // The `solve --json` pieces live in the runner library (shared with the Python module).
 using runner::objectives_json;
 using runner::summary_json;
-std::string format_value(double v);  // 6 significant digits
-// Prints JSON to stdout with a trailing newline.
-void print_json(const json& j);
+// 6 significant digits; a NaN or infinite value is never printed as a result: NumericalError
+// (exit 1).
+std::string format_value(double v);
+// Prints JSON to stdout with a trailing newline. guard: a NaN or infinite number anywhere is a
+// NumericalError naming its JSON path (exit 1), never printed as null; off only for the report
+// of a run that already failed (exit 1 follows).
+void print_json(const json& j, bool guard = true);
+// NumericalError naming the first non-finite number of j (its JSON path).
+void require_finite_json(const json& j, const std::string& what);
 
 // Writes `text` to `path` atomically (temporary in the same folder, then rename; mode 0644 under
 // the usual umask). `option` names the CLI option in errors (exit 2).

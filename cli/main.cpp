@@ -1,8 +1,11 @@
 // areabench: benchmark optimization solvers on AUV sampling problems (Wang 2007).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "areabench/errors.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/version.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -14,7 +17,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("areabench ") + kVersion + " (commit " + build_commit() + ", " +
                                         kBuildType + ", " + kCompiler + ")");
   for (auto add : cli::commands()) add(app);
+  bool help = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    help = help || a == "-h" || a == "--help" || a == "--help-all" || a == "--version";
+  }
   try {
+    // Every AREABENCH_* variable is parsed strictly before anything runs (help aside).
+    if (!help) check_environment();
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
@@ -41,6 +51,11 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "areabench: " << e.what() << "\n";
     return cli::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // Last resort: set-ups are sized before they allocate, so this is a gap in an estimate.
+    std::cerr << "areabench: error: out of memory (an allocation failed; the size estimates before the work did not "
+                 "catch this set-up, please report it with the command)\n";
+    return cli::kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "areabench: error: " << e.what() << "\n";
     return cli::kExitFailure;

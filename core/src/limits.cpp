@@ -1,6 +1,8 @@
 #include "areabench/limits.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 
@@ -9,15 +11,52 @@
 namespace areabench {
 
 namespace {
-void read_env(const char* name, double& v) {
-  const char* e = std::getenv(name);
-  if (!e || !*e) return;
-  char* end = nullptr;
-  const double x = std::strtod(e, &end);
-  if (end == e || *end != '\0' || !std::isfinite(x) || !(x > 0))
-    throw InputError("environment", name, std::string("expected a positive number, got '") + e + "'");
-  v = x;
+// Decimal numbers only: from_chars takes no hex, no leading '+' or blank, no "inf"/"nan".
+std::optional<double> decimal(const char* e, bool integer) {
+  const char* end = e + std::strlen(e);
+  if (integer) {
+    long long v = 0;
+    const auto r = std::from_chars(e, end, v, 10);
+    if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+    return static_cast<double>(v);
+  }
+  double v = 0;
+  const auto r = std::from_chars(e, end, v, std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
+
+void read_env(const char* name, double& v) {
+  if (const auto x = env_limit(name, false)) v = *x;
+}
+
+// Integer limits of solver/objective parameters (ParamSpec::limit_env), read where the parameter
+// is parsed and checked here for every command.
+constexpr const char* kIntegerLimitVars[] = {"AREABENCH_MAX_THREADS",    "AREABENCH_GA_MAX_POP",   "AREABENCH_IPOPT_MAX_GROUPS",
+                                             "AREABENCH_OMPL_MAX_SAMPLES", "AREABENCH_MC_MAX_TRUTHS", "AREABENCH_MC_MAX_REALIZATIONS"};
+}  // namespace
+
+std::optional<double> env_limit(const char* name, bool integer) {
+  const char* e = std::getenv(name);
+  if (!e || !*e) return std::nullopt;
+  const auto x = decimal(e, integer);
+  if (!x || !(*x > 0) || (integer && *x > 2147483647.0))
+    throw InputError("environment", name,
+                     std::string("expected ") +
+                         (integer ? "a positive integer (decimal digits, 1 .. 2147483647)"
+                                  : "a positive finite decimal number (e.g. 4096 or 1e10; no hex, sign or spaces)") +
+                         ", got '" + e + "'");
+  return x;
+}
+
+void check_environment() {
+  (void)limits();
+  for (const char* v : kIntegerLimitVars) (void)env_limit(v, true);
+  if (const char* e = std::getenv("AREABENCH_KERNEL"); e && *e && std::strcmp(e, "portable") != 0 && std::strcmp(e, "avx2") != 0)
+    throw InputError("environment", "AREABENCH_KERNEL", std::string("expected portable or avx2, got '") + e + "'");
+}
+
+namespace {
 std::string g(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);

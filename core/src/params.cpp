@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "areabench/errors.hpp"
+#include "areabench/limits.hpp"
+
 namespace areabench {
 
 const char* to_string(ParamType t) {
@@ -49,13 +52,14 @@ std::string bound_text(double v) {
 
 std::optional<double> ParamSpec::effective_max() const {
   if (limit_env.empty()) return max;
-  const char* env = std::getenv(limit_env.c_str());
-  if (!env) return max;
-  const auto v = parse_number(env);
-  if (!v)
-    throw std::invalid_argument("environment variable " + limit_env + " = '" + env +
-                                "': expected a number (the limit of parameter '" + name + "')");
-  return *v;
+  std::optional<double> v;
+  try {
+    v = env_limit(limit_env.c_str(), type == ParamType::Int);
+  } catch (const InputError& e) {
+    throw std::invalid_argument("environment variable " + limit_env + " = '" + std::getenv(limit_env.c_str()) + "': " + e.expected() +
+                                " (the limit of parameter '" + name + "')");
+  }
+  return v ? v : max;
 }
 
 std::string ParamSpec::range_text() const {

@@ -11,6 +11,8 @@
 #include <numeric>
 
 #include "areabench/errors.hpp"
+#include "areabench/format.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/io/netcdf.hpp"
 #include "areabench/plugin.hpp"
 #include "areabench/version.hpp"
@@ -139,7 +141,7 @@ Dim classify(const NcFile& f, int dimid) {
 }
 
 GriddedField read_gridded_netcdf(const std::string& file, const std::string& variable, bool need_depth,
-                                 std::optional<int> member) {
+                                 std::optional<int> member, std::optional<LatBand> band) {
   NcFile f(file, variable);
   int vid = -1;
   if (nc_inq_varid(f.id(), variable.c_str(), &vid) != NC_NOERR) {
@@ -183,13 +185,59 @@ GriddedField read_gridded_netcdf(const std::string& file, const std::string& var
   const std::string pos = lower(f.text_att(vid, "positive").value_or(""));
   g.height_positive_up = !(pos == "down" || sn.find("depth") != std::string::npos || lower(g.long_name).find("depth") != std::string::npos);
 
+  auto monotonic = [&](const Dim& d, const std::vector<double>& c, bool circular, const char* what) {
+    for (size_t k = 0; k < c.size(); ++k)
+      if (!std::isfinite(c[k])) f.fail("finite " + std::string(what) + " on '" + d.name + "', got " + num(c[k], 6) + " at index " + std::to_string(k));
+    if (c.size() < 2) return true;
+    auto step = [&](size_t k) {
+      double s = c[k] - c[k - 1];
+      if (circular) s = std::remainder(s, 360.0);  // in [-180, 180]
+      return s;
+    };
+    const bool up = step(1) > 0;
+    double span = 0;
+    for (size_t k = 1; k < c.size(); ++k) {
+      const double s = step(k);
+      span += std::abs(s);
+      if (!(up ? s > 0 : s < 0))
+        f.fail(std::string(what) + " on '" + d.name + "' strictly " + (up ? "increasing" : "decreasing") + " (monotonic" +
+               (circular ? ", wrapping at most once around the globe" : "") + "), got " + num(c[k], 6) + " after " + num(c[k - 1], 6) +
+               " at index " + std::to_string(k));
+    }
+    if (circular && span >= 360) f.fail(std::string(what) + " on '" + d.name + "' covering less than 360 degrees, got " + num(span, 6));
+    return up;
+  };
+  // Only the latitude rows bracketing the band (coordinates checked monotonic first).
+  std::vector<size_t> start(nd, 0), count(nd);
+  {
+    Dim& y = dims[iy];
+    const bool up = monotonic(y, y.coord, false, "latitudes");
+    if (band && y.len > 2) {
+      const auto& c = y.coord;
+      const size_t n = c.size();
+      size_t a = 0, b = n - 1;
+      for (size_t k = 0; k < n; ++k) {
+        if (up ? c[k] <= band->lo : c[k] >= band->hi) a = k;
+        if ((up ? c[k] >= band->hi : c[k] <= band->lo) && b == n - 1) b = k;
+      }
+      if (b < a) std::swap(a, b);
+      start[iy] = a;
+      y.coord = std::vector<double>(c.begin() + static_cast<long>(a), c.begin() + static_cast<long>(b) + 1);
+      y.len = y.coord.size();
+    }
+  }
+  for (int k = 0; k < nd; ++k) count[k] = dims[k].len;
+
   // Raw values, masking as CF: compared before unpacking.
   size_t total = 1;
   for (const auto& d : dims) total *= d.len;
   if (total == 0) f.fail("a non-empty variable");
   if (total > 400'000'000) f.fail("a variable of at most 4e8 values");
+  // The raw values and their reordered copy, before either is allocated.
+  if (const std::string m = over_memory("reading " + variable + " (" + std::to_string(total) + " values, twice)", 16.0 * total); !m.empty())
+    f.fail(m);
   std::vector<double> raw(total);
-  f.check(nc_get_var_double(f.id(), vid, raw.data()), "readable values");
+  f.check(nc_get_vara_double(f.id(), vid, start.data(), count.data(), raw.data()), "readable values");
   std::vector<double> fills = f.num_att(vid, "_FillValue");
   if (fills.empty()) {
     if (type == NC_FLOAT) fills.push_back(static_cast<double>(NC_FILL_FLOAT));
@@ -208,30 +256,32 @@ GriddedField read_gridded_netcdf(const std::string& file, const std::string& var
     x = masked ? kNaN : x * scale + offset;
   }
 
-  // Axes: longitudes wrapped to [lon0, lon0 + 360) and sorted; latitudes and depths sorted.
-  auto order = [](const std::vector<double>& c) {
-    std::vector<size_t> p(c.size());
+  // Axes: strictly monotonic, increasing or decreasing (a longitude axis may wrap once around the
+  // globe, e.g. 170, 175, -180, -175); stored increasing, longitudes from lon0 upwards.
+  auto order = [](size_t n, bool up) {
+    std::vector<size_t> p(n);
     std::iota(p.begin(), p.end(), 0);
-    std::stable_sort(p.begin(), p.end(), [&](size_t a, size_t b) { return c[a] < c[b]; });
+    if (!up) std::reverse(p.begin(), p.end());
     return p;
   };
-  std::vector<double> lon = dims[ix].coord;
-  for (double& x : lon) x = wrap_longitude(x, lon.front());
-  const auto px = order(lon), py = order(dims[iy].coord);
+  const std::vector<double>& lon_raw = dims[ix].coord;
+  const auto px = order(lon_raw.size(), monotonic(dims[ix], lon_raw, true, "longitudes"));
+  for (double y : dims[iy].coord)
+    if (!(y >= -90 && y <= 90)) f.fail("latitudes in [-90, 90] on '" + dims[iy].name + "', got " + num(y, 6));
+  const auto py = order(dims[iy].coord.size(), monotonic(dims[iy], dims[iy].coord, false, "latitudes"));
   std::vector<double> z = iz >= 0 ? dims[iz].coord : std::vector<double>{0.0};
   if (iz >= 0)
     for (double& x : z) x = (dims[iz].up ? -x : x) * dims[iz].scale;
-  const auto pz = order(z);
-  for (size_t k : px) g.lon.push_back(lon[k]);
+  const auto pz = order(z.size(), iz >= 0 ? monotonic(dims[iz], z, false, "depths") : true);
+  // Unwrapped longitudes from the westernmost one (as the file writes it): increasing, < 360 degrees apart.
+  for (size_t k : px) {
+    double x = g.lon.empty() ? lon_raw[k] : g.lon.back() + std::remainder(lon_raw[k] - g.lon.back(), 360.0);
+    if (!g.lon.empty() && x <= g.lon.back()) x += 360;
+    g.lon.push_back(x);
+  }
   for (size_t k : py) g.lat.push_back(dims[iy].coord[k]);
   if (need_depth)
     for (size_t k : pz) g.depth_m.push_back(z[k]);
-  for (size_t k = 1; k < g.lon.size(); ++k)
-    if (!(g.lon[k] > g.lon[k - 1])) f.fail("distinct longitudes on '" + dims[ix].name + "'");
-  for (size_t k = 1; k < g.lat.size(); ++k)
-    if (!(g.lat[k] > g.lat[k - 1])) f.fail("distinct latitudes on '" + dims[iy].name + "'");
-  for (size_t k = 1; k < g.depth_m.size(); ++k)
-    if (!(g.depth_m[k] > g.depth_m[k - 1])) f.fail("distinct depths on '" + dims[iz].name + "'");
   if (g.lon.size() >= 2) {
     const double step = (g.lon.back() - g.lon.front()) / (g.lon.size() - 1);
     g.periodic_lon = g.lon.back() + step >= g.lon.front() + 360 - 1e-6 * step;

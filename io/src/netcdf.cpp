@@ -23,9 +23,10 @@ std::pair<std::string, std::string> split_file_var(const std::string& spec, cons
 }
 
 // The reader is in the NetCDF plugin (io/plugins/netcdf.cpp), loaded by the first call.
-GriddedField read_gridded(const std::string& file, const std::string& variable, bool need_depth, std::optional<int> member) {
+GriddedField read_gridded(const std::string& file, const std::string& variable, bool need_depth, std::optional<int> member,
+                          std::optional<LatBand> band) {
   static auto* const read = plugin_function<decltype(read_gridded)>("netcdf", "read_gridded", "NetCDF import");
-  return read(file, variable, need_depth, member);
+  return read(file, variable, need_depth, member, band);
 }
 
 bool GriddedField::contains(LatLon p) const {

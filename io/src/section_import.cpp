@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "areabench/errors.hpp"
+#include "areabench/format.hpp"
+#include "areabench/instance.hpp"
 #include "areabench/io/netcdf.hpp"
 
 namespace areabench::io {
@@ -96,8 +98,11 @@ void fill(Grid& g, const Loaded& L, LatLon a, LatLon b) {
   }
 }
 
-Loaded load(const FieldSource& s, const std::string& role, bool depth, std::optional<int> member) {
-  return {read_gridded(s.file, s.variable, depth, member), role, s};
+Loaded load(const FieldSource& s, const std::string& role, bool depth, std::optional<int> member, const std::vector<LatLon>& at) {
+  // Only the latitude rows the section needs.
+  LatBand band{90, -90};
+  for (const auto& p : at) band.lo = std::min(band.lo, p.lat_deg), band.hi = std::max(band.hi, p.lat_deg);
+  return {read_gridded(s.file, s.variable, depth, member, band), role, s};
 }
 
 // Mean-field member mm of a loaded field with M members (broadcast when it has one).
@@ -127,6 +132,159 @@ std::string utc_now() {
 
 }  // namespace
 
+namespace {
+
+// Instance limits the importer checks from its options before it reads a field
+// (core/src/instance.cpp states the same ones for any instance).
+constexpr double kMaxStages = 10000, kMaxCurvePoints = 100000, kMaxAxisPoints = 100000, kMaxSvpPoints = 200000;
+
+struct OptRange {
+  const char* option;
+  double value, lo, hi;
+  bool lo_open;
+  const char* unit;
+};
+
+void check_range(const OptRange& r) {
+  const bool ok = std::isfinite(r.value) && (r.lo_open ? r.value > r.lo : r.value >= r.lo) && r.value <= r.hi;
+  if (!ok)
+    throw std::invalid_argument(std::string(r.option) + " = " + num(r.value, 6) + ": expected a number in " + (r.lo_open ? "(" : "[") +
+                                num(r.lo, 6) + ", " + num(r.hi, 6) + "] " + r.unit);
+}
+
+// Every numeric option in its physical range (the instance ranges of instances/README.md), so
+// that an option error names the option, never the output file.
+void check_options(const ImportOptions& o) {
+  const OptRange ranges[] = {
+      {"--stage-spacing", o.stage_spacing_m, 0, 1e6, true, "m"},
+      {"--dr", o.svp_range_step_m, 0, 1e6, true, "m"},
+      {"--bathymetry-step", o.bathymetry_step_m, 0, 1e6, true, "m"},
+      {"--sigma-floor", o.sigma_floor_m_s, 0, 100, false, "m/s"},
+      {"--displacement-rms", o.displacement_rms_m, 0, 11000, false, "m"},
+      {"--Lr", o.Lr_m, 0, 1e7, true, "m"},
+      {"--Lz", o.Lz_m, 0, 11000, true, "m"},
+      {"--noise", o.noise_variance, 1e-8, 1e4, false, "(m/s)^2"},
+      {"--unresolved", o.unresolved_variance, 0, 1e4, false, "(m/s)^2"},
+      {"--depth-min", o.depth_min_m, 0, 11000, false, "m"},
+      {"--level-spacing", o.level_spacing_m, 0, 11000, true, "m"},
+      {"--max-pitch", o.max_pitch_deg, 0, 89.999, true, "degrees"},
+      {"--clearance", o.seabed_clearance_m, 0, 11000, false, "m"},
+      {"--speed", o.speed_m_s, 0, 100, true, "m/s"},
+      {"--oa-dr", o.oa_range_step_m, 0, 1e6, true, "m"},
+      {"--oa-dz", o.oa_depth_step_m, 0, 11000, true, "m"},
+      {"--frequency", o.frequency_hz, 0, 1e5, true, "Hz"},
+      {"background sigma", o.background_sigma_m_s, 0, 100, false, "m/s"},
+  };
+  for (const auto& r : ranges) check_range(r);
+  if (o.depth_max_m) {
+    check_range({"--depth-max", *o.depth_max_m, 0, 11000, true, "m"});
+    if (!(*o.depth_max_m > o.depth_min_m))
+      throw std::invalid_argument("--depth-max = " + num(*o.depth_max_m, 6) + ": expected a depth below --depth-min (" +
+                                  num(o.depth_min_m, 6) + " m)");
+  }
+  if (o.hydrophone_depth_m) check_range({"--hydrophone-depth", *o.hydrophone_depth_m, 0, 11000, true, "m"});
+  if (o.min_seabed_m) check_range({"--min-seabed", *o.min_seabed_m, 0, 11000, true, "m"});
+  if (o.time_index && *o.time_index < 0)
+    throw std::invalid_argument("--time = " + std::to_string(*o.time_index) + ": expected an index >= 0");
+  if (o.levels_m.size() > kMaxAxisPoints)
+    throw std::invalid_argument("--levels: expected at most " + num(kMaxAxisPoints, 6) + " depths, got " + std::to_string(o.levels_m.size()));
+  for (size_t k = 0; k < o.levels_m.size(); ++k) {
+    if (!(o.levels_m[k] >= 0 && o.levels_m[k] <= 11000))
+      throw std::invalid_argument("--levels: expected depths in [0, 11000] m, got " + num(o.levels_m[k], 6));
+    if (k > 0 && !(o.levels_m[k] > o.levels_m[k - 1]))
+      throw std::invalid_argument("--levels: expected strictly increasing depths, got " + num(o.levels_m[k], 6) + " after " +
+                                  num(o.levels_m[k - 1], 6));
+  }
+}
+
+// Grid size from the options alone: refused before any file is opened.
+void check_count(double count, double limit, const std::string& what, const std::string& fix) {
+  if (std::isfinite(count) && count <= limit) return;
+  throw std::invalid_argument(what + " would be about " + num(count, 4) + ", above the limit of " + num(limit, 6) + " (fixed); " + fix);
+}
+
+// The importer option(s) that set an instance field, for errors found by the instance parser.
+std::string options_for(const std::string& field) {
+  auto starts = [&](const char* p) { return field.rfind(p, 0) == 0; };
+  if (starts("section.bathymetry")) return "--bathymetry-step (or a shorter section: --to)";
+  if (starts("section")) return "--from/--to, --stage-spacing";
+  if (starts("svp.grid")) return "--dr, --levels";
+  if (starts("svp.Lr_m")) return "--Lr";
+  if (starts("svp.Lz_m")) return "--Lz";
+  if (starts("svp.noise")) return "--noise";
+  if (starts("svp.unresolved")) return "--unresolved";
+  if (starts("auv.speed") || starts("auv.ctd_rate")) return "--speed, --stage-spacing (or a shorter section: --to)";
+  if (starts("auv.max_pitch")) return "--max-pitch";
+  if (starts("auv.depth_min") || starts("auv.start_depth")) return "--depth-min, --clearance";
+  if (starts("auv.depth_max")) return "--depth-max, --level-spacing";
+  if (starts("auv.seabed_clearance")) return "--clearance";
+  if (starts("graph.stage")) return "--stage-spacing";
+  if (starts("graph")) return "--level-spacing, --stage-spacing, --depth-max, --max-pitch";
+  if (starts("oa_grid")) return "--oa-dr/--oa-dz (a coarser OA grid), --dr (fewer SVP points), or a shorter section (--to)";
+  if (starts("acoustics.frequency")) return "--frequency";
+  if (starts("acoustics.hydrophone")) return "--hydrophone-depth";
+  if (starts("acoustics")) return "--no-acoustics (no TL/PE set-up, no TL Jacobians), --dr (fewer SVP points), --frequency, or a shorter section (--to)";
+  if (starts("name")) return "--name";
+  if (starts("description")) return "--description";
+  return "";
+}
+
+// The instance parser on the imported instance (the skeleton without fields first, then the
+// whole): a refusal names the importer options that set the field, never the output file.
+void check_instance(const ojson& J, const ImportOptions& o, const ImportResult& R, size_t nr, size_t nz, bool with_data) {
+  try {
+    (void)parse_instance(format_instance(J), "(imported section)");
+  } catch (const InputError& e) {
+    std::string opts = options_for(e.field());
+    if (with_data && e.field().rfind("svp.", 0) == 0 && opts.empty()) {
+      opts = "the field files (";
+      for (const FieldSource* f : {&o.temperature, &o.salinity, &o.sound_speed, &o.spread_temperature, &o.spread_salinity, &o.spread_sound_speed})
+        if (f->given()) opts += (opts.back() == '(' ? "" : ", ") + f->file + ":" + f->variable;
+      opts += ")";
+    }
+    throw std::invalid_argument("import netcdf: the " + fmt(R.section_m / 1000, 1) + " km section (" + std::to_string(nr) + " SVP ranges x " +
+                                std::to_string(nz) + " depths" + (o.acoustics ? ", with acoustics" : "") +
+                                ") does not make a valid instance: field '" + e.field() + "': " + e.expected() +
+                                (opts.empty() ? std::string() : "; options that change it: " + opts));
+  }
+}
+
+// "; cut the section before it with --to LAT,LON (X km)" when at least one stage fits before r.
+template <class At>
+std::string cut_hint(const ImportOptions& o, const ImportResult& R, double r_ok, const At& at) {
+  const double r_cut = std::floor(r_ok / o.stage_spacing_m + 1e-9) * o.stage_spacing_m;
+  if (!(r_cut >= o.stage_spacing_m) || r_cut >= R.section_m) return "; no whole stage fits before it: start the section elsewhere (--from)";
+  const LatLon e = at(r_cut);
+  return "; cut the section before it: --to " + fmt(e.lat_deg, 5) + "," + fmt(e.lon_deg, 5) + " (" + fmt(r_cut / 1000, 3) + " km, " +
+         std::to_string(static_cast<long long>(std::llround(r_cut / o.stage_spacing_m))) + " stages)";
+}
+
+// The default AUV depth range needs two levels over the shallowest seabed: where it is too
+// shallow and what would work.
+template <class At>
+std::string shallow_message(const ImportOptions& o, const ImportResult& R, const std::vector<std::pair<double, double>>& zb,
+                            const std::vector<LatLon>& zb_at, double zb_min, size_t k_min, const At& at) {
+  const double need = o.depth_min_m + o.seabed_clearance_m + o.level_spacing_m;
+  size_t first = 0;
+  while (first < zb.size() && zb[first].second >= need) ++first;
+  std::string m = "the seabed at r = " + fmt(zb[k_min].first, 0) + " m (" + fmt(zb_at[k_min].lat_deg, 4) + ", " + fmt(zb_at[k_min].lon_deg, 4) +
+                  ") is " + fmt(zb_min, 2) + " m deep, too shallow for two AUV depth levels: they need a seabed of at least --depth-min + "
+                  "--clearance + --level-spacing = " + num(o.depth_min_m, 6) + " + " + num(o.seabed_clearance_m, 6) + " + " +
+                  num(o.level_spacing_m, 6) + " = " + num(need, 6) + " m everywhere";
+  if (first < zb.size() && first != k_min)
+    m += " (the first sample shallower than that is at r = " + fmt(zb[first].first, 0) + " m (" + fmt(zb_at[first].lat_deg, 4) + ", " +
+         fmt(zb_at[first].lon_deg, 4) + "), " + fmt(zb[first].second, 2) + " m)";
+  m += ". Fixes";
+  m += first > 0 ? cut_hint(o, R, zb[first - 1].first, at) : std::string("; the section starts too shallow: start it elsewhere (--from)");
+  m += "; or lower the shallow samples to " + num(need, 6) + " m with --min-seabed " + num(need, 6) +
+       " (recorded in the provenance; the instance's seabed then differs from the data there)";
+  if (zb_min - o.seabed_clearance_m - o.depth_min_m > 0)
+    m += "; or smaller --depth-min, --clearance, --level-spacing summing to at most " + fmt(zb_min, 2) + " m";
+  return m;
+}
+
+}  // namespace
+
 ImportResult import_section(const ImportOptions& o) {
   ImportResult R;
   if (!o.bathymetry.given()) throw std::invalid_argument("--bathymetry: expected FILE[:VAR]");
@@ -135,42 +293,70 @@ ImportResult import_section(const ImportOptions& o) {
     throw std::invalid_argument("expected either --temp and --salt, or --sound-speed (not both)");
   if (ts && !(o.temperature.given() && o.salinity.given()))
     throw std::invalid_argument(o.temperature.given() ? "--salt: expected FILE[:VAR] with --temp" : "--temp: expected FILE[:VAR] with --salt");
-  if (!(o.stage_spacing_m > 0) || !(o.svp_range_step_m > 0) || !(o.bathymetry_step_m > 0))
-    throw std::invalid_argument("--stage-spacing, --dr, --bathymetry-step: expected lengths > 0 m");
+  check_options(o);
 
   // Geometry.
   R.distance_m = great_circle_distance_m(o.from, o.to);
   R.bearing_deg = initial_bearing_deg(o.from, o.to);
-  const int stages = static_cast<int>(std::floor(R.distance_m / o.stage_spacing_m + 1e-9));
-  if (stages < 1)
+  const double stages_d = std::floor(R.distance_m / o.stage_spacing_m + 1e-9);
+  if (stages_d < 1)
     throw std::invalid_argument("--from/--to: the points are " + fmt(R.distance_m, 1) + " m apart: expected at least one stage (" +
                                 fmt(o.stage_spacing_m, 1) + " m)");
+  check_count(stages_d, kMaxStages, "--stage-spacing = " + num(o.stage_spacing_m, 6) + " m: the stages of the " + fmt(R.distance_m / 1000, 1) + " km section",
+              "expected --stage-spacing >= " + num(R.distance_m / kMaxStages, 4) + " m or a shorter section (--to)");
+  const int stages = static_cast<int>(stages_d);
   R.section_m = stages * o.stage_spacing_m;
   auto at = [&](double r) { return destination(o.from, R.bearing_deg, r); };
+  const std::string km = fmt(R.section_m / 1000, 1) + " km";
+  // Sizes from the options alone, before any file is read (a fine --dr or --bathymetry-step
+  // would otherwise allocate gigabytes).
+  check_count(std::ceil(R.section_m / o.bathymetry_step_m - 1e-9) + 1, kMaxCurvePoints,
+              "--bathymetry-step = " + num(o.bathymetry_step_m, 6) + " m: the bathymetry samples of the " + km + " section",
+              "expected --bathymetry-step >= " + num(R.section_m / (kMaxCurvePoints - 1), 4) + " m or a shorter section (--to)");
+  const double nr_d = std::ceil(R.section_m / o.svp_range_step_m - 1e-9) + 1;
+  check_count(nr_d, kMaxAxisPoints, "--dr = " + num(o.svp_range_step_m, 6) + " m: the SVP ranges of the " + km + " section",
+              "expected --dr >= " + num(R.section_m / (kMaxAxisPoints - 1), 4) + " m or a shorter section (--to)");
+  if (!o.levels_m.empty())
+    check_count(nr_d * o.levels_m.size(), kMaxSvpPoints,
+                "--dr = " + num(o.svp_range_step_m, 6) + " m and --levels (" + std::to_string(o.levels_m.size()) + " depths): the SVP grid points",
+                "expected a coarser --dr (>= " + num(R.section_m / std::max(1.0, kMaxSvpPoints / o.levels_m.size() - 1), 4) +
+                    " m), fewer --levels, or a shorter section (--to)");
 
   // Bathymetry (depth > 0 everywhere along the section).
-  const Loaded B = load(o.bathymetry, "bathymetry", false, std::nullopt);
-  ojson bathy = ojson::array();
   std::vector<std::pair<double, double>> zb;
+  std::vector<LatLon> zb_at;
   const int nb = static_cast<int>(std::ceil(R.section_m / o.bathymetry_step_m - 1e-9));
+  for (int k = 0; k <= nb; ++k) zb_at.push_back(at(std::min(R.section_m, k * o.bathymetry_step_m)));
+  const Loaded B = load(o.bathymetry, "bathymetry", false, std::nullopt, zb_at);
   for (int k = 0; k <= nb; ++k) {
     const double r = std::min(R.section_m, k * o.bathymetry_step_m);
-    const LatLon p = at(r);
+    const LatLon p = zb_at[k];
     const double v = B.f.column(0, p)[0];
     if (!std::isfinite(v))
       throw InputError(o.bathymetry.file, o.bathymetry.variable,
                        "a sea-floor value at every section point; masked at r = " + fmt(r, 0) + " m (" + fmt(p.lat_deg, 4) + ", " +
-                           fmt(p.lon_deg, 4) + ")");
+                           fmt(p.lon_deg, 4) + ")" + cut_hint(o, R, r - o.bathymetry_step_m, at));
     const double depth = B.f.height_positive_up ? -v : v;
     if (!(depth > 0))
       throw InputError(o.bathymetry.file, o.bathymetry.variable,
                        "a sea-floor depth > 0 along the whole section (water); it reaches land at r = " + fmt(r, 0) + " m (" +
-                           fmt(p.lat_deg, 4) + ", " + fmt(p.lon_deg, 4) + "), height " + fmt(-depth, 1) + " m");
+                           fmt(p.lat_deg, 4) + ", " + fmt(p.lon_deg, 4) + "), height " + fmt(-depth, 1) + " m" + cut_hint(o, R, r - o.bathymetry_step_m, at));
     zb.emplace_back(r, round_to(depth, 0.01));
-    bathy.push_back(ojson::array({round_to(r, 0.01), round_to(depth, 0.01)}));
   }
+  // --min-seabed: samples shallower than it are lowered to it (a deliberate change of the data,
+  // recorded in the provenance).
+  std::vector<double> raised_at;
+  if (o.min_seabed_m)
+    for (auto& [r, z] : zb)
+      if (z < *o.min_seabed_m) z = *o.min_seabed_m, raised_at.push_back(r);
+  ojson bathy = ojson::array();
+  for (const auto& [r, z] : zb) bathy.push_back(ojson::array({round_to(r, 0.01), z}));
   double zb_min = 1e300, zb_max = 0;
-  for (const auto& [r, z] : zb) zb_min = std::min(zb_min, z), zb_max = std::max(zb_max, z);
+  size_t k_min = 0;
+  for (size_t k = 0; k < zb.size(); ++k) {
+    if (zb[k].second < zb_min) zb_min = zb[k].second, k_min = k;
+    zb_max = std::max(zb_max, zb[k].second);
+  }
   auto seabed = [&](double r) {
     for (size_t k = 1; k < zb.size(); ++k)
       if (r <= zb[k].first) return zb[k - 1].second + (zb[k].second - zb[k - 1].second) * (r - zb[k - 1].first) / (zb[k].first - zb[k - 1].first);
@@ -179,39 +365,120 @@ ImportResult import_section(const ImportOptions& o) {
 
   // SVP grid.
   std::vector<double> ranges;
-  const int nr = static_cast<int>(std::ceil(R.section_m / o.svp_range_step_m - 1e-9));
+  const int nr = static_cast<int>(nr_d) - 1;
   for (int k = 0; k <= nr; ++k) ranges.push_back(std::min(R.section_m, k * o.svp_range_step_m));
   std::vector<double> depths = o.levels_m;
   if (depths.empty()) {
     const double step = std::max(5.0, std::ceil(zb_max / 99 / 5) * 5);
     for (double z = 0; z < zb_max + step - 1e-9; z += step) depths.push_back(z);
   }
-  for (size_t k = 1; k < depths.size(); ++k)
-    if (!(depths[k] > depths[k - 1])) throw std::invalid_argument("--levels: expected strictly increasing depths");
+  check_count(static_cast<double>(ranges.size()) * depths.size(), kMaxSvpPoints,
+              "--dr = " + num(o.svp_range_step_m, 6) + " m: the SVP grid points (" + std::to_string(ranges.size()) + " ranges x " +
+                  std::to_string(depths.size()) + " depths)",
+              "expected a coarser --dr (>= " + num(R.section_m / std::max(1.0, std::floor(kMaxSvpPoints / depths.size()) - 1), 4) +
+                  " m), fewer --levels, or a shorter section (--to)");
   std::vector<LatLon> pts;
   for (double r : ranges) pts.push_back(at(r));
 
   // AUV depth range.
   const double UB = o.depth_min_m;
-  double LB = o.depth_max_m;
-  if (LB <= 0) {
+  double LB = o.depth_max_m.value_or(0);
+  if (!o.depth_max_m) {
     const int j = static_cast<int>(std::floor((zb_min - o.seabed_clearance_m - UB) / o.level_spacing_m + 1e-9));
-    if (j < 1)
-      throw std::invalid_argument("--depth-max: the shallowest seabed (" + fmt(zb_min, 1) +
-                                  " m) leaves no second depth level; give --depth-max or a smaller --level-spacing");
+    if (j < 1) throw std::invalid_argument("--depth-max: " + shallow_message(o, R, zb, zb_at, zb_min, k_min, at));
     LB = UB + j * o.level_spacing_m;
   }
   if (depths.front() > UB || depths.back() < LB)
     throw std::invalid_argument("--levels: expected SVP depths covering the AUV depths [" + fmt(UB, 1) + ", " + fmt(LB, 1) + "] m");
 
+  // The instance without its fields, checked by the instance parser before any field is read:
+  // every size limit (OA grid and memory, TL grid, PE, Jacobians, graph) and every rule that
+  // involves several options, in milliseconds; errors name the options that set the field.
+  auto build = [&](const Grid& cbar, const Grid& sigma, const std::string& sigma_text, const std::vector<Loaded>& mean,
+                   const std::vector<Loaded>& spread) {
+    ojson J;
+    J["$schema"] = "instance.schema.json";
+    const LatLon end = at(R.section_m);
+    J["name"] = o.name.empty() ? "imported-section" : o.name;
+    J["description"] = o.description.empty()
+                           ? "Section imported from NetCDF: (" + fmt(o.from.lat_deg, 4) + ", " + fmt(o.from.lon_deg, 4) + ") to (" +
+                                 fmt(end.lat_deg, 4) + ", " + fmt(end.lon_deg, 4) + "), " + fmt(R.section_m / 1000, 1) + " km"
+                           : o.description;
+    J["geo"] = {{"origin_lat_deg", round_to(o.from.lat_deg, 1e-7)},
+                {"origin_lon_deg", round_to(o.from.lon_deg, 1e-7)},
+                {"bearing_deg", round_to(R.bearing_deg, 1e-6) >= 360 ? 0.0 : round_to(R.bearing_deg, 1e-6)}};
+    J["section"] = {{"max_range_m", R.section_m}, {"bathymetry_m", bathy}};
+    ojson mean_j = ojson::array(), sig_j = ojson::array();
+    for (size_t i = 0; i < cbar.size(); ++i) {
+      ojson a = ojson::array(), b = ojson::array();
+      for (size_t j = 0; j < cbar[i].size(); ++j) a.push_back(round_to(cbar[i][j], 1e-4)), b.push_back(round_to(sigma[i][j], 1e-4));
+      mean_j.push_back(a);
+      sig_j.push_back(b);
+    }
+    J["svp"] = {{"grid", {{"ranges_m", arr(ranges)}, {"depths_m", arr(depths)}}},
+                {"mean_m_s", mean_j},
+                {"sigma_m_s", sig_j},
+                {"Lr_m", o.Lr_m},
+                {"Lz_m", o.Lz_m},
+                {"noise_variance_m2_s2", o.noise_variance},
+                {"unresolved_variance_m2_s2", o.unresolved_variance}};
+    J["auv"] = {{"speed_m_s", o.speed_m_s}, {"ctd_rate_hz", 1},       {"max_pitch_deg", o.max_pitch_deg},
+                {"depth_min_m", UB},         {"depth_max_m", LB},      {"seabed_clearance_m", o.seabed_clearance_m}};
+    J["graph"] = {{"stage_spacing_m", o.stage_spacing_m}, {"level_spacing_m", o.level_spacing_m}};
+    J["oa_grid"] = {{"range_step_m", o.oa_range_step_m}, {"depth_step_m", o.oa_depth_step_m}};
+    if (o.acoustics) {
+      const double zs = o.hydrophone_depth_m.value_or(std::min(50.0, std::floor(zb.front().second / 2)));
+      J["acoustics"] = {{"frequency_hz", o.frequency_hz}, {"hydrophone_depth_m", zs}};
+    }
+    ojson prov;
+    prov["tool"] = "areabench import netcdf";
+    if (!o.command.empty()) prov["command"] = o.command;
+    if (o.with_date) prov["date"] = utc_now();
+    prov["formula"] = ts ? describe(o.formula, o.pressure) : "sound speed read from the file";
+    if (ts && o.formula == SoundSpeedFormula::Unesco)
+      prov["pressure"] = o.pressure == PressureFormula::LeroyParthiot ? "leroy-parthiot" : "saunders";
+    prov["sigma"] = sigma_text;
+    ojson srcs = ojson::array();
+    auto add_src = [&](const Loaded& L, bool selected) {
+      ojson s = {{"role", L.role}, {"file", L.src.file}, {"variable", L.src.variable}};
+      if (selected && o.time_index && !L.f.member_dim.empty()) s["member_index"] = *o.time_index;
+      srcs.push_back(s);
+    };
+    for (const auto& L : mean) add_src(L, true);
+    for (const auto& L : spread)
+      if (L.role.rfind("spread", 0) == 0) add_src(L, false);
+    add_src(B, false);
+    prov["sources"] = srcs;
+    prov["points"] = {{"svp_points", static_cast<long long>(ranges.size() * depths.size())},
+                      {"water_points", R.water_points},
+                      {"filled_water_points", R.filled_points},
+                      {"bathymetry_samples", static_cast<long long>(zb.size())},
+                      {"members", R.members}};
+    if (o.min_seabed_m) {
+      ojson ms = {{"min_seabed_m", *o.min_seabed_m}, {"raised_samples", static_cast<long long>(raised_at.size())}};
+      if (!raised_at.empty()) ms["raised_ranges_m"] = {round_to(raised_at.front(), 0.01), round_to(raised_at.back(), 0.01)};
+      prov["min_seabed"] = ms;
+    }
+    prov["notes"] = "great circle from (" + fmt(o.from.lat_deg, 5) + ", " + fmt(o.from.lon_deg, 5) + ") towards (" +
+                    fmt(o.to.lat_deg, 5) + ", " + fmt(o.to.lon_deg, 5) + "), " + fmt(R.distance_m, 1) + " m, cut to " +
+                    std::to_string(stages) + " stages = " + fmt(R.section_m, 1) + " m, ending at (" + fmt(end.lat_deg, 5) + ", " +
+                    fmt(end.lon_deg, 5) + "); bilinear in (lon, lat), masked cells left out; linear in depth";
+    J["provenance"] = prov;
+    return J;
+  };
+  {
+    const Grid c0(ranges.size(), std::vector<double>(depths.size(), 1500.0)), s0(ranges.size(), std::vector<double>(depths.size(), 1.0));
+    check_instance(build(c0, s0, "", {}, {}), o, R, ranges.size(), depths.size(), false);
+  }
+
   // Mean fields and members.
   std::vector<Loaded> mean;
   if (ts) {
-    mean.push_back(load(o.temperature, "temperature", true, o.time_index));
-    mean.push_back(load(o.salinity, "salinity", true, o.time_index));
+    mean.push_back(load(o.temperature, "temperature", true, o.time_index, pts));
+    mean.push_back(load(o.salinity, "salinity", true, o.time_index, pts));
     check_members(mean[0], mean[1]);
   } else {
-    mean.push_back(load(o.sound_speed, "sound_speed", true, o.time_index));
+    mean.push_back(load(o.sound_speed, "sound_speed", true, o.time_index, pts));
   }
   std::vector<Loaded> spread;
   const bool has_spread = o.spread_temperature.given() || o.spread_salinity.given() || o.spread_sound_speed.given();
@@ -219,11 +486,11 @@ ImportResult import_section(const ImportOptions& o) {
     if (o.spread_sound_speed.given()) {
       if (o.spread_temperature.given() || o.spread_salinity.given())
         throw std::invalid_argument("expected either --spread-sound-speed or --spread-temp/--spread-salt");
-      spread.push_back(load(o.spread_sound_speed, "spread_sound_speed", true, std::nullopt));
+      spread.push_back(load(o.spread_sound_speed, "spread_sound_speed", true, std::nullopt, pts));
     } else {
       if (!ts) throw std::invalid_argument("--spread-temp/--spread-salt: expected --temp and --salt for the mean");
-      spread.push_back(o.spread_temperature.given() ? load(o.spread_temperature, "spread_temperature", true, std::nullopt) : mean[0]);
-      spread.push_back(o.spread_salinity.given() ? load(o.spread_salinity, "spread_salinity", true, std::nullopt) : mean[1]);
+      spread.push_back(o.spread_temperature.given() ? load(o.spread_temperature, "spread_temperature", true, std::nullopt, pts) : mean[0]);
+      spread.push_back(o.spread_salinity.given() ? load(o.spread_salinity, "spread_salinity", true, std::nullopt, pts) : mean[1]);
       check_members(spread[0], spread[1]);
     }
   }
@@ -299,71 +566,9 @@ ImportResult import_section(const ImportOptions& o) {
                  fmt(o.displacement_rms_m, 3) + " m";
   sigma_text += "; floor " + fmt(o.sigma_floor_m_s, 3) + " m/s";
 
-  // Instance.
-  ojson J;
-  J["$schema"] = "instance.schema.json";
-  const LatLon end = at(R.section_m);
-  J["name"] = o.name.empty() ? "imported-section" : o.name;
-  J["description"] = o.description.empty()
-                         ? "Section imported from NetCDF: (" + fmt(o.from.lat_deg, 4) + ", " + fmt(o.from.lon_deg, 4) + ") to (" +
-                               fmt(end.lat_deg, 4) + ", " + fmt(end.lon_deg, 4) + "), " + fmt(R.section_m / 1000, 1) + " km"
-                         : o.description;
-  J["geo"] = {{"origin_lat_deg", round_to(o.from.lat_deg, 1e-7)},
-              {"origin_lon_deg", round_to(o.from.lon_deg, 1e-7)},
-              {"bearing_deg", round_to(R.bearing_deg, 1e-6) >= 360 ? 0.0 : round_to(R.bearing_deg, 1e-6)}};
-  J["section"] = {{"max_range_m", R.section_m}, {"bathymetry_m", bathy}};
-  ojson mean_j = ojson::array(), sig_j = ojson::array();
-  for (size_t i = 0; i < NR; ++i) {
-    ojson a = ojson::array(), b = ojson::array();
-    for (size_t j = 0; j < NZ; ++j) a.push_back(round_to(cbar[i][j], 1e-4)), b.push_back(round_to(sigma[i][j], 1e-4));
-    mean_j.push_back(a);
-    sig_j.push_back(b);
-  }
-  J["svp"] = {{"grid", {{"ranges_m", arr(ranges)}, {"depths_m", arr(depths)}}},
-              {"mean_m_s", mean_j},
-              {"sigma_m_s", sig_j},
-              {"Lr_m", o.Lr_m},
-              {"Lz_m", o.Lz_m},
-              {"noise_variance_m2_s2", o.noise_variance},
-              {"unresolved_variance_m2_s2", o.unresolved_variance}};
-  J["auv"] = {{"speed_m_s", o.speed_m_s}, {"ctd_rate_hz", 1},       {"max_pitch_deg", o.max_pitch_deg},
-              {"depth_min_m", UB},         {"depth_max_m", LB},      {"seabed_clearance_m", o.seabed_clearance_m}};
-  J["graph"] = {{"stage_spacing_m", o.stage_spacing_m}, {"level_spacing_m", o.level_spacing_m}};
-  J["oa_grid"] = {{"range_step_m", o.oa_range_step_m}, {"depth_step_m", o.oa_depth_step_m}};
-  if (o.acoustics) {
-    const double zs = o.hydrophone_depth_m > 0 ? o.hydrophone_depth_m : std::min(50.0, std::floor(zb.front().second / 2));
-    J["acoustics"] = {{"frequency_hz", o.frequency_hz}, {"hydrophone_depth_m", zs}};
-  }
-  ojson prov;
-  prov["tool"] = "areabench import netcdf";
-  if (!o.command.empty()) prov["command"] = o.command;
-  if (o.with_date) prov["date"] = utc_now();
-  prov["formula"] = ts ? describe(o.formula, o.pressure) : "sound speed read from the file";
-  if (ts && o.formula == SoundSpeedFormula::Unesco)
-    prov["pressure"] = o.pressure == PressureFormula::LeroyParthiot ? "leroy-parthiot" : "saunders";
-  prov["sigma"] = sigma_text;
-  ojson srcs = ojson::array();
-  auto add_src = [&](const Loaded& L, bool selected) {
-    ojson s = {{"role", L.role}, {"file", L.src.file}, {"variable", L.src.variable}};
-    if (selected && o.time_index && !L.f.member_dim.empty()) s["member_index"] = *o.time_index;
-    srcs.push_back(s);
-  };
-  for (const auto& L : mean) add_src(L, true);
-  for (const auto& L : spread)
-    if (L.role.rfind("spread", 0) == 0) add_src(L, false);
-  add_src(B, false);
-  prov["sources"] = srcs;
-  prov["points"] = {{"svp_points", static_cast<long long>(NR * NZ)},
-                    {"water_points", R.water_points},
-                    {"filled_water_points", R.filled_points},
-                    {"bathymetry_samples", static_cast<long long>(zb.size())},
-                    {"members", R.members}};
-  prov["notes"] = "great circle from (" + fmt(o.from.lat_deg, 5) + ", " + fmt(o.from.lon_deg, 5) + ") towards (" +
-                  fmt(o.to.lat_deg, 5) + ", " + fmt(o.to.lon_deg, 5) + "), " + fmt(R.distance_m, 1) + " m, cut to " +
-                  std::to_string(stages) + " stages = " + fmt(R.section_m, 1) + " m, ending at (" + fmt(end.lat_deg, 5) + ", " +
-                  fmt(end.lon_deg, 5) + "); bilinear in (lon, lat), masked cells left out; linear in depth";
-  J["provenance"] = prov;
-  R.instance = std::move(J);
+  // Instance, checked as the skeleton was, then with the data-derived fields.
+  R.instance = build(cbar, sigma, sigma_text, mean, spread);
+  check_instance(R.instance, o, R, NR, NZ, true);
   return R;
 }
 

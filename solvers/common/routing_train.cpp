@@ -47,12 +47,12 @@ ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
     s.add("g", &RoutingTrainOptions::groups, "feature groups per flown segment (CTD samples averaged per group)").range(1, 10000);
     s.add("window", &RoutingTrainOptions::window, "segments of history in the features (0: every flown segment)").range(0, 10000);
     s.add("h", &RoutingTrainOptions::h, "conservatism: added to every non-base child, relative to the base child's mean training Q")
-        .min(0);
+        .range(0, 1e6);
   }
   if (rule == routing::Rule::KernelQ)
     s.add("L", &RoutingTrainOptions::L,
           "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node")
-        .min(0);
+        .range(0, 1e12);
   if (rule == routing::Rule::Knn)
     s.add("k", &RoutingTrainOptions::k, "nearest neighbours voting; 0: leave-one-out choice per node").range(0, 1000000);
   return s;

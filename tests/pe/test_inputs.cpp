@@ -10,6 +10,7 @@
 
 #include "areabench/pe/pade.hpp"
 #include "areabench/pe/range_average.hpp"
+#include "areabench/errors.hpp"
 #include "areabench/pe/ramio.hpp"
 #include "areabench/pe/solver.hpp"
 
@@ -210,6 +211,59 @@ TEST(RamIo, ErrorsNameFileLineAndExpectation) {
   v.replace(v.find("50 50 50"), 8, "50 500 50");
   expect_parse_error(v, {"bad.in: ", "Config.source_depth_m"});
   EXPECT_THROW(pe::read_ram_in("/nonexistent/ram.in"), pe::RamFormatError);
+}
+
+// Every field of ram.in has a physical range, checked as it is read (objectives/pe/README.md).
+TEST(RamIo, PhysicalRangesNameTheLineAndTheField) {
+  struct C {
+    const char* from;
+    const char* to;
+    const char* line;
+    const char* field;
+  };
+  for (const C& c : std::vector<C>{{"50 50 50\n", "1e-300 50 50\n", "bad.in:2:", "freq = 1e-300"},
+                                   {"50 50 50\n", "2e5 50 50\n", "bad.in:2:", "freq = 200000"},
+                                   {"50 50 50\n", "50 -1 50\n", "bad.in:2:", "zs = -1"},
+                                   {"50 50 50\n", "50 50 1e308\n", "bad.in:2:", "zr = 1e+308"},
+                                   {"5000 100 1\n", "1e308 100 1\n", "bad.in:3:", "rmax = 1e+308"},
+                                   {"400 1 2 200\n", "1e9 1 2 200\n", "bad.in:4:", "zmax = 1000000000"},
+                                   {"1500 6 1 0\n", "300 6 1 0\n", "bad.in:5:", "c0 = 300"},
+                                   {"1500 6 1 0\n", "1500 6 1 -5\n", "bad.in:5:", "rs = -5"},
+                                   {"0 150\n", "0 1e308\n", "bad.in:6:", "zb = 1e+308"},
+                                   {"0 1500\n", "0 1e308\n", "bad.in:8:", "cw = 1e+308"},
+                                   {"0 1500\n", "0 1.5\n", "bad.in:8:", "cw = 1.5"},
+                                   {"0 1700\n", "0 1e308\n", "bad.in:10:", "cb = 1e+308"},
+                                   {"0 1.5\n", "0 1e308\n", "bad.in:12:", "rhob = 1e+308"},
+                                   {"0 1.5\n", "0 0.001\n", "bad.in:12:", "rhob = 0.001"},
+                                   {"0 0.5\n", "0 1e308\n", "bad.in:14:", "attn = 1e+308"},
+                                   {"0 0.5\n", "0 -1\n", "bad.in:14:", "attn = -1"},
+                                   {"0 0.5\n", "1e308 0.5\n", "bad.in:14:", "attn profile depth z = 1e+308"}}) {
+    std::string t = kHeader;
+    const auto at = t.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    t.replace(at, std::string(c.from).size(), c.to);
+    expect_parse_error(t, {c.line, c.field, "expected a value in"});
+  }
+}
+
+// Last guard: a non-finite TL never reaches tl.line / tl.grid; nothing is written.
+TEST(RamIo, WritersRefuseNonFiniteTl) {
+  auto run = pe::run_ram_file(kData + "/ram.in");
+  const auto dir = std::filesystem::temp_directory_path() / "areabench_pe_test_nan";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string line = (dir / "tl.line").string(), grid = (dir / "tl.grid").string();
+  run.result.line_tl_db[3] = std::nan("");
+  try {
+    pe::write_tl_line(line, run.result);
+    FAIL() << "no exception";
+  } catch (const areabench::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("tl.line TL at range"), std::string::npos) << e.what();
+  }
+  run.result.grid_tl_db(2, 5) = INFINITY;
+  EXPECT_THROW(pe::write_tl_grid(grid, run.result), areabench::NumericalError);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(RamIo, AtomicWritersRoundTrip) {

@@ -129,9 +129,14 @@ TEST(Params, ResourceLimitNamesTheVariableThatRaisesIt) {
                "AREABENCH_TEST_DEMO_BIG to raise the limit)");
   setenv("AREABENCH_TEST_DEMO_BIG", "5000", 1);
   EXPECT_EQ(ps.parse({{"big", "1000"}}).big, 1000);
-  setenv("AREABENCH_TEST_DEMO_BIG", "lots", 1);
-  EXPECT_NE(error_of([&] { ps.parse({{"big", "1000"}}); }).find("AREABENCH_TEST_DEMO_BIG = 'lots': expected a number"),
-            std::string::npos);
+  // Strict: a positive decimal integer for an integer parameter (no hex, sign, fraction, blank).
+  for (const char* bad : {"lots", "0x10", "-1", "0", "+5", " 5", "5.5", "1e3", "99999999999"}) {
+    setenv("AREABENCH_TEST_DEMO_BIG", bad, 1);
+    EXPECT_NE(error_of([&] { ps.parse({{"big", "1000"}}); })
+                  .find("AREABENCH_TEST_DEMO_BIG = '" + std::string(bad) + "': expected a positive integer"),
+              std::string::npos)
+        << bad;
+  }
   unsetenv("AREABENCH_TEST_DEMO_BIG");
 }
 

@@ -1,7 +1,7 @@
 # Adaptive routing: the on-board policy (no PE/OA) and the training / problem side.
 include(GoogleTest)
 add_executable(test_routing_policy test_policy.cpp)
-target_link_libraries(test_routing_policy PRIVATE areabench_route GTest::gtest_main)
+target_link_libraries(test_routing_policy PRIVATE areabench_route nlohmann_json::nlohmann_json GTest::gtest_main)
 areabench_warnings(test_routing_policy)
 gtest_discover_tests(test_routing_policy DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 

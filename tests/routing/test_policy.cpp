@@ -11,6 +11,7 @@
 
 #include "areabench/errors.hpp"
 #include "areabench/routing/policy.hpp"
+#include <nlohmann/json.hpp>
 
 using namespace areabench;
 using namespace areabench::routing;
@@ -138,22 +139,29 @@ TEST(RoutingFig714, KernelAndKnnClassifyNoisyClusters) {
 
 namespace {
 
-// CTD samples of segment 1 (0..1000 m at 10 m depth) whose first half reads c1 and second half c2,
-// then the first sample of segment 2 at the waypoint.
+// CTD samples of segment 1 (0..1000 m, 5 -> 10 m) whose first half reads 1500 + c1 and second
+// half 1500 + c2 m/s.
 std::vector<CtdSample> segment1(double c1, double c2) {
   std::vector<CtdSample> s;
   const int n = 650;  // 1000 m / 1.54 m
   for (int i = 0; i < n; ++i) {
     const double r = i * 1000.0 / n;
-    s.push_back({r, 5 + 5 * r / 1000.0, i < n / 2 ? c1 : c2});
+    s.push_back({r, 5 + 5 * r / 1000.0, 1500 + (i < n / 2 ? c1 : c2)});
   }
   return s;
+}
+
+// The Fig. 7-14 policy with physical training statistics: features standardised around 1500 m/s.
+Policy fig714_route_policy() {
+  Policy p = fig714_policy(Rule::KernelQ, {{1, -1}, {-1, 1}}, {{1, 2}, {2, 1}}, 2.0, 1, 0.0);
+  p.nodes[0].feature_mean = {1500, 1500};
+  return p;
 }
 
 }  // namespace
 
 TEST(RoutingRoute, OnBoardDecisionFromSamplesAndFileRoundTrip) {
-  Policy p = fig714_policy(Rule::KernelQ, {{1, -1}, {-1, 1}}, {{1, 2}, {2, 1}}, 2.0, 1, 0.0);
+  Policy p = fig714_route_policy();
   const std::string text = policy_to_json(p);
   const Policy back = parse_policy(text, "mem");
   EXPECT_EQ(policy_to_json(back), text);
@@ -190,7 +198,7 @@ TEST(RoutingRoute, OnBoardDecisionFromSamplesAndFileRoundTrip) {
 }
 
 TEST(RoutingPolicyFile, ErrorsNameTheField) {
-  Policy p = fig714_policy(Rule::KernelQ, {{1, -1}, {-1, 1}}, {{1, 2}, {2, 1}}, 2.0, 1, 0.0);
+  Policy p = fig714_route_policy();
   std::string text = policy_to_json(p);
   auto expect_field = [](const std::string& t, const std::string& field) {
     try {
@@ -214,3 +222,88 @@ TEST(RoutingPolicyFile, ErrorsNameTheField) {
   expect_field("[1,2]", "(document)");
 }
 
+
+// Issue 22: every field of a policy file in its range; the tree fields as the candidates give them.
+TEST(RoutingPolicyFile, RangesAndTreeFieldsAreChecked) {
+  const std::string text = policy_to_json(fig714_route_policy());
+  const nlohmann::json good = nlohmann::json::parse(text);
+  auto expect_field = [&](const std::string& ptr, const nlohmann::json& v, const std::string& field) {
+    nlohmann::json j = good;
+    j[nlohmann::json::json_pointer(ptr)] = v;
+    try {
+      parse_policy(j.dump(), "pol.json");
+      ADD_FAILURE() << "no error for " << ptr << " = " << v.dump();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  EXPECT_NO_THROW(parse_policy(text, "pol.json"));
+  expect_field("/sample_spacing_m", -1, "sample_spacing_m");
+  expect_field("/depth_tolerance_m", -1, "depth_tolerance_m");
+  expect_field("/stage_spacing_m", 0, "stage_spacing_m");
+  expect_field("/h", -0.5, "h");
+  expect_field("/nodes/0/q_scale", -1.5, "nodes[0].q_scale");
+  expect_field("/nodes/0/q_scale", 3.0, "nodes[0].q_scale");  // not the mean Q of the reference child (1.5)
+  expect_field("/nodes/0/reference", 1, "nodes[0].reference");
+  expect_field("/nodes/0/child_candidates", nlohmann::json::parse("[[1],[0]]"), "nodes[0].child_candidates");
+  expect_field("/nodes/0/prefix_m", nlohmann::json::parse("[5, 12]"), "nodes[0].prefix_m");
+  expect_field("/nodes/0/first_segment", 2, "nodes[0].first_segment");
+  expect_field("/nodes/0/feature_sd/0", 1e-300, "nodes[0].feature_sd[0]");
+  expect_field("/nodes/0/feature_mean/1", 0, "nodes[0].feature_mean[1]");
+  expect_field("/nodes/0/train_x/1/0", 1e308, "nodes[0].train_x[1][0]");
+  expect_field("/nodes/0/train_q/1/0", -1, "nodes[0].train_q[1][0]");
+  expect_field("/nodes/0/k", 4294967297LL, "nodes[0].k");
+  expect_field("/features/groups", 0, "features.groups");
+  // A static policy carries placeholder statistics (mean 0, sd 1): still readable.
+  Policy s = fig714_route_policy();
+  s.rule = Rule::Static;
+  s.nodes[0].feature_mean = {0, 0};
+  EXPECT_NO_THROW(parse_policy(policy_to_json(s), "static.json"));
+}
+
+// Issue 22: CTD samples are sea-water sound speeds in flight order without gaps; a log that ends
+// mid-leg is compared with the depth along the leg decided at the last waypoint.
+TEST(RoutingRoute, CtdLogChecksAndTheLegAfterTheLastWaypoint) {
+  const Policy p = parse_policy(policy_to_json(fig714_route_policy()), "mem");
+  auto error_of = [&](const std::vector<CtdSample>& s) -> std::string {
+    try {
+      route(p, s);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto s = segment1(1.0, -1.0);
+  s[10].c_m_s = 9000;
+  EXPECT_NE(error_of(s).find("CTD sample 11: c_m_s = 9000"), std::string::npos) << error_of(s);
+  s = segment1(1.0, -1.0);
+  s[10].c_m_s = 1.5;  // km/s
+  EXPECT_NE(error_of(s).find("sound speed in [1300, 1800]"), std::string::npos);
+  s = segment1(1.0, -1.0);
+  s.insert(s.begin() + 20, s[19]);  // a repeated row
+  EXPECT_NE(error_of(s).find("CTD sample 21"), std::string::npos) << error_of(s);
+  s = segment1(1.0, -1.0);
+  s.erase(s.begin() + 100, s.begin() + 200);  // 150 m without samples
+  EXPECT_NE(error_of(s).find("gap"), std::string::npos) << error_of(s);
+  s = segment1(1.0, -1.0);
+  s.erase(s.begin(), s.begin() + 20);  // starts 30 m down the first leg
+  EXPECT_NE(error_of(s).find("the start (r = 0)"), std::string::npos) << error_of(s);
+  // Mid-leg: blue (40 m) decided at waypoint 1, then 300 m of the leg 10 -> 40 m.
+  s = segment1(-1.0, 1.0);
+  for (double r = 1000; r <= 1300; r += 1.5) s.push_back({r, 10 + 30 * (r - 1000) / 1000, 1500});
+  RouteResult res = route(p, s);
+  EXPECT_EQ(res.stage, 1);
+  EXPECT_DOUBLE_EQ(res.next_depth_m, 40);
+  // The same samples after features that choose red (20 m): off the leg 10 -> 20 m.
+  for (int i = 0; i < 650; ++i) s[i].c_m_s = 1500 + (i < 325 ? 1.0 : -1.0);
+  EXPECT_NE(error_of(s).find("leg 1 -> 2"), std::string::npos) << error_of(s);
+  // CSV: decimal only, physical, not empty.
+  const auto path = std::filesystem::temp_directory_path() / "areabench_route_ranges.csv";
+  for (const std::string& bad : {std::string("r_m,z_m,c_m_s\n0,5,0x10\n"), std::string("r_m,z_m,c_m_s\n0,5,-1500\n"),
+                                 std::string("r_m,z_m,c_m_s\n0,5,0\n"), std::string("r_m,z_m,c_m_s\n"),
+                                 std::string("r_m,z_m,c_m_s\n0,5,1500\n0,5,1500\n"), std::string("r_m,z_m,c_m_s\n0,5,1500x\n")}) {
+    std::ofstream(path) << bad;
+    EXPECT_THROW(read_ctd_csv(path.string()), InputError) << bad;
+  }
+  std::filesystem::remove(path);
+}

@@ -4,6 +4,7 @@
 // columns) is computed in double (no integer overflow) and compared with these limits; above one
 // the input is refused with an InputError (exit 2) that states the limit and how to raise it.
 // Documented in instances/README.md ("Limits").
+#include <optional>
 #include <string>
 
 namespace areabench {
@@ -20,8 +21,18 @@ struct Limits {
 };
 
 // The limits in force: defaults, overridden by the environment variables above (a positive
-// number; anything else is an InputError naming the variable). Read once per call.
+// decimal number; anything else is an InputError naming the variable). Read once per call.
 Limits limits();
+
+// The value of a limit variable: empty when unset or set to ""; a positive decimal number
+// (integer: decimal digits, at most 2^31 - 1), else an InputError("environment", name, ...).
+std::optional<double> env_limit(const char* name, bool integer);
+
+// Every AREABENCH_* variable a command may read, parsed strictly (the CLI calls it first): the
+// limits above, the integer limits of parameters (AREABENCH_MAX_THREADS, ..._GA_MAX_POP,
+// ..._IPOPT_MAX_GROUPS, ..._OMPL_MAX_SAMPLES, ..._MC_MAX_TRUTHS, ..._MC_MAX_REALIZATIONS) and
+// AREABENCH_KERNEL (portable | avx2). Throws InputError naming the variable.
+void check_environment();
 
 // Throws InputError(file, field, ...) when `count` (a double, never overflowing) exceeds
 // `limit`. `what` says what is counted ("CTD samples along the longest path"); `env` names the

@@ -1,6 +1,7 @@
 #include "areabench/routing/policy.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -234,6 +235,9 @@ std::vector<double> walk(const Policy& p, const FeatureSource& src, int stages, 
 
 namespace {
 
+constexpr double kMaxGapSpacings = 10;
+constexpr double kCtdMinSpeed = 1300, kCtdMaxSpeed = 1800;  // m/s, as svp.mean_m_s (instances/README.md)
+
 int segment_of(double r, double dr, int N) {
   const int s = static_cast<int>(std::floor(r / dr + 1e-9)) + 1;
   return std::clamp(s, 1, N);
@@ -267,17 +271,31 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
     throw std::invalid_argument("an oracle policy cannot be flown: it picks the best candidate in hindsight");
   const int N = p.stages();
   const double dr = p.stage_spacing_m;
+  // A CTD log has no holes: consecutive samples (and the first from r = 0) at most this far apart.
+  const double max_gap = std::min(kMaxGapSpacings * p.sample_spacing_m, dr / 2);
   RouteResult res;
   int k = 0;
   for (size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];
+    const std::string at = "CTD sample " + std::to_string(i + 1);
     if (!std::isfinite(s.r_m) || !std::isfinite(s.z_m) || !std::isfinite(s.c_m_s))
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": expected finite r_m, z_m, c_m_s");
-    if (i > 0 && s.r_m < samples[i - 1].r_m - 1e-9)
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": expected samples in flight order (range not decreasing)");
+      throw std::invalid_argument(at + ": expected finite r_m, z_m, c_m_s");
+    if (!(s.c_m_s >= kCtdMinSpeed && s.c_m_s <= kCtdMaxSpeed))
+      throw std::invalid_argument(at + ": c_m_s = " + num(s.c_m_s, 6) + ": expected a sound speed in [" + num(kCtdMinSpeed, 6) + ", " +
+                                  num(kCtdMaxSpeed, 6) + "] m/s (sea water; a value in km/s or a spike is not a measurement)");
+    if (!(s.z_m >= 0 && s.z_m <= 11000))
+      throw std::invalid_argument(at + ": z_m = " + num(s.z_m, 6) + ": expected a depth in [0, 11000] m");
     if (s.r_m < -1e-9 || s.r_m > N * dr + 1e-6)
-      throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + ": range " + num(s.r_m, 6) +
-                                  " m is outside the section [0, " + num(N * dr, 6) + "] m");
+      throw std::invalid_argument(at + ": range " + num(s.r_m, 6) + " m is outside the section [0, " + num(N * dr, 6) + "] m");
+    const double prev = i > 0 ? samples[i - 1].r_m : 0.0;
+    if (i > 0 && !(s.r_m > prev))
+      throw std::invalid_argument(at + ": r_m = " + num(s.r_m, 6) + " m after " + num(prev, 6) +
+                                  " m: expected samples in flight order, range strictly increasing (a repeated row or a reversed log)");
+    if (s.r_m - prev > max_gap)
+      throw std::invalid_argument(at + ": r_m = " + num(s.r_m, 6) + " m, " + num(s.r_m - prev, 6) + " m after " +
+                                  (i > 0 ? "the previous sample" : std::string("the start (r = 0)")) + ": expected a gap of at most " +
+                                  num(max_gap, 6) + " m (min(" + num(kMaxGapSpacings, 3) +
+                                  " sample spacings, half a stage)); samples are missing there and the policy's features would be wrong");
   }
   if (!samples.empty()) {
     const double r = samples.back().r_m;
@@ -285,49 +303,49 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
     // Segment s is complete when its last sample lies within one sample spacing of its end.
     k = (r + p.sample_spacing_m * (1 + 1e-6) >= s * dr) ? s : s - 1;
   }
-  // Segments may be incomplete only at the end; complete ones must have samples.
+  // Complete segments have samples (no gaps above); only the last one may be incomplete.
   SampleSource src(p, samples, k);
   std::vector<std::pair<int, int>> dec;
   res.path_m = walk(p, src, k, nullptr, &dec);
+  res.stage = k;
+  double next = 0;
+  if (k >= N) {
+    res.finished = true;
+  } else {
+    // The decision at waypoint k itself.
+    const int ni = find_node(p, k, res.path_m);
+    if (ni < 0) {
+      next = only_continuation(p, res.path_m);
+    } else {
+      const DecisionNode& n = p.nodes[ni];
+      std::vector<double> feats(n.dims()), scratch(n.dims() + n.train_count + 1);
+      for (int s = n.first_segment, o = 0; s <= k; ++s, o += p.groups) {
+        const double* f = src.segment(s, 0, 0);
+        std::copy(f, f + p.groups, feats.begin() + o);
+      }
+      for (double v : feats)
+        if (!std::isfinite(v)) throw std::invalid_argument("CTD data: a completed segment has no samples");
+      res.choice = decide(p, n, feats.data(), scratch.data());
+      for (double v : res.choice.score)
+        if (!std::isfinite(v)) throw NumericalError("routing decision at node " + std::to_string(ni) + ": a score is not finite");
+      res.node = ni;
+      next = n.children_m[res.choice.child];
+    }
+  }
+  // Every sample on the path as the policy flies it: the flown legs, and for samples past
+  // waypoint k the leg k -> k+1 just decided (the vehicle flew it after deciding there).
   for (size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];
     const int seg = segment_of(s.r_m, dr, N);
-    double zp;
-    if (seg <= k) {
-      const double t = (s.r_m - (seg - 1) * dr) / dr;
-      zp = res.path_m[seg - 1] + t * (res.path_m[seg] - res.path_m[seg - 1]);
-    } else {
-      zp = res.path_m[k];  // the first sample of the next segment sits at waypoint k
-    }
+    const double z0 = res.path_m[seg - 1], z1 = seg <= k ? res.path_m[seg] : next;
+    const double zp = z0 + (s.r_m - (seg - 1) * dr) / dr * (z1 - z0);
     if (std::abs(s.z_m - zp) > p.depth_tolerance_m)
       throw std::invalid_argument("CTD sample " + std::to_string(i + 1) + " at r = " + num(s.r_m, 6) + " m: depth " +
-                                  num(s.z_m, 6) + " m is " + num(std::abs(s.z_m - zp), 6) +
-                                  " m off the policy's path (tolerance " + num(p.depth_tolerance_m, 6) +
-                                  " m); the data do not follow this policy");
+                                  num(s.z_m, 6) + " m is " + num(std::abs(s.z_m - zp), 6) + " m off the policy's path (" +
+                                  num(zp, 6) + " m there, leg " + std::to_string(seg - 1) + " -> " + std::to_string(seg) +
+                                  "; tolerance " + num(p.depth_tolerance_m, 6) + " m); the data do not follow this policy");
   }
-  res.stage = k;
-  if (k >= N) {
-    res.finished = true;
-    return res;
-  }
-  // The decision at waypoint k itself.
-  const int ni = find_node(p, k, res.path_m);
-  double next;
-  if (ni < 0) {
-    next = only_continuation(p, res.path_m);
-  } else {
-    const DecisionNode& n = p.nodes[ni];
-    std::vector<double> feats(n.dims()), scratch(n.dims() + n.train_count + 1);
-    for (int s = n.first_segment, o = 0; s <= k; ++s, o += p.groups) {
-      const double* f = src.segment(s, 0, 0);
-      std::copy(f, f + p.groups, feats.begin() + o);
-    }
-    for (double v : feats)
-      if (!std::isfinite(v)) throw std::invalid_argument("CTD data: a completed segment has no samples");
-    res.choice = decide(p, n, feats.data(), scratch.data());
-    res.node = ni;
-    next = n.children_m[res.choice.child];
-  }
+  if (res.finished) return res;
   res.path_m.push_back(next);
   res.next_range_m = (k + 1) * dr;
   res.next_depth_m = next;
@@ -349,28 +367,66 @@ const json& member(const json& o, const char* key, const std::string& file, cons
   return v;
 }
 
-double number(const json& o, const char* key, const std::string& file, const std::string& path) {
+std::string dotted(const std::string& path, const char* key) { return path.empty() ? key : path + "." + key; }
+
+// A closed range [lo, hi] (lo_open: (lo, hi]) with its unit, for the messages.
+struct Range {
+  double lo, hi;
+  bool lo_open;
+  const char* unit;
+  bool holds(double v) const { return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi; }
+  std::string text() const {
+    return std::string(lo_open ? "(" : "[") + num(lo, 6) + ", " + num(hi, 6) + "]" + (*unit ? std::string(" ") + unit : "");
+  }
+};
+
+double number(const json& o, const char* key, const std::string& file, const std::string& path, const Range& r) {
   const json& v = member(o, key, file, path);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(file, path + "." + key, "expected a finite number");
-  return v.get<double>();
+  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(file, dotted(path, key), "expected a finite number in " + r.text());
+  const double x = v.get<double>();
+  if (!r.holds(x)) bad(file, dotted(path, key), "expected a number in " + r.text() + ", got " + num(x, 6));
+  return x;
 }
 
-long long integer(const json& o, const char* key, const std::string& file, const std::string& path) {
+long long integer(const json& o, const char* key, const std::string& file, const std::string& path, long long lo, long long hi) {
   const json& v = member(o, key, file, path);
-  if (!v.is_number_integer()) bad(file, path + "." + key, "expected an integer");
-  return v.get<long long>();
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!v.is_number_integer()) bad(file, dotted(path, key), "expected an integer in " + range);
+  // Unsigned values above 2^63 would wrap in get<long long>().
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    bad(file, dotted(path, key), "expected an integer in " + range + ", got " + v.dump());
+  const long long x = v.get<long long>();
+  if (x < lo || x > hi) bad(file, dotted(path, key), "expected an integer in " + range + ", got " + std::to_string(x));
+  return x;
 }
 
-std::vector<double> numbers(const json& v, const std::string& file, const std::string& path) {
-  if (!v.is_array()) bad(file, path, "expected an array of numbers");
+std::vector<double> numbers(const json& v, const std::string& file, const std::string& path, const Range& r) {
+  if (!v.is_array()) bad(file, path, "expected an array of numbers in " + r.text());
   std::vector<double> out;
   out.reserve(v.size());
   for (size_t i = 0; i < v.size(); ++i) {
-    if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) bad(file, path + "[" + std::to_string(i) + "]", "expected a finite number");
-    out.push_back(v[i].get<double>());
+    const std::string at = path + "[" + std::to_string(i) + "]";
+    if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) bad(file, at, "expected a finite number in " + r.text());
+    const double x = v[i].get<double>();
+    if (!r.holds(x)) bad(file, at, "expected a number in " + r.text() + ", got " + num(x, 6));
+    out.push_back(x);
   }
   return out;
 }
+
+// Physical and numerical ranges of the policy fields (problems/routing/README.md). They keep
+// every decision finite: standardised features |x| <= 1.5e3 / 1e-9, squared distances, kernel
+// sums and h * q_scale far below the double range.
+constexpr Range kDepth{0, 11000, false, "m"};
+constexpr Range kStageSpacing{0, 1e6, true, "m"};
+constexpr Range kTolerance{0, 11000, false, "m"};
+constexpr Range kH{0, 1e6, false, ""};
+constexpr Range kL{0, 1e12, true, "(standardised units)^2"};
+constexpr Range kQ{0, 1e100, false, "(terminal-cost unit)"};
+constexpr Range kFeatureMean{1000, 2500, false, "m/s"};
+constexpr Range kFeatureSd{1e-9, 1e4, false, "m/s"};
+constexpr Range kTrainX{-1e6, 1e6, false, "(standardised)"};
+constexpr Range kAny{-1e300, 1e300, false, ""};
 
 // Training rows are written with 7 significant digits (far below the noise of a feature or a Q
 // sample): the file is a third of the size and loads within the on-board budget. Everything that
@@ -392,13 +448,14 @@ json rows(const std::vector<double>& flat, int cols) {
   return a;
 }
 
-std::vector<double> flat_rows(const json& v, int nrows, int cols, const std::string& file, const std::string& path) {
+std::vector<double> flat_rows(const json& v, int nrows, int cols, const std::string& file, const std::string& path,
+                              const Range& range) {
   if (!v.is_array() || static_cast<int>(v.size()) != nrows)
     bad(file, path, "expected " + std::to_string(nrows) + " rows");
   std::vector<double> out;
   out.reserve(static_cast<size_t>(nrows) * cols);
   for (int i = 0; i < nrows; ++i) {
-    const auto r = numbers(v[i], file, path + "[" + std::to_string(i) + "]");
+    const auto r = numbers(v[i], file, path + "[" + std::to_string(i) + "]", range);
     if (static_cast<int>(r.size()) != cols) bad(file, path + "[" + std::to_string(i) + "]", "expected " + std::to_string(cols) + " values");
     out.insert(out.end(), r.begin(), r.end());
   }
@@ -451,8 +508,9 @@ Policy parse_policy(const std::string& text, const std::string& file) {
   if (j.is_discarded()) bad(file, "(document)", "expected a JSON policy file");
   if (!j.is_object()) bad(file, "(document)", "expected a JSON object");
   if (!j.contains("format") || j["format"] != kPolicyFormat) bad(file, "format", std::string("expected \"") + kPolicyFormat + "\"");
-  const long long ver = integer(j, "version", file, "");
-  if (ver != kPolicyVersion) bad(file, "version", "expected " + std::to_string(kPolicyVersion) + " (this build reads version 1), got " + std::to_string(ver));
+  const json& vj = member(j, "version", file, "");
+  if (!vj.is_number_integer() || vj.get<double>() != kPolicyVersion)
+    bad(file, "version", "expected " + std::to_string(kPolicyVersion) + " (this build reads version 1), got " + vj.dump());
   Policy p;
   const json& rule = member(j, "rule", file, "");
   if (!rule.is_string()) bad(file, "rule", "expected a string");
@@ -461,20 +519,20 @@ Policy parse_policy(const std::string& text, const std::string& file) {
   } catch (const std::invalid_argument& e) {
     bad(file, "rule", e.what());
   }
-  p.stage_spacing_m = number(j, "stage_spacing_m", file, "");
-  p.sample_spacing_m = number(j, "sample_spacing_m", file, "");
-  p.depth_tolerance_m = number(j, "depth_tolerance_m", file, "");
-  if (!(p.stage_spacing_m > 0) || !(p.sample_spacing_m > 0) || !(p.depth_tolerance_m >= 0))
-    bad(file, "stage_spacing_m", "expected positive spacings and a non-negative tolerance");
+  p.stage_spacing_m = number(j, "stage_spacing_m", file, "", kStageSpacing);
+  p.sample_spacing_m = number(j, "sample_spacing_m", file, "", Range{0, p.stage_spacing_m, true, "m (at most stage_spacing_m)"});
+  p.depth_tolerance_m = number(j, "depth_tolerance_m", file, "", kTolerance);
   const json& f = member(j, "features", file, "");
-  p.groups = static_cast<int>(integer(f, "groups", file, "features"));
-  p.window = static_cast<int>(integer(f, "window", file, "features"));
-  if (p.groups < 1) bad(file, "features.groups", "expected an integer >= 1");
-  if (p.window < 0) bad(file, "features.window", "expected an integer >= 0");
-  p.h = number(j, "h", file, "");
+  p.groups = static_cast<int>(integer(f, "groups", file, "features", 1, 10000));
+  p.window = static_cast<int>(integer(f, "window", file, "features", 0, 10000));
+  p.h = number(j, "h", file, "", kH);
   const json& cj = member(j, "candidates", file, "");
   if (!cj.is_array() || cj.empty()) bad(file, "candidates", "expected a non-empty array of paths");
-  for (size_t c = 0; c < cj.size(); ++c) p.candidates.push_back(numbers(cj[c], file, "candidates[" + std::to_string(c) + "]"));
+  for (size_t c = 0; c < cj.size(); ++c) {
+    const std::string at = "candidates[" + std::to_string(c) + "]";
+    p.candidates.push_back(numbers(cj[c], file, at, kDepth));
+    if (p.candidates.back().size() > 10001) bad(file, at, "expected at most 10001 waypoints (10000 stages)");
+  }
   std::vector<DecisionNode> expect;
   try {
     expect = tree_nodes(p.candidates, p.window);
@@ -489,30 +547,58 @@ Policy parse_policy(const std::string& text, const std::string& file) {
     const std::string path = "nodes[" + std::to_string(i) + "]";
     const json& o = nj[i];
     DecisionNode n = expect[i];
-    if (integer(o, "stage", file, path) != n.stage) bad(file, path + ".stage", "expected " + std::to_string(n.stage) + " (tree order)");
-    const auto ch = numbers(member(o, "children_m", file, path), file, path + ".children_m");
+    // The tree fields are derived from the candidates; a file must state them as the tree has them.
+    const long long stage = integer(o, "stage", file, path, 0, p.stages() - 1);
+    if (stage != n.stage) bad(file, path + ".stage", "expected " + std::to_string(n.stage) + " (tree order), got " + std::to_string(stage));
+    const auto pre = numbers(member(o, "prefix_m", file, path), file, path + ".prefix_m", kDepth);
+    bool same = pre.size() == n.prefix_m.size();
+    for (size_t u = 0; same && u < pre.size(); ++u) same = same_depth(pre[u], n.prefix_m[u]);
+    if (!same) bad(file, path + ".prefix_m", "expected the prefix z0..z" + std::to_string(n.stage) + " of the candidate tree (" + std::to_string(n.prefix_m.size()) + " depths)");
+    const auto ch = numbers(member(o, "children_m", file, path), file, path + ".children_m", kDepth);
     if (ch.size() != n.children_m.size()) bad(file, path + ".children_m", "expected the children of the candidate tree");
     for (size_t u = 0; u < ch.size(); ++u)
       if (!same_depth(ch[u], n.children_m[u])) bad(file, path + ".children_m", "expected the children of the candidate tree");
-    n.L = number(o, "L", file, path);
-    n.k = static_cast<int>(integer(o, "k", file, path));
-    n.q_scale = number(o, "q_scale", file, path);
-    if (!(n.L > 0)) bad(file, path + ".L", "expected L > 0");
-    if (n.k < 1) bad(file, path + ".k", "expected k >= 1");
-    n.feature_mean = numbers(member(o, "feature_mean", file, path), file, path + ".feature_mean");
-    n.feature_sd = numbers(member(o, "feature_sd", file, path), file, path + ".feature_sd");
+    const long long ref = integer(o, "reference", file, path, 0, n.child_count() - 1);
+    if (ref != n.reference)
+      bad(file, path + ".reference",
+          "expected " + std::to_string(n.reference) + " (the child of the lowest-index candidate through this node), got " + std::to_string(ref));
+    const json& cc = member(o, "child_candidates", file, path);
+    bool cc_ok = cc.is_array() && cc.size() == n.child_candidates.size();
+    for (size_t u = 0; cc_ok && u < cc.size(); ++u) {
+      cc_ok = cc[u].is_array() && cc[u].size() == n.child_candidates[u].size();
+      for (size_t q = 0; cc_ok && q < cc[u].size(); ++q)
+        cc_ok = cc[u][q].is_number_integer() && cc[u][q].get<double>() == n.child_candidates[u][q];
+    }
+    if (!cc_ok) bad(file, path + ".child_candidates", "expected the candidates continuing through each child, as the candidate tree has them");
+    const long long fs = integer(o, "first_segment", file, path, 1, std::max(1, n.stage));
+    if (fs != n.first_segment)
+      bad(file, path + ".first_segment",
+          "expected " + std::to_string(n.first_segment) + " (features.window = " + std::to_string(p.window) + " at stage " +
+              std::to_string(n.stage) + "), got " + std::to_string(fs));
+    n.L = number(o, "L", file, path, kL);
+    n.k = static_cast<int>(integer(o, "k", file, path, 1, 1000000));
+    n.q_scale = number(o, "q_scale", file, path, kQ);
+    // Static and oracle policies carry placeholders (mean 0, sd 1) in the training statistics.
+    n.feature_mean = numbers(member(o, "feature_mean", file, path), file, path + ".feature_mean", trained ? kFeatureMean : kAny);
+    n.feature_sd = numbers(member(o, "feature_sd", file, path), file, path + ".feature_sd", kFeatureSd);
     const int dims = (n.stage - n.first_segment + 1) * p.groups;
     if (static_cast<int>(n.feature_mean.size()) != dims || n.feature_sd.size() != n.feature_mean.size())
       bad(file, path + ".feature_mean", "expected " + std::to_string(dims) + " values (segments " + std::to_string(n.first_segment) + ".." +
                                             std::to_string(n.stage) + " x groups)");
-    for (double s : n.feature_sd)
-      if (!(s > 0)) bad(file, path + ".feature_sd", "expected standard deviations > 0");
     const json& tx = member(o, "train_x", file, path);
     if (!tx.is_array()) bad(file, path + ".train_x", "expected an array of rows");
     n.train_count = static_cast<int>(tx.size());
     if (trained && n.train_count < 1) bad(file, path + ".train_x", "expected at least one training point");
-    n.train_x = flat_rows(tx, n.train_count, dims, file, path + ".train_x");
-    n.train_q = flat_rows(member(o, "train_q", file, path), n.train_count, n.child_count(), file, path + ".train_q");
+    n.train_x = flat_rows(tx, n.train_count, dims, file, path + ".train_x", kTrainX);
+    n.train_q = flat_rows(member(o, "train_q", file, path), n.train_count, n.child_count(), file, path + ".train_q", kQ);
+    if (trained) {
+      // q_scale is the mean training Q of the reference child (rows carry 7 digits).
+      double m = 0;
+      for (int t = 0; t < n.train_count; ++t) m += n.train_q[static_cast<size_t>(t) * n.child_count() + n.reference] / n.train_count;
+      if (!(std::abs(n.q_scale - m) <= 1e-6 * m + 1e-300))
+        bad(file, path + ".q_scale",
+            "expected the mean training Q of the reference child, " + num(m, 7) + ", got " + num(n.q_scale, 7));
+    }
     p.nodes.push_back(std::move(n));
   }
   if (j.contains("meta")) p.meta_json = j["meta"].dump();
@@ -561,17 +647,33 @@ std::vector<CtdSample> read_ctd_csv(const std::string& path) {
     CtdSample s;
     const int cols[3] = {ir, iz, ic};
     double* dst[3] = {&s.r_m, &s.z_m, &s.c_m_s};
+    static const char* const names[3] = {"r_m", "z_m", "c_m_s"};
     for (int q = 0; q < 3; ++q) {
-      char* end = nullptr;
-      const double v = std::strtod(cells[cols[q]].c_str(), &end);
-      if (end == cells[cols[q]].c_str() || *end != '\0' || !std::isfinite(v))
-        throw InputError(path, "line " + std::to_string(lineno) + " column " + std::to_string(cols[q] + 1),
-                         "expected a finite number, got '" + cells[cols[q]] + "'");
+      // Decimal numbers only (no hex, no "inf"/"nan", no leading '+').
+      const std::string& t = cells[cols[q]];
+      double v = 0;
+      const auto res = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
+      const std::string where = "line " + std::to_string(lineno) + " column " + std::to_string(cols[q] + 1) + " (" + names[q] + ")";
+      if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size() || !std::isfinite(v))
+        throw InputError(path, where, "expected a finite decimal number, got '" + t + "'");
       *dst[q] = v;
     }
+    const std::string line_at = "line " + std::to_string(lineno);
+    if (!(s.c_m_s >= kCtdMinSpeed && s.c_m_s <= kCtdMaxSpeed))
+      throw InputError(path, line_at + " (c_m_s)",
+                       "expected a sound speed in [" + num(kCtdMinSpeed, 6) + ", " + num(kCtdMaxSpeed, 6) + "] m/s (sea water, in m/s), got " +
+                           num(s.c_m_s, 6));
+    if (!(s.z_m >= 0 && s.z_m <= 11000)) throw InputError(path, line_at + " (z_m)", "expected a depth in [0, 11000] m, got " + num(s.z_m, 6));
+    if (!(s.r_m >= 0 && s.r_m <= 1e7)) throw InputError(path, line_at + " (r_m)", "expected a range in [0, 1e7] m, got " + num(s.r_m, 6));
+    if (!out.empty() && !(s.r_m > out.back().r_m))
+      throw InputError(path, line_at + " (r_m)",
+                       "expected samples in flight order, range strictly increasing; got " + num(s.r_m, 6) + " m after " + num(out.back().r_m, 6) +
+                           " m (a repeated row or a reversed log)");
     out.push_back(s);
   }
   if (ir < 0) throw InputError(path, "(header)", "expected a header naming the columns r_m, z_m, c_m_s");
+  if (out.empty())
+    throw InputError(path, "(rows)", "expected at least one sample after the header (at the start of the mission, give no --data)");
   return out;
 }
 

@@ -38,10 +38,16 @@ struct GriddedField {
   std::vector<double> column(int m, LatLon p) const;
 };
 
+// Latitudes a reader needs (degrees, lo <= hi): only the rows bracketing them are read.
+struct LatBand {
+  double lo = -90, hi = 90;
+};
+
 // Reads `variable` of `file`. need_depth: the field must have a vertical axis (else it must not).
-// member: index of the time/ensemble dimension to keep (all members when empty).
+// member: index of the time/ensemble dimension to keep (all members when empty). band: only the
+// latitude rows bracketing it (all when empty; a section of a global 5' relief reads a few rows).
 GriddedField read_gridded(const std::string& file, const std::string& variable, bool need_depth,
-                          std::optional<int> member);
+                          std::optional<int> member, std::optional<LatBand> band = std::nullopt);
 
 // "FILE[:VAR]" -> (file, var); var = default_var when absent.
 std::pair<std::string, std::string> split_file_var(const std::string& spec, const std::string& default_var);

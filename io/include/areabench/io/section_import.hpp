@@ -42,11 +42,17 @@ struct ImportOptions {
   double background_sigma_m_s = 0.1;  // σ0 of the parametric σ
   double Lr_m = 1000, Lz_m = 5;    // thesis MB06 values (Ch. 9.3)
   double noise_variance = 0.04, unresolved_variance = 0.0;
-  double depth_min_m = 5, depth_max_m = 0;  // 0: deepest level keeping the clearance over the shallowest seabed
+  double depth_min_m = 5;
+  std::optional<double> depth_max_m;  // empty: deepest level keeping the clearance over the shallowest seabed
   double level_spacing_m = 10, max_pitch_deg = 10, seabed_clearance_m = 5, speed_m_s = 1.54;
   double oa_range_step_m = 125, oa_depth_step_m = 2.5;
   bool acoustics = true;
-  double frequency_hz = 100, hydrophone_depth_m = 0;  // 0: min(50 m, half the depth at r = 0)
+  double frequency_hz = 100;
+  std::optional<double> hydrophone_depth_m;  // empty: min(50 m, half the depth at r = 0)
+  // Bathymetry samples shallower than this are lowered to it (empty: none; recorded in
+  // provenance.min_seabed). A deliberate change of the data, for a section that must cross a
+  // shoal the AUV cannot fly over.
+  std::optional<double> min_seabed_m;
   std::string name, description, command;
   bool with_date = true;  // provenance.date (UTC now)
 };
@@ -57,7 +63,10 @@ struct ImportResult {
   long long water_points = 0, filled_points = 0, members = 1;
 };
 
-// Throws InputError naming the file, the variable and the expectation.
+// Throws InputError naming the file, the variable and the expectation (data), and
+// std::invalid_argument naming the option (options; every numeric option is range-checked and
+// every size of the section is estimated from the options before a file is read; then the
+// instance parser checks the section without its fields before they are read).
 ImportResult import_section(const ImportOptions& o);
 
 // Instance JSON text: objects indented, numeric arrays (and rows of 2-D arrays) on one line.
