@@ -313,7 +313,18 @@ GeoReference read_geo(const JNode& g) {
 }
 
 Provenance read_provenance(const JNode& p) {
-  p.only({"tool", "command", "date", "formula", "pressure", "sigma", "notes", "sources", "points"});
+  p.only({"tool", "command", "date", "formula", "pressure", "sigma", "notes", "sources", "points", "min_seabed"});
+  // import netcdf --min-seabed: the depth shallow samples were lowered to, how many, where.
+  if (auto m = p.opt("min_seabed")) {
+    m->only({"min_seabed_m", "raised_samples", "raised_ranges_m"});
+    m->at("min_seabed_m").in_range(0, 11000, "m", true);
+    if (m->at("raised_samples").integer() < 0) m->at("raised_samples").fail("expected a count >= 0");
+    if (auto r = m->opt("raised_ranges_m")) {
+      if (!r->is_array() || r->size() != 2) r->fail("expected [first, last] ranges in m");
+      (*r)[0].in_range(0, 1e7, "m");
+      (*r)[1].in_range(0, 1e7, "m");
+    }
+  }
   Provenance v;
   v.present = true;
   v.tool = p.string_or("tool", "");

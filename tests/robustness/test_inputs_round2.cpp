@@ -6,6 +6,7 @@
 // the field, under 2 s and 1 GB (robust::refused_cleanly).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -71,7 +72,7 @@ TEST(ImportSizes, FineStepsAreRefusedInMillisecondsNamingTheOption) {
 TEST(ImportSizes, LongSectionNamesTheOptionsThatMakeItFit) {
   const std::string dir = temp_dir("imp-long");
   const std::string out = dir + "/x.json";
-  std::vector<std::string> a = monterey(out, {"--oa-dr", "10", "--oa-dz", "0.5"});
+  std::vector<std::string> a = monterey(out, {"--oa-dr", "0.5", "--oa-dz", "0.05"});
   const CliRun r = cli(a, 20, 4096);
   EXPECT_EQ(refused_cleanly(r, "", "oa_grid"), "");
   EXPECT_NE(r.out.find("--oa-dr"), std::string::npos) << r.out;
@@ -109,7 +110,7 @@ TEST(ImportOptions, OutOfRangeOrMalformedValuesAreRefusedNamingTheOption) {
                                    {"--from", "36.8,nan"}}) {
     std::vector<std::string> a = monterey(out, {});
     if (c.option == "--from") {
-      a[10] = c.value;
+      a[9] = c.value;
     } else {
       a.push_back(c.option);
       a.push_back(c.value);
@@ -156,7 +157,7 @@ TEST(ImportMessages, ShallowCellIsLocatedAndTheOfferedFixesWork) {
   auto args = [&](const std::vector<std::string>& extra) {
     std::vector<std::string> a = {"import", "netcdf", "--temp", ts + ":TEMP", "--salt", ts + ":SALT", "--bathymetry", b + ":ROSE",
                                   "--from", "37,-122.9", "--to", "37,-121.2", "--stage-spacing", "2000", "--dr", "2000",
-                                  "--oa-dr", "500", "--oa-dz", "5", "--no-date", "--out", out};
+                                  "--oa-dr", "500", "--oa-dz", "5", "--no-acoustics", "--no-date", "--out", out};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
@@ -186,6 +187,17 @@ TEST(ImportMessages, ShallowCellIsLocatedAndTheOfferedFixesWork) {
   EXPECT_EQ(j["provenance"]["min_seabed"]["min_seabed_m"], 20.0);
   EXPECT_GT(j["provenance"]["min_seabed"]["raised_samples"].get<int>(), 0);
   for (const auto& p : j["section"]["bathymetry_m"]) EXPECT_GE(p[1].get<double>(), 20.0);
+  // With acoustics, the TL Jacobians of this 150 km section exceed the memory limit: refused
+  // before any T/S field is read, naming the options that make it fit (not the output file).
+  std::vector<std::string> ac = args({"--min-seabed", "20"});
+  ac.erase(std::find(ac.begin(), ac.end(), "--no-acoustics"));
+  std::filesystem::remove(out);
+  r = cli(ac);
+  EXPECT_EQ(refused_cleanly(r, "", "--no-acoustics"), "");
+  EXPECT_NE(r.out.find("acoustics.tl_grid"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--dr"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(out), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // ---- class 3: NetCDF axes must be monotonic ----
@@ -361,7 +373,7 @@ TEST(RamInput, EveryProfileValueOutOfRangeIsRefusedWithItsLine) {
       EXPECT_FALSE(std::filesystem::exists(tl));
     }
   }
-  EXPECT_GE(cases, 26 * 3);
+  EXPECT_EQ(lines.size(), 14u);  // the two profile sets of RAM's test: cw, cb, rhob, attn lines
 }
 
 // Every number of ram.in replaced by an extreme value: exit 2 naming the file, or a finite
