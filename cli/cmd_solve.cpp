@@ -135,8 +135,13 @@ void add_solve(CLI::App& app) {
       write_file_atomic(o->policy_out, s.solution.policy_json, "--policy-out");
     const json routing_json = runner::routing_json(*problem, s, o->policy_out);
     if (o->json) {
-      const json j = runner::solve_json(*problem, o->solver, so.seed, run, routing_json);
-      // A failed run still reports (its figures may be missing); it exits 1 below.
+      json j = runner::solve_json(*problem, o->solver, so.seed, run, routing_json);
+      // Solver diagnostics are not results: one not known (no bound before the budget ran out:
+      // inf) is null. Every other figure is guarded: a failed run still reports (its figures may
+      // be missing) and exits 1 below.
+      if (j.contains("stats") && j["stats"].is_object())
+        for (auto& [k, v] : j["stats"].items())
+          if (v.is_number_float() && !std::isfinite(v.get<double>())) v = nullptr;
       print_json(j, !(s.status == SolveStatus::Error || s.status == SolveStatus::Invalid));
     } else {
       std::cout << "solver     " << o->solver << "\nstatus     " << to_string(s.status) << "  " << s.message << "\n";
