@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "areabench/protocol.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/io/export.hpp"
 #include "areabench/params.hpp"
@@ -97,7 +98,7 @@ void add_export(CLI::App& app) {
         ->capture_default_str();
     c->add_option("--out,-o", o->out, "output file (default: stdout), written atomically");
     c->callback([o] {
-      const Instance inst = load_instance(o->instance);
+      const Instance inst = load_valid_instance(o->instance);
       const auto w = io::plan_waypoints(inst, path_of(o->path, o->solution));
       write_text(o->out, o->format == "moos" ? io::waypoints_moos(inst, w)
                          : o->format == "geojson" ? io::waypoints_geojson(inst, w)
@@ -117,7 +118,7 @@ void add_export(CLI::App& app) {
     c->add_option("--data", o->data, "with --field posterior: CTD samples CSV range_m,depth_m,c_m_s");
     c->add_option("--out,-o", o->out, "output file ('-' for stdout), written atomically")->capture_default_str();
     c->callback([o] {
-      const Instance inst = load_instance(o->instance);
+      const Instance inst = load_valid_instance(o->instance);
       std::vector<double> field;
       if (o->field == "posterior") {
         if (o->data.empty()) throw Exit{kExitBadInput, "--field posterior: expected --data SAMPLES.csv (the CTD measurements)"};

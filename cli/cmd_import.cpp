@@ -6,8 +6,10 @@
 #include <optional>
 #include <sstream>
 
+#include "areabench/errors.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/params.hpp"
+#include "areabench/protocol.hpp"
 #include "areabench/io/netcdf.hpp"
 #include "areabench/io/section_import.hpp"
 #include "common.hpp"
@@ -74,9 +76,27 @@ io::FieldSource source(const std::string& spec, const std::string& def) {
   return {f, v};
 }
 
+// The import options that change an instance field the validation refused.
+std::string import_fix(const std::string& field) {
+  auto starts = [&](const char* p) { return field.rfind(p, 0) == 0; };
+  if (starts("graph") || starts("auv"))
+    return "--depth-max / --depth-min, --level-spacing, --clearance, --max-pitch or --stage-spacing, or a shorter "
+           "section (--to) that ends before the seabed rises";
+  if (starts("acoustics")) return "--frequency or --hydrophone-depth, or --no-acoustics";
+  if (starts("svp")) return "--levels, --dr, --sigma-floor or the correlation options";
+  if (starts("oa_grid")) return "--oa-dr / --oa-dz";
+  return "the import options";
+}
+
 void write_checked(const std::string& path, const std::string& text) {
-  // Validate with the instance parser first: only a valid instance reaches `path`.
-  parse_instance(text, path);
+  // The one validation of every command (protocol.hpp) first: only a valid instance reaches `path`.
+  try {
+    validate_instance(parse_instance(text, path));
+  } catch (const InputError& e) {
+    throw Exit{kExitBadInput, "import netcdf: the section cut from the inputs is not a usable instance, so " + path +
+                                  " was not written: field '" + e.field() + "': expected " + e.expected() +
+                                  ". Change " + import_fix(e.field())};
+  }
   write_file_atomic(path, text);
 }
 

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "areabench/protocol.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
@@ -42,14 +43,14 @@ void add_validate(CLI::App& app) {
   c->add_option("FILE", *file, "instance file (JSON, // comments allowed)")->required();
   c->add_flag("--json", *as_json, "print a JSON summary");
   c->callback([=] {
-    const Instance inst = load_instance(*file);
+    // The one verdict of every command (protocol.hpp); then what is valid but suspicious.
+    const Instance inst = load_valid_instance(*file);
     const PathGraph g(inst);
-    if (g.stage_nodes(g.stages()).empty())
-      throw InputError(*file, "graph", "expected at least one feasible path: no node of the last stage is reachable "
-                                       "under the pitch limit and the seabed clearance");
+    const std::vector<std::string> warnings = instance_warnings(inst);
+    for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
     if (*as_json) {
       json j = {{"file", *file}, {"valid", true}, {"name", inst.name}, {"content_hash", inst.content_hash},
-                {"graph", graph_json(g)}};
+                {"graph", graph_json(g)}, {"warnings", warnings}};
       print_json(j);
     } else {
       std::cout << *file << ": valid instance '" << inst.name << "' (" << g.node_count() << " nodes, "
@@ -65,7 +66,7 @@ void add_graph(CLI::App& app) {
   c->add_option("FILE", *file, "instance file")->required();
   c->add_flag("--json", *as_json, "JSON output: {nodes, arcs, paths (string when not exact as a double), ...}");
   c->callback([=] {
-    const Instance inst = load_instance(*file);
+    const Instance inst = load_valid_instance(*file);
     const PathGraph g(inst);
     const json j = graph_json(g);
     if (*as_json) {
@@ -107,7 +108,7 @@ void add_evaluate(CLI::App& app) {
   c->callback([=] {
     if (*with_maps && !*as_json)
       throw Exit{kExitBadInput, "evaluate: --maps needs --json (the maps are JSON arrays; see README.md, JSON contract)"};
-    const Instance inst = load_instance(*file);
+    const Instance inst = load_valid_instance(*file);
     if (!problem_spec->empty() || !params->empty() || !tracks->empty()) {
       if (problem_spec->empty()) throw Exit{kExitBadInput, "--params / --tracks: need --problem (e.g. yoyo_params)"};
       if (!path->empty()) throw Exit{kExitBadInput, "--path: not with --problem (give --params)"};

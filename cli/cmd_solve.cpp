@@ -115,7 +115,8 @@ void add_solve(CLI::App& app) {
       return;
     }
     const Instance inst = load_instance(o->file);
-    // The run protocol (core/include/areabench/protocol.hpp): applicability, problem, solver,
+    // The run protocol (core/include/areabench/protocol.hpp): validation (validate_instance, in
+    // make_applicable_problem), applicability, problem, solver,
     // solve with exceptions caught, re-scoring by the shared objective.
     auto problem = make_applicable_problem(o->problem, inst);
     auto solver = make_solver(o->solver);

@@ -44,7 +44,7 @@ void add_sweep(CLI::App& app) {
         continue;
       }
       try {
-        Instance inst = load_instance(f);
+        Instance inst = load_valid_instance(f);
         if (!hashes.insert(inst.content_hash).second) {
           std::cerr << "sweep: skipping " << f << ": same content as an earlier file (" << inst.content_hash << ")\n";
           continue;

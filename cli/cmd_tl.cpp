@@ -11,6 +11,7 @@
 #include <memory>
 #include <random>
 
+#include "areabench/protocol.hpp"
 #include "areabench/pe/ramio.hpp"
 #include "areabench/tl/maps.hpp"
 #include "areabench/tl/setup.hpp"
@@ -76,7 +77,7 @@ void run_ram(const std::string& ram_in, const std::string& line_out, const std::
 }
 
 void run_instance(const std::string& file, bool as_json, const std::string& out) {
-  const Instance inst = load_instance(file);
+  const Instance inst = load_valid_instance(file);
   if (!tl::has_acoustics(inst))
     throw InputError(file, "acoustics", "an acoustic set-up (the instance has no \"acoustics\" block; no defaults are made up)");
   const tl::PeSetup setup = tl::make_pe_setup(inst);

@@ -427,7 +427,29 @@ std::string hex64(std::uint64_t h) {
   return buf;
 }
 
+double deepest_seabed_m(const Instance& I) {
+  double zb_max = 0;
+  for (const auto& pt : I.section.bathymetry_m.pts) zb_max = std::max(zb_max, pt.second);
+  return zb_max;
+}
+
+double pe_depth_points(const Instance& I) {
+  const auto& P = I.acoustics.pe;
+  const double zmax = P.max_depth_m > 0 ? P.max_depth_m : 2 * deepest_seabed_m(I);
+  return zmax / P.dz_m + 2;
+}
+
 }  // namespace
+
+double pe_march_ops(const Instance& I) {
+  return (I.section.max_range_m / I.acoustics.pe.dr_m + 1) * pe_depth_points(I) * I.acoustics.pe.pade_terms;
+}
+
+double tl_point_bound(const Instance& I) {
+  const auto& X = I.acoustics;
+  const double tl_nr = I.section.max_range_m / X.tl_range_step_m + 1;
+  return tl_nr * ((X.tl_max_depth_m > 0 ? X.tl_max_depth_m : deepest_seabed_m(I)) / X.tl_depth_step_m + 1);
+}
 
 Instance parse_instance(const std::string& text, const std::string& file) {
   const json doc = detail::parse_json_text(text, file);
@@ -656,13 +678,10 @@ Instance parse_instance(const std::string& text, const std::string& file) {
       P.absorbing_layer_m = pe->range_or("absorbing_layer_m", 0, 0, 2 * kMaxDepth, "m");
     }
     // PE and TL-Jacobian size before any is allocated (doubles: no overflow).
-    double zb_max = 0;
-    for (const auto& pt : I.section.bathymetry_m.pts) zb_max = std::max(zb_max, pt.second);
     const auto& P = X.pe;
-    const double zmax = P.max_depth_m > 0 ? P.max_depth_m : 2 * zb_max;
-    const double nz = zmax / P.dz_m + 2, nr = I.section.max_range_m / P.dr_m + 1;
+    const double nz = pe_depth_points(I), nr = I.section.max_range_m / P.dr_m + 1;
     const double tl_nr = I.section.max_range_m / X.tl_range_step_m + 1;
-    const double tl_nz = (X.tl_max_depth_m > 0 ? X.tl_max_depth_m : zb_max) / X.tl_depth_step_m + 1;
+    const double tl_nz = tl_point_bound(I) / tl_nr;
     const double n_svp = static_cast<double>(I.svp.sigma_m_s.v.size());
     check_limit(file, "acoustics.tl_grid.depth_step_m", "TL grid points (ranges x depths)", tl_nr * tl_nz, 1e6, "");
     check_memory(file, "acoustics.pe.dz_m", "the PE depth grid (" + std::to_string(static_cast<long long>(nz)) + " points, " +

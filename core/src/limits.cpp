@@ -5,6 +5,7 @@
 #include <cstring>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "areabench/errors.hpp"
 
@@ -71,6 +72,7 @@ Limits limits() {
   read_env("AREABENCH_MAX_SAMPLES", L.max_samples);
   read_env("AREABENCH_MAX_ARCS", L.max_arcs);
   read_env("AREABENCH_MEMO_MB", L.memo_mb);
+  read_env("AREABENCH_MAX_MC_WORK", L.max_mc_work);
   return L;
 }
 
@@ -94,6 +96,18 @@ std::string over_work(const std::string& what, double ops) {
   if (std::isfinite(ops) && ops <= lim) return "";
   return "a set-up within the limits: " + what + " would be about " + g(ops) + " operations, above the limit of " + g(lim) +
          " (set AREABENCH_MAX_WORK to raise it)";
+}
+
+void check_mc_options(const std::string& options, double pe_runs, double march_ops, double doubles) {
+  const Limits L = limits();
+  const double ops = pe_runs * march_ops;
+  if (!(std::isfinite(ops) && ops <= L.max_mc_work))
+    throw std::invalid_argument(options + ": expected a Monte-Carlo evaluation within the limits: about " + g(pe_runs) +
+                                " PE runs of " + g(march_ops) + " operations = " + g(ops) +
+                                " operations, above the limit of " + g(L.max_mc_work) +
+                                " (lower these options, or set AREABENCH_MAX_MC_WORK to raise it)");
+  const std::string m = over_memory("the Monte-Carlo samples held (" + g(doubles) + " values)", 8.0 * doubles);
+  if (!m.empty()) throw std::invalid_argument(options + ": expected " + m);
 }
 
 void check_memory(const std::string& file, const std::string& field, const std::string& what, double bytes) {

@@ -10,6 +10,7 @@
 
 #include "areabench/random.hpp"
 #include "areabench/errors.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/routing/policy.hpp"
 #include "areabench/sim/track.hpp"
@@ -420,6 +421,13 @@ ProblemInfo adaptive_routing_info() {
           [](const Instance& inst) { return tl::has_acoustics(inst); },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {
             const ProblemConfig c = problem_params().read(p);
+            // The test evaluation flies every test truth on every candidate (at least the base
+            // path and one branch); mc_tl runs R PE realizations for each, holding R x TL points.
+            if (c.terminal_cost == TerminalCost::McTl)
+              check_mc_options("adaptive_routing: test_truths=" + std::to_string(c.test_truths) +
+                                   ", realizations=" + std::to_string(c.realizations),
+                               2.0 * c.test_truths * c.realizations, pe_march_ops(inst),
+                               static_cast<double>(c.realizations) * tl_point_bound(inst) + 2.0 * c.test_truths * 4);
             return std::make_unique<AdaptiveRoutingProblem>(inst, c, c.test_truths);
           },
           "an acoustic set-up (the instance's \"acoustics\" object: source, frequency, TL grid; instances/README.md)",

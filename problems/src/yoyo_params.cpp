@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "areabench/errors.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/setup.hpp"
 
@@ -106,6 +107,13 @@ ProblemInfo yoyo_params_info() {
             o.seed = c.seed >= 0 ? static_cast<std::uint64_t>(c.seed) : inst.yoyo.seed;
             o.threads = c.threads;
             o.memo_mb = c.memo_mb;
+            // One score f(p, gamma): T truths flown, each with R PE realizations (mc).
+            if (o.evaluator == yoyo::Evaluator::MonteCarlo) {
+              const double runs = static_cast<double>(o.truths) * o.realizations;
+              check_mc_options("yoyo_params: evaluator=mc, truths=" + std::to_string(o.truths) + ", realizations=" +
+                                   std::to_string(o.realizations) + " (0 or absent: the instance's yoyo block)",
+                               runs, pe_march_ops(inst), runs * tl_point_bound(inst));
+            }
             o.jacobian = tl::jacobian_options(p);
             return std::make_unique<YoyoParamsProblem>(inst, o);
           },

@@ -77,6 +77,7 @@
 #include <vector>
 
 #include "areabench/graph.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/parallel.hpp"
@@ -89,6 +90,12 @@
 
 namespace areabench::solvers {
 namespace {
+
+// Seconds left of the time budget (infinity without a time limit).
+double seconds_left(const SolveContext& ctx) {
+  const double t = ctx.options().budget.time_limit_s;
+  return std::isfinite(t) ? t - ctx.elapsed_s() : std::numeric_limits<double>::infinity();
+}
 
 // A relative gap in messages as a person writes it: "4.14 %".
 std::string gap_text(double gap) {
@@ -172,7 +179,8 @@ class BranchAndBound : public Solver {
 
     // Samples of every live arc (the last stage's arcs include the final waypoint's sample).
     std::map<std::pair<int, int>, oa::DataSet> arc_data;
-    for (int k = 0; k < N; ++k)
+    for (int k = 0; k < N; ++k) {
+      if (ctx.out_of_budget()) return ctx.finish(SolveStatus::Timeout, "budget exhausted while sampling the graph's arcs");
       for (int u : g.stage_nodes(k))
         if (live(u))
           for (int v : g.successors(u))
@@ -182,6 +190,7 @@ class BranchAndBound : public Solver {
                                   g.nodes()[v].depth_m, h, k == N - 1, d);
               arc_data[{u, v}] = std::move(d);
             }
+    }
 
     // Dominating data of every completion from node u at stage k (see the header comment).
     std::vector<double> cnt(M.grid().size(), 0.0), stage_max(M.grid().size(), 0.0);
@@ -224,8 +233,18 @@ class BranchAndBound : public Solver {
     }
 
     oa::IncrementalOa ev(M, M.weights().cwiseSqrt(), Eigen::MatrixXd());
+    // R(U of everything) needs one Cholesky of every datum the graph can take; where that does not
+    // fit the time left or the memory limit, the prior variance Σ w σ² bounds every path instead.
+    bool root_prior = false;
     const double root_bound = [&] {
-      ev.push_data(dominating(g.start(), 0));
+      const oa::DataSet U = dominating(g.start(), 0);
+      const double nu = static_cast<double>(U.size()), ns = M.size();
+      const double flops = nu * nu * nu / 3 + nu * nu * ns, bytes = 8.0 * (2 * nu * nu + 2 * nu * ns);
+      if (!(bytes <= limits().max_memory_mb * 1024.0 * 1024.0) || flops / kSetupFlopsPerSecond > seconds_left(ctx)) {
+        root_prior = true;
+        return M.prior_total() * (1.0 + o_.safety);
+      }
+      ev.push_data(U);
       obj.count_segment();
       const double v = ev.value();
       ev.pop();
@@ -303,6 +322,10 @@ class BranchAndBound : public Solver {
     s.stats["bound"] = bound;
     s.stats["gap_rel"] = gap;
     s.stats["initial_incumbent"] = value0;
+    s.stats["root_bound_prior"] = root_prior ? 1.0 : 0.0;
+    if (root_prior)
+      s.message += "; root bound = the prior variance (R of all dominating data would not fit the time left or "
+                   "AREABENCH_MAX_MEMORY_MB)";
     return s;
   }
 
@@ -325,7 +348,7 @@ class BranchAndBound : public Solver {
     const auto t0 = std::chrono::steady_clock::now();
     const WindowBound wb(g, obj.model(),
                          WindowBoundOptions{o_.window_before, o_.window_after, threads, o_.max_window_tuples,
-                                            [&ctx] { return ctx.out_of_budget(); }});
+                                            [&ctx] { return ctx.out_of_budget(); }, [&ctx] { return seconds_left(ctx); }});
     const double table_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double root_bound = wb.root() * margin;
 
@@ -421,6 +444,11 @@ class BranchAndBound : public Solver {
     s.stats["window_tables_s"] = table_s;
     s.stats["window_tuples"] = static_cast<double>(wb.windows());
     s.stats["window_columns_untabled"] = wb.incomplete_columns();
+    s.stats["window_columns_prior"] = wb.prior_columns();
+    if (wb.prior_columns() > 0)
+      s.message += "; " + std::to_string(wb.prior_columns()) + " of " + std::to_string(wb.columns()) +
+                   " SVP columns bounded by their prior variance (their conditioning on the dominating data would not "
+                   "fit the time left or AREABENCH_MAX_MEMORY_MB: a valid, weaker bound)";
     s.stats["window_before"] = wb.before();
     s.stats["window_after"] = wb.after();
     return s;

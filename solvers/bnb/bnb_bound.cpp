@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "areabench/errors.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/parallel.hpp"
 #include "areabench/solvers/greedy.hpp"
 
@@ -179,8 +180,21 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
 
   const Eigen::VectorXd sw = M.weights().cwiseSqrt();
   std::vector<long long> evaluated(cols_.size(), 0);
-  std::vector<char> done(cols_.size(), 0);
+  std::vector<char> done(cols_.size(), 0), prior(cols_.size(), 0);
   auto stopped = [&] { return o.stop && o.stop(); };
+  // Whether a factorization of `flops` operations holding `bytes` (per thread) fits the time left
+  // and the memory limit (see WindowBoundOptions::seconds_left).
+  const double mem_bytes = limits().max_memory_mb * 1024.0 * 1024.0;
+  auto affordable = [&](double flops, double bytes, int concurrent) {
+    if (!(bytes * concurrent <= mem_bytes)) return false;
+    const double left = o.seconds_left ? o.seconds_left() : std::numeric_limits<double>::infinity();
+    return flops / kSetupFlopsPerSecond <= std::max(0.0, left);
+  };
+  auto prior_term = [&](int ci) {
+    double r = 0;
+    for (int t : targets[ci]) r += M.weights()[t] * M.sigma()[t] * M.sigma()[t];
+    return r;
+  };
   parallel_jobs(
       static_cast<int>(cols_.size()), std::max(1, o.threads), [] { return 0; },
       [&](int&, int ci) {
@@ -196,6 +210,17 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
             for (const oa::Datum& d : a.d)
               if (xi[d.node] < 0) xi[d.node] = static_cast<int>(X.size()), X.push_back(d.node);
         const int nx = static_cast<int>(X.size()), no = static_cast<int>(O.size());
+        {
+          const double dno = no, dnx = nx, dq = q;
+          const double flops = dno * dno * dno / 3 + dno * dno * (dnx + dq) + dno * (dnx + dq) * (dnx + dq);
+          const double bytes = 8.0 * (dno * dno + dno * (dnx + dq) + dnx * dnx + 4 * dnx * (dnx + dq));
+          if (!affordable(flops, bytes, std::max(1, o.threads))) {
+            std::fill(c.table.begin(), c.table.end(), prior_term(ci));
+            prior[ci] = 1;
+            done[ci] = 1;
+            return;
+          }
+        }
         auto sig = [&](int a, int b) { return M.node_sigma(a) * M.node_sigma(b) * M.rho_nodes(a, b); };
         auto tcov = [&](int t, int node) { return sw[t] * M.sigma()[t] * M.node_sigma(node) * M.rho_svp_node(t, node); };
         Eigen::MatrixXd S(nx, nx), H(nx, q);
@@ -263,16 +288,24 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
   for (long long n : evaluated) windows_ += n;
   incomplete_ = static_cast<int>(std::count(done.begin(), done.end(), 0));
   if (incomplete_ > 0) {
-    // R_c(U), U = every stage's dominating data: >= T_c of every window tuple (monotonicity).
+    // R_c(U), U = every stage's dominating data: >= T_c of every window tuple (monotonicity); the
+    // prior variance when that factorization does not fit the time left or the memory.
     const oa::DataSet U = dominating(0, 0);
-    const Eigen::VectorXd ur = M.ur_diagonal(U);
+    const double nu = static_cast<double>(U.size()), ns = M.size();
+    const bool exact = affordable(nu * nu * nu / 3 + nu * nu * ns, 8.0 * (nu * nu + nu * ns), 1);
+    Eigen::VectorXd ur;
+    if (exact) ur = M.ur_diagonal(U);
     for (size_t ci = 0; ci < cols_.size(); ++ci) {
       if (done[ci]) continue;
       double r = 0;
-      for (int t : targets[ci]) r += M.weights()[t] * ur[t];
+      if (exact)
+        for (int t : targets[ci]) r += M.weights()[t] * ur[t];
+      else
+        r = prior_term(static_cast<int>(ci)), prior[ci] = 1;
       std::fill(cols_[ci].table.begin(), cols_[ci].table.end(), r);
     }
   }
+  prior_ = static_cast<int>(std::count(prior.begin(), prior.end(), 1));
 
   // Backward DP over states (the last L waypoints).
   ending_.assign(N_ + 1, {});

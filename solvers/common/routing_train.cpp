@@ -459,6 +459,7 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
   auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(&prob);
   if (!rp) return unsupported(prob, so, "routing solvers handle the adaptive_routing problem (a policy), not path problems");
   SolveContext ctx(prob, so);
+  if (const std::string why = no_feasible_path(rp->instance()); !why.empty()) return ctx.finish(SolveStatus::Error, why);
   try {
     const RoutingTree tree = build_tree(ctx, *rp, o);
     routing::Policy pol;

@@ -603,6 +603,7 @@ class Lookback : public Solver {
   SolveSummary solve(Problem& p, const SolveOptions& so) override {
     PathProblem* pp = as_path_problem(p);
     if (!pp) return unsupported(p, so, "look-back needs a graph-path problem");
+    if (const std::string why = no_feasible_path(p); !why.empty()) return SolveContext(p, so).finish(SolveStatus::Error, why);
     const PathGraph& g = pp->graph();
     // n above N-1 gives the same windows as N-1 (a window cannot reach before stage 0).
     run_ = o_;

@@ -234,8 +234,21 @@ class NloptSolver : public Solver {
     opt.set_maxeval(static_cast<int>(std::min<long long>(cap, std::numeric_limits<int>::max())));
     if (std::isfinite(b.time_limit_s)) opt.set_maxtime(std::max(1e-3, b.time_limit_s - ctx.elapsed_s()));
     opt.set_xtol_abs(1e-4);  // m (or units of u in reparam mode)
-    if (algo == "LN_COBYLA")
-      opt.set_initial_step(run.mode == Mode::Reparam ? 0.1 : 0.5 * ctx.problem().instance().graph.level_spacing_m);
+    if (algo == "LN_COBYLA") {
+      // Half a level spacing, but at most a quarter of each variable's box: an initial simplex
+      // larger than the box (one graph level, a spacing wider than [UB, LB]) sends NLopt's COBYLA
+      // into a loop in its trust-region step that never calls back, so no budget can stop it.
+      const double step = run.mode == Mode::Reparam ? 0.1 : 0.5 * ctx.problem().instance().graph.level_spacing_m;
+      std::vector<double> dx(n);
+      bool free = false;
+      for (int k = 0; k < n; ++k) {
+        const double box = ub[k] - lb[k];
+        free |= box > 1e-6;
+        dx[k] = box > 1e-6 ? std::min(step, 0.25 * box) : 1e-3;
+      }
+      if (!free) return "skipped (every depth is fixed by its bounds)";
+      opt.set_initial_step(dx);
+    }
     double f = 0;
     std::string res;
     try {

@@ -1,7 +1,7 @@
 # Solver conformance suite (every registered solver x every compatible small instance x every
 # applicable path problem) and the thesis-figure checks on the MB06-like instances.
 include(GoogleTest)
-add_executable(test_solvers_conformance test_conformance.cpp test_lookback_kernel.cpp test_bnb.cpp)
+add_executable(test_solvers_conformance test_conformance.cpp test_lookback_kernel.cpp test_bnb.cpp test_budgets.cpp)
 target_link_libraries(test_solvers_conformance PRIVATE areabench_all GTest::gtest_main)
 target_compile_definitions(test_solvers_conformance PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
 areabench_warnings(test_solvers_conformance)

@@ -90,7 +90,16 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
   RunResult r;
   r.started = now_utc_iso();
   try {
-    // The run protocol (core/include/areabench/protocol.hpp), as `solve` and `sweep`.
+    // The run protocol (core/include/areabench/protocol.hpp), as `solve` and `sweep`: an instance
+    // that validate refuses is recorded as bad input, never run.
+    try {
+      validate_instance(inst);
+    } catch (const InputError& e) {
+      r.status = SolveStatus::Error;
+      r.message = std::string("bad input: ") + e.what();
+      r.finished = now_utc_iso();
+      return r;
+    }
     const std::string why = not_applicable(problem_spec, inst);
     if (!why.empty()) {
       r.status = SolveStatus::Unsupported;

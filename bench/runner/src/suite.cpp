@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <set>
 
+#include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/runner/ask_tell.hpp"
 #include "areabench/runner/generate.hpp"
@@ -160,7 +161,7 @@ Suite parse_suite(const std::string& text, const std::string& file) {
           if (!fs::is_regular_file(full)) e.fail("expected an instance file (relative to the suite file); '" + full + "' does not exist");
           files.push_back(full);
         }
-        for (const auto& f : files) add(load_instance(f), f);
+        for (const auto& f : files) add(load_valid_instance(f), f);
       } else if (e.is_object()) {
         e.only({"generate", "count", "seed"});
         const std::string fam = e.at("generate").string();
@@ -180,7 +181,9 @@ Suite parse_suite(const std::string& text, const std::string& file) {
         }
         for (int k = 0; k < count; ++k) {
           const std::string label = "generate:" + fam + "/" + std::to_string(gseed) + "/" + std::to_string(k);
-          add(parse_instance(generate_instance(fam, static_cast<std::uint64_t>(gseed), k), label), label);
+          Instance gen = parse_instance(generate_instance(fam, static_cast<std::uint64_t>(gseed), k), label);
+          validate_instance(gen);
+          add(std::move(gen), label);
         }
       } else {
         e.fail("expected an instance file, a glob, or {\"generate\": FAMILY, \"count\": N, \"seed\": S}");

@@ -162,6 +162,12 @@ struct Instance {
   const BestKnown* best_for(const std::string& objective) const;
 };
 
+// Size figures of the acoustic set-up for work estimates (doubles, never overflowing; computed
+// as the parser's limits are): operations of one PE march (range steps x depth points x Pade
+// terms) and an upper bound of the TL points (TL ranges x TL depths).
+double pe_march_ops(const Instance& inst);
+double tl_point_bound(const Instance& inst);
+
 // Parses and validates. Throws InputError (file, field path, expectation) on any problem.
 Instance load_instance(const std::string& path);
 Instance parse_instance(const std::string& text, const std::string& file_label);

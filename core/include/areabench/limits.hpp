@@ -18,6 +18,10 @@ struct Limits {
   // (the yoyo objective's score and per-truth tables, the parameter solvers' point memo;
   // lru_cache.hpp). Exceeding it evicts, never refuses: results are unchanged, only recomputed.
   double memo_mb = 256;
+  // AREABENCH_MAX_MC_WORK: elementary operations of one Monte-Carlo evaluation set by problem or
+  // objective options (PE runs x range steps x depth points x Pade terms; the reference routing
+  // test evaluation, 160 truths x 7 candidates x 20 realizations on mb06-b5, is about 8e10).
+  double max_mc_work = 1e12;
 };
 
 // The limits in force: defaults, overridden by the environment variables above (a positive
@@ -43,6 +47,11 @@ void check_limit(const std::string& file, const std::string& field, const std::s
 void check_memory(const std::string& file, const std::string& field, const std::string& what, double bytes);
 // The same for an estimated number of elementary operations against Limits::max_work.
 void check_work(const std::string& file, const std::string& field, const std::string& what, double ops);
+// Monte-Carlo work of options (problem / objective parameters, e.g. "yoyo_params: truths=..,
+// realizations=.."): `pe_runs` PE marches of `march_ops` operations each against max_mc_work and
+// `doubles` numbers held at once against max_memory_mb. Throws std::invalid_argument (exit 2)
+// "OPTIONS: expected ... about X operations (N PE runs), above the limit ... (set VAR to raise it)".
+void check_mc_options(const std::string& options, double pe_runs, double march_ops, double doubles);
 // The messages alone ("" when within the limit), for layers that throw their own error type.
 std::string over_memory(const std::string& what, double bytes);
 std::string over_work(const std::string& what, double ops);

@@ -2,6 +2,10 @@
 // The run protocol: the one way `solve`, `sweep` and the benchmark runner run a solver on a
 // problem and score its answer (core/src/protocol.cpp, in the areabench_registry library).
 //
+//   0. validate_instance(instance): the one verdict on an instance, the same for `validate` and
+//      every command (load_valid_instance), the importer's output and the runner. An instance it
+//      refuses never reaches a solver: commands exit 2, the runner records status error with a
+//      message starting "bad input:".
 //   1. check_applicable(problem spec, instance): the problem's ProblemInfo::applicable; a problem
 //      that does not apply (e.g. linear_tl_path without an acoustic set-up) is never built on
 //      invented defaults. `solve` exits 2 on it, `sweep` skips the instance with a note, the
@@ -26,12 +30,28 @@
 
 namespace areabench {
 
+// Every check an instance must pass before any command works on it, beyond what the parser
+// checks field by field: a feasible path exists (some node of the last stage is reachable under
+// the pitch limit and the seabed clearance), and every applicable objective's set-up accepts it
+// (ObjectiveInfo::check, e.g. the PE / TL grid of the TL objectives). Throws InputError naming
+// the file, the field and what was expected.
+void validate_instance(const Instance& inst);
+
+// load_instance(path) followed by validate_instance: what every command loads.
+Instance load_valid_instance(const std::string& path);
+
+// What `validate` warns about without refusing (stderr, `validate --json` "warnings"): a graph
+// with a single start-end path (nothing to optimise), an SVP grid that stops well above the
+// deepest seabed (the prior below it is extrapolated). One sentence each, naming the field.
+std::vector<std::string> instance_warnings(const Instance& inst);
+
 // Why the problem of `problem_spec` does not apply to inst ("" when it does). Throws
 // std::invalid_argument for an unknown problem name or a malformed spec.
 std::string not_applicable(const std::string& problem_spec, const Instance& inst);
 
 // The problem, refusing with std::invalid_argument ("problem 'x' does not apply to instance 'y'
 // (file): it needs ...") when not_applicable() says so.
+// Calls validate_instance(inst) first (InputError).
 std::unique_ptr<Problem> make_applicable_problem(const std::string& problem_spec, const Instance& inst);
 
 struct RunOutcome {

@@ -45,6 +45,10 @@ struct ObjectiveInfo {
   std::vector<ParamSpec> params;
   std::function<bool(const Instance&)> applicable;
   std::function<std::unique_ptr<Objective>(const Instance&, const Params&)> make;
+  // Optional: the instance checks the objective's set-up makes (throwing InputError), run by
+  // validate_instance (protocol.hpp) on every instance whether or not `applicable` says so, so
+  // that `validate` refuses what the objective would refuse later. Cheap: no PE run.
+  std::function<void(const Instance&)> check;
 };
 
 template <class Info>

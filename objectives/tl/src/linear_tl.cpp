@@ -149,7 +149,8 @@ ObjectiveInfo linear_tl_info() {
           [](const Instance& inst) { return has_acoustics(inst); },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Objective> {
             return std::make_unique<LinearTlObjective>(inst, jacobian_options(p));
-          }};
+          },
+          check_pe_setup};
 }
 
 }  // namespace areabench::tl

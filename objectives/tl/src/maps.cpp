@@ -1,5 +1,7 @@
 #include "areabench/tl/maps.hpp"
 
+#include "areabench/limits.hpp"
+
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
 
@@ -7,6 +9,9 @@ namespace areabench::tl {
 
 TlMaps prior_maps(const Instance& inst, int mc_realizations, std::uint64_t seed, int threads,
                   const JacobianOptions& jac) {
+  if (mc_realizations > 0)
+    check_mc_options("tl maps: " + std::to_string(mc_realizations) + " MC prior realizations (--tl-maps-mc)",
+                     mc_realizations, pe_march_ops(inst), 2.0 * mc_realizations * tl_point_bound(inst));
   TlMaps m;
   JacobianOptions o = jac;
   o.threads = threads;

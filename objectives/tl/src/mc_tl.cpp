@@ -1,5 +1,7 @@
 #include "areabench/tl/mc_tl.hpp"
 
+#include "areabench/limits.hpp"
+
 #include "areabench/random.hpp"
 #include "areabench/parallel.hpp"
 
@@ -470,8 +472,14 @@ ObjectiveInfo mc_tl_info() {
           [](const Instance&) { return false; },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Objective> {
             const McObjectiveOptions o = mc_objective_params().read(p);
+            // T x R PE runs per path scored, T x R x TL points samples kept.
+            const double runs = static_cast<double>(o.mc.truths) * o.mc.realizations;
+            check_mc_options("mc_tl: truths=" + std::to_string(o.mc.truths) + ", realizations=" +
+                                 std::to_string(o.mc.realizations),
+                             runs, pe_march_ops(inst), runs * tl_point_bound(inst));
             return std::make_unique<McTlObjective>(inst, o.mc, o.field);
-          }};
+          },
+          check_pe_setup};
 }
 
 }  // namespace areabench::tl

@@ -54,6 +54,25 @@ std::uint64_t fnv(const void* data, std::size_t n, std::uint64_t h = 14695981039
   return h;
 }
 
+// The instance field behind a pe::validate message ("Config.dz_m = ...: expected ..."), so that
+// the refusal names what to edit in the file.
+std::string instance_field(const std::string& msg) {
+  static const std::pair<const char*, const char*> map[] = {
+      {"Config.frequency_hz", "acoustics.frequency_hz"},  {"Config.dr_m", "acoustics.pe.dr_m"},
+      {"Config.dz_m", "acoustics.pe.dz_m"},                {"Config.max_depth_m", "acoustics.pe.max_depth_m"},
+      {"Config.c0_mps", "acoustics.pe.c0_m_s"},            {"Config.pade_terms", "acoustics.pe.pade_terms"},
+      {"Config.stability_constraints", "acoustics.pe.stability_constraints"},
+      {"Config.stability_range_m", "acoustics.pe.stability_range_m"},
+      {"Config.source_depth_m", "acoustics.hydrophone_depth_m"},
+      {"Config.receiver_depth_m", "acoustics.hydrophone_depth_m"},
+      {"Config.max_range_m", "section.max_range_m"},       {"Config.plot_max_depth_m", "acoustics.pe.max_depth_m"},
+      {"Environment.bathymetry", "section.bathymetry_m"},  {"Environment.profiles", "section.sediment"},
+      {"SoundSpeedGrid", "svp"}};
+  for (const auto& [cfg, field] : map)
+    if (msg.rfind(cfg, 0) == 0) return field;
+  return "acoustics";
+}
+
 }  // namespace
 
 bool has_acoustics(const Instance& inst) { return inst.has_acoustics; }
@@ -135,8 +154,13 @@ PeSetup make_pe_setup(const Instance& inst) {
   for (double r = r0; r <= rmax + 1e-9; r += dR) G.ranges_m.push_back(r);
   const double zmax_tl = A.tl_max_depth_m > 0 ? A.tl_max_depth_m : zb_max;
   for (double z = dZ; z <= zmax_tl + 1e-9; z += dZ) G.depths_m.push_back(z);
-  if (G.ranges_m.empty() || G.depths_m.empty())
-    throw InputError(file, "acoustics.tl_grid", "at least one TL range in (0, max_range_m] and one TL depth");
+  if (G.ranges_m.empty())
+    throw InputError(file, A.tl_min_range_m > 0 ? "acoustics.tl_grid.min_range_m" : "acoustics.tl_grid.range_step_m",
+                     "at least one TL range in (0, max_range_m = " + num(rmax) + " m], the first at " + num(r0) + " m");
+  if (G.depths_m.empty())
+    throw InputError(file, A.tl_max_depth_m > 0 ? "acoustics.tl_grid.max_depth_m" : "acoustics.tl_grid.depth_step_m",
+                     "at least one TL depth: depths run from depth_step_m = " + num(dZ) + " m down to " + num(zmax_tl) +
+                         " m (tl_grid.max_depth_m, 0: the deepest seabed)");
   if (r0 < S.dr_m)
     throw InputError(file, "acoustics.tl_grid.min_range_m", "a first TL range >= pe.dr_m (" + num(S.dr_m) + " m)");
   std::vector<double> w;
@@ -166,9 +190,13 @@ PeSetup make_pe_setup(const Instance& inst) {
   try {
     pe::validate(out.problem);
   } catch (const std::invalid_argument& e) {
-    throw InputError(file, "acoustics", std::string("a PE set-up the solver accepts: ") + e.what());
+    throw InputError(file, instance_field(e.what()), std::string("a PE set-up the solver accepts: ") + e.what());
   }
   return out;
+}
+
+void check_pe_setup(const Instance& inst) {
+  if (has_acoustics(inst)) (void)make_pe_setup(inst);
 }
 
 std::string PeSetup::describe() const {

@@ -58,6 +58,10 @@ PeSetup make_pe_setup(const Instance& inst);
 // Whether the instance file has an "acoustics" block (Instance always carries defaults).
 bool has_acoustics(const Instance& inst);
 
+// make_pe_setup's checks alone, for an instance with an acoustic set-up (nothing otherwise):
+// the TL objectives' ObjectiveInfo::check, run by validate_instance.
+void check_pe_setup(const Instance& inst);
+
 // TL and TLr (dB) at the TL points for one PE solve.
 struct TlField {
   Eigen::VectorXd tl_db, tlr_db;

@@ -23,7 +23,17 @@ struct WindowBoundOptions {
   // columns not finished yet get the constant term R_c(all dominating data) instead of a table —
   // still a valid bound, only weaker (complete() is then false).
   std::function<bool()> stop;
+  // Seconds left of the solver's budget (empty: no time limit). A column whose conditioning on
+  // the dominating data (one Cholesky of their count, cubic) is estimated to need more than the
+  // time left, or more memory than AREABENCH_MAX_MEMORY_MB with `threads` columns at once, gets
+  // its prior variance Σ w_i σ_i² as its term instead (valid: UR_ii <= σ_i², only weaker;
+  // prior_columns() counts them). The same holds for the R_c(all dominating data) fallback.
+  std::function<double()> seconds_left;
 };
+
+// Elementary operations per second assumed by the solvers' set-up estimates (a conservative
+// single-thread dense Cholesky rate on the 2-core reference machine, without AVX).
+constexpr double kSetupFlopsPerSecond = 1e9;
 
 class WindowBound {
  public:
@@ -36,6 +46,7 @@ class WindowBound {
   long long windows() const { return windows_; }  // window tuples evaluated in the tables
   bool complete() const { return incomplete_ == 0; }
   int incomplete_columns() const { return incomplete_; }
+  int prior_columns() const { return prior_; }    // columns bounded by their prior variance (see options)
   int before() const { return before_; }          // the window actually used (after max_tuples)
   int after() const { return after_; }
   // Upper bound on the reduction of the path with graph nodes nodes[0..N], (m/s)²·m².
@@ -65,7 +76,7 @@ class WindowBound {
   std::vector<std::vector<double>> V_;         // DP value per state of waypoint k
   std::vector<std::vector<long long>> sstride_;  // state strides per waypoint k (last L waypoints)
   long long windows_ = 0;
-  int before_ = 0, after_ = 0, incomplete_ = 0;
+  int before_ = 0, after_ = 0, incomplete_ = 0, prior_ = 0;
 };
 
 }  // namespace areabench::solvers
