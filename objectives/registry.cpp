@@ -13,7 +13,8 @@ void register_builtin_objectives(Registry<ObjectiveInfo>& r) {
          [](const Instance&) { return true; },
          [](const Instance& inst, const Params&) -> std::unique_ptr<Objective> {
            return std::make_unique<oa::SvpVarianceObjective>(inst);
-         }});
+         },
+         {}});
   r.add(tl::linear_tl_info());
   r.add(tl::mc_tl_info());
 }

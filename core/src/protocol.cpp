@@ -1,6 +1,7 @@
 // The run protocol (see protocol.hpp).
 #include "areabench/protocol.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -69,10 +70,12 @@ std::vector<std::string> instance_warnings(const Instance& inst) {
     w.push_back(file + ": field 'graph': the graph has a single start-end path, so every path solver returns it "
                        "(nothing to optimise); a smaller graph.level_spacing_m or a larger auv.max_pitch_deg gives choices");
   // The prior below the SVP grid's last depth is extrapolated (the last row repeated): say so
-  // when the grid stops more than max(10 m, 10 % of the deepest seabed) above it.
-  const double zb = deepest_seabed(inst), zlast = inst.svp.sigma_m_s.z.x.back();
+  // when the grid stops more than max(10 m, its last depth step) above the deepest seabed.
+  const auto& zs = inst.svp.sigma_m_s.z.x;
+  const double zb = deepest_seabed(inst), zlast = zs.back();
+  const double step = zs.size() > 1 ? zs[zs.size() - 1] - zs[zs.size() - 2] : 0.0;
   const double gap = zb - zlast;
-  if (gap > std::max(10.0, 0.1 * zb))
+  if (gap > std::max(10.0, step))
     w.push_back(file + ": field 'svp.grid.depths_m': the SVP grid stops at " + num(zlast) + " m, " + num(gap) +
                 " m above the deepest seabed (" + num(zb) + " m); below it the prior is extrapolated from the last "
                 "depth (the TL objectives and the sediment interface see it)");

@@ -160,6 +160,18 @@ void AdaptiveRoutingProblem::check(const Solution& s) const {
   check_candidates(p.candidates);
 }
 
+namespace {
+// The simulation tables grow with the truths asked for (test_truths, a solver's T_train or
+// validation_truths): refused before they are allocated (std::invalid_argument).
+void check_simulation_memory(int count, int C, int G, int groups) {
+  const std::string mem = over_memory("the routing simulation tables (" + std::to_string(count) + " truths x " +
+                                          std::to_string(C) + " candidates, " + std::to_string(G) + " segments x " +
+                                          std::to_string(groups) + " feature groups)",
+                                      8.0 * count * (2.0 * C + static_cast<double>(G) * groups + 2));
+  if (!mem.empty()) throw std::invalid_argument("adaptive_routing: expected " + mem);
+}
+}  // namespace
+
 RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector<double>>& cands, int groups, int first,
                                                    int count, const std::function<void(int, int)>& progress) const {
   const auto t0 = std::chrono::steady_clock::now();
@@ -218,6 +230,7 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
       if (mine[id]) filled[id] = 1;
   }
   const int G = static_cast<int>(out.segments.size());
+  check_simulation_memory(count, C, G, groups);
   out.cost.assign(static_cast<size_t>(count) * C, 0.0);
   out.cost_se.assign(out.cost.size(), 0.0);
   out.features.assign(static_cast<size_t>(count) * G * groups, 0.0);

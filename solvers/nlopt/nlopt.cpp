@@ -240,13 +240,13 @@ class NloptSolver : public Solver {
       // into a loop in its trust-region step that never calls back, so no budget can stop it.
       const double step = run.mode == Mode::Reparam ? 0.1 : 0.5 * ctx.problem().instance().graph.level_spacing_m;
       std::vector<double> dx(n);
-      bool free = false;
+      bool any_free = false;
       for (int k = 0; k < n; ++k) {
         const double box = ub[k] - lb[k];
-        free |= box > 1e-6;
+        any_free |= box > 1e-6;
         dx[k] = box > 1e-6 ? std::min(step, 0.25 * box) : 1e-3;
       }
-      if (!free) return "skipped (every depth is fixed by its bounds)";
+      if (!any_free) return "skipped (every depth is fixed by its bounds)";
       opt.set_initial_step(dx);
     }
     double f = 0;

@@ -11,6 +11,7 @@
 
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/protocol.hpp"
 
 namespace areabench::runner {
 
@@ -253,6 +254,7 @@ std::string generate_instance(const std::string& family, std::uint64_t seed, int
         const Instance inst = parse_instance(j.dump(), "generated");
         const PathGraph g(inst);
         if (g.path_count() == BigCount(0) || g.stages() < 1) break;
+        validate_instance(inst);  // the verdict of `validate` (protocol.hpp): else draw again
         // Resolution check: the σ peak the SVP grid catches vs a 0.25 m-step twin of the same draw.
         ojson fine = j;
         const double zmax = j["svp"]["grid"]["depths_m"].back().get<double>();
