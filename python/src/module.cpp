@@ -317,11 +317,11 @@ void bind_core(py::module_& m) {
         std::shared_ptr<Instance> i;
         {
           py::gil_scoped_release release;
-          i = std::make_shared<Instance>(load_instance(path));
+          i = std::make_shared<Instance>(load_valid_instance(path));
         }
         return i;
       },
-      py::arg("path"), "Parse and validate an instance file (InputError naming the file and field)");
+      py::arg("path"), "Parse and validate an instance file, with the verdict of `areabench validate` (InputError naming the file and field)");
 
   py::class_<PyProblem, std::shared_ptr<PyProblem>> problem(m, "_Problem");
   describe(problem, [](PyProblem& p) -> Problem& { return *p.problem; });
