@@ -118,7 +118,7 @@ TEST(RobustnessVerdicts, ValidateRefusesWhatTheObjectivesRefuse) {
   const std::vector<Case> cases = {
       {"/acoustics/pe/max_depth_m", 50, "acoustics.pe.max_depth_m"},          // above the 115 m seabed
       {"/acoustics/tl_grid/max_depth_m", 1e-9, "acoustics.tl_grid.max_depth_m"},  // no TL depth
-      {"/acoustics/frequency_hz", 1e5, "acoustics.pe.dz_m"},                   // dz above lambda / 4
+      {"/acoustics/frequency_hz", 1e5, "acoustics.pe.dr_m"},                   // dr above 1000 wavelengths
   };
   for (const auto& c : cases) {
     json d = bundled("small.json");
@@ -195,7 +195,7 @@ TEST(RobustnessVerdicts, ValidateWarnsAboutOnePathAndAShallowSvpGrid) {
                            "mb06-b5-lr400.json", "thermocline-regimes.json"}) {
     r = cli({"validate", source_path(std::string("instances/") + name), "--json"});
     EXPECT_EQ(r.code, 0) << name << ": " << r.out;
-    EXPECT_EQ(r.out.find("warning"), std::string::npos) << name << ": " << r.out;
+    EXPECT_EQ(r.out.find("warning: "), std::string::npos) << name << ": " << r.out;
     EXPECT_NE(r.out.find("\"warnings\": []"), std::string::npos) << name << ": " << r.out;
   }
 }

@@ -100,10 +100,18 @@ TEST(BudgetShapes, TheInstancesAreWhatTheirNamesSay) {
       continue;
     }
     EXPECT_NO_THROW(validate_instance(inst)) << sh.name;
-    if (sh.name == "one_level") EXPECT_EQ(g.levels_m().size(), 1u);
-    if (sh.name == "one_stage") EXPECT_EQ(g.stages(), 1);
-    if (sh.name == "one_path" || sh.name == "one_level") EXPECT_EQ(g.path_count().str(), "1") << sh.name;
-    if (sh.name == "long") EXPECT_EQ(g.stages(), 120);
+    if (sh.name == "one_level") {
+      EXPECT_EQ(g.levels_m().size(), 1u);
+    }
+    if (sh.name == "one_stage") {
+      EXPECT_EQ(g.stages(), 1);
+    }
+    if (sh.name == "one_path" || sh.name == "one_level") {
+      EXPECT_EQ(g.path_count().str(), "1") << sh.name;
+    }
+    if (sh.name == "long") {
+      EXPECT_EQ(g.stages(), 120);
+    }
   }
 }
 
@@ -135,16 +143,18 @@ TEST_P(Budgets, WithinTheTimeLimitWithASaneStatus) {
   ASSERT_TRUE(s.status == SolveStatus::Optimal || s.status == SolveStatus::Feasible ||
               s.status == SolveStatus::Timeout || s.status == SolveStatus::Unsupported)
       << to_string(s.status) << ": " << s.message;
-  if (s.status == SolveStatus::Optimal || s.status == SolveStatus::Feasible)
+  if (s.status == SolveStatus::Optimal || s.status == SolveStatus::Feasible) {
     ASSERT_EQ(s.solution.depths_m.size(), static_cast<size_t>(inst.stages() + 1)) << s.message;
+  }
   if (!s.solution.depths_m.empty()) {
     EXPECT_NO_THROW(problem->check(s.solution)) << s.message;
     // On a one-path graph every graph path is that path: all 5 m (continuous solvers may leave it).
     const PathGraph g(inst);
     bool graph_path = true;
     for (double z : s.solution.depths_m) graph_path &= g.level_of(z) >= 0;
-    if (graph_path && (c.shape.name == "one_path" || c.shape.name == "one_level"))
+    if (graph_path && (c.shape.name == "one_path" || c.shape.name == "one_level")) {
       for (double z : s.solution.depths_m) EXPECT_NEAR(z, 5.0, 1e-6) << s.message;
+    }
   }
 }
 
