@@ -50,7 +50,7 @@ void solve_external(const Opts& o, const SolveOptions& so) {
   } catch (const std::invalid_argument& e) {
     throw Exit{kExitBadInput, std::string("--external: ") + e.what()};
   }
-  const Instance inst = load_instance(o.file);
+  const Instance inst = load_valid_instance(o.file);  // the verdict of validate (protocol.hpp)
   runner::AskTellTask task(inst, o.problem, so.budget, so.seed, x.name, x.version);
   const runner::RunResult& r = runner::run_external(task, x);
   if (o.json) {
