@@ -12,6 +12,7 @@
 #include "areabench/protocol.hpp"
 #include "areabench/io/netcdf.hpp"
 #include "areabench/io/section_import.hpp"
+#include "areabench/status_line.hpp"
 #include "common.hpp"
 
 namespace areabench::cli {
@@ -203,8 +204,12 @@ void add_import(CLI::App& app) {
       if (opt->get_type_size() != 0)
         for (const auto& v : opt->results()) o.command += " " + shell_word(v);
     }
+    StatusLine status("import netcdf");  // stderr, on a terminal only
+    status.update("reading the fields and building the section" + std::string(o.acoustics ? " (and its acoustics)" : ""));
     const io::ImportResult r = io::import_section(o);
+    status.update("writing " + s->out);
     write_checked(s->out, io::format_instance(r.instance));
+    status.close();
     std::printf("wrote %s: %.1f km of %.1f km at bearing %.2f deg, %lld water SVP points (%lld filled), sigma from %lld member(s)\n",
                 s->out.c_str(), r.section_m / 1000, r.distance_m / 1000, r.bearing_deg, r.water_points, r.filled_points,
                 r.members);

@@ -1,4 +1,5 @@
 // areabench validate | graph | evaluate
+#include <fmt/format.h>
 #include <iostream>
 #include <memory>
 
@@ -8,6 +9,7 @@
 #include "areabench/instance.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/registry.hpp"
+#include "areabench/status_line.hpp"
 #include "cmd_yoyo.hpp"
 #include "common.hpp"
 
@@ -130,11 +132,14 @@ void add_evaluate(CLI::App& app) {
       if (!given && info.applicable(inst)) specs.push_back(info.name);
     }
     specs.insert(specs.end(), objective_specs->begin(), objective_specs->end());
-    for (const auto& spec : specs) {
-      auto obj = make_objective(spec, inst);
+    StatusLine status("evaluate " + inst.name);  // stderr, on a terminal only (mc_tl runs take minutes)
+    for (size_t k = 0; k < specs.size(); ++k) {
+      status.update(fmt::format("objective {}/{} {}", k + 1, specs.size(), specs[k]));
+      auto obj = make_objective(specs[k], inst);
       auto d = require_finite(obj->details(s));
       all.insert(all.end(), d.begin(), d.end());
     }
+    if (*tl_maps) status.update("a-priori TL maps");
     if (*with_maps) {
       const oa::SvpVarianceObjective svp(inst);
       const auto& M = svp.model();
@@ -158,15 +163,18 @@ void add_evaluate(CLI::App& app) {
       }
       maps["grid"] = {{"range_m", ar.x}, {"depth_m", az.x}, {"prior_sigma_m_s", prior_g}, {"posterior_sigma_m_s", post_g}};
     }
+    const json tl = *tl_maps ? tl_prior_maps_json(inst, *tl_maps_mc) : json();
+    status.close();
     if (*as_json) {
       json j = {{"instance", inst.name}, {"file", *file}, {"path_m", z}, {"objectives", objectives_json(all)}};
       if (*with_maps) j["maps"] = maps;
-      if (*tl_maps) j["tl_maps"] = tl_prior_maps_json(inst, *tl_maps_mc);
+      if (*tl_maps) j["tl_maps"] = tl;
       print_json(j);
       return;
     }
     for (const auto& o : all) std::cout << o.name << " = " << format_value(o.value) << " " << o.unit << "\n";
-    if (*tl_maps) print_tl_map_totals(tl_prior_maps_json(inst, *tl_maps_mc));
+    std::cout << totals_note(all);
+    if (*tl_maps) print_tl_map_totals(tl);
   });
 }
 

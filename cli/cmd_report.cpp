@@ -1,10 +1,12 @@
 // areabench report --out DIR: an interactive offline HTML report (leaderboards, per-problem
 // profiles and ECDFs, an explorer; ECharts embedded), summary.md, leaderboard.json, and gnuplot
 // print figures (SVG).
+#include <fmt/format.h>
 #include <iostream>
 
 #include "areabench/runner/database.hpp"
 #include "areabench/runner/report.hpp"
+#include "areabench/status_line.hpp"
 #include "common.hpp"
 
 namespace areabench::cli {
@@ -39,7 +41,12 @@ void add_report(CLI::App& app) {
     ro.figures = o->figures;
     ro.experiments = runner::load_experiments(db);
     ro.database = o->db;
+    StatusLine status("report " + o->out);  // stderr, on a terminal only
+    status.update("reading " + o->db);
+    int figures = 0;
+    ro.on_figure = [&](const std::string& name) { status.update(fmt::format("figure {} {}", ++figures, name)); };
     const auto files = runner::write_report(runner::load_runs(db, o->filter), ro);
+    status.close();
     std::cout << files.html << "\n" << files.markdown << "\n" << files.figures.size() << " print figures (SVG)\n";
   });
 }

@@ -14,7 +14,7 @@ void add_run(CLI::App& app) {
   struct Opts {
     std::string suite, db = "results/areabench.sqlite";
     int jobs = 1;
-    bool in_process = false, no_bar = false;
+    bool in_process = false, no_bar = false, retry_errors = false;
   };
   auto o = std::make_shared<Opts>();
   c->add_option("SUITE", o->suite, "suite file (instances/suites/*.json)")->required();
@@ -22,6 +22,9 @@ void add_run(CLI::App& app) {
   c->add_option("--jobs,-j", o->jobs, "runs executed at once on this process (default 1)")->check(CLI::Range(1, 256));
   c->add_flag("--in-process", o->in_process, "run solvers on threads of this process instead of forked children");
   c->add_flag("--no-progress-bar", o->no_bar, "plain log lines even on a terminal");
+  c->add_flag("--retry-errors", o->retry_errors,
+              "also run again the recorded runs of status error and those killed in problem set-up (env-error runs "
+              "are always run again)");
   c->callback([=] {
     const runner::Suite suite = runner::load_suite(o->suite);
     runner::SweepOptions so;
@@ -29,12 +32,18 @@ void add_run(CLI::App& app) {
     so.jobs = o->jobs;
     so.isolate = !o->in_process;
     if (o->no_bar) so.progress = 0;
+    so.retry.errors = o->retry_errors;
     const runner::SweepSummary s = runner::run_suite(suite, so);
     if (!s.root) return;
     std::cout << "suite " << suite.name << ": " << s.executed << " runs executed, " << s.skipped << " skipped (already in "
               << o->db << "), " << s.total << " in total, " << format_value(s.wall_s) << " s";
     for (const auto& [status, n] : s.statuses) std::cout << (status == s.statuses.begin()->first ? "; " : ", ") << status << " " << n;
     std::cout << "\n";
+    const auto env = s.statuses.find(runner::kEnvErrorStatus);
+    if (env != s.statuses.end())
+      std::cerr << "run: " << env->second << " run" << (env->second > 1 ? "s" : "")
+                << " could not be attempted in this environment (status env-error, messages above or in the database);"
+                   " fix the cause and run the same command again: they are retried\n";
   });
 }
 

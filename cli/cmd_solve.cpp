@@ -1,5 +1,6 @@
 // areabench solve | list
 #include <cmath>
+#include <fmt/format.h>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/runner/external.hpp"
+#include "areabench/status_line.hpp"
 #include "cmd_yoyo.hpp"
 #include "common.hpp"
 
@@ -115,6 +117,8 @@ void add_solve(CLI::App& app) {
       return;
     }
     const Instance inst = load_instance(o->file);
+    StatusLine status("solve " + o->solver + " on " + inst.name);  // stderr, on a terminal only
+    status.update("building the problem");
     // The run protocol (core/include/areabench/protocol.hpp): validation (validate_instance, in
     // make_applicable_problem), applicability, problem, solver,
     // solve with exceptions caught, re-scoring by the shared objective.
@@ -128,13 +132,19 @@ void add_solve(CLI::App& app) {
     }
     if (!o->policy_out.empty() && !dynamic_cast<AdaptiveRoutingProblem*>(problem.get()))
       throw Exit{kExitBadInput, "--policy-out: only the adaptive_routing problem produces a policy"};
+    status.update("solving");
+    so.progress = [&status](const ProgressEvent& e) {
+      status.update(fmt::format("solving: {} evaluations, best {:.6g}", e.evaluations, e.best_value));
+    };
     const RunOutcome run = run_solver(*problem, *solver, so);
     const SolveSummary& s = run.summary;
+    status.update("scoring the solution");
     // adaptive_routing: the policy file and the per-test-truth outcome.
     if (dynamic_cast<AdaptiveRoutingProblem*>(problem.get()) && !s.solution.policy_json.empty() &&
         s.status != SolveStatus::Invalid && !o->policy_out.empty())
       write_file_atomic(o->policy_out, s.solution.policy_json, "--policy-out");
     const json routing_json = runner::routing_json(*problem, s, o->policy_out);
+    status.close();
     if (o->json) {
       json j = runner::solve_json(*problem, o->solver, so.seed, run, routing_json);
       // Solver diagnostics are not results: one not known (no bound before the budget ran out:
@@ -156,6 +166,7 @@ void add_solve(CLI::App& app) {
       for (const auto& v : run.objectives)
         std::cout << v.name << " = " << (std::isfinite(v.value) || !(s.status == SolveStatus::Error || s.status == SolveStatus::Invalid) ? format_value(v.value) : "nan") << " "
                   << v.unit << "\n";
+      std::cout << totals_note(run.objectives);
       if (!routing_json.is_null() && !o->policy_out.empty()) std::cout << "policy     " << o->policy_out << "\n";
       std::cout << "wall_s     " << format_value(s.wall_s) << "\nevaluations " << s.evaluations << "\n";
     }

@@ -2,6 +2,7 @@
 // "params" object and, for yoyo_params, --tracks FILE (the flown track of each truth).
 #include <cmath>
 #include <sstream>
+#include <fmt/format.h>
 #include <iostream>
 #include <optional>
 
@@ -9,6 +10,7 @@
 #include "areabench/params.hpp"
 #include "areabench/problems/yoyo_params.hpp"
 #include "areabench/sim/track.hpp"
+#include "areabench/status_line.hpp"
 #include "cmd_yoyo.hpp"
 
 namespace areabench::cli {
@@ -96,7 +98,10 @@ void evaluate_param_problem(const Instance& inst, const std::string& file, Probl
   const std::vector<double> x = parse_param_values(*pp, params_text, "--params");
   Solution s;
   s.params = x;
+  StatusLine status("evaluate " + problem.name() + " on " + inst.name);  // stderr, on a terminal only
+  status.update("scoring " + params_object(*pp, x).dump() + " over the simulated truths");
   const auto values = problem.report(s);
+  status.close();
   auto* yp = dynamic_cast<YoyoParamsProblem*>(pp);
   if (!tracks_file.empty()) {
     if (!yp) throw Exit{kExitBadInput, "--tracks: only the yoyo_params problem flies tracks"};
@@ -119,6 +124,7 @@ void evaluate_param_problem(const Instance& inst, const std::string& file, Probl
   }
   std::cout << "params     " << params_object(*pp, x).dump() << "\n";
   for (const auto& v : values) std::cout << v.name << " = " << format_value(v.value) << " " << v.unit << "\n";
+  std::cout << totals_note(values);
 }
 
 }  // namespace areabench::cli

@@ -17,6 +17,8 @@ void add_export_runs(CLI::App&);
 void add_import(CLI::App&);
 void add_export(CLI::App&);
 void add_route(CLI::App&);
+void add_simulate_ctd(CLI::App&);
+void add_completion(CLI::App&);
 
 // One line per subcommand (or subcommand group member, e.g. `export runs`).
 std::vector<CommandAdder> commands() {
@@ -36,6 +38,8 @@ std::vector<CommandAdder> commands() {
       add_import,
       add_export,
       add_route,
+      add_simulate_ctd,
+      add_completion,  // walks the app when it runs, so it sees every subcommand
   };
 }
 

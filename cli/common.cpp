@@ -61,6 +61,15 @@ std::string format_value(double v) {
   return fmt::format("{:.6g}", v);
 }
 
+std::string totals_note(const std::vector<ObjectiveValue>& v) {
+  for (const auto& o : v)
+    if (o.name.size() > 17 && o.name.compare(o.name.size() - 17, 17, ".unresolved_total") == 0)
+      return "note: posterior = prior_total - reduction + unresolved_total; unresolved_total is the part of the "
+             "variance (Lambda_c2, Eq. 5.9) that no measurement removes\n";
+  return "";
+}
+
+
 namespace {
 // The JSON path of the first non-finite number ("" if none); explicit nulls are fine.
 std::string non_finite_at(const json& j, const std::string& at) {

@@ -18,6 +18,11 @@ using json = nlohmann::json;
 // Exit codes: 0 success, 1 internal failure, 2 bad input (file, field, path, spec, option),
 // 3: `solve` ran but the solver does not handle the problem (status unsupported, no solution).
 constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitUnsupported = 3;
+// The footer of every --help (and of the man page).
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 success (solve: also status timeout, with the best solution found); 1 internal failure "
+    "(solve: status error or invalid); 2 bad input (the message names the file, the field or option, and what "
+    "was expected); 3 solve ran but the solver does not handle the problem (status unsupported).";
 
 // Thrown by a subcommand to end with an exit code after printing `what()` to stderr.
 struct Exit {
@@ -48,6 +53,9 @@ std::string format_value(double v);
 void print_json(const json& j, bool guard = true);
 // NumericalError naming the first non-finite number of j (its JSON path).
 void require_finite_json(const json& j, const std::string& what);
+// Text output: how the totals of `v` add up ("posterior_total = prior_total - reduction +
+// unresolved_total, ...") when it holds an .unresolved_total figure, else "".
+std::string totals_note(const std::vector<ObjectiveValue>& v);
 
 // Writes `text` to `path` atomically (temporary in the same folder, then rename; mode 0644 under
 // the usual umask). `option` names the CLI option in errors (exit 2).

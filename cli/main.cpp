@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("areabench ") + kVersion + " (commit " + build_commit() + ", " +
                                         kBuildType + ", " + kCompiler + ")");
+  // Inherited by every subcommand created after it (CLI11 copies the parent's footer).
+  app.footer(cli::kExitCodesHelp);
   for (auto add : cli::commands()) add(app);
   bool help = false;
   for (int i = 1; i < argc; ++i) {

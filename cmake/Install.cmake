@@ -91,3 +91,27 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/areabenchDependencies.cmake.in ${PROJ
 install(FILES ${PROJECT_BINARY_DIR}/areabenchConfig.cmake ${PROJECT_BINARY_DIR}/areabenchConfigVersion.cmake
               ${PROJECT_BINARY_DIR}/areabenchDependencies.cmake DESTINATION ${_cmake_dir})
 
+
+# The man page (help2man, from `areabench --help` and every subcommand's --help) and the bash
+# completion (`areabench completion bash`), generated from the built command by cmake/Docs.cmake
+# and installed with it: share/man/man1/areabench.1, share/bash-completion/completions/areabench.
+find_program(AREABENCH_HELP2MAN help2man)
+set(_docs_out ${PROJECT_BINARY_DIR}/share)
+set(_completion ${_docs_out}/bash-completion/completions/areabench)
+set(_man ${_docs_out}/man/man1/areabench.1)
+set(_docs_outputs ${_completion})
+if(AREABENCH_HELP2MAN)
+  list(APPEND _docs_outputs ${_man})
+else()
+  message(WARNING "help2man not found (apt-get install help2man; scripts/setup.sh does): no man page is built or installed")
+endif()
+add_custom_command(OUTPUT ${_docs_outputs}
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:areabench> -DHELP2MAN=${AREABENCH_HELP2MAN} -DMAN=${_man}
+          -DCOMPLETION=${_completion} -P ${PROJECT_SOURCE_DIR}/cmake/Docs.cmake
+  DEPENDS areabench ${PROJECT_SOURCE_DIR}/cmake/Docs.cmake
+  COMMENT "areabench: man page and bash completion from the command's help" VERBATIM)
+add_custom_target(areabench_docs ALL DEPENDS ${_docs_outputs})
+install(FILES ${_completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT docs)
+if(AREABENCH_HELP2MAN)
+  install(FILES ${_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT docs)
+endif()

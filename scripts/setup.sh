@@ -13,7 +13,7 @@ packages=(build-essential cmake ninja-build ccache pkg-config git
   chromium-headless-shell  # the report is checked in headless Chromium (tests/report)
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest)  # python/
 # gnuplot without its X11/Qt recommendations: reports render SVG/PNG offline.
-packages_norec=(gnuplot-nox)
+packages_norec=(gnuplot-nox help2man)  # help2man: the man page (cmake/Install.cmake)
 
 missing=()
 for p in "${packages[@]}" "${packages_norec[@]}"; do

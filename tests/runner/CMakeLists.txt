@@ -12,3 +12,8 @@ add_dependencies(test_runner areabench)
 areabench_warnings(test_runner)
 include(GoogleTest)
 gtest_discover_tests(test_runner DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# Resume by status: env-error runs retried, error rows with --retry-errors (a shell test on the command).
+add_test(NAME runner.env_error_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/env_error_resume.sh $<TARGET_FILE:areabench> ${AREABENCH_PLUGIN_BUILD_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(runner.env_error_resume PROPERTIES TIMEOUT 120)

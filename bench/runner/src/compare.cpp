@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
+#include "areabench/errors.hpp"
+#include "areabench/graph.hpp"
 #include "areabench/runner/export.hpp"
 
 namespace areabench::runner {
@@ -179,7 +182,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
     for (const auto* r : M) {
       auto it = r->stats.find("bound");
       if (it == r->stats.end() || !std::isfinite(it->second) || r->status == SolveStatus::Error ||
-          r->status == SolveStatus::Invalid || r->status == SolveStatus::Unsupported)
+          r->status == SolveStatus::Invalid || r->status == SolveStatus::Unsupported || r->env_error)
         continue;
       if (!G.has_bound || better(G.bound, it->second, G.sense)) {
         G.has_bound = true;
@@ -193,6 +196,19 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
     std::map<std::string, std::vector<const StoredRun*>> by_solver;
     for (const auto* r : M) by_solver[r->solver].push_back(r);
     std::map<std::string, double> mean_value, mean_gap, mean_wall;
+    // The group's path graph, built on the first path that needs it.
+    std::unique_ptr<PathGraph> graph;
+    auto on_graph = [&graph](const StoredRun& r) {
+      try {
+        if (!graph) graph = std::make_unique<PathGraph>(*r.parsed);
+        graph->nodes_of(r.path_m);
+        return true;
+      } catch (const InfeasibleSolution&) {
+        return false;
+      } catch (const std::exception&) {  // no graph for this instance (a limit): nothing to mark
+        return true;
+      }
+    };
     for (const auto& s : C.solvers) {
       auto it = by_solver.find(s);
       if (it == by_solver.end()) continue;
@@ -206,7 +222,8 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
       std::vector<std::string> order;  // report order, primary first
       for (const auto* r : it->second) {
         ++cell.runs;
-        ++cell.statuses[to_string(r->status)];
+        ++cell.statuses[status_text(r->status, r->env_error)];
+        if (!r->path_m.empty() && r->parsed && !on_graph(*r)) ++cell.off_graph;
         walls.push_back(r->wall_s);
         cpus.push_back(r->cpu_s);
         evals.push_back(static_cast<double>(r->evaluations));
@@ -265,7 +282,10 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
         for (const auto* ra : by_solver[a])
           for (const auto* rb : by_solver[b]) {
             if (!ra->has_value && !rb->has_value) continue;
-            if (ra->status == SolveStatus::Unsupported || rb->status == SolveStatus::Unsupported) continue;  // no contest
+            // No contest: the solver does not apply, or the run could not be attempted here.
+            if (ra->status == SolveStatus::Unsupported || rb->status == SolveStatus::Unsupported ||
+                ra->env_error || rb->env_error)
+              continue;
             if (ra->has_value && !rb->has_value) ++w.wins;
             else if (!ra->has_value) ++w.losses;
             else if (tie(ra->value, rb->value)) ++w.ties;
@@ -291,7 +311,7 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
 
     // Hitting times for the ECDF.
     for (const auto* r : M) {
-      if (r->status == SolveStatus::Unsupported) continue;
+      if (r->status == SolveStatus::Unsupported || r->env_error) continue;
       for (double target : o.target_gaps) {
         double hit = kInf;
         if (G.has_reference) {
@@ -387,10 +407,15 @@ std::string format_markdown(const Comparison& C) {
       const auto& c = C.cells[ci];
       std::string v = "-";
       if (!c.objectives.empty()) v = num(c.objectives.front().mean) + " ± " + num3(c.objectives.front().sd);
-      md << "| `" << c.solver << "` | " << c.runs << " | " << statuses(c.statuses) << " | " << v << " | "
+      md << "| `" << c.solver << "` | " << c.runs << " | " << statuses(c.statuses)
+         << (c.off_graph > 0 ? fmt::format("; {} off graph", c.off_graph) : std::string()) << " | " << v << " | "
          << (std::isfinite(c.gap_mean) ? pct(c.gap_mean) + " ± " + pct(c.gap_sd) : "-") << " | " << pct(c.gap_best) << " | "
          << num3(c.wall_mean) << " ± " << num3(c.wall_sd) << " | " << num3(c.cpu_mean) << " | " << num(c.evals_mean) << " |\n";
     }
+    if (std::any_of(G.cells.begin(), G.cells.end(), [&](int ci) { return C.cells[ci].off_graph > 0; }))
+      md << "\n*off graph*: runs of a continuous-depth solver whose path left the path graph (a depth between "
+            "levels or a segment that is no arc); they may beat the graph optimum, and the reference is then such a "
+            "run, so a graph optimum shows a gap above 0.\n";
     if (std::any_of(G.cells.begin(), G.cells.end(), [&](int ci) { return !C.cells[ci].best_params.empty(); })) {
       md << "\nChosen parameters (best run of each solver):\n\n| solver | parameters | " << G.objective << " [" << G.unit << "] |\n|---|---|---:|\n";
       for (int ci : G.cells) {
@@ -528,7 +553,7 @@ std::string format_json(const Comparison& C) {
       for (const auto& o : c.objectives)
         objs.push_back({{"name", o.name}, {"unit", o.unit}, {"n", o.n}, {"mean", jnum(o.mean)}, {"sd", jnum(o.sd)}});
       g["solvers"].push_back({{"solver", c.solver}, {"runs", c.runs}, {"runs_with_value", c.with_value},
-                              {"statuses", c.statuses}, {"objectives", objs}, {"gap_mean", jnum(c.gap_mean)},
+                              {"statuses", c.statuses}, {"off_graph_runs", c.off_graph}, {"objectives", objs}, {"gap_mean", jnum(c.gap_mean)},
                               {"gap_sd", jnum(c.gap_sd)}, {"gap_best", jnum(c.gap_best)}, {"wall_s_mean", jnum(c.wall_mean)},
                               {"wall_s_sd", jnum(c.wall_sd)}, {"cpu_s_mean", jnum(c.cpu_mean)},
                               {"evaluations_mean", jnum(c.evals_mean)}});

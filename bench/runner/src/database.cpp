@@ -306,15 +306,51 @@ std::set<std::string> Database::finished_keys() {
   return k;
 }
 
-bool Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSolver& sv, const RunResult& r) {
+std::map<std::string, std::pair<std::string, std::string>> Database::recorded_runs() {
+  std::map<std::string, std::pair<std::string, std::string>> k;
+  Stmt q(db_, "SELECT run_key, status, message FROM runs");
+  while (q.step()) k[q.text(0)] = {q.text(1), q.text(2)};
+  return k;
+}
+
+bool should_retry(const std::string& status, const std::string& message, const RetryPolicy& policy) {
+  if (status == kEnvErrorStatus) return true;
+  if (!policy.errors) return false;
+  return status == to_string(SolveStatus::Error) ||
+         (status == to_string(SolveStatus::Timeout) && message.find(kSetupKilledNote) != std::string::npos);
+}
+
+namespace {
+// The recorded row of `key`, if any: true and its status and message.
+bool recorded(Database& d, const std::string& key, std::string& status, std::string& message) {
+  Stmt q(d.handle(), "SELECT status, message FROM runs WHERE run_key = ?");
+  q.bind(1, key);
+  if (!q.step()) return false;
+  status = q.text(0);
+  message = q.text(1);
+  return true;
+}
+}  // namespace
+
+bool Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSolver& sv, const RunResult& r,
+                          const RetryPolicy& retry) {
   Transaction t(*this);
+  {
+    std::string status, message;
+    if (recorded(*this, spec.key, status, message)) {
+      if (!should_retry(status, message, retry)) return false;
+      Stmt del(db_, "DELETE FROM runs WHERE run_key = ?");  // cascades to objective_values, progress
+      del.bind(1, spec.key);
+      del.step();
+    }
+  }
   Stmt q(db_, "INSERT INTO runs(run_key, experiment_id, instance_id, problem, solver_id, repetition, seed, time_limit_s,"
               " max_evaluations, status, message, wall_s, cpu_s, evaluations, segment_evaluations, path_json, params_json,"
               " stats_json, objective, objective_value, unit, sense, started, finished, rank, solution_json)"
               " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT(run_key) DO NOTHING");
   q.bind(1, spec.key).bind(2, ids.experiment).bind(3, ids.instance).bind(4, spec.problem).bind(5, ids.solver)
       .bind(6, spec.repetition).bind(7, static_cast<long long>(spec.seed)).bind(8, sv.budget.time_limit_s)
-      .bind(9, sv.budget.max_evaluations).bind(10, std::string(to_string(r.status))).bind(11, r.message).bind(12, r.wall_s).bind(13, r.cpu_s)
+      .bind(9, sv.budget.max_evaluations).bind(10, status_text(r.status, r.env_error)).bind(11, r.message).bind(12, r.wall_s).bind(13, r.cpu_s)
       .bind(14, r.evaluations).bind(15, r.segment_evaluations);
   if (r.path_m.empty()) q.null(16);
   else q.bind(16, json(r.path_m).dump());
@@ -349,14 +385,14 @@ bool Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSol
   return true;
 }
 
-bool Database::claim(const std::string& run_key) {
+bool Database::claim(const std::string& run_key, const RetryPolicy& retry) {
   static const std::string host = host_name();
   const long long pid = static_cast<long long>(getpid());
   Transaction t(*this);
   {
-    Stmt q(db_, "SELECT 1 FROM runs WHERE run_key = ?");
-    q.bind(1, run_key);
-    if (q.step()) return false;  // finished (by another process since we looked)
+    std::string status, message;
+    if (recorded(*this, run_key, status, message) && !should_retry(status, message, retry))
+      return false;  // finished (by another process since we looked)
   }
   {
     Stmt q(db_, "SELECT host, pid FROM claims WHERE run_key = ?");
@@ -444,7 +480,7 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter) {
       s.solver = q.text(7);
       s.repetition = static_cast<int>(q.i64(8));
       s.seed = q.i64(9);
-      s.status = status_from_string(q.text(10));
+      s.status = parse_status_text(q.text(10), s.env_error);
       s.message = q.text(11);
       s.wall_s = q.dbl(12);
       s.cpu_s = q.dbl(13);

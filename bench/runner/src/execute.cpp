@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "areabench/errors.hpp"
+#include "areabench/plugin.hpp"
 #include "areabench/protocol.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/runner/context.hpp"
@@ -27,9 +28,18 @@ json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double get_num(const json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
 }  // namespace
 
+std::string status_text(SolveStatus status, bool env_error) {
+  return env_error && status == SolveStatus::Error ? kEnvErrorStatus : to_string(status);
+}
+
+SolveStatus parse_status_text(const std::string& text, bool& env_error) {
+  env_error = text == kEnvErrorStatus;
+  return env_error ? SolveStatus::Error : status_from_string(text);
+}
+
 std::string result_to_json(const RunResult& r) {
   json j;
-  j["status"] = to_string(r.status);
+  j["status"] = status_text(r.status, r.env_error);
   j["message"] = r.message;
   j["wall_s"] = num(r.wall_s);
   j["cpu_s"] = num(r.cpu_s);
@@ -60,7 +70,7 @@ RunResult result_from_json(const std::string& text) {
   try {
     const json j = json::parse(text);
     RunResult r;
-    r.status = status_from_string(j.at("status").get<std::string>());
+    r.status = parse_status_text(j.at("status").get<std::string>(), r.env_error);
     r.message = j.at("message").get<std::string>();
     r.wall_s = get_num(j.at("wall_s"));
     r.cpu_s = get_num(j.at("cpu_s"));
@@ -135,6 +145,14 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
     r.params = s.solution.params;
     if (!s.solution.empty()) r.solution_json = solution_to_json(s.solution);
     r.objectives = run.objectives;
+  } catch (const PluginError& e) {  // not this run's fault: `run` retries it on resume
+    r.status = SolveStatus::Error;
+    r.env_error = true;
+    r.message = e.what();
+  } catch (const std::bad_alloc&) {  // the machine's memory, not a limit of ours (those are InputError)
+    r.status = SolveStatus::Error;
+    r.env_error = true;
+    r.message = "out of memory (std::bad_alloc)";
   } catch (const std::exception& e) {
     r.status = SolveStatus::Error;
     r.message = e.what();

@@ -80,7 +80,7 @@ constexpr SolveStatus kStatuses[] = {SolveStatus::Optimal, SolveStatus::Feasible
 int status_value(const std::string& s) {
   for (size_t i = 0; i < std::size(kStatuses); ++i)
     if (s == to_string(kStatuses[i])) return static_cast<int>(i);
-  return static_cast<int>(std::size(kStatuses)) - 1;  // unknown text: error
+  return static_cast<int>(std::size(kStatuses)) - 1;  // error, env-error (OMPL knows no such status)
 }
 
 }  // namespace
@@ -92,7 +92,7 @@ std::string format_runs_csv(const std::vector<StoredRun>& runs, const Comparison
   out << ",wall_s,cpu_s,evaluations,time_limit_s,max_evaluations,path_m,message\n";
   for (const auto& r : runs) {
     out << r.id << "," << r.experiment_id << "," << csv(r.instance) << "," << r.instance_hash << "," << csv(r.problem) << ","
-        << csv(r.solver) << "," << r.repetition << "," << r.seed << "," << to_string(r.status) << "," << csv(r.objective) << ","
+        << csv(r.solver) << "," << r.repetition << "," << r.seed << "," << status_text(r.status, r.env_error) << "," << csv(r.objective) << ","
         << csv(r.unit) << "," << to_string(r.sense) << "," << (r.has_value ? full_precision(r.value) : "");
     if (cmp) {
       const CompareGroup* g = group_of(cmp, r);

@@ -284,7 +284,8 @@ std::string generate_instance(const std::string& family, std::uint64_t seed, int
 }
 
 std::vector<std::string> generate_instances(const std::string& family, int count, std::uint64_t seed,
-                                            const std::string& out_dir) {
+                                            const std::string& out_dir,
+                                            const std::function<void(int, const std::string&)>& written) {
   if (count < 1) throw std::invalid_argument("--count: expected a positive integer");
   std::filesystem::create_directories(out_dir);
   std::vector<std::string> out;
@@ -295,6 +296,7 @@ std::vector<std::string> generate_instances(const std::string& family, int count
     std::ofstream f(path);
     if (!(f << text)) throw std::runtime_error("cannot write '" + path + "'");
     out.push_back(path);
+    if (written) written(i, path);
   }
   return out;
 }

@@ -195,7 +195,8 @@ namespace {
 // is removed and file(NAME) names the first one.
 class Plotter : public ReportPlotter {
  public:
-  Plotter(std::string gnuplot, std::string dir) : gnuplot_(std::move(gnuplot)), dir_(std::move(dir)) {
+  Plotter(std::string gnuplot, std::string dir, std::function<void(const std::string&)> on_figure)
+      : gnuplot_(std::move(gnuplot)), dir_(std::move(dir)), on_figure_(std::move(on_figure)) {
     fs::create_directories(fs::path(dir_) / "data");
   }
   std::string data(const std::string& name, const std::string& content) override {
@@ -204,6 +205,7 @@ class Plotter : public ReportPlotter {
     return rel;
   }
   void render(const std::string& name, int w, int h, const std::string& body) override {
+    if (on_figure_) on_figure_(name);
     std::ostringstream s;
     s << "set encoding utf8\n";
     s << "set terminal svg size " << w << "," << h << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\n";
@@ -233,6 +235,7 @@ class Plotter : public ReportPlotter {
   std::string gnuplot_, dir_;
   std::map<std::string, std::string> by_content_;  // SVG text -> first figure name
   std::map<std::string, std::string> alias_;
+  std::function<void(const std::string&)> on_figure_;
 };
 
 const char* kPalette = "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b5', 3 '#a4fc3c', 4 '#fbb938', 5 '#e4460a', 6 '#7a0403')\n";
@@ -446,7 +449,7 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       throw std::invalid_argument("report --out '" + o.out_dir + "': the folder is not writable");
   }
   const std::string dir = fs::absolute(o.out_dir).string();
-  Plotter P(gp, dir);
+  Plotter P(gp, dir, o.on_figure);
   const Comparison C = compare(runs, o.compare);
   const Significance S = significance(C, runs);
   const std::map<std::string, SolverStyle> styles = solver_styles(C.solvers);

@@ -23,6 +23,7 @@
 #include "areabench/runner/execute.hpp"
 #include "areabench/runner/external.hpp"
 #include "areabench/runner/mpi.hpp"
+#include "areabench/status_line.hpp"
 
 namespace areabench::runner {
 
@@ -228,7 +229,14 @@ class ForkPool : public Pool {
         msg = fmt::format("killed at the hard limit of {:.0f} s (the solver overran its time budget); no solution kept",
                           c.hard_limit_s);
       else
-        msg = fmt::format("killed after {:.0f} s of problem set-up (the solve never started)", kSetupLimitS);
+        msg = fmt::format("killed after {:.0f} s {}", kSetupLimitS, kSetupKilledNote);
+    } else if (WIFSIGNALED(st) && (WTERMSIG(st) == SIGKILL || WTERMSIG(st) == SIGXFSZ)) {
+      // Not sent by the runner (that case is `killed` above): the out-of-memory killer, a user,
+      // or the file-size limit; the environment's doing, so resume retries it.
+      r.status = SolveStatus::Error;
+      r.env_error = true;
+      msg = fmt::format("run process was killed from outside the runner by signal {} ({}: out of memory, a user, or "
+                        "the file-size limit)", WTERMSIG(st), strsignal(WTERMSIG(st)));
     } else if (WIFSIGNALED(st)) {
       r.status = SolveStatus::Error;
       msg = fmt::format("run process died of signal {} ({})", WTERMSIG(st), strsignal(WTERMSIG(st)));
@@ -291,17 +299,14 @@ class ThreadPool : public Pool {
   std::vector<Finished> done_;
 };
 
-std::string fmt_duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "--";
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
-  return fmt::format("{}m{:02}s", t / 60, t % 60);
-}
-
-// Progress display: a redrawn bar on a terminal, one line per finished run otherwise.
+// Progress of the sweep: a bar (areabench/status_line.hpp) on a terminal, plain heartbeat lines
+// on a TERM=dumb terminal, and one line per finished run wherever there is no bar (failures also
+// above the bar).
 class Progress {
  public:
-  Progress(std::ostream& out, bool bar, int total, int todo) : out_(out), bar_(bar), total_(total), todo_(todo) {}
+  Progress(std::ostream& out, ProgressMode mode, int total, int todo)
+      : out_(out), bar_(mode == ProgressMode::Bar), total_(total), todo_(todo),
+        status_("", mode == ProgressMode::Bar ? ProgressMode::Bar : ProgressMode::Off, 0, &out) {}
   void started(const std::string& what) {
     current_ = what;
     draw();
@@ -309,7 +314,8 @@ class Progress {
   void finished(int done_total, const std::string& what, const RunResult& r) {
     done_total_ = done_total;
     ++done_now_;
-    const bool failed = r.status == SolveStatus::Error || r.status == SolveStatus::Invalid;
+    const bool failed =
+        r.status == SolveStatus::Error || r.status == SolveStatus::Invalid;
     if (bar_ && !failed) {
       draw();
       return;
@@ -317,39 +323,33 @@ class Progress {
     const std::string v = r.has_value() ? fmt::format(" {:.6g} {}", r.value(), r.unit) : std::string();
     const std::string line =
         fmt::format("[{:>{}}/{}] {}: {}{}, {:.3f} s, {} evaluations{}{}", done_total_, width(), total_, what,
-                    to_string(r.status), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ", r.message.substr(0, 160));
-    if (bar_) out_ << "\r" << line << "\033[K\n";  // failures stay visible above the bar
+                    status_text(r.status, r.env_error), v, r.wall_s, r.evaluations, r.message.empty() ? "" : " - ", r.message.substr(0, 160));
+    if (bar_) status_.note(line);  // failures stay visible above the bar
     else out_ << line << "\n" << std::flush;
-    if (bar_) draw();
+    draw();
   }
-  void tick() {
-    if (bar_ && since(last_) > 0.5) draw();
-  }
-  void close() {
-    if (bar_) out_ << "\n" << std::flush;
-  }
+  void tick() {}  // the status line's ticker redraws the elapsed time
+  void close() { status_.close(); }
   void set_done(int d) { done_total_ = d; }
 
  private:
   int width() const { return static_cast<int>(std::to_string(total_).size()); }
   void draw() {
     if (!bar_) return;
-    last_ = Clock::now();
     const double el = since(t0_);
     const double eta = done_now_ > 0 ? el / done_now_ * (todo_ - done_now_) : std::nan("");
     const int W = 30;
     const int fill = total_ > 0 ? W * done_total_ / total_ : W;
     std::string b(static_cast<size_t>(fill), '#');
     b.append(static_cast<size_t>(W - fill), '.');
-    out_ << fmt::format("\r[{}] {}/{}  elapsed {}  ETA {}  {}", b, done_total_, total_, fmt_duration(el),
-                        fmt_duration(eta), current_.substr(0, 60))
-         << "\033[K" << std::flush;
+    status_.update(fmt::format("[{}] {}/{}  ETA {}  {}", b, done_total_, total_, format_duration(eta), current_.substr(0, 60)));
   }
   std::ostream& out_;
   bool bar_;
   int total_, todo_, done_total_ = 0, done_now_ = 0;
   std::string current_;
-  Clock::time_point t0_ = Clock::now(), last_ = Clock::now();
+  Clock::time_point t0_ = Clock::now();
+  StatusLine status_;
 };
 
 std::string describe(const Suite& s, const RunSpec& r) {
@@ -395,14 +395,21 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
   std::unique_ptr<Database> db;
   try {
     db = std::make_unique<Database>(o.db_path);
-    const auto finished = db->finished_keys();
+    const auto recorded = db->recorded_runs();
     std::vector<long long> inst_id(suite.instances.size()), solver_id(suite.solvers.size());
     for (size_t i = 0; i < suite.instances.size(); ++i) inst_id[i] = db->ensure_instance(suite.instances[i]);
     for (size_t k = 0; k < suite.solvers.size(); ++k) solver_id[k] = db->ensure_solver(suite.solvers[k].spec);
     for (size_t i = 0; i < runs.size(); ++i) {
       ids[i] = {sum.experiment_id, inst_id[runs[i].instance], solver_id[runs[i].solver]};
-      if (finished.count(runs[i].key)) ++sum.skipped;
-      else pending.push_back(static_cast<int>(i));
+      const auto it = recorded.find(runs[i].key);
+      if (it == recorded.end()) {
+        pending.push_back(static_cast<int>(i));
+      } else if (should_retry(it->second.first, it->second.second, o.retry)) {
+        pending.push_back(static_cast<int>(i));
+        ++sum.retried[it->second.first];
+      } else {
+        ++sum.skipped;
+      }
     }
     // The experiment row is written with the first recorded run (a process that finds every run
     // done or claimed by another one leaves no empty experiment).
@@ -413,10 +420,15 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
     throw;
   }
 
-  const bool bar = o.progress == 1 || (o.progress < 0 && &log == &std::cerr && isatty(2));
-  Progress prog(log, bar, sum.total, static_cast<int>(pending.size()));
+  // A bar only on std::cerr (the mode is about stderr); every other case logs a line per run.
+  const ProgressMode mode = o.progress == 1                        ? ProgressMode::Bar
+                            : o.progress < 0 && &log == &std::cerr ? progress_mode()
+                                                                   : ProgressMode::Lines;
+  Progress prog(log, mode, sum.total, static_cast<int>(pending.size()));
+  std::string retried;
+  for (const auto& [status, n] : sum.retried) retried += fmt::format("{}{} {}", retried.empty() ? "" : ", ", n, status);
   log << "suite " << suite.name << ": " << sum.total << " runs, " << sum.skipped << " already in " << o.db_path
-      << ", " << pending.size() << " to do (" << jobs << " local job" << (jobs > 1 ? "s" : "")
+      << ", " << pending.size() << " to do (" << (retried.empty() ? "" : "retried: " + retried + "; ") << jobs << " local job" << (jobs > 1 ? "s" : "")
       << (world.size > 1 ? ", " + std::to_string(world.size - 1) + " MPI worker ranks" : std::string()) << ")\n";
   prog.set_done(sum.skipped);
 
@@ -433,7 +445,7 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
   auto next_claimed = [&]() -> int {
     while (next < pending.size()) {
       const int index = pending[next++];
-      if (db->claim(runs[index].key)) return index;
+      if (db->claim(runs[index].key, o.retry)) return index;
       ++sum.skipped;
       prog.set_done(++done_total);
     }
@@ -442,10 +454,10 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
   auto record = [&](int index, const RunResult& r) {
     if (sum.experiment_id == 0) sum.experiment_id = db->add_experiment(current_context(), suite, jobs, world.size);
     ids[index].experiment = sum.experiment_id;
-    if (!db->insert_run(ids[index], runs[index], suite.solvers[runs[index].solver], r))
+    if (!db->insert_run(ids[index], runs[index], suite.solvers[runs[index].solver], r, o.retry))
       log << "run " << runs[index].key << " was recorded by another process first; this result is dropped\n";
     ++sum.executed;
-    ++sum.statuses[to_string(r.status)];
+    ++sum.statuses[status_text(r.status, r.env_error)];
     prog.finished(++done_total, describe(suite, runs[index]), r);
   };
   // Workers first get one run each; each result earns the next.

@@ -29,6 +29,8 @@ std::vector<ObjectiveValue> SvpVarianceObjective::data_details(const DataSet& d)
   return {
       {"svp_variance.reduction", red, unit_},
       {"svp_variance.prior_total", prior, unit_},
+      // Σ w Λc2: the unresolved variance that OA never removes (Eq. 5.9); posterior = prior − reduction + this.
+      {"svp_variance.unresolved_total", l2, unit_},
       {"svp_variance.posterior_total", prior - red + l2, unit_},
       {"svp_variance.reduction_percent", prior > 0 ? 100.0 * red / prior : 0.0, "%"},
   };
@@ -48,6 +50,8 @@ std::vector<ObjectiveValue> SvpVarianceObjective::details(const Solution& s) con
   return {
       {"svp_variance.reduction", red, unit_},
       {"svp_variance.prior_total", prior, unit_},
+      // Σ w Λc2: the unresolved variance that OA never removes (Eq. 5.9); posterior = prior − reduction + this.
+      {"svp_variance.unresolved_total", l2, unit_},
       {"svp_variance.posterior_total", prior - red + l2, unit_},
       {"svp_variance.reduction_percent", prior > 0 ? 100.0 * red / prior : 0.0, "%"},
   };

@@ -53,6 +53,8 @@ std::vector<ObjectiveValue> LinearTlObjective::data_details(const oa::DataSet& d
   return {
       {"linear_tl.reduction", red, unit_},
       {"linear_tl.prior_total", prior_total_, unit_},
+      // Λc2 tr(W A Aᵀ): the unresolved part; posterior = prior − reduction + this.
+      {"linear_tl.unresolved_total", unresolved_total_, unit_},
       {"linear_tl.posterior_total", prior_total_ - red + unresolved_total_, unit_},
       {"linear_tl.reduction_percent", prior_total_ > 0 ? 100.0 * red / prior_total_ : 0.0, "%"},
   };
@@ -63,6 +65,8 @@ std::vector<ObjectiveValue> LinearTlObjective::details(const Solution& s) const 
   return {
       {"linear_tl.reduction", red, unit_},
       {"linear_tl.prior_total", prior_total_, unit_},
+      // Λc2 tr(W A Aᵀ): the unresolved part; posterior = prior − reduction + this.
+      {"linear_tl.unresolved_total", unresolved_total_, unit_},
       {"linear_tl.posterior_total", prior_total_ - red + unresolved_total_, unit_},
       {"linear_tl.reduction_percent", prior_total_ > 0 ? 100.0 * red / prior_total_ : 0.0, "%"},
   };

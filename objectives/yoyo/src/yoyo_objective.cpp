@@ -195,7 +195,10 @@ std::vector<ObjectiveValue> YoyoObjective::details(const Solution& s) const {
                                 {n + ".std_error", r.std_error, unit_},
                                 {n + ".truths", static_cast<double>(r.truths), "truths"}};
   if (std::isfinite(r.prior_total)) {
-    v.push_back({n + ".prior_total", r.prior_total, unit_});
+    // As svp_variance and linear_tl: prior_total without the unresolved Λc2 part, which is its
+    // own figure; posterior = prior_total − reduction + unresolved_total.
+    v.push_back({n + ".prior_total", r.prior_total - unresolved_total_, unit_});
+    v.push_back({n + ".unresolved_total", unresolved_total_, unit_});
     v.push_back({n + ".reduction", r.prior_total - r.value, unit_});
   }
   if (opt_.evaluator == Evaluator::MonteCarlo) {

@@ -50,6 +50,9 @@ struct CompareCell {
   std::string instance, problem, solver;
   int runs = 0, with_value = 0;
   std::map<std::string, int> statuses;
+  // Runs whose path leaves the path graph (a continuous-depth solution: a depth between levels or
+  // a segment that is no arc); it may beat the graph optimum, and the reference with it.
+  int off_graph = 0;
   std::vector<ObjectiveStat> objectives;  // primary first, then the others by name
   double gap_mean = std::numeric_limits<double>::quiet_NaN(), gap_sd = 0, gap_best = std::numeric_limits<double>::quiet_NaN();
   double wall_mean = 0, wall_sd = 0, cpu_mean = 0, evals_mean = 0;

@@ -21,6 +21,16 @@ namespace areabench::runner {
 // claims) is upgraded on a read-write open and read as it is on a read-only one.
 constexpr int kSchemaVersion = 2;
 
+// Which recorded runs a resume runs again (bench/runner/README.md, "Resume and statuses"):
+// env-error always; with `errors` (`run --retry-errors`) also error and a timeout whose solve
+// never started (killed in problem set-up). Every other status is final.
+struct RetryPolicy {
+  bool errors = false;
+};
+// The runner's message for a run killed before solve() started (a timeout of the set-up).
+inline constexpr const char* kSetupKilledNote = "of problem set-up (the solve never started)";
+bool should_retry(const std::string& status, const std::string& message, const RetryPolicy& policy);
+
 class Database {
  public:
   // Opens (read_only = false: creates, with parent folders, and migrates) the database at path.
@@ -34,17 +44,22 @@ class Database {
   long long ensure_instance(const SuiteInstance& i);
   long long ensure_solver(const std::string& canonical_spec);
   std::set<std::string> finished_keys();
+  // Every recorded run: run_key -> (status, message).
+  std::map<std::string, std::pair<std::string, std::string>> recorded_runs();
 
   struct RunIds {
     long long experiment = 0, instance = 0, solver = 0;
   };
   // Inserts the run, its objective values and its progress in one transaction and drops its
-  // claim. false (nothing written): another process recorded the same run key first.
-  bool insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSolver& solver, const RunResult& r);
+  // claim. A recorded row of the key that `retry` retries is replaced (with its objective values
+  // and progress). false (nothing written): another process recorded the same run key first.
+  bool insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSolver& solver, const RunResult& r,
+                  const RetryPolicy& retry = {});
   // Claims a run key for this process before running it, atomically (BEGIN IMMEDIATE): false if
   // the run is already recorded or claimed by another live process (a claim of a dead process on
   // this host is taken over). Two `areabench run` on one database thus never run a key twice.
-  bool claim(const std::string& run_key);
+  // A recorded run that `retry` retries counts as not recorded.
+  bool claim(const std::string& run_key, const RetryPolicy& retry = {});
   int version() const { return version_; }   // PRAGMA user_version as opened
 
   void exec(const std::string& sql);
@@ -73,6 +88,7 @@ struct StoredRun {
   int repetition = 0;
   long long seed = 0;
   SolveStatus status = SolveStatus::Error;
+  bool env_error = false;  // status Error recorded as env-error (execute.hpp)
   std::string message;
   double wall_s = 0, cpu_s = 0;
   long long evaluations = 0;

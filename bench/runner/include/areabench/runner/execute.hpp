@@ -13,10 +13,20 @@
 
 namespace areabench::runner {
 
-// Status and sense are enums; to_string() gives the database / JSON text (optimal, feasible,
-// timeout, unsupported, invalid, error; max, min).
+// The runner's status text for a run that could not be attempted in this environment (a plugin
+// or its library missing, memory exhausted, the child killed from outside): status Error with
+// env_error set; `run` retries it on resume (bench/runner/README.md, Resume).
+inline constexpr const char* kEnvErrorStatus = "env-error";
+// The database / JSON text of a run's status: to_string(status), or kEnvErrorStatus.
+std::string status_text(SolveStatus status, bool env_error);
+// Reads a status text (env-error included); throws std::invalid_argument for another text.
+SolveStatus parse_status_text(const std::string& text, bool& env_error);
+
+// Status and sense are enums; status_text() gives the database / JSON text (optimal, feasible,
+// timeout, unsupported, invalid, error, env-error; max, min).
 struct RunResult {
   SolveStatus status = SolveStatus::Error;
+  bool env_error = false;  // with status Error: not this run's fault (kEnvErrorStatus)
   std::string message;
   double wall_s = 0;   // wall time of solve(), s (problem construction excluded)
   double cpu_s = 0;    // CPU time of the process (forked run) or thread (in-process run), s

@@ -3,6 +3,7 @@
 // with a parametric thermocline prior (the "thermocline" model and "shelf_break" bathymetry of
 // instances/README.md). Drawn from a seeded mt19937_64, so (family, seed, index) fixes the file.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,10 @@ std::string generator_family_help(const std::string& family);
 // path graph with at least one path. Deterministic in (family, seed, index).
 std::string generate_instance(const std::string& family, std::uint64_t seed, int index);
 
-// Writes `count` files DIR/FAMILY-SEED-III.json; returns their paths.
+// Writes `count` files DIR/FAMILY-SEED-III.json; returns their paths. `written` (may be empty)
+// is called after each file with its index and path.
 std::vector<std::string> generate_instances(const std::string& family, int count, std::uint64_t seed,
-                                            const std::string& out_dir);
+                                            const std::string& out_dir,
+                                            const std::function<void(int, const std::string&)>& written = {});
 
 }  // namespace areabench::runner

@@ -33,6 +33,8 @@ struct ReportOptions {
   // gnuplot print figures (SVG): "summary" (per problem: profiles and ECDFs; the yoyo grid; the
   // significance and extra sections) or "all" (also each drawn group's maps, gap bars, anytime).
   std::string figures = "summary";
+  // Called before each figure is rendered, with its name (progress of `areabench report`).
+  std::function<void(const std::string& figure)> on_figure;
 };
 
 struct ReportFiles {

@@ -7,13 +7,15 @@
 // (isolate = false) runs on threads, guarded by try/catch and the Budget only.
 //
 // Resume: runs whose key is already in the database are skipped, so re-running the same command
-// after a crash or kill finishes the sweep. MPI (mpirun -np K): rank 0 owns the database and
+// after a crash or kill finishes the sweep; a recorded env-error (and, with RetryPolicy::errors,
+// an error or a set-up kill) is run again and its row replaced. MPI (mpirun -np K): rank 0 owns the database and
 // hands out runs; every rank parses the same suite (shared filesystem), so run k is the same
 // (instance, problem, solver, repetition, seed) on every rank and the results equal a serial run.
 #include <iosfwd>
 #include <map>
 #include <string>
 
+#include "areabench/runner/database.hpp"
 #include "areabench/runner/suite.hpp"
 
 namespace areabench::runner {
@@ -24,6 +26,7 @@ struct SweepOptions {
   bool isolate = true;    // fork a child per run
   int progress = -1;      // -1: a bar when the log stream is a terminal, else log lines; 0: lines; 1: bar
   std::ostream* log = nullptr;  // null: std::cerr
+  RetryPolicy retry;            // which recorded runs are run again
 };
 
 struct SweepSummary {
@@ -31,6 +34,7 @@ struct SweepSummary {
   int ranks = 1;
   int total = 0, skipped = 0, executed = 0;
   std::map<std::string, int> statuses;  // of the runs executed now
+  std::map<std::string, int> retried;   // recorded runs run again, by their recorded status
   double wall_s = 0;
   long long experiment_id = 0;
 };

@@ -76,7 +76,7 @@ struct TruthScore {
 struct YoyoScore {
   double value = 0;       // mean over truths of TruthScore::posterior, unit()
   double std_error = 0;   // sd over truths / √T
-  double prior_total = 0; // the a-priori total of the same quantity (no data), unit()
+  double prior_total = 0; // the a-priori total of the same quantity (no data), Λc2 part included, unit()
   int truths = 0;
   long long pe_runs = 0;  // mc only
   std::vector<TruthScore> per_truth;
@@ -89,8 +89,9 @@ class YoyoObjective : public Objective {
   std::string name() const override;   // "yoyo_linear" | "yoyo_mc" | "yoyo_svp"
   std::string unit() const override { return unit_; }
   Sense sense() const override { return Sense::Minimize; }
-  // <name>.posterior (primary, f), .std_error, .truths, .prior_total, .reduction (prior − f), and
-  // for mc .pe_runs. Solution.params = {p, gamma}; not checked here (the problem checks).
+  // <name>.posterior (primary, f), .std_error, .truths, .prior_total (without Λc2, as linear_tl's),
+  // .unresolved_total (the Λc2 part), .reduction (prior_total + unresolved_total − f), and for mc
+  // .pe_runs. Solution.params = {p, gamma}; not checked here (the problem checks).
   std::vector<ObjectiveValue> details(const Solution& s) const override;
 
   const YoyoOptions& options() const { return opt_; }
