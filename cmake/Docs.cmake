@@ -42,6 +42,7 @@ while(_queue)
   foreach(n ${_nested})
     list(APPEND _queue "${_cmd} ${n}")
   endforeach()
+  string(REPLACE "${EXE}" "areabench" _help "${_help}")  # CLI11 prints argv[0] in "Usage:"
   # roff: a leading dot or quote would be a request; backslashes escaped.
   string(REPLACE "\\" "\\e" _help "${_help}")
   string(REGEX REPLACE "\n([.'])" "\n\\\\&\\1" _help "${_help}")

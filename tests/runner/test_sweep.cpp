@@ -153,8 +153,9 @@ TEST(Sweep, DatabaseSchemaAndContents) {
   // Progress is non-decreasing for the maximized objective.
   EXPECT_EQ(scalar(db, "SELECT count(*) FROM progress a JOIN progress b ON a.run_id=b.run_id AND b.seq=a.seq+1 "
                        "WHERE b.best_value < a.best_value OR b.time_s < a.time_s"), 0);
-  // Objective values recomputed by problem->report(): four figures per run, the primary equals runs.objective_value.
-  EXPECT_EQ(scalar(db, "SELECT count(*) FROM objective_values"), 16);
+  // Objective values recomputed by problem->report(): five figures per run (reduction, prior_total,
+  // unresolved_total, posterior_total, reduction_percent), the primary equals runs.objective_value.
+  EXPECT_EQ(scalar(db, "SELECT count(*) FROM objective_values"), 20);
   EXPECT_EQ(scalar(db, "SELECT count(*) FROM runs r JOIN objective_values v ON v.run_id=r.id AND v.objective='svp_variance.reduction' "
                        "WHERE v.value = r.objective_value AND v.unit = '(m/s)^2*m^2'"), 4);
   auto problem = make_problem("svp_path", suite.instances[0].instance);

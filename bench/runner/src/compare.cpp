@@ -196,9 +196,15 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
     std::map<std::string, std::vector<const StoredRun*>> by_solver;
     for (const auto* r : M) by_solver[r->solver].push_back(r);
     std::map<std::string, double> mean_value, mean_gap, mean_wall;
-    // The group's path graph, built on the first path that needs it.
+    // The group's path graph, built on the first path that needs it. Only a path that is feasible
+    // for the instance (pitch, clearance, length) can be off graph; any other is not marked.
     std::unique_ptr<PathGraph> graph;
     auto on_graph = [&graph](const StoredRun& r) {
+      try {
+        check_path(*r.parsed, r.path_m);
+      } catch (const std::exception&) {
+        return true;
+      }
       try {
         if (!graph) graph = std::make_unique<PathGraph>(*r.parsed);
         graph->nodes_of(r.path_m);
