@@ -36,6 +36,8 @@ SolverInfo kernel_q_info();
 SolverInfo knn_info();
 SolverInfo static_route_info();
 SolverInfo oracle_info();
+SolverInfo replan_info();
+SolverInfo rollout_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -73,6 +75,8 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::knn_info());
   r.add(solvers::static_route_info());
   r.add(solvers::oracle_info());
+  r.add(solvers::replan_info());
+  r.add(solvers::rollout_info());
 }
 
 }  // namespace areabench

@@ -10,3 +10,9 @@ add_executable(bench_routing_train bench_routing_train.cpp)
 target_link_libraries(bench_routing_train PRIVATE areabench_all benchmark::benchmark)
 target_compile_definitions(bench_routing_train PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
 areabench_warnings(bench_routing_train)
+
+# routing_compare (issue 26): every routing rule on one problem object (shared test simulation),
+# paired differences to the base path and the best static candidate; a plain executable.
+add_executable(routing_compare routing_compare.cpp)
+target_link_libraries(routing_compare PRIVATE areabench_all nlohmann_json::nlohmann_json)
+areabench_warnings(routing_compare)

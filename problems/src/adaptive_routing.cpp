@@ -1,11 +1,14 @@
 #include "areabench/problems/adaptive_routing.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <stdexcept>
 
 #include "areabench/random.hpp"
@@ -13,6 +16,7 @@
 #include "areabench/limits.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/routing/policy.hpp"
+#include "areabench/oa/oa.hpp"
 #include "areabench/sim/track.hpp"
 #include "areabench/sim/truth.hpp"
 #include "areabench/tl/linear_tl.hpp"
@@ -85,11 +89,27 @@ struct AdaptiveRoutingProblem::Impl {
   std::unique_ptr<PathGraph> graph;
   std::unique_ptr<tl::MonteCarloTl> mc;
   std::unique_ptr<tl::RelinearisedTl> relin;  // terminal_cost = relin_tl
-  std::unique_ptr<sim::TruthSet> truths;
+  std::unique_ptr<sim::TruthSet> truths;  // legacy single stream (seed)
   std::unique_ptr<RoutingObjective> objective;
   std::string unit;
   std::mutex cache_mu;
   std::map<std::string, std::shared_ptr<const RoutingSimulation>> test_cache;
+  std::map<std::string, std::shared_ptr<const RoutingSimulation>> sim_cache;  // simulate_cached
+  std::map<std::string, std::vector<int>> plan_cache;                         // replan / rollout choices
+  std::map<std::uint64_t, std::unique_ptr<sim::TruthSet>> stream_truths;      // seeding=streams, per seed
+  long long plan_pe_runs = 0;
+  double plan_seconds = 0;
+  const sim::TruthSet& truth_set(std::uint64_t seed, std::uint64_t legacy_seed) {
+    if (seed == legacy_seed) return *truths;
+    std::lock_guard<std::mutex> lk(cache_mu);
+    auto& slot = stream_truths[seed];
+    if (!slot) {
+      sim::TruthOptions to;
+      to.seed = seed;
+      slot = std::make_unique<sim::TruthSet>(mc->model(), to);
+    }
+    return *slot;
+  }
 };
 
 AdaptiveRoutingProblem::AdaptiveRoutingProblem(const Instance& inst, RoutingSimOptions sim, int test_truths)
@@ -123,6 +143,48 @@ Objective& AdaptiveRoutingProblem::objective() { return *impl_->objective; }
 std::string AdaptiveRoutingProblem::unit() const { return impl_->unit; }
 
 const char* to_string(TerminalCost c) { return c == TerminalCost::McTl ? "mc_tl" : "relin_tl"; }
+const char* to_string(Seeding s) { return s == Seeding::Streams ? "streams" : "legacy"; }
+const char* to_string(TruthStream s) {
+  switch (s) {
+    case TruthStream::Test: return "test";
+    case TruthStream::Train: return "train";
+    case TruthStream::Validation: return "validation";
+  }
+  return "?";
+}
+
+namespace {
+
+// FNV-1a of a stream name: the name enters the stream seed, so streams with one key differ.
+std::uint64_t name_hash(const char* s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (; *s; ++s) h = (h ^ static_cast<unsigned char>(*s)) * 0x100000001b3ull;
+  return h;
+}
+
+std::uint64_t stream_seed_of(const char* name, std::uint64_t key) { return splitmix64(name_hash(name) ^ splitmix64(key)); }
+
+}  // namespace
+
+StreamInfo AdaptiveRoutingProblem::stream_info(TruthStream s) const {
+  StreamInfo i;
+  i.stream = s;
+  i.seeding = sim_.seeding;
+  if (sim_.seeding == Seeding::Legacy) {
+    i.key = sim_.seed;
+    i.seed = sim_.seed;
+    i.first = s == TruthStream::Test ? 0 : s == TruthStream::Train ? kTrainTruthBase : kValidationTruthBase;
+    return i;
+  }
+  i.key = s == TruthStream::Test ? sim_.test_key : sim_.seed;
+  i.seed = stream_seed_of(to_string(s), i.key);
+  // A derived seed equal to the legacy seed would alias the legacy TruthSet (never in practice).
+  if (i.seed == sim_.seed) i.seed ^= 0x5bd1e995ull;
+  return i;
+}
+
+long long AdaptiveRoutingProblem::planning_pe_runs() const { return impl_->plan_pe_runs; }
+double AdaptiveRoutingProblem::planning_seconds() const { return impl_->plan_seconds; }
 
 std::string AdaptiveRoutingProblem::terminal_cost_what() const {
   return sim_.terminal_cost == TerminalCost::McTl
@@ -174,6 +236,41 @@ void check_simulation_memory(int count, int C, int G, int groups) {
 
 RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector<double>>& cands, int groups, int first,
                                                    int count, const std::function<void(int, int)>& progress) const {
+  StreamInfo si;
+  si.stream = first >= kValidationTruthBase ? TruthStream::Validation : first >= kTrainTruthBase ? TruthStream::Train : TruthStream::Test;
+  si.seeding = Seeding::Legacy;
+  si.key = si.seed = sim_.seed;
+  si.first = first;
+  return simulate_stream(cands, groups, si, count, progress);
+}
+
+RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector<double>>& cands, int groups, TruthStream stream,
+                                                   int count, const std::function<void(int, int)>& progress) const {
+  return simulate_stream(cands, groups, stream_info(stream), count, progress);
+}
+
+std::shared_ptr<const RoutingSimulation> AdaptiveRoutingProblem::simulate_cached(const std::vector<std::vector<double>>& cands,
+                                                                                 int groups, TruthStream stream, int count,
+                                                                                 const std::function<void(int, int)>& progress) const {
+  const std::string key = nlohmann::json(cands).dump() + "|" + std::to_string(groups) + "|" + to_string(stream) + "|" +
+                          std::to_string(count);
+  {
+    std::lock_guard<std::mutex> lk(impl_->cache_mu);
+    auto it = impl_->sim_cache.find(key);
+    if (it != impl_->sim_cache.end()) return it->second;
+  }
+  auto sim = std::make_shared<const RoutingSimulation>(simulate(cands, groups, stream, count, progress));
+  std::lock_guard<std::mutex> lk(impl_->cache_mu);
+  auto& slot = impl_->sim_cache[key];
+  if (!slot) slot = sim;
+  return slot;
+}
+
+RoutingSimulation AdaptiveRoutingProblem::simulate_stream(const std::vector<std::vector<double>>& cands, int groups,
+                                                          const StreamInfo& si, int count,
+                                                          const std::function<void(int, int)>& progress) const {
+  const int first = si.first;
+  const sim::TruthSet& truths = impl_->truth_set(si.seed, sim_.seed);
   const auto t0 = std::chrono::steady_clock::now();
   check_candidates(cands);
   if (groups < 1) throw std::invalid_argument("adaptive_routing: feature groups must be >= 1");
@@ -184,6 +281,7 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
   const int C = static_cast<int>(cands.size());
   RoutingSimulation out;
   out.truths = count;
+  out.stream = si;
   out.candidates = C;
   out.groups = groups;
   // Tracks (positions only), their data sets (truth-independent), and the distinct segments.
@@ -242,21 +340,25 @@ RoutingSimulation AdaptiveRoutingProblem::simulate(const std::vector<std::vector
   for (int ti = 0; ti < count; ++ti) {
     const int t = first + ti;
     out.truth_ids[ti] = t;
-    const sim::TruthField field = impl_->truths->truth(t);
-    out.regime[ti] = regime_of(t);
-    const double shift = out.regime[ti] < 0 ? 0.0 : shifts[out.regime[ti]];
+    const sim::TruthField field = truths.truth(t);
+    double shift = 0;
+    if (!shifts.empty()) {
+      out.regime[ti] = static_cast<int>(splitmix64(si.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
+      shift = shifts[out.regime[ti]];
+    }
     for (int g = 0; g < G; ++g) {
       measured[g] = seg_samples[g];
       buf.resize(measured[g].size());
       for (size_t i = 0; i < measured[g].size(); ++i) {
         auto& s = measured[g][i];
-        s.c_m_s = measured_c(field, t, shift, s.r_m, s.z_m);
+        const double truth = shifts.empty() ? field.c(s.r_m, s.z_m) : field.mean(s.r_m, std::max(0.0, s.z_m - shift)) + field.c1(s.r_m, s.z_m);
+        s.c_m_s = truth + truths.noise_at(t, s.r_m, s.z_m);
         buf[i] = {s.r_m, s.z_m, s.c_m_s};
       }
       routing::segment_features(buf.data(), static_cast<int>(buf.size()), groups,
                                 out.features.data() + (static_cast<size_t>(ti) * G + g) * groups);
     }
-    const std::uint64_t stream = splitmix64(sim_.seed ^ splitmix64(static_cast<std::uint64_t>(t) + 0x51ed));
+    const std::uint64_t stream = splitmix64(si.seed ^ splitmix64(static_cast<std::uint64_t>(t) + 0x51ed));
     for (int c = 0; c < C; ++c) {
       sim::Track tr = tracks[c];
       for (size_t i = 0; i < tr.samples.size(); ++i) tr.samples[i].c_m_s = measured[seg_of_sample[c][i]][pos_in_seg[c][i]].c_m_s;
@@ -311,11 +413,190 @@ const RoutingSimulation& AdaptiveRoutingProblem::test_simulation(const routing::
     auto it = impl_->test_cache.find(key);
     if (it != impl_->test_cache.end()) return *it->second;
   }
-  auto sim = std::make_shared<const RoutingSimulation>(simulate(p.candidates, p.groups, 0, test_truths_));
+  auto sim = std::make_shared<const RoutingSimulation>(simulate(p.candidates, p.groups, TruthStream::Test, test_truths_));
   std::lock_guard<std::mutex> lk(impl_->cache_mu);
   auto& slot = impl_->test_cache[key];
   if (!slot) slot = sim;
   return *slot;
+}
+
+namespace {
+
+PlanningOptions planning_of(const routing::Policy& p) {
+  PlanningOptions o;
+  const nlohmann::json meta = nlohmann::json::parse(p.meta_json.empty() ? "{}" : p.meta_json, nullptr, false);
+  if (meta.is_object() && meta.contains("planning") && meta["planning"].is_object()) {
+    const auto& pl = meta["planning"];
+    if (pl.contains("realizations") && pl["realizations"].is_number_integer()) o.realizations = pl["realizations"].get<int>();
+    if (pl.contains("completions") && pl["completions"].is_number_integer()) o.completions = pl["completions"].get<int>();
+  }
+  if (o.realizations < 2) throw InfeasibleSolution("routing policy: meta.planning.realizations must be >= 2");
+  if (o.completions < 1) throw InfeasibleSolution("routing policy: meta.planning.completions must be >= 1");
+  return o;
+}
+
+}  // namespace
+
+// Receding-horizon decisions on the OA posterior (problems/routing/README.md, "replan" and
+// "rollout"). At a decision node at waypoint k the vehicle knows the samples of segments 1..k:
+// d_k with values v_k. The posterior-predictive mean of the averaged future data of candidate c
+// at its data nodes is m = c̄_d + Cov(d_c, d_k) Cov(d_k, d_k)⁻¹ (v_k − c̄_dk) (Gaussian OA model,
+// Eq. 5.8 at the data nodes); its covariance Σ = Cov(f, f) + diag(Rω/n_f) − Cov(f, d_k)
+// Cov(d_k, d_k)⁻¹ Cov(d_k, f).
+// - replan (certainty equivalence): the future data read m, so c(+) of the full candidate stays
+//   the current posterior mean (exactly where no data node mixes flown and future samples);
+//   cost of c = the MC posterior TLr variance given those data; child = argmin over the best
+//   candidate through it (re-planning the rest of the path over the tree).
+// - rollout: the base continuation through each child (its lowest-index candidate), cost
+//   averaged over `completions` draws of the future data from N(m, Σ).
+// The realizations of one decision use one stream for every candidate (common random numbers);
+// the planning stream depends on `seed`, never on the test key.
+std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, const RoutingSimulation& ts) {
+  const PlanningOptions po = planning_of(p);
+  const bool rollout = p.rule == routing::Rule::Rollout;
+  const std::string key = nlohmann::json(p.candidates).dump() + "|" + routing::to_string(p.rule) + "|" +
+                          std::to_string(po.realizations) + "|" + std::to_string(po.completions);
+  {
+    std::lock_guard<std::mutex> lk(impl_->cache_mu);
+    auto it = impl_->plan_cache.find(key);
+    if (it != impl_->plan_cache.end()) return it->second;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Instance& I = impl_->inst;
+  const oa::OaModel& M = impl_->mc->model();
+  const oa::OaGrid& grid = M.grid();
+  const int N = I.stages();
+  const double dr = I.graph.stage_spacing_m;
+  const int C = static_cast<int>(p.candidates.size());
+  std::vector<sim::Track> tracks(C);
+  std::vector<oa::DataSet> data(C);
+  for (int c = 0; c < C; ++c) {
+    tracks[c] = sim::path_track(I, p.candidates[c]);
+    data[c] = sim::project_track(grid, tracks[c]);
+  }
+  const sim::TruthSet& truths = impl_->truth_set(ts.stream.seed, sim_.seed);
+  const auto& shifts = I.routing ? I.routing->regime_shift_m : std::vector<double>{};
+  const std::uint64_t plan_seed =
+      sim_.seeding == Seeding::Legacy ? splitmix64(sim_.seed ^ 0x706c616eull) : stream_seed_of("plan", sim_.seed);
+  long long pe = 0;
+  std::vector<int> chosen(ts.truths, 0);
+  for (int i = 0; i < ts.truths; ++i) {
+    const int t = ts.stream.first + i;
+    const sim::TruthField field = truths.truth(t);
+    const double shift = ts.regime[i] >= 0 ? shifts[ts.regime[i]] : 0.0;
+    auto measure = [&](double r, double z) {
+      const double truth = shifts.empty() ? field.c(r, z) : field.mean(r, std::max(0.0, z - shift)) + field.c1(r, z);
+      return truth + truths.noise_at(t, r, z);
+    };
+    std::vector<int> set(C);
+    for (int c = 0; c < C; ++c) set[c] = c;
+    for (int k = 0; k < N && set.size() > 1; ++k) {
+      int ni = -1;
+      for (size_t j = 0; j < p.nodes.size() && ni < 0; ++j) {
+        if (p.nodes[j].stage != k) continue;
+        for (const auto& cc : p.nodes[j].child_candidates)
+          if (std::find(cc.begin(), cc.end(), set[0]) != cc.end()) ni = static_cast<int>(j);
+      }
+      if (ni < 0) continue;
+      const routing::DecisionNode& nd = p.nodes[ni];
+      // The flown prefix: samples of segments 1..k (range < k·Δr), measured on this truth.
+      sim::Track pre;
+      for (const auto& smp : tracks[set[0]].samples)
+        if (segment_of(smp.r_m, dr, N) <= k) {
+          pre.samples.push_back(smp);
+          pre.samples.back().c_m_s = measure(smp.r_m, smp.z_m);
+        }
+      const oa::DataSet dk = sim::project_track(grid, pre);
+      Eigen::VectorXd w;
+      Eigen::LDLT<Eigen::MatrixXd> ck;
+      std::map<int, std::pair<int, double>> at;  // OA node -> (datum index in d_k, flown count)
+      Eigen::VectorXd vk;
+      if (!dk.empty()) {
+        vk = sim::datum_values(grid, pre, dk);
+        Eigen::VectorXd innov(vk.size());
+        for (size_t a = 0; a < dk.size(); ++a) {
+          innov[static_cast<Eigen::Index>(a)] = vk[static_cast<Eigen::Index>(a)] - M.node_mean(dk[a].node);
+          at[dk[a].node] = {static_cast<int>(a), dk[a].count};
+        }
+        ck.compute(M.data_cov(dk));
+        w = ck.solve(innov);
+      }
+      const std::uint64_t stream = splitmix64(plan_seed ^ splitmix64(static_cast<std::uint64_t>(i) * 4096u + k));
+      std::vector<double> score(nd.child_count(), std::numeric_limits<double>::infinity());
+      for (int u = 0; u < nd.child_count(); ++u) {
+        std::vector<int> through = nd.child_candidates[u];
+        if (rollout) through = {*std::min_element(through.begin(), through.end())};
+        for (int c : through) {
+          const oa::DataSet& dc = data[c];
+          const Eigen::Index m = static_cast<Eigen::Index>(dc.size());
+          Eigen::VectorXd mean(m), flown(m), vals(m);
+          for (Eigen::Index a = 0; a < m; ++a) mean[a] = M.node_mean(dc[a].node);
+          if (!dk.empty()) mean.noalias() += M.data_cross(dc, dk) * w;
+          for (Eigen::Index a = 0; a < m; ++a) {
+            auto it = at.find(dc[a].node);
+            flown[a] = it == at.end() ? 0.0 : std::min(it->second.second, dc[a].count);
+          }
+          auto value_with = [&](const Eigen::VectorXd& future) {
+            for (Eigen::Index a = 0; a < m; ++a) {
+              auto it = at.find(dc[a].node);
+              const double seen = it == at.end() ? 0.0 : vk[it->second.first];
+              vals[a] = (flown[a] * seen + (dc[a].count - flown[a]) * future[a]) / dc[a].count;
+            }
+          };
+          double cost = 0;
+          if (!rollout) {
+            value_with(mean);
+            cost = impl_->mc->posterior_given_data(dc, vals, po.realizations, stream, tl::Field::Tlr).value;
+            pe += po.realizations;
+          } else {
+            // Future datums (nodes with unflown samples) and their joint predictive law.
+            std::vector<Eigen::Index> fut;
+            oa::DataSet df;
+            for (Eigen::Index a = 0; a < m; ++a)
+              if (dc[a].count - flown[a] > 0.5) {
+                fut.push_back(a);
+                df.push_back({dc[a].node, dc[a].count - flown[a]});
+              }
+            Eigen::MatrixXd S = M.data_cov(df);
+            if (!dk.empty()) {
+              const Eigen::MatrixXd x = M.data_cross(dk, df);
+              S.noalias() -= x.transpose() * ck.solve(x);
+            }
+            const Eigen::Index nf = static_cast<Eigen::Index>(fut.size());
+            const double jitter = 1e-10 * (nf ? S.trace() / static_cast<double>(nf) : 1.0);
+            S.diagonal().array() += jitter;
+            const Eigen::LLT<Eigen::MatrixXd> L(S);
+            for (int j = 0; j < po.completions; ++j) {
+              std::mt19937_64 rng(splitmix64(stream + 0x9e37u * static_cast<std::uint64_t>(j + 1) + static_cast<std::uint64_t>(c)));
+              std::normal_distribution<double> nrm;
+              Eigen::VectorXd z(nf);
+              for (Eigen::Index a = 0; a < nf; ++a) z[a] = nrm(rng);
+              const Eigen::VectorXd draw = L.matrixL() * z;
+              Eigen::VectorXd future = mean;
+              for (Eigen::Index a = 0; a < nf; ++a) future[fut[a]] += draw[a];
+              value_with(future);
+              cost += impl_->mc->posterior_given_data(dc, vals, po.realizations, splitmix64(stream ^ static_cast<std::uint64_t>(j + 1)),
+                                                      tl::Field::Tlr)
+                          .value /
+                      po.completions;
+              pe += po.realizations;
+            }
+          }
+          score[u] = std::min(score[u], cost);
+        }
+      }
+      int best = nd.reference;
+      for (int u = 0; u < nd.child_count(); ++u)
+        if (score[u] < score[best]) best = u;
+      set = nd.child_candidates[best];
+    }
+    chosen[i] = *std::min_element(set.begin(), set.end());
+  }
+  std::lock_guard<std::mutex> lk(impl_->cache_mu);
+  impl_->plan_pe_runs += pe;
+  impl_->plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  impl_->plan_cache[key] = chosen;
+  return chosen;
 }
 
 RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy& p) {
@@ -324,9 +605,13 @@ RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy&
   const int T = s.truths;
   int left = 0;
   std::vector<double> diff(T);
+  const bool planned = p.rule == routing::Rule::Replan || p.rule == routing::Rule::Rollout;
+  const std::vector<int> plan = planned ? plan_choices(p, s) : std::vector<int>{};
   for (int t = 0; t < T; ++t) {
     int chosen = 0;
-    if (p.rule == routing::Rule::Oracle) {
+    if (planned) {
+      chosen = plan[t];
+    } else if (p.rule == routing::Rule::Oracle) {
       for (int c = 1; c < s.candidates; ++c)
         if (s.c(t, c) < s.c(t, chosen)) chosen = c;
     } else {
@@ -410,10 +695,17 @@ const ParamSet<ProblemConfig>& problem_params() {
   static const ParamSet<ProblemConfig> ps = [] {
     ParamSet<ProblemConfig> s("adaptive_routing");
     s.add("test_truths", &ProblemConfig::test_truths,
-          "held-out test truths T_test (t = 0..T_test-1; training truths start at 1000000)")
+          "held-out test truths T_test (truths 0..T_test-1 of the test stream)")
         .range(1, kTrainTruthBase - 1);
     s.add("realizations", &ProblemConfig::realizations, "MC posterior realizations R per (truth, candidate) (terminal_cost=mc_tl)").range(2, 1000000);
-    s.add("seed", &ProblemConfig::seed, "truth, noise and realization streams (common random numbers across candidates)");
+    s.add("seed", &ProblemConfig::seed,
+          "key of the training and validation streams (seeding=streams; legacy: of every stream); common random numbers "
+          "across candidates");
+    s.add_enum("seeding", &ProblemConfig::seeding, {{"streams", Seeding::Streams}, {"legacy", Seeding::Legacy}},
+               "streams: disjoint train / validation / test streams, seeds = hash(stream name, key); legacy: one stream "
+               "(test t = 0.., training 1000000.., validation 2000000..), the results before issue 26");
+    s.add("test_key", &ProblemConfig::test_key,
+          "seeding=streams: key of the test stream (read by the evaluation only: no training or choice sees it)");
     s.add("threads", &ProblemConfig::threads, "MC / tangent-PE threads (0: hardware concurrency)").range(0, 1024).limit_env("AREABENCH_MAX_THREADS");
     s.add_enum("terminal_cost", &ProblemConfig::terminal_cost, {{"mc_tl", TerminalCost::McTl}, {"relin_tl", TerminalCost::RelinTl}},
                "g_N per (truth, candidate): mc_tl (MC posterior TLr variance) or relin_tl (TLr re-linearised at the truth's "

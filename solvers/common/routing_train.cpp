@@ -15,6 +15,7 @@
 #include "areabench/solvers/baselines.hpp"
 #include "areabench/solvers/lookback.hpp"
 #include "areabench/solvers/path_solver.hpp"
+#include "areabench/version.hpp"
 
 namespace areabench::solvers {
 
@@ -55,12 +56,19 @@ ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
         .range(0, 1e12);
   if (rule == routing::Rule::Knn)
     s.add("k", &RoutingTrainOptions::k, "nearest neighbours voting; 0: leave-one-out choice per node").range(0, 1000000);
+  if (rule == routing::Rule::Replan || rule == routing::Rule::Rollout)
+    s.add("R", &RoutingTrainOptions::plan_realizations,
+          "MC posterior realizations per planning estimate (per candidate and decision; rollout: per completion)")
+        .range(2, 100000);
+  if (rule == routing::Rule::Rollout)
+    s.add("M", &RoutingTrainOptions::completions, "posterior-predictive completions of the future data per child").range(1, 100000);
   return s;
 }
 
 const ParamSet<RoutingTrainOptions>& params_of(routing::Rule rule) {
   static const ParamSet<RoutingTrainOptions> sets[] = {make_params(routing::Rule::KernelQ), make_params(routing::Rule::Knn),
-                                                       make_params(routing::Rule::Static), make_params(routing::Rule::Oracle)};
+                                                       make_params(routing::Rule::Static), make_params(routing::Rule::Oracle),
+                                                       make_params(routing::Rule::Replan), make_params(routing::Rule::Rollout)};
   return sets[static_cast<int>(rule)];
 }
 
@@ -109,6 +117,14 @@ std::vector<std::vector<double>> generate_branches(const Instance& inst, const s
 namespace {
 
 struct OutOfBudget {};
+
+json stream_json(const StreamInfo& s) {
+  return {{"stream", to_string(s.stream)},
+          {"seeding", to_string(s.seeding)},
+          {"key", s.key},
+          {"seed", s.seed},
+          {"first_truth", s.first}};
+}
 
 // The non-adaptive path of a base source: "instance" (routing.base_path_m), "lookback" (n-step
 // look-back on linear_tl_path), "yoyo", "predetermined" (the path baselines).
@@ -171,7 +187,7 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
       index_of[i] = static_cast<int>(it - distinct.begin());
       if (it == distinct.end()) distinct.push_back(paths[i]);
     }
-    const RoutingSimulation v = p.simulate(distinct, o.groups, kValidationTruthBase, o.validation_truths, [&](int, int) {
+    const RoutingSimulation v = p.simulate(distinct, o.groups, TruthStream::Validation, o.validation_truths, [&](int, int) {
       if (ctx.out_of_budget()) throw OutOfBudget{};
     });
     json scored = json::array();
@@ -193,7 +209,8 @@ RoutingTree build_tree(SolveContext& ctx, AdaptiveRoutingProblem& p, const Routi
     base = paths[best];
     t.base_selection_json = json{{"rule", "best mean terminal cost over the validation truths"},
                                  {"validation_truths", o.validation_truths},
-                                 {"first_truth", kValidationTruthBase},
+                                 {"first_truth", v.stream.first},
+                                 {"stream", stream_json(v.stream)},
                                  {"terminal_cost", p.terminal_cost_kind()},
                                  {"unit", p.unit()},
                                  {"seconds", v.seconds},
@@ -422,6 +439,53 @@ routing::Policy train_policy(const RoutingSimulation& sim, const std::vector<std
     }
     cvn["L"] = node.L;
     cvn["k"] = node.k;
+    // Is the node adaptive? The leave-one-out decisions at the chosen width / k on the training
+    // truths: one child for every truth means the rule is static there whatever it measures.
+    // Effective neighbours (kernel_q): (Σw)²/Σw² of the held-out weights, mean over truths;
+    // close to T-1 means the weights are uniform (the kernel average is the plain mean).
+    if ((o.rule == routing::Rule::KernelQ || o.rule == routing::Rule::Knn) && T >= 2) {
+      std::vector<int> seen(nd.C, 0);
+      double neff = 0;
+      std::vector<int> order;
+      for (int i = 0; i < T; ++i) {
+        int c = 0;
+        if (o.rule == routing::Rule::KernelQ) {
+          c = kernel_choice(nd, i, node.L);
+          double dmin = std::numeric_limits<double>::infinity();
+          for (int j = 0; j < T; ++j)
+            if (j != i) dmin = std::min(dmin, nd.D[static_cast<size_t>(i) * T + j]);
+          double sw = 0, sw2 = 0;
+          for (int j = 0; j < T; ++j) {
+            if (j == i) continue;
+            const double w = std::exp(-(nd.D[static_cast<size_t>(i) * T + j] - dmin) / node.L);
+            sw += w;
+            sw2 += w * w;
+          }
+          neff += sw * sw / sw2 / T;
+        } else {
+          order.clear();
+          for (int j = 0; j < T; ++j)
+            if (j != i) order.push_back(j);
+          std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+            return nd.D[static_cast<size_t>(i) * T + a] < nd.D[static_cast<size_t>(i) * T + b];
+          });
+          c = knn_choice(nd, i, node.k, order);
+          neff += static_cast<double>(std::min(node.k, T - 1)) / T;
+        }
+        ++seen[c];
+      }
+      int distinct = 0;
+      for (int v : seen) distinct += v > 0;
+      const bool largest = o.rule == routing::Rule::KernelQ && o.L == 0 && T >= 3 && node.L >= 1000.0 * std::max(1, nd.d) * (1 - 1e-12);
+      cvn["adaptive"] = distinct > 1;
+      cvn["loo_children"] = seen;
+      cvn["effective_neighbours"] = neff;
+      cvn["neighbours_of"] = T - 1;
+      if (o.rule == routing::Rule::KernelQ) {
+        cvn["width_is_largest"] = largest;
+        cvn["uniform"] = largest || neff >= 0.95 * (T - 1);
+      }
+    }
     cv.push_back(cvn);
     node.train_count = T;
     node.train_x = std::move(nd.x);
@@ -467,15 +531,17 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
     double train_s = 0;
     long long train_pe = 0;
     if (o.rule == routing::Rule::KernelQ || o.rule == routing::Rule::Knn) {
-      const RoutingSimulation sim = rp->simulate(tree.candidates, o.groups, kTrainTruthBase, o.train_truths, [&](int, int) {
+      const auto shared = rp->simulate_cached(tree.candidates, o.groups, TruthStream::Train, o.train_truths, [&](int, int) {
         if (ctx.out_of_budget()) throw OutOfBudget{};
       });
+      const RoutingSimulation& sim = *shared;
       pol = train_policy(sim, tree.candidates, rp->instance(), o);
       train_s = sim.seconds;
       train_pe = sim.pe_runs;
       json sel = json::parse(pol.meta_json);
       train_meta = {{"truths", o.train_truths},
-                    {"first_truth", kTrainTruthBase},
+                    {"first_truth", sim.stream.first},
+                    {"stream", stream_json(sim.stream)},
                     {"seconds", sim.seconds},
                     {"pe_runs", sim.pe_runs},
                     {"backup", "min over continuations (Eq. 7.7)"},
@@ -484,6 +550,19 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
         train_meta["jacobians"] = sim.jacobians;
         train_meta["jacobian_seconds"] = sim.jacobian_seconds;
       }
+      // Say it when the width / k choice made the rule static or uniform (issue 26).
+      int adaptive = 0, uniform = 0;
+      const auto& nodes = train_meta["selection"];
+      for (const auto& n : nodes) {
+        adaptive += n.value("adaptive", false) ? 1 : 0;
+        uniform += n.value("uniform", false) ? 1 : 0;
+      }
+      std::string note = std::to_string(adaptive) + " of " + std::to_string(nodes.size()) +
+                         " decision nodes adaptive (leave-one-out decisions differ between training truths)";
+      if (o.rule == routing::Rule::KernelQ)
+        note += "; " + std::to_string(uniform) + " with uniform kernel weights (largest width or effective neighbours >= 95 % of all)";
+      if (adaptive == 0) note += ": the policy is STATIC (it picks the same child whatever it measures)";
+      train_meta["adaptivity"] = {{"nodes", nodes.size()}, {"adaptive_nodes", adaptive}, {"uniform_nodes", uniform}, {"note", note}};
     } else {
       pol = untrained_policy(tree.candidates, rp->instance(), o.rule, o.groups);
     }
@@ -492,12 +571,28 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
     if (rp->sim_options().terminal_cost == TerminalCost::McTl) terminal["realizations"] = rp->sim_options().realizations;
     else terminal["jacobian"] = "tangent PE at c(+), TLr, uncached";
     terminal["seed"] = rp->sim_options().seed;
-    json meta = {{"instance", {{"name", inst.name}, {"content_hash", inst.content_hash}, {"file", inst.file}}},
+    // Which stream produced what: training / validation read `seed`, the reported figures the test
+    // stream (key test_key); no choice above read it.
+    json streams = {{"seeding", to_string(rp->sim_options().seeding)},
+                    {"train", stream_json(rp->stream_info(TruthStream::Train))},
+                    {"validation", stream_json(rp->stream_info(TruthStream::Validation))},
+                    {"test", stream_json(rp->stream_info(TruthStream::Test))}};
+    json meta = {{"areabench", {{"version", kVersion}, {"commit", build_commit()}}},
+                 {"streams", streams},
+                 {"instance", {{"name", inst.name}, {"content_hash", inst.content_hash}, {"file", inst.file}}},
                  {"base_path", tree.base_source},
                  {"terminal_cost", terminal},
                  {"training", train_meta},
                  {"kernel", "f(d) = exp(-d^2/L), weights normalised to sum 1; h relative to the reference child's mean training Q"}};
     if (!tree.base_selection_json.empty()) meta["base_selection"] = json::parse(tree.base_selection_json);
+    if (o.rule == routing::Rule::Replan || o.rule == routing::Rule::Rollout) {
+      meta["planning"] = {{"realizations", o.plan_realizations},
+                          {"planner", o.rule == routing::Rule::Replan
+                                          ? "certainty-equivalent re-planning over the candidate tree at every decision node"
+                                          : "rollout of the base continuation, posterior-predictive completions"},
+                          {"stream", "plan (key = seed)"}};
+      if (o.rule == routing::Rule::Rollout) meta["planning"]["completions"] = o.completions;
+    }
     pol.meta_json = meta.dump();
     Solution s;
     s.policy_json = routing::policy_to_json(pol);
@@ -525,6 +620,10 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
     out.stats["train_truths"] = (o.rule == routing::Rule::KernelQ || o.rule == routing::Rule::Knn) ? o.train_truths : 0;
     out.stats["train_s"] = train_s;
     out.stats["train_pe_runs"] = static_cast<double>(train_pe);
+    if (o.rule == routing::Rule::Replan || o.rule == routing::Rule::Rollout) {
+      out.stats["plan_pe_runs"] = static_cast<double>(rp->planning_pe_runs());
+      out.stats["plan_s"] = rp->planning_seconds();
+    }
     return out;
   } catch (const OutOfBudget&) {
     return ctx.finish(SolveStatus::Timeout, "budget ran out during the base-path validation or the training simulation");

@@ -163,14 +163,14 @@ TEST(RoutingSimulation, SharedSegmentsEqualSeparateFlightsAndCrn) {
 // The four rules on the two-regime instance with a small budget: static = base path, the oracle
 // is the per-truth minimum, and the kernel policy is between them and leaves the base path.
 // Regression guard of the adaptivity (issue 10): at this size (16 test truths, 4 realizations,
-// T_train = 24; deterministic streams) kernel_q beats the base path by 2.6 paired SE; the test
+// T_train = 24; the legacy single stream, seeding=legacy, on which it was measured) kernel_q beats the base path by 2.6 paired SE; the test
 // asserts more than 2 SE (diff + 2 SE < 0), so a change that loses the regime signal (features,
 // kernel, training, segment sharing) fails it, while the ordering oracle <= policy < static holds
 // per construction and by the SE margin. The full-size figure (160 test truths: 6.8 SE) is in
 // problems/routing/README.md.
 TEST(RoutingProblem, RulesOrderedOnTheRegimeInstance) {
   const Instance inst = bundled("thermocline-regimes");
-  auto prob = make_problem("adaptive_routing:test_truths=16,realizations=4", inst);
+  auto prob = make_problem("adaptive_routing:test_truths=16,realizations=4,seeding=legacy", inst);
   auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
   std::map<std::string, RoutingEvaluation> ev;
   const std::string kq = "kernel_q:T_train=24", kn = "knn:T_train=24";
@@ -218,7 +218,9 @@ TEST(RoutingTree, BaseBestIsTheSmallestValidationMean) {
   ASSERT_TRUE(meta.contains("base_selection"));
   const auto& sel = meta["base_selection"];
   EXPECT_EQ(sel["validation_truths"], 6);
-  EXPECT_EQ(sel["first_truth"], kValidationTruthBase);
+  EXPECT_EQ(sel["stream"]["stream"], "validation");
+  EXPECT_EQ(sel["stream"]["seeding"], "streams");
+  EXPECT_EQ(sel["first_truth"], 0);
   EXPECT_EQ(sel["terminal_cost"], "mc_tl");
   const auto& c = sel["candidates"];
   ASSERT_EQ(c.size(), 4u);
@@ -239,7 +241,7 @@ TEST(RoutingTree, BaseBestIsTheSmallestValidationMean) {
   }
   // The recorded means are those of the path flown alone on the validation truths.
   for (size_t i = 0; i < c.size(); ++i) {
-    const RoutingSimulation v = rp.simulate({c[i]["path_m"].get<std::vector<double>>()}, 4, kValidationTruthBase, 6);
+    const RoutingSimulation v = rp.simulate({c[i]["path_m"].get<std::vector<double>>()}, 4, TruthStream::Validation, 6);
     double m = 0;
     for (int t = 0; t < 6; ++t) m += v.c(t, 0) / 6;
     EXPECT_NEAR(c[i]["mean"].get<double>(), m, 1e-12 * m) << c[i]["base"];

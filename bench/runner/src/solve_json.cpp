@@ -65,6 +65,21 @@ json routing_json(Problem& problem, const SolveSummary& s, const std::string& po
   const json meta = json::parse(pol.meta_json.empty() ? "{}" : pol.meta_json, nullptr, false);
   if (meta.is_object() && meta.contains("base_path")) r["base_path"] = meta["base_path"];
   if (meta.is_object() && meta.contains("base_selection")) r["base_selection"] = meta["base_selection"];
+  // Which seed stream produced each number (issue 26): the test figures come from `streams.test`,
+  // training and every choice from `streams.train` / `streams.validation`.
+  if (meta.is_object() && meta.contains("streams")) r["streams"] = meta["streams"];
+  if (meta.is_object() && meta.contains("training") && meta["training"].contains("adaptivity"))
+    r["adaptivity"] = meta["training"]["adaptivity"];
+  if (meta.is_object() && meta.contains("training") && meta["training"].contains("selection"))
+    r["nodes"] = meta["training"]["selection"];
+  if (meta.is_object() && meta.contains("planning")) r["planning"] = meta["planning"];
+  r["figures_stream"] = "test";
+  r["best_static"] = {{"candidate", e.best_static},
+                      {"mean", e.best_static_mean},
+                      {"se", e.best_static_se},
+                      {"policy_minus_best_static", e.diff_vs_best_static},
+                      {"policy_minus_best_static_se", e.diff_vs_best_static_se},
+                      {"note", "the best single candidate in hindsight on the test truths: a bound, not a rule"}};
   return r;
 }
 

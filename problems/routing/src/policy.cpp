@@ -25,6 +25,8 @@ const char* to_string(Rule r) {
     case Rule::Knn: return "knn";
     case Rule::Static: return "static";
     case Rule::Oracle: return "oracle";
+    case Rule::Replan: return "replan";
+    case Rule::Rollout: return "rollout";
   }
   return "?";
 }
@@ -34,7 +36,9 @@ Rule parse_rule(const std::string& s) {
   if (s == "knn") return Rule::Knn;
   if (s == "static") return Rule::Static;
   if (s == "oracle") return Rule::Oracle;
-  throw std::invalid_argument("unknown routing rule '" + s + "'; known: kernel_q, knn, static, oracle");
+  if (s == "replan") return Rule::Replan;
+  if (s == "rollout") return Rule::Rollout;
+  throw std::invalid_argument("unknown routing rule '" + s + "'; known: kernel_q, knn, static, oracle, replan, rollout");
 }
 
 namespace {
@@ -132,6 +136,8 @@ Choice decide(const Policy& p, const DecisionNode& n, const double* raw, double*
   ch.child = n.reference;
   if (p.rule == Rule::Static) return ch;
   if (p.rule == Rule::Oracle) throw std::logic_error("an oracle policy cannot decide from data (it needs the future)");
+  if (p.rule == Rule::Replan || p.rule == Rule::Rollout)
+    throw std::logic_error(std::string("a ") + to_string(p.rule) + " policy plans on the OA posterior with the PE: not on board");
   const int d = n.dims(), T = n.train_count;
   double* x = scratch;           // d
   double* dist = scratch + d;    // T
@@ -269,6 +275,9 @@ class SampleSource : public FeatureSource {
 RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
   if (p.rule == Rule::Oracle)
     throw std::invalid_argument("an oracle policy cannot be flown: it picks the best candidate in hindsight");
+  if (p.rule == Rule::Replan || p.rule == Rule::Rollout)
+    throw std::invalid_argument(std::string("a ") + to_string(p.rule) +
+                                " policy re-plans with the OA posterior and the PE: `route` (no PE, no OA) cannot fly it");
   const int N = p.stages();
   const double dr = p.stage_spacing_m;
   // A CTD log has no holes: consecutive samples (and the first from r = 0) at most this far apart.

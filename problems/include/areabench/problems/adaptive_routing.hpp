@@ -16,9 +16,16 @@
 // The linearised cost with A at the principal estimate would make every policy static (the
 // posterior covariance does not depend on the data), so it is not offered.
 //
-// Simulation (shared by training in the solvers and evaluation here): truths from sim::TruthSet
-// (test truths t = 0..T_test-1, training truths from t = kTrainTruthBase on: disjoint seeds of
-// one stream), each flown on every candidate; samples of a segment are measured once per truth
+// Seed streams (problem parameter `seeding`):
+// - streams (default): three disjoint streams, truth i of stream S drawn from the TruthSet with
+//   seed stream_seed(S, key) = hash(name of S, key) (noise, regime and MC realizations keyed by
+//   the same seed and i): `train` and `validation` with key = `seed`, `test` with key =
+//   `test_key`. No choice (training, leave-one-out widths, base=best, planning) reads the test
+//   stream, so changing test_key changes only the reported figures.
+// - legacy (before issue 26): one stream of seed `seed`; test truths t = 0..T_test-1, training
+//   t = kTrainTruthBase + i, validation t = kValidationTruthBase + i.
+// Simulation (shared by training in the solvers and evaluation here): truths of a stream, each
+// flown on every candidate; samples of a segment are measured once per truth
 // and shared by every candidate flying it (noise keyed by sample position, sim/truth.hpp), the
 // OA gain is cached per candidate data set, and the MC realizations of truth t use one stream
 // for every candidate (common random numbers).
@@ -47,17 +54,35 @@ inline constexpr int kValidationTruthBase = 2000000;  // base-path validation tr
 enum class TerminalCost { McTl, RelinTl };
 const char* to_string(TerminalCost c);  // "mc_tl" | "relin_tl"
 
+enum class Seeding { Streams, Legacy };
+const char* to_string(Seeding s);  // "streams" | "legacy"
+enum class TruthStream { Test, Train, Validation };
+const char* to_string(TruthStream s);  // "test" | "train" | "validation"
+
+// Where the truths of a stream come from: truth i (i = 0..count-1) is truth first + i of the
+// sim::TruthSet with seed `seed`.
+struct StreamInfo {
+  TruthStream stream = TruthStream::Test;
+  Seeding seeding = Seeding::Streams;
+  std::uint64_t key = 0;   // streams: test_key (test) or seed (train, validation); legacy: seed
+  std::uint64_t seed = 0;  // the TruthSet / noise / realization seed
+  int first = 0;           // first truth id (legacy: 0, kTrainTruthBase, kValidationTruthBase)
+};
+
 struct RoutingSimOptions {
   int realizations = 20;       // MC posterior realizations per (truth, candidate), >= 2
   std::uint64_t seed = 1;      // truth and realization streams
   int threads = 0;             // MC / tangent threads (0: hardware concurrency)
   TerminalCost terminal_cost = TerminalCost::McTl;
+  Seeding seeding = Seeding::Streams;
+  std::uint64_t test_key = 1;  // seeding=streams: key of the test stream (read by the evaluation only)
 };
 
 // Features and terminal costs of a set of truths flown on every candidate of a tree.
 struct RoutingSimulation {
   int truths = 0, candidates = 0, groups = 0;
-  std::vector<int> truth_ids;
+  std::vector<int> truth_ids;    // truth index within the stream (legacy: the truth id t)
+  StreamInfo stream;             // which stream the truths come from
   std::vector<double> cost;      // truths x candidates, terminal-cost unit
   std::vector<double> cost_se;   // jackknife SE over the realizations, same layout (0 for relin_tl)
   // Distinct segments of the tree: (stage s, z_{s-1}, z_s); raw group features per truth.
@@ -94,6 +119,13 @@ struct RoutingEvaluation {
   double diff_vs_best_static = 0, diff_vs_best_static_se = 0;  // paired policy - best static
 };
 
+// Receding-horizon planning on the OA posterior (rules replan and rollout, problems/routing/README.md):
+// parameters read from the policy's meta.planning.
+struct PlanningOptions {
+  int realizations = 10;  // MC realizations per planning estimate (>= 2)
+  int completions = 4;    // rollout: posterior-predictive completions of the future data per child
+};
+
 class AdaptiveRoutingProblem : public Problem {
  public:
   AdaptiveRoutingProblem(const Instance& inst, RoutingSimOptions sim, int test_truths);
@@ -108,16 +140,27 @@ class AdaptiveRoutingProblem : public Problem {
 
   // Candidates must be graph paths (PathGraph::nodes_of); throws InfeasibleSolution otherwise.
   void check_candidates(const std::vector<std::vector<double>>& candidates) const;
-  // Flies truths [first, first + count) of the truth stream on every candidate. progress(done,
-  // total) after each truth (may be empty). Thread-safe w.r.t. other const calls.
+  // Flies truths 0..count-1 of a stream on every candidate. progress(done, total) after each
+  // truth (may be empty). Thread-safe w.r.t. other const calls. Test is the evaluation's stream:
+  // solvers use Train and Validation only.
+  RoutingSimulation simulate(const std::vector<std::vector<double>>& candidates, int groups, TruthStream stream, int count,
+                             const std::function<void(int, int)>& progress = {}) const;
+  // The same for truth ids [first, first + count) of the legacy single stream (seed `seed`).
   RoutingSimulation simulate(const std::vector<std::vector<double>>& candidates, int groups, int first, int count,
                              const std::function<void(int, int)>& progress = {}) const;
-  // The CTD samples (r, z, measured c) that truth t gives on a graph path z0..zN, in flight order:
-  // the values simulate() measures there (same truth, regime shift and noise). The Python
+  // The CTD samples (r, z, measured c) that truth id t of the legacy single stream (seed `seed`,
+  // simulate(candidates, groups, t, 1)) gives on a graph path z0..zN, in flight order: the values
+  // simulate() measures there (same truth, regime shift and noise). The Python
   // RoutingEnv flies a tree step by step with them (python/README.md).
   std::vector<routing::CtdSample> measure_path(const std::vector<double>& path, int t) const;
   // The regime of truth t (index into routing.regime_shift_m), -1 without regimes.
   int regime_of(int t) const;
+  // simulate(stream) kept in memory per (tree, groups, stream, count): rules trained on one
+  // problem object share their training simulation.
+  std::shared_ptr<const RoutingSimulation> simulate_cached(const std::vector<std::vector<double>>& candidates, int groups,
+                                                           TruthStream stream, int count,
+                                                           const std::function<void(int, int)>& progress = {}) const;
+  StreamInfo stream_info(TruthStream s) const;
   // The test-truth evaluation of a policy (test simulation cached per tree and group count).
   RoutingEvaluation evaluate_policy(const routing::Policy& p);
   const RoutingSimulation& test_simulation(const routing::Policy& p);
@@ -127,10 +170,17 @@ class AdaptiveRoutingProblem : public Problem {
   std::string terminal_cost_kind() const { return to_string(sim_.terminal_cost); }
   // One line for the policy file / JSON: what the terminal cost is.
   std::string terminal_cost_what() const;
+  // Receding-horizon rules (replan, rollout): planning cost of the decisions (PE runs, seconds).
+  long long planning_pe_runs() const;
+  double planning_seconds() const;
 
  private:
   // A sample's measured sound speed on truth t (truth, regime shift, noise), m/s.
   double measured_c(const sim::TruthField& field, int t, double shift, double r_m, double z_m) const;
+  RoutingSimulation simulate_stream(const std::vector<std::vector<double>>& candidates, int groups, const StreamInfo& si,
+                                    int count, const std::function<void(int, int)>& progress) const;
+  // replan / rollout: the candidate flown per test truth (cached per policy tree and planning options).
+  std::vector<int> plan_choices(const routing::Policy& p, const RoutingSimulation& test);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   RoutingSimOptions sim_;

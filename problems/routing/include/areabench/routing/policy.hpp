@@ -21,6 +21,9 @@
 //   reference child (then to the lower index).
 // - static: always the reference child (the base path).
 // - oracle: the best candidate in hindsight; not flyable (needs the future), route() refuses it.
+// - replan, rollout: receding-horizon planning on the OA posterior (the problem flies them with
+//   the PE and OA, areabench/problems/adaptive_routing.hpp); this library has neither, so
+//   decide() and route() refuse them.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,9 +33,9 @@ namespace areabench::routing {
 inline constexpr const char* kPolicyFormat = "areabench-routing-policy";
 inline constexpr int kPolicyVersion = 1;
 
-enum class Rule { KernelQ, Knn, Static, Oracle };
+enum class Rule { KernelQ, Knn, Static, Oracle, Replan, Rollout };
 const char* to_string(Rule r);
-Rule parse_rule(const std::string& s);  // "kernel_q" | "knn" | "static" | "oracle"; invalid_argument
+Rule parse_rule(const std::string& s);  // "kernel_q" | "knn" | "static" | "oracle" | "replan" | "rollout"; invalid_argument
 
 struct CtdSample {
   double r_m = 0, z_m = 0;  // position, metres (range from the start, depth down)

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the adaptive_routing solvers (kernel_q, knn, static, oracle; thesis Ch. 7.4): the
+// Shared by the adaptive_routing solvers (kernel_q, knn, static, oracle, replan, rollout; thesis Ch. 7.4): the
 // candidate tree (base path + branches, Fig. 7-15), offline training on simulated truths (Q
 // factors by backward recursion, Eq. 7.6-7.7) and the policy file. Each solver is
 // routing_solver_info(name, summary, rule): a thin SolverInfo around solve_routing().
@@ -30,6 +30,9 @@ struct RoutingTrainOptions {
   double L = 0;             // kernel width, standardised units²; 0: leave-one-out choice per node
   double h = 0.002;         // conservatism relative to the reference child's mean Q
   int k = 0;                // knn neighbours; 0: leave-one-out choice per node
+  // Receding horizon (replan, rollout): no training.
+  int plan_realizations = 10;  // MC realizations per planning estimate
+  int completions = 4;         // rollout: completions of the future data per child
 };
 
 std::vector<ParamSpec> routing_param_specs(routing::Rule rule);

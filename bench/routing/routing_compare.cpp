@@ -1,0 +1,127 @@
+// routing_compare (issue 26): every routing rule on ONE adaptive_routing problem object, so the
+// rules share the test simulation (and kernel_q / knn their training simulation), scored on the
+// same test truths. Prints, per rule, the test mean ± SE, the paired difference to the base path
+// and to the best static candidate in hindsight (a bound: picked on the test truths), with z, and
+// the oracle; JSON with --json. Which stream produced which number is printed with them.
+//   routing_compare INSTANCE PROBLEM_SPEC SOLVER_SPEC... [--json] [--policy-dir DIR]
+// e.g. routing_compare instances/mb06-b5.json adaptive_routing:test_truths=200,realizations=10
+//        static oracle kernel_q:T_train=60 knn:T_train=60 replan:R=6 rollout:R=4,M=2 (one line)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "areabench/errors.hpp"
+#include "areabench/instance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/registry.hpp"
+#include "areabench/routing/policy.hpp"
+
+using namespace areabench;
+using json = nlohmann::json;
+
+namespace {
+
+void paired(const std::vector<double>& a, const std::vector<double>& b, double& mean, double& se) {
+  const size_t n = a.size();
+  mean = 0;
+  for (size_t i = 0; i < n; ++i) mean += (a[i] - b[i]) / static_cast<double>(n);
+  double ss = 0;
+  for (size_t i = 0; i < n; ++i) ss += std::pow(a[i] - b[i] - mean, 2);
+  se = n >= 2 ? std::sqrt(ss / static_cast<double>(n - 1) / static_cast<double>(n)) : 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  bool as_json = false;
+  std::string policy_dir;  // --policy-dir DIR: each rule's policy file as DIR/<index>-<rule>.json
+  for (auto it = args.begin(); it != args.end();)
+    if (*it == "--json") {
+      as_json = true;
+      it = args.erase(it);
+    } else if (*it == "--policy-dir" && it + 1 != args.end()) {
+      policy_dir = *(it + 1);
+      it = args.erase(it, it + 2);
+    } else {
+      ++it;
+    }
+  if (args.size() < 3) {
+    std::cerr << "usage: routing_compare INSTANCE PROBLEM_SPEC SOLVER_SPEC... [--json]\n";
+    return 2;
+  }
+  try {
+    const Instance inst = load_instance(args[0]);
+    auto prob = make_problem(args[1], inst);
+    auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*prob);
+    json out = {{"instance", inst.name}, {"problem", args[1]}, {"unit", rp.unit()}, {"rules", json::array()}};
+    const StreamInfo ts = rp.stream_info(TruthStream::Test);
+    out["test_stream"] = {{"seeding", to_string(ts.seeding)}, {"key", ts.key}, {"seed", ts.seed}, {"first_truth", ts.first}};
+    std::vector<double> best_static;
+    for (size_t i = 2; i < args.size(); ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const SolveSummary s = make_solver(args[i])->solve(*prob, SolveOptions{});
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (s.status != SolveStatus::Feasible) {
+        std::cerr << args[i] << ": " << to_string(s.status) << " " << s.message << "\n";
+        return 1;
+      }
+      const routing::Policy pol = routing::parse_policy(s.solution.policy_json, args[i]);
+      if (!policy_dir.empty()) {
+        std::ofstream f(policy_dir + "/" + std::to_string(i - 1) + "-" + routing::to_string(pol.rule) + ".json");
+        f << s.solution.policy_json;
+      }
+      const RoutingEvaluation e = rp.evaluate_policy(pol);
+      const json meta = json::parse(pol.meta_json);
+      if (best_static.empty()) {
+        best_static.resize(e.base_cost.size());
+        const RoutingSimulation& sim = rp.test_simulation(pol);
+        for (int t = 0; t < sim.truths; ++t) best_static[t] = sim.c(t, e.best_static);
+      }
+      double dm, dse, bm, bse;
+      paired(e.policy_cost, e.base_cost, bm, bse);
+      paired(e.policy_cost, best_static, dm, dse);
+      json r = {{"solver", args[i]},
+                {"mean", e.policy_mean},
+                {"se", e.policy_se},
+                {"minus_base", bm},
+                {"minus_base_se", bse},
+                {"minus_best_static", dm},
+                {"minus_best_static_se", dse},
+                {"z_best_static", dse > 0 ? dm / dse : 0.0},
+                {"left_base", e.left_base_fraction},
+                {"base", e.base_mean},
+                {"oracle", e.oracle_mean},
+                {"oracle_se", e.oracle_se},
+                {"best_static_candidate", e.best_static},
+                {"best_static", e.best_static_mean},
+                {"wall_s", wall},
+                {"chosen", e.chosen}};
+      if (meta.contains("training") && meta["training"].contains("adaptivity")) r["adaptivity"] = meta["training"]["adaptivity"];
+      for (const auto& [k, v] : s.stats) r["stats"][k] = v;
+      out["rules"].push_back(r);
+      if (!as_json)
+        std::printf("%-34s %10.2f ± %7.2f  −base %9.2f ± %6.2f  −best_static(c%d) %9.2f ± %6.2f (z %5.2f)  left %3.0f %%  "
+                    "oracle %9.2f  %6.0f s\n",
+                    args[i].c_str(), e.policy_mean, e.policy_se, bm, bse, e.best_static, dm, dse, dse > 0 ? dm / dse : 0.0,
+                    100 * e.left_base_fraction, e.oracle_mean, wall);
+      std::fflush(stdout);
+    }
+    if (as_json) std::cout << out.dump(1) << "\n";
+    else
+      std::printf("test stream: %s, key %llu, seed %llu (figures above); training / validation streams: key = seed\n",
+                  to_string(ts.seeding), static_cast<unsigned long long>(ts.key), static_cast<unsigned long long>(ts.seed));
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "routing_compare: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,98 @@
+// Issue 26: disjoint seed streams (no choice reads the test stream) and the receding-horizon rules
+// (replan, rollout) on the two-regime instance.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "areabench/instance.hpp"
+#include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/registry.hpp"
+#include "areabench/routing/policy.hpp"
+#include "areabench/version.hpp"
+
+using namespace areabench;
+using namespace areabench::routing;
+
+namespace {
+
+Instance regimes() { return load_instance(std::string(AREABENCH_INSTANCES) + "/thermocline-regimes.json"); }
+
+struct Solved {
+  Policy policy;
+  RoutingEvaluation eval;
+  nlohmann::json meta;
+};
+
+Solved solve(Problem& prob, const std::string& spec) {
+  const SolveSummary s = make_solver(spec)->solve(prob, SolveOptions{});
+  EXPECT_EQ(s.status, SolveStatus::Feasible) << spec << ": " << s.message;
+  Solved out;
+  out.policy = parse_policy(s.solution.policy_json, spec);
+  out.eval = dynamic_cast<AdaptiveRoutingProblem&>(prob).evaluate_policy(out.policy);
+  out.meta = nlohmann::json::parse(out.policy.meta_json);
+  return out;
+}
+
+// The policy file without its provenance: every trained number (tree, widths, k, training rows).
+std::string trained_part(Policy p) {
+  p.meta_json = "{}";
+  return policy_to_json(p);
+}
+
+}  // namespace
+
+// Change the test key, retrain: every choice (base path on validation truths, the tree, kernel
+// widths, training rows) is byte for byte the same; the reported test figures change.
+TEST(RoutingStreams, ChoicesDoNotReadTheTestKey) {
+  const Instance inst = regimes();
+  const std::string spec = "kernel_q:T_train=12,base=best,validation_truths=4";
+  auto a = make_problem("adaptive_routing:test_truths=6,realizations=3,test_key=1", inst);
+  auto b = make_problem("adaptive_routing:test_truths=6,realizations=3,test_key=2", inst);
+  const Solved sa = solve(*a, spec), sb = solve(*b, spec);
+  EXPECT_EQ(trained_part(sa.policy), trained_part(sb.policy));
+  EXPECT_EQ(sa.meta["base_selection"], sb.meta["base_selection"]);
+  EXPECT_EQ(sa.meta["training"]["selection"], sb.meta["training"]["selection"]);
+  EXPECT_EQ(sa.meta["streams"]["train"], sb.meta["streams"]["train"]);
+  EXPECT_EQ(sa.meta["streams"]["test"]["key"], 1);
+  EXPECT_EQ(sb.meta["streams"]["test"]["key"], 2);
+  EXPECT_NE(sa.meta["streams"]["test"]["seed"], sb.meta["streams"]["test"]["seed"]);
+  EXPECT_NE(sa.eval.base_cost, sb.eval.base_cost);
+  EXPECT_NE(sa.eval.policy_mean, sb.eval.policy_mean);
+  // The three streams are different truths: truth 0 of each on the base path.
+  auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*a);
+  const std::vector<std::vector<double>> base{sa.policy.candidates[0]};
+  const double test0 = rp.simulate(base, 4, TruthStream::Test, 1).c(0, 0);
+  EXPECT_EQ(test0, sa.eval.base_cost[0]);
+  EXPECT_NE(rp.simulate(base, 4, TruthStream::Train, 1).c(0, 0), test0);
+  EXPECT_NE(rp.simulate(base, 4, TruthStream::Validation, 1).c(0, 0), test0);
+  // The policy file records the version, the commit and the streams.
+  EXPECT_EQ(sa.meta["areabench"]["version"], std::string(kVersion));
+  EXPECT_TRUE(sa.meta["areabench"]["commit"].is_string());
+  EXPECT_EQ(sa.meta["streams"]["seeding"], "streams");
+  // Every node says whether it is adaptive and how many neighbours it averages.
+  for (const auto& n : sa.meta["training"]["selection"]) {
+    EXPECT_TRUE(n.contains("adaptive"));
+    EXPECT_GT(n["effective_neighbours"].get<double>(), 0.99);
+    EXPECT_LE(n["effective_neighbours"].get<double>(), 11.0 + 1e-9);
+  }
+  EXPECT_TRUE(sa.meta["training"]["adaptivity"]["note"].is_string());
+}
+
+// seeding=legacy is the single stream of before: test truths 0.., training 1000000.. of `seed`.
+TEST(RoutingStreams, LegacySeedingIsTheOldSingleStream) {
+  const Instance inst = regimes();
+  auto p = make_problem("adaptive_routing:test_truths=2,realizations=3,seeding=legacy", inst);
+  auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*p);
+  const std::vector<std::vector<double>> base{inst.routing->base_path_m};
+  const RoutingSimulation a = rp.simulate(base, 4, TruthStream::Train, 2), b = rp.simulate(base, 4, kTrainTruthBase, 2);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.features, b.features);
+  EXPECT_EQ(rp.stream_info(TruthStream::Test).first, 0);
+  EXPECT_EQ(rp.stream_info(TruthStream::Validation).first, kValidationTruthBase);
+  const RoutingSimulation t = rp.simulate(base, 4, TruthStream::Test, 2), u = rp.simulate(base, 4, 0, 2);
+  EXPECT_EQ(t.cost, u.cost);
+  // The streams seeding draws other truths.
+  auto q = make_problem("adaptive_routing:test_truths=2,realizations=3", inst);
+  EXPECT_NE(dynamic_cast<AdaptiveRoutingProblem&>(*q).simulate(base, 4, TruthStream::Test, 2).cost, t.cost);
+}
