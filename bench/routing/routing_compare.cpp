@@ -102,6 +102,12 @@ int main(int argc, char** argv) {
                 {"best_static", e.best_static_mean},
                 {"wall_s", wall},
                 {"chosen", e.chosen}};
+      if (rp.sim_options().terminal_cost == TerminalCost::McTl) {
+        const double prior = rp.prior_variance();
+        r["prior"] = prior;
+        r["reduction"] = prior - e.policy_mean;
+        r["base_reduction"] = prior - e.base_mean;
+      }
       if (meta.contains("training") && meta["training"].contains("adaptivity")) r["adaptivity"] = meta["training"]["adaptivity"];
       for (const auto& [k, v] : s.stats) r["stats"][k] = v;
       out["rules"].push_back(r);

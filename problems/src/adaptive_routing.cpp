@@ -99,6 +99,7 @@ struct AdaptiveRoutingProblem::Impl {
   std::map<std::uint64_t, std::unique_ptr<sim::TruthSet>> stream_truths;      // seeding=streams, per seed
   long long plan_pe_runs = 0;
   double plan_seconds = 0;
+  double prior = -1;  // mc_tl a-priori TLr variance (prior_variance), -1 until computed
   const sim::TruthSet& truth_set(std::uint64_t seed, std::uint64_t legacy_seed) {
     if (seed == legacy_seed) return *truths;
     std::lock_guard<std::mutex> lk(cache_mu);
@@ -181,6 +182,18 @@ StreamInfo AdaptiveRoutingProblem::stream_info(TruthStream s) const {
   // A derived seed equal to the legacy seed would alias the legacy TruthSet (never in practice).
   if (i.seed == sim_.seed) i.seed ^= 0x5bd1e995ull;
   return i;
+}
+
+double AdaptiveRoutingProblem::prior_variance() {
+  {
+    std::lock_guard<std::mutex> lk(impl_->cache_mu);
+    if (impl_->prior >= 0) return impl_->prior;
+  }
+  // The thesis's 200 Monte-Carlo runs (Ch. 9.3), or more when the problem asks for more.
+  const double v = impl_->mc->prior(std::max(200, sim_.realizations), tl::Field::Tlr).value;
+  std::lock_guard<std::mutex> lk(impl_->cache_mu);
+  impl_->prior = v;
+  return v;
 }
 
 long long AdaptiveRoutingProblem::planning_pe_runs() const { return impl_->plan_pe_runs; }
@@ -449,8 +462,9 @@ PlanningOptions planning_of(const routing::Policy& p) {
 //   candidate through it (re-planning the rest of the path over the tree).
 // - rollout: the base continuation through each child (its lowest-index candidate), cost
 //   averaged over `completions` draws of the future data from N(m, Σ).
-// The realizations of one decision use one stream for every candidate (common random numbers);
-// the planning stream depends on `seed`, never on the test key.
+// The realizations of a decision node use one stream for every candidate and every truth (common
+// random numbers; equal data give equal decisions); the planning stream depends on `seed`, never
+// on the test key.
 std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, const RoutingSimulation& ts) {
   const PlanningOptions po = planning_of(p);
   const bool rollout = p.rule == routing::Rule::Rollout;
@@ -521,7 +535,8 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
         ck.compute(M.data_cov(dk));
         w = ck.solve(innov);
       }
-      const std::uint64_t stream = splitmix64(plan_seed ^ splitmix64(static_cast<std::uint64_t>(i) * 4096u + k));
+      // Keyed by the node, not the truth: equal data give equal decisions (a deterministic planner).
+      const std::uint64_t stream = splitmix64(plan_seed ^ splitmix64(static_cast<std::uint64_t>(ni) + 1));
       std::vector<double> score(nd.child_count(), std::numeric_limits<double>::infinity());
       for (int u = 0; u < nd.child_count(); ++u) {
         std::vector<int> through = nd.child_candidates[u];
@@ -660,7 +675,17 @@ std::vector<ObjectiveValue> RoutingObjective::details(const Solution& s) const {
   const RoutingEvaluation e = p_.evaluate_policy(pol);
   const RoutingSimulation& sim = p_.test_simulation(pol);
   const std::string u = p_.unit();
-  return {{"routing_mc_tl.policy", e.policy_mean, u},
+  std::vector<ObjectiveValue> reduction;
+  if (p_.sim_options().terminal_cost == TerminalCost::McTl) {
+    // The thesis's quantity (Fig. 9-15 / 9-17): the reduction prior - posterior, and the relative
+    // gain of the policy over the base path in it.
+    const double prior = p_.prior_variance();
+    reduction = {{"routing_mc_tl.prior", prior, u},
+                 {"routing_mc_tl.policy_reduction", prior - e.policy_mean, u},
+                 {"routing_mc_tl.base_reduction", prior - e.base_mean, u},
+                 {"routing_mc_tl.reduction_gain_vs_base", prior > e.base_mean ? (e.base_mean - e.policy_mean) / (prior - e.base_mean) : 0.0, ""}};
+  }
+  std::vector<ObjectiveValue> out = {{"routing_mc_tl.policy", e.policy_mean, u},
           {"routing_mc_tl.policy_se", e.policy_se, u},
           {"routing_mc_tl.base", e.base_mean, u},
           {"routing_mc_tl.base_se", e.base_se, u},
@@ -678,6 +703,8 @@ std::vector<ObjectiveValue> RoutingObjective::details(const Solution& s) const {
           {"routing_mc_tl.test_truths", static_cast<double>(sim.truths), ""},
           {"routing_mc_tl.realizations", static_cast<double>(p_.sim_options().realizations), ""},
           {"routing_mc_tl.candidates", static_cast<double>(sim.candidates), ""}};
+  out.insert(out.end(), reduction.begin(), reduction.end());
+  return out;
 }
 
 std::vector<ObjectiveValue> AdaptiveRoutingProblem::report(const Solution& s) {

@@ -2,7 +2,10 @@
 // (replan, rollout) on the two-regime instance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
 #include <string>
 
 #include "areabench/instance.hpp"
@@ -51,7 +54,10 @@ TEST(RoutingStreams, ChoicesDoNotReadTheTestKey) {
   auto b = make_problem("adaptive_routing:test_truths=6,realizations=3,test_key=2", inst);
   const Solved sa = solve(*a, spec), sb = solve(*b, spec);
   EXPECT_EQ(trained_part(sa.policy), trained_part(sb.policy));
-  EXPECT_EQ(sa.meta["base_selection"], sb.meta["base_selection"]);
+  nlohmann::json va = sa.meta["base_selection"], vb = sb.meta["base_selection"];
+  va.erase("seconds");
+  vb.erase("seconds");
+  EXPECT_EQ(va, vb);
   EXPECT_EQ(sa.meta["training"]["selection"], sb.meta["training"]["selection"]);
   EXPECT_EQ(sa.meta["streams"]["train"], sb.meta["streams"]["train"]);
   EXPECT_EQ(sa.meta["streams"]["test"]["key"], 1);
@@ -95,4 +101,42 @@ TEST(RoutingStreams, LegacySeedingIsTheOldSingleStream) {
   // The streams seeding draws other truths.
   auto q = make_problem("adaptive_routing:test_truths=2,realizations=3", inst);
   EXPECT_NE(dynamic_cast<AdaptiveRoutingProblem&>(*q).simulate(base, 4, TruthStream::Test, 2).cost, t.cost);
+}
+
+// replan / rollout (no training): they re-plan at every decision node on their path. The planning
+// PE runs are exactly Σ over the nodes the vehicle reaches of (candidates through the node) x R
+// (replan) or (children) x M x R (rollout); they are not flyable on board; the oracle bounds
+// them per truth; and they read the data (not the same candidate for every truth).
+TEST(RoutingPlanning, ReplanAndRolloutDecideAtEveryNodeOnThePosterior) {
+  const Instance inst = regimes();
+  for (const std::string spec : {"replan:R=3", "rollout:R=2,M=2"}) {
+    auto prob = make_problem("adaptive_routing:test_truths=6,realizations=3,threads=1", inst);
+    const SolveSummary s = make_solver(spec)->solve(*prob, SolveOptions{});
+    ASSERT_EQ(s.status, SolveStatus::Feasible) << spec << ": " << s.message;
+    const Policy pol = parse_policy(s.solution.policy_json, spec);
+    const bool rollout = pol.rule == Rule::Rollout;
+    EXPECT_EQ(pol.rule, rollout ? Rule::Rollout : Rule::Replan);
+    EXPECT_THROW(route(pol, {}), std::invalid_argument);
+    const nlohmann::json meta = nlohmann::json::parse(pol.meta_json);
+    EXPECT_EQ(meta["planning"]["realizations"], rollout ? 2 : 3);
+    const RoutingEvaluation e = dynamic_cast<AdaptiveRoutingProblem&>(*prob).evaluate_policy(pol);
+    long long expected = 0;
+    for (size_t t = 0; t < e.chosen.size(); ++t) {
+      EXPECT_LE(e.oracle_cost[t], e.policy_cost[t]);
+      for (const auto& n : pol.nodes) {
+        bool on_path = false;
+        size_t through = 0;
+        for (const auto& cc : n.child_candidates) {
+          through += cc.size();
+          on_path = on_path || std::find(cc.begin(), cc.end(), e.chosen[t]) != cc.end();
+        }
+        if (on_path) expected += rollout ? static_cast<long long>(n.child_count()) * 2 * 2 : static_cast<long long>(through) * 3;
+      }
+    }
+    EXPECT_EQ(s.stats.at("plan_pe_runs"), static_cast<double>(expected)) << spec;
+    // Replan reads the data on this instance (the regime); rollout at this tiny size (M = 2
+    // completions of 2 realizations) stays on one candidate, so only its structure is checked.
+    std::set<int> distinct(e.chosen.begin(), e.chosen.end());
+    if (!rollout) EXPECT_GE(distinct.size(), 2u) << spec << ": the same candidate for every truth";
+  }
 }

@@ -76,6 +76,32 @@ std::string num(double v, const char* f = nullptr) {
   return b;
 }
 
+// Which seed stream produced the figures (issue 26: meta.streams of the stored policies).
+std::string streams_paragraph(const std::vector<const StoredRun*>& M) {
+  const json pol = policy_of(*M.front());
+  if (pol.is_null() || !pol.contains("meta") || !pol["meta"].contains("streams"))
+    return "<p>Streams: the legacy single stream (test truths 0.., training 1000000.., validation 2000000..).</p>\n";
+  const json& st = pol["meta"]["streams"];
+  std::ostringstream h;
+  h << "<p>Streams (" << html_escape(st.value("seeding", "?")) << "): every figure below is from the <b>test</b> stream (key "
+    << st["test"].value("key", 0ull) << "), used for nothing else; training and every choice (kernel width, k, base path) "
+    << "from the train / validation streams (key " << st["train"].value("key", 0ull) << ").</p>\n";
+  return h.str();
+}
+
+// Trained rules whose width / k choice left them static or uniform say so (issue 26).
+std::string adaptivity_paragraph(const std::vector<std::string>& order, std::map<std::string, const StoredRun*>& first) {
+  std::ostringstream h;
+  for (const auto& s : order) {
+    const json pol = policy_of(*first[s]);
+    if (pol.is_null() || !pol.contains("meta") || !pol["meta"].contains("training") ||
+        !pol["meta"]["training"].contains("adaptivity"))
+      continue;
+    h << "<p>" << html_escape(s) << ": " << html_escape(pol["meta"]["training"]["adaptivity"].value("note", "")) << ".</p>\n";
+  }
+  return h.str();
+}
+
 // Per-test-truth terminal cost of a run's rule, keyed by truth id (meta.evaluation of the stored
 // policy); empty when the run stored none.
 std::map<int, double> per_truth(const StoredRun& r, const char* field = "policy_cost") {
@@ -150,6 +176,7 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
       h << "<p>Mean terminal cost over the test truths (" << html_escape(typeset_unit(unit))
         << "), ± 1 SE; the paired difference to the base path (the static rule with the default base) over the same "
            "test truths, ± its SE, and z = difference / SE (negative: better than the base path).</p>\n"
+        << streams_paragraph(M) << adaptivity_paragraph(order, first)
         << "<table><tr><th>rule</th><th>mean ± SE</th><th>paired − base path ± SE</th><th>z</th><th>left the base path</th>"
            "<th>oracle gap closed</th></tr>\n";
       for (const auto& sname : order) {

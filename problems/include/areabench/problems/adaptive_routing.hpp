@@ -170,6 +170,9 @@ class AdaptiveRoutingProblem : public Problem {
   std::string terminal_cost_kind() const { return to_string(sim_.terminal_cost); }
   // One line for the policy file / JSON: what the terminal cost is.
   std::string terminal_cost_what() const;
+  // mc_tl: the a-priori MC TLr variance (max(200, realizations) realizations, cached), the
+  // reference of the thesis's reduction = prior - posterior.
+  double prior_variance();
   // Receding-horizon rules (replan, rollout): planning cost of the decisions (PE runs, seconds).
   long long planning_pe_runs() const;
   double planning_seconds() const;
