@@ -64,6 +64,15 @@ frame.addEventListener('load', () => {
   const width = d.documentElement.clientWidth;
   for (const t of d.querySelectorAll('table')) {
     ++tables;
+    // A wide table inside its own horizontal scroll box (the report's sections) is fine: the
+    // page itself must not scroll sideways (checked below).
+    let p = t.parentElement;
+    while (p && p !== d.body) {
+      const ox = frame.contentWindow.getComputedStyle(p).overflowX;
+      if (ox === 'auto' || ox === 'scroll') break;
+      p = p.parentElement;
+    }
+    if (p && p !== d.body) continue;
     const r = t.getBoundingClientRect();
     if (r.right > width + 1) problems.push('table wider than the page: ' + Math.round(r.width) + ' px of ' + width);
   }
