@@ -135,7 +135,15 @@ TEST(Objective, CountsItsOwnEvaluations) {
   EXPECT_EQ(p->objective().evaluations() - before, 2);
   ASSERT_EQ(d.front().name, "svp_variance.reduction");
   EXPECT_EQ(d.front().unit, "(m/s)^2*m^2");
-  EXPECT_NEAR(d[2].value, d[1].value - d[0].value, 1e-9 * d[1].value);  // posterior = prior - reduction (Λc2 = 0)
+  auto fig = [&](const std::string& n) {
+    for (const auto& x : d)
+      if (x.name == n) return x.value;
+    ADD_FAILURE() << "no figure " << n;
+    return 0.0;
+  };
+  const double prior = fig("svp_variance.prior_total"), post = fig("svp_variance.posterior_total");
+  // posterior = prior - reduction + unresolved (Λc2 = 0 here)
+  EXPECT_NEAR(post, prior - d[0].value + fig("svp_variance.unresolved_total"), 1e-9 * prior);
 }
 
 }  // namespace

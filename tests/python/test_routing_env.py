@@ -10,7 +10,8 @@ import pytest
 import areabench
 from conftest import cli, instance_file
 
-PROBLEM = {"test_truths": 4, "realizations": 4}
+# RoutingEnv numbers its truths as the legacy single stream (python/README.md).
+PROBLEM = {"test_truths": 4, "realizations": 4, "seeding": "legacy"}
 
 
 @pytest.fixture(scope="module")

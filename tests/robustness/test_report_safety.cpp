@@ -97,9 +97,9 @@ TEST(ReportSafety, SameNameDifferentContentNeverOverwrites) {
   for (const auto& n : names) EXPECT_NE(n.find("fig7-10 ["), std::string::npos) << n;
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
   const std::string out = dir + "/report";
-  const CliRun r = cli({"report", "--db", db, "--out", out}, 120);
+  const CliRun r = cli({"report", "--db", db, "--out", out, "--figures", "all"}, 120);
   ASSERT_EQ(r.code, 0) << r.out;
-  int maps = 0;  // one sigma map per (instance, problem) group
+  int maps = 0;  // one sigma map print figure per (instance, problem) group
   for (const auto& e : fs::directory_iterator(out))
     maps += e.path().extension() == ".svg" && e.path().filename().string().find("-sigma") != std::string::npos;
   EXPECT_EQ(maps, 2);

@@ -48,11 +48,17 @@ TEST(LinearTl, EqualsDenseTraceAndIncremental) {
     EXPECT_NEAR(inc->value(), v, 1e-9 * v);
     // Details: prior >= posterior, reduction within the prior.
     const auto det = obj.details(s);
-    ASSERT_EQ(det.size(), 4u);
+    ASSERT_EQ(det.size(), 5u);  // reduction, prior, posterior, percent, unresolved
     EXPECT_EQ(det[0].name, "linear_tl.reduction");
     EXPECT_DOUBLE_EQ(det[0].value, v);
     EXPECT_EQ(det[0].unit, "dB^2*m^2");
-    const double prior = det[1].value, post = det[2].value;
+    auto fig = [&](const std::string& n) {
+      for (const auto& x : det)
+        if (x.name == n) return x.value;
+      ADD_FAILURE() << "no figure " << n;
+      return 0.0;
+    };
+    const double prior = fig("linear_tl.prior_total"), post = fig("linear_tl.posterior_total");
     EXPECT_LT(v, prior);
     EXPECT_NEAR(post, prior - v + inst.svp.unresolved_variance * obj.weight_factor().squaredNorm(), 1e-9 * prior);
     // prior total = tr(W A Λ(-) Aᵀ) densely, and = Σ w·(prior map).

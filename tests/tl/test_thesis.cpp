@@ -80,7 +80,10 @@ TEST(Thesis, LinearAndMonteCarloRankPathsAlike) {
     }
     Solution s;
     s.depths_m = g.depths_of(nodes);
-    a.push_back(lin.details(s)[2].value);  // linear posterior total
+    double post = std::nan("");
+    for (const auto& x : lin.details(s))
+      if (x.name == "linear_tl.posterior_total") post = x.value;
+    a.push_back(post);  // linear posterior total
     b.push_back(mc.posterior(s.depths_m).value);
   }
   const double rho = spearman_rank_correlation(a, b);

@@ -607,7 +607,17 @@ const RunResult& run_external(AskTellTask& task, const ExternalSolver& ext) {
     return task.result();
   }
 
-  // No answer: stop the process first, then conclude with its exit status and stderr.
+  // No answer. A process that closed its stdout is usually exiting (a crash, an early exit): give
+  // it up to 1 s so that the message reports its own exit status, not the kill.
+  if (end == End::Exited && closed_only) {
+    const auto t_closed = Clock::now();
+    while (!P.has_exited() && std::chrono::duration<double>(Clock::now() - t_closed).count() < std::min(1.0, ext.grace_s)) {
+      P.drain_err();
+      ::poll(nullptr, 0, 5);
+    }
+    closed_only = !P.has_exited();
+  }
+  // Stop the process first, then conclude with its exit status and stderr.
   P.close_stdin();
   P.kill_group();
   P.drain_err();

@@ -7,6 +7,8 @@
 #include "report_data.hpp"
 #include "report_stats.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -199,12 +201,20 @@ class Plotter : public ReportPlotter {
       : gnuplot_(std::move(gnuplot)), dir_(std::move(dir)), on_figure_(std::move(on_figure)) {
     fs::create_directories(fs::path(dir_) / "data");
   }
+  // Names come from instance and solver names: a long one is cut and given a hash of the whole
+  // name, so that every file stays within the file-name limit (255 bytes) and stays distinct.
+  static std::string short_name(const std::string& name) {
+    if (name.size() <= 120) return name;
+    return name.substr(0, 100) + "-" + fmt::format("{:016x}", std::hash<std::string>{}(name));
+  }
   std::string data(const std::string& name, const std::string& content) override {
-    const std::string rel = "data/" + name;
+    const std::string rel = "data/" + short_name(name);
     write_text_file((fs::path(dir_) / rel).string(), content);
     return rel;
   }
-  void render(const std::string& name, int w, int h, const std::string& body) override {
+  void render(const std::string& full_name, int w, int h, const std::string& body) override {
+    const std::string name = short_name(full_name);
+    if (name != full_name) alias_[full_name] = name;
     if (on_figure_) on_figure_(name);
     std::ostringstream s;
     s << "set encoding utf8\n";
@@ -223,12 +233,15 @@ class Plotter : public ReportPlotter {
     if (!fresh) {
       fs::remove(svg);
       alias_[name] = it->second;
+      alias_[full_name] = it->second;
     }
   }
   // The figure's file base name: NAME, or the earlier figure it duplicates.
   std::string file(const std::string& name) const {
-    const auto it = alias_.find(name);
-    return it == alias_.end() ? name : it->second;
+    auto it = alias_.find(name);
+    if (it == alias_.end()) return name;
+    const auto again = alias_.find(it->second);  // a shortened name that duplicates an earlier figure
+    return again == alias_.end() ? it->second : again->second;
   }
 
  private:
