@@ -119,7 +119,11 @@ TEST(Report, NamesArePrintedAsWritten) {
   EXPECT_EQ(solver_styles({"a", "b"}).at("a").color, solver_styles({"a", "b", "c"}).at("a").color);
   std::set<std::pair<std::string, int>> styles;
   std::vector<std::string> many;
-  for (int i = 0; i < 40; ++i) many.push_back("s" + std::to_string(i));
+  for (int i = 0; i < 40; ++i) {
+    std::string name = "s";  // appended, not operator+: GCC 12 -Wrestrict false positive
+    name += std::to_string(i);
+    many.push_back(name);
+  }
   for (const auto& [n, st] : solver_styles(many)) styles.insert({st.color, st.dash});
   EXPECT_EQ(styles.size(), 40u);  // colour and dash never repeat for 40 solvers
 }

@@ -264,24 +264,6 @@ std::string num(double v, int digits = 4) {
   return s.str();
 }
 
-// Half widths of the box around grid node i of an axis (to the neighbours' midpoints).
-double half_width(const std::vector<double>& x, size_t i, bool lower) {
-  if (x.size() < 2) return 0.5;
-  if (lower) return i > 0 ? 0.5 * (x[i] - x[i - 1]) : 0.5 * (x[1] - x[0]);
-  return i + 1 < x.size() ? 0.5 * (x[i + 1] - x[i]) : 0.5 * (x[i] - x[i - 1]);
-}
-
-// Quantile q in [0,1] of sorted values, linear between neighbours; +inf entries (no solution
-// yet) sort last and make every quantile that touches them +inf.
-double quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return std::nan("");
-  const double pos = q * static_cast<double>(sorted.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = std::min(sorted.size() - 1, lo + 1);
-  const double frac = pos - static_cast<double>(lo);
-  if (!std::isfinite(sorted[lo]) || (frac > 0 && !std::isfinite(sorted[hi]))) return std::numeric_limits<double>::infinity();
-  return frac > 0 ? sorted[lo] + frac * (sorted[hi] - sorted[lo]) : sorted[lo];
-}
-
 }  // namespace
 
 std::string find_gnuplot(const std::string& hint) {

@@ -35,17 +35,6 @@ json exact(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string base_problem(const std::string& spec) { return spec.substr(0, spec.find(':')); }
 
-// Quantile q of sorted values (linear between neighbours); +inf entries sort last and make every
-// quantile touching them +inf (a run without a solution yet is the worst).
-double quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return std::nan("");
-  const double pos = q * static_cast<double>(sorted.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = std::min(sorted.size() - 1, lo + 1);
-  const double frac = pos - static_cast<double>(lo);
-  if (!std::isfinite(sorted[lo]) || (frac > 0 && !std::isfinite(sorted[hi]))) return std::numeric_limits<double>::infinity();
-  return frac > 0 ? sorted[lo] + frac * (sorted[hi] - sorted[lo]) : sorted[lo];
-}
-
 json curves(const std::vector<Curve1D>& cs) {
   json out = json::array();
   for (const auto& c : cs) {
@@ -154,13 +143,6 @@ json anytime(const CompareGroup& G, const std::vector<const StoredRun*>& M, cons
   return out;
 }
 
-// Half widths of the box around grid node i of an axis (to the neighbours' midpoints).
-double half_width(const std::vector<double>& x, size_t i, bool lower) {
-  if (x.size() < 2) return 0.5;
-  if (lower) return i > 0 ? 0.5 * (x[i] - x[i - 1]) : 0.5 * (x[1] - x[0]);
-  return i + 1 < x.size() ? 0.5 * (x[i + 1] - x[i]) : 0.5 * (x[i] - x[i - 1]);
-}
-
 // σ and var(TLr) maps: boxes [r0, r1, z0, z1] (m), the prior and each solver's posterior after its
 // best path; one colour scale [0, max] over every panel of the map.
 json maps(const CompareGroup& G, const Instance& inst, const std::map<std::string, const StoredRun*>& best) {
@@ -256,6 +238,24 @@ std::string pct_text(double f) {
 }
 
 }  // namespace
+
+// Quantile q of sorted values (linear between neighbours); +inf entries sort last and make every
+// quantile touching them +inf (a run without a solution yet is the worst).
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos)), hi = std::min(sorted.size() - 1, lo + 1);
+  const double frac = pos - static_cast<double>(lo);
+  if (!std::isfinite(sorted[lo]) || (frac > 0 && !std::isfinite(sorted[hi]))) return std::numeric_limits<double>::infinity();
+  return frac > 0 ? sorted[lo] + frac * (sorted[hi] - sorted[lo]) : sorted[lo];
+}
+
+// Half widths of the box around grid node i of an axis (to the neighbours' midpoints).
+double half_width(const std::vector<double>& x, size_t i, bool lower) {
+  if (x.size() < 2) return 0.5;
+  if (lower) return i > 0 ? 0.5 * (x[i] - x[i - 1]) : 0.5 * (x[1] - x[0]);
+  return i + 1 < x.size() ? 0.5 * (x[i + 1] - x[i]) : 0.5 * (x[i] - x[i - 1]);
+}
 
 int SolverStyle::gnuplot_pointtype() const {
   static const int pt[kNumMarkers] = {7, 5, 9, 13, 11, 15, 4};

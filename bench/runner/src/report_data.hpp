@@ -51,6 +51,12 @@ nlohmann::json report_data(const std::vector<StoredRun>& runs, const Comparison&
 // what results/reference/leaderboard.json keeps in git.
 nlohmann::json leaderboard_only(const nlohmann::json& data);
 
+// Quantile q in [0, 1] of sorted values, linear between neighbours; +inf entries (no solution yet)
+// sort last and make every quantile touching them +inf. Used by the data file and the print figures.
+double quantile(const std::vector<double>& sorted, double q);
+// Half width of the box around grid node i of an axis, towards its lower or upper neighbour (m).
+double half_width(const std::vector<double>& x, size_t i, bool lower);
+
 // "What this shows" of one problem as Markdown-free text, from the data's leaderboard, ranks and
 // claims (also printed into summary.md).
 std::string problem_summary_text(const nlohmann::json& problem);
