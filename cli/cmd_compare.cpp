@@ -2,6 +2,7 @@
 // runtime ECDFs from the results database (definitions in bench/runner/include/.../compare.hpp).
 #include <iostream>
 
+#include "areabench/fileio.hpp"
 #include "areabench/runner/compare.hpp"
 #include "areabench/runner/database.hpp"
 #include "areabench/runner/export.hpp"
@@ -28,6 +29,7 @@ void add_compare(CLI::App& app) {
   add_run_filter_options(*c, o->filter);
   c->callback([=] {
     if (o->runs && o->format != "csv") throw Exit{kExitBadInput, "compare: --runs needs --format csv"};
+    if (!o->out.empty()) check_output_path(o->out, "--out");
     runner::Database db(o->db, true);
     runner::CompareOptions co;
     co.solved_gap = o->solved_gap;

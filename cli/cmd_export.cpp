@@ -2,11 +2,11 @@
 //   export waypoints INSTANCE --path z0,..,zN | --solution RESULT.json [--format moos|csv|geojson] [--out F]
 //   export ram-in INSTANCE [--field prior|posterior --path ... --data SAMPLES.csv] [--out ram.in]
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "areabench/protocol.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/io/export.hpp"
 #include "areabench/params.hpp"
@@ -27,9 +27,7 @@ void write_text(const std::string& path, const std::string& text) {
 std::vector<double> path_of(const std::string& path, const std::string& solution) {
   if (path.empty() == solution.empty()) throw Exit{kExitBadInput, "export: expected exactly one of --path z0,...,zN or --solution RESULT.json"};
   if (!path.empty()) return parse_depths(path);
-  std::ifstream in(solution);
-  if (!in) throw Exit{kExitBadInput, "--solution " + solution + ": cannot open the file"};
-  const json j = json::parse(in, nullptr, false);
+  const json j = json::parse(read_input_file(solution, solution), nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("path_m") || !j["path_m"].is_array() || j["path_m"].empty())
     throw Exit{kExitBadInput, solution + ": field 'path_m': expected the non-empty depth array of `areabench solve --json`"};
   std::vector<double> z;
@@ -42,8 +40,7 @@ std::vector<double> path_of(const std::string& path, const std::string& solution
 
 // CSV lines "range_m,depth_m,c_m_s" ('#' comments, an optional header line).
 std::vector<Eigen::Vector3d> read_samples(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw Exit{kExitBadInput, "--data " + file + ": cannot open the file"};
+  std::istringstream in(read_input_file(file, file));
   std::vector<Eigen::Vector3d> s;
   std::string line;
   int no = 0;
@@ -99,6 +96,7 @@ void add_export(CLI::App& app) {
     c->add_option("--out,-o", o->out, "output file (default: stdout), written atomically");
     c->callback([o] {
       const Instance inst = load_valid_instance(o->instance);
+      if (!o->out.empty() && o->out != "-") check_output_path(o->out, "--out");
       const auto w = io::plan_waypoints(inst, path_of(o->path, o->solution));
       write_text(o->out, o->format == "moos" ? io::waypoints_moos(inst, w)
                          : o->format == "geojson" ? io::waypoints_geojson(inst, w)
@@ -119,6 +117,7 @@ void add_export(CLI::App& app) {
     c->add_option("--out,-o", o->out, "output file ('-' for stdout), written atomically")->capture_default_str();
     c->callback([o] {
       const Instance inst = load_valid_instance(o->instance);
+      if (!o->out.empty() && o->out != "-") check_output_path(o->out, "--out");
       std::vector<double> field;
       if (o->field == "posterior") {
         if (o->data.empty()) throw Exit{kExitBadInput, "--field posterior: expected --data SAMPLES.csv (the CTD measurements)"};

@@ -2,6 +2,7 @@
 // OMPL benchmark database (formats in bench/runner/include/areabench/runner/export.hpp).
 #include <iostream>
 
+#include "areabench/fileio.hpp"
 #include "areabench/runner/database.hpp"
 #include "areabench/runner/export.hpp"
 #include "common.hpp"
@@ -25,6 +26,7 @@ void add_export_runs(CLI::App& app) {
   add_run_filter_options(*c, o->filter);
   c->callback([=] {
     if (o->format == "ompl" && o->out.empty()) throw Exit{kExitBadInput, "export runs --format ompl: --out FILE is required (an SQLite file)"};
+    if (!o->out.empty()) check_output_path(o->out, "--out");
     runner::Database db(o->db, true);
     const auto runs = runner::load_runs(db, o->filter);
     if (runs.empty()) throw Exit{kExitBadInput, "results database '" + o->db + "' holds no matching runs"};

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/params.hpp"
 #include "areabench/protocol.hpp"
@@ -204,6 +205,7 @@ void add_import(CLI::App& app) {
       if (opt->get_type_size() != 0)
         for (const auto& v : opt->results()) o.command += " " + shell_word(v);
     }
+    check_output_path(s->out, "--out");  // before the import's work (areabench/fileio.hpp)
     StatusLine status("import netcdf");  // stderr, on a terminal only
     status.update("reading the fields and building the section" + std::string(o.acoustics ? " (and its acoustics)" : ""));
     const io::ImportResult r = io::import_section(o);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "areabench/budget.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/protocol.hpp"
@@ -25,8 +26,15 @@ json params_json(const std::vector<ParamSpec>& ps) {
   json a = json::array();
   for (const auto& p : ps) {
     json e = {{"name", p.name}, {"type", to_string(p.type)}, {"default", p.default_value}, {"help", p.help}};
-    if (p.min) e["min"] = *p.min;
-    if (const auto hi = p.effective_max()) e["max"] = *hi;
+    // Int bounds as JSON integers: ±2^63 in the spec's double is the long long limit 2^63-1 (-2^63).
+    auto bound = [&](double v) -> json {
+      if (p.type != ParamType::Int) return v;
+      if (v >= 9223372036854775807.0) return std::numeric_limits<long long>::max();
+      if (v <= -9223372036854775807.0) return std::numeric_limits<long long>::min();
+      return static_cast<long long>(v);
+    };
+    if (p.min) e["min"] = bound(*p.min);
+    if (const auto hi = p.effective_max()) e["max"] = bound(*hi);
     if (p.min && p.min_exclusive) e["min_exclusive"] = true;
     if (p.max && p.max_exclusive) e["max_exclusive"] = true;
     if (!p.choices.empty()) e["choices"] = p.choices;
@@ -132,6 +140,7 @@ void add_solve(CLI::App& app) {
     }
     if (!o->policy_out.empty() && !dynamic_cast<AdaptiveRoutingProblem*>(problem.get()))
       throw Exit{kExitBadInput, "--policy-out: only the adaptive_routing problem produces a policy"};
+    if (!o->policy_out.empty()) check_output_path(o->policy_out, "--policy-out");  // before the solver runs
     status.update("solving");
     so.progress = [&status](const ProgressEvent& e) {
       status.update(fmt::format("solving: {} evaluations, best {:.6g}", e.evaluations, e.best_value));

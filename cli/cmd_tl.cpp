@@ -5,13 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <random>
 
 #include "areabench/protocol.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/pe/ramio.hpp"
 #include "areabench/tl/maps.hpp"
 #include "areabench/tl/setup.hpp"
@@ -30,44 +28,18 @@ json rect_json(const tl::TlGrid& g, const Eigen::VectorXd& v) {
   return rows;
 }
 
-void write_atomic(const std::string& path, const std::string& text) {
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw Exit{kExitBadInput, "--out " + path + ": cannot write the file"};
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Exit{kExitBadInput, "--out " + path + ": cannot rename the temporary file into place"};
-  }
-}
-
 void run_ram(const std::string& ram_in, const std::string& line_out, const std::string& grid_out) {
-  // Output folders are checked before the PE runs (bad input, not a failure after the work).
-  for (const auto& [opt, out] : {std::pair<const char*, const std::string*>{"--line", &line_out}, {"--grid", &grid_out}}) {
-    if (out->empty()) continue;
-    const std::filesystem::path p(*out);
-    const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec))
-      throw Exit{kExitBadInput, std::string(opt) + " " + *out + ": expected a file in an existing folder; '" + dir.string() +
-                                    "' is not a folder"};
-    if (std::filesystem::is_directory(p, ec))
-      throw Exit{kExitBadInput, std::string(opt) + " " + *out + ": expected a file name, got a folder"};
-  }
+  // Output paths are checked before the PE runs (bad input, not a failure after the work).
+  check_output_path(line_out, "--line");
+  if (!grid_out.empty()) check_output_path(grid_out, "--grid");
   pe::RamRun run;
   try {
     run = pe::run_ram_file(ram_in);
   } catch (const pe::RamFormatError& e) {
     throw Exit{kExitBadInput, e.what()};
   }
-  pe::write_tl_line(line_out, run.result);
-  if (!grid_out.empty()) pe::write_tl_grid(grid_out, run.result);
+  pe::write_tl_line(line_out, run.result, "--line");
+  if (!grid_out.empty()) pe::write_tl_grid(grid_out, run.result, "--grid");
   const auto& r = run.result;
   std::cout << "ram.in '" << run.input.title << "': " << r.line_range_m.size() << " ranges to "
             << (r.line_range_m.empty() ? 0.0 : r.line_range_m.back()) << " m at zr = " << run.input.problem.config.receiver_depth_m
@@ -78,6 +50,7 @@ void run_ram(const std::string& ram_in, const std::string& line_out, const std::
 
 void run_instance(const std::string& file, bool as_json, const std::string& out) {
   const Instance inst = load_valid_instance(file);
+  if (!out.empty()) check_output_path(out, "--out");
   if (!tl::has_acoustics(inst))
     throw InputError(file, "acoustics", "an acoustic set-up (the instance has no \"acoustics\" block; no defaults are made up)");
   const tl::PeSetup setup = tl::make_pe_setup(inst);
@@ -109,7 +82,7 @@ void run_instance(const std::string& file, bool as_json, const std::string& out)
             {"tlr_db", rect_json(setup.grid, f.tlr_db)},
             {"units", {{"tl_db", "dB re 1 m"}, {"tlr_db", "dB re 1 m"}}},
             {"wall_s", wall}};
-  if (!out.empty()) write_atomic(out, j.dump(2) + "\n");
+  if (!out.empty()) write_file_atomic(out, j.dump(2) + "\n", "--out");
   if (as_json) {
     print_json(j);
     return;

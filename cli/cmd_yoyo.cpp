@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/params.hpp"
 #include "areabench/problems/yoyo_params.hpp"
 #include "areabench/sim/track.hpp"
@@ -96,6 +97,7 @@ void evaluate_param_problem(const Instance& inst, const std::string& file, Probl
   if (!pp) throw Exit{kExitBadInput, "--params: problem '" + problem.name() + "' is decided by a path (use --path)"};
   if (params_text.empty()) throw Exit{kExitBadInput, "--params: required for problem " + problem.name()};
   const std::vector<double> x = parse_param_values(*pp, params_text, "--params");
+  if (!tracks_file.empty()) check_output_path(tracks_file, "--tracks");  // before the tracks are flown
   Solution s;
   s.params = x;
   StatusLine status("evaluate " + problem.name() + " on " + inst.name);  // stderr, on a terminal only

@@ -1,16 +1,14 @@
 #include "common.hpp"
 
 #include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/params.hpp"
 
 #include <cmath>
 #include <limits>
 #include <cstdio>
 #include <iostream>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -96,26 +94,7 @@ void print_json(const json& j, bool guard) {
 }
 
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw Exit{kExitBadInput, option + " " + path + ": cannot write the file"};
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Exit{kExitBadInput, option + " " + path + ": cannot move the temporary file into place (" + ec.message() + ")"};
-  }
+  areabench::write_file_atomic(path, text, option);
 }
 
 CLI::App& export_group(CLI::App& app) {

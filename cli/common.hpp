@@ -57,8 +57,8 @@ void require_finite_json(const json& j, const std::string& what);
 // unresolved_total, ...") when it holds an .unresolved_total figure, else "".
 std::string totals_note(const std::vector<ObjectiveValue>& v);
 
-// Writes `text` to `path` atomically (temporary in the same folder, then rename; mode 0644 under
-// the usual umask). `option` names the CLI option in errors (exit 2).
+// areabench::write_file_atomic (areabench/fileio.hpp: the output-path policy): `option` names the
+// CLI option in errors (exit 2).
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option = "--out");
 
 // The `export` subcommand group, created on first use: every `export <what>` adds itself here

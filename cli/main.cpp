@@ -1,5 +1,6 @@
 // areabench: benchmark optimization solvers on AUV sampling problems (Wang 2007).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 #include <new>
 #include <string>
@@ -12,6 +13,9 @@
 
 int main(int argc, char** argv) {
   using namespace areabench;
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, which the writers report
+  // (exit 2, the file left as it was), instead of killing the process without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"areabench: benchmark optimization solvers on AUV sampling problems (Wang, MIT 2007)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("areabench ") + kVersion + " (commit " + build_commit() + ", " +

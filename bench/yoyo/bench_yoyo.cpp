@@ -19,13 +19,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "areabench/fileio.hpp"
 #include "areabench/problems/yoyo_params.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/sim/track.hpp"
@@ -196,13 +196,7 @@ nlohmann::json grid_json(const Grid& g) {
 }
 
 void write_json_atomic(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp);
-    o << j.dump(1) << "\n";
-    if (!o) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  areabench::write_file_atomic(path, j.dump(1) + "\n", "--json");  // the output-path policy of fileio.hpp
 }
 
 struct StudyArgs {

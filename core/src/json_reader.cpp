@@ -1,5 +1,7 @@
 #include "json_reader.hpp"
 
+#include "areabench/fileio.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -202,13 +204,7 @@ json parse_json_text(const std::string& text, const std::string& file) {
   }
 }
 
-std::string read_text_file(const std::string& path, const std::string& label) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(label, "(file)", "cannot open '" + path + "' for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_text_file(const std::string& path, const std::string& label) { return read_input_file(path, label); }
 
 std::uint64_t fnv1a64(const std::string& s, std::uint64_t h) {
   for (unsigned char c : s) {

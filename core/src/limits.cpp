@@ -73,6 +73,7 @@ Limits limits() {
   read_env("AREABENCH_MAX_ARCS", L.max_arcs);
   read_env("AREABENCH_MEMO_MB", L.memo_mb);
   read_env("AREABENCH_MAX_MC_WORK", L.max_mc_work);
+  read_env("AREABENCH_MAX_INPUT_MB", L.max_input_mb);
   return L;
 }
 

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -43,8 +44,11 @@ std::string format_number(double v) {
 }
 
 namespace {
-// Integral bounds as integers ("1000000", not "1e+06").
-std::string bound_text(double v) {
+// Integral bounds as integers ("1000000", not "1e+06"). An int parameter's bound of ±2^63 (the
+// double nearest to the long long limits) is the limit itself, 2^63-1 (-2^63): 2^63 is refused.
+std::string bound_text(double v, ParamType type) {
+  if (type == ParamType::Int && v >= 9223372036854775807.0) return std::to_string(std::numeric_limits<long long>::max());
+  if (type == ParamType::Int && v <= -9223372036854775807.0) return std::to_string(std::numeric_limits<long long>::min());
   if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
   return format_number(v);
 }
@@ -71,8 +75,8 @@ std::string ParamSpec::range_text() const {
   }
   const auto hi = effective_max();
   if (!min && !hi) return "";
-  return std::string(min_exclusive || !min ? "(" : "[") + (min ? bound_text(*min) : "-inf") + ", " +
-         (hi ? bound_text(*hi) : "inf") + (max_exclusive || !hi ? ")" : "]");
+  return std::string(min_exclusive || !min ? "(" : "[") + (min ? bound_text(*min, type) : "-inf") + ", " +
+         (hi ? bound_text(*hi, type) : "inf") + (max_exclusive || !hi ? ")" : "]");
 }
 
 std::string Spec::str() const {
@@ -128,7 +132,7 @@ void check_range(const std::string& owner, const ParamSpec& p, const std::string
   if (!low && !high) return;
   const std::string what = owner + ":" + p.name + " = " + text;
   if (high && !p.limit_env.empty())
-    throw std::invalid_argument(what + " is above the resource limit " + bound_text(*hi) + " (expected " +
+    throw std::invalid_argument(what + " is above the resource limit " + bound_text(*hi, p.type) + " (expected " +
                                 p.range_text() + "; set the environment variable " + p.limit_env +
                                 " to raise the limit)");
   throw std::invalid_argument(what + " is out of range: expected " +

@@ -105,6 +105,8 @@ Dim classify(const NcFile& f, int dimid) {
   char name[NC_MAX_NAME + 1];
   f.check(nc_inq_dim(f.id(), dimid, name, &d.len), "a readable dimension");
   d.name = name;
+  // A declared length is only a number in the header: bound it before allocating its coordinates.
+  if (d.len > 400'000'000) f.fail("a dimension of at most 4e8 points, '" + d.name + "' declares " + std::to_string(d.len));
   int cv = -1;
   d.coord.resize(d.len);
   std::iota(d.coord.begin(), d.coord.end(), 0.0);
@@ -229,10 +231,11 @@ GriddedField read_gridded_netcdf(const std::string& file, const std::string& var
   for (int k = 0; k < nd; ++k) count[k] = dims[k].len;
 
   // Raw values, masking as CF: compared before unpacking.
-  size_t total = 1;
-  for (const auto& d : dims) total *= d.len;
-  if (total == 0) f.fail("a non-empty variable");
-  if (total > 400'000'000) f.fail("a variable of at most 4e8 values");
+  double total_d = 1;  // in double: the product of declared lengths cannot overflow
+  for (const auto& d : dims) total_d *= static_cast<double>(d.len);
+  if (total_d == 0) f.fail("a non-empty variable");
+  if (total_d > 4e8) f.fail("a variable of at most 4e8 values, '" + variable + "' declares about " + num(total_d, 3));
+  const size_t total = static_cast<size_t>(total_d);
   // The raw values and their reordered copy, before either is allocated.
   if (const std::string m = over_memory("reading " + variable + " (" + std::to_string(total) + " values, twice)", 16.0 * total); !m.empty())
     f.fail(m);

@@ -35,7 +35,15 @@ CliRun cli(const std::vector<std::string>& args, double timeout_s, double mem_ca
     rlimit lim{};
     lim.rlim_cur = lim.rlim_max = static_cast<rlim_t>(mem_cap_mb * 1024 * 1024);
     setrlimit(RLIMIT_AS, &lim);
-    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+    for (const auto& e : env) {
+      if (e.rfind("RLIMIT_FSIZE=", 0) == 0) {  // not a variable: the file-size limit (ulimit -f) in bytes
+        rlimit f{};
+        f.rlim_cur = f.rlim_max = static_cast<rlim_t>(std::strtoull(e.c_str() + 13, nullptr, 10));
+        setrlimit(RLIMIT_FSIZE, &f);
+        continue;
+      }
+      putenv(const_cast<char*>(e.c_str()));
+    }
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(AREABENCH_CLI));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));

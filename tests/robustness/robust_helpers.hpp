@@ -16,7 +16,8 @@ struct CliRun {
 };
 
 // Runs `areabench ARGS...` (argv, no shell) with an address-space cap (RLIMIT_AS, mem_cap_mb) and
-// a wall-clock limit (SIGKILL after timeout_s). env: extra NAME=VALUE entries.
+// a wall-clock limit (SIGKILL after timeout_s). env: extra NAME=VALUE entries; the entry
+// RLIMIT_FSIZE=BYTES sets the child's file-size limit (ulimit -f) instead.
 CliRun cli(const std::vector<std::string>& args, double timeout_s = 20, double mem_cap_mb = 4096,
         const std::vector<std::string>& env = {});
 

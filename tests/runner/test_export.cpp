@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
+#include "areabench/errors.hpp"
 #include "areabench/runner/compare.hpp"
 #include "areabench/runner/database.hpp"
 #include "areabench/runner/export.hpp"
@@ -212,6 +214,10 @@ TEST(Export, OmplBenchmarkDatabase) {
   Db d;
   fill(d);
   const std::string out = d.dir + "/sub/benchmark.db";
+  // The output-path policy (areabench/fileio.hpp): a missing folder is refused, not created.
+  EXPECT_THROW(write_ompl_benchmark_db(load_runs(*d.db), load_experiments(*d.db), out), areabench::InputError);
+  EXPECT_FALSE(std::filesystem::exists(d.dir + "/sub"));
+  std::filesystem::create_directory(d.dir + "/sub");
   write_ompl_benchmark_db(load_runs(*d.db), load_experiments(*d.db), out);
   Sql q(out);
   // Planner Arena reads these tables; the first twelve experiments columns are its fixed ones

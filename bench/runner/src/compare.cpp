@@ -11,6 +11,7 @@
 #include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/runner/export.hpp"
+#include "report_text.hpp"
 
 namespace areabench::runner {
 
@@ -398,7 +399,7 @@ std::string format_markdown(const Comparison& C) {
      << C.solvers.size() << " solver configurations. Gap: relative to the reference value of each group "
      << "(best_known, else the best optimal run, else the best run); 0% is the reference, larger is worse.\n";
   for (const auto& G : C.groups) {
-    md << "\n## " << G.instance << " / " << G.problem << "\n\n";
+    md << "\n## " << md_text(G.instance) << " / " << md_text(G.problem) << "\n\n";
     md << "Objective `" << G.objective << "` [" << G.unit << "], " << (G.sense == Sense::Minimize ? "minimized" : "maximized")
        << "; graph " << G.nodes << " nodes, " << G.stages << " stages, " << G.levels << " levels, " << G.paths << " paths; reference "
        << (G.has_reference ? num(G.reference) + " (" + G.reference_source + ")" : std::string("none")) << ".";
@@ -413,7 +414,7 @@ std::string format_markdown(const Comparison& C) {
       const auto& c = C.cells[ci];
       std::string v = "-";
       if (!c.objectives.empty()) v = num(c.objectives.front().mean) + " ± " + num3(c.objectives.front().sd);
-      md << "| `" << c.solver << "` | " << c.runs << " | " << statuses(c.statuses)
+      md << "| " << md_code(c.solver) << " | " << c.runs << " | " << statuses(c.statuses)
          << (c.off_graph > 0 ? fmt::format("; {} off graph", c.off_graph) : std::string()) << " | " << v << " | "
          << (std::isfinite(c.gap_mean) ? pct(c.gap_mean) + " ± " + pct(c.gap_sd) : "-") << " | " << pct(c.gap_best) << " | "
          << num3(c.wall_mean) << " ± " << num3(c.wall_sd) << " | " << num3(c.cpu_mean) << " | " << num(c.evals_mean) << " |\n";
@@ -427,7 +428,7 @@ std::string format_markdown(const Comparison& C) {
       for (int ci : G.cells) {
         const auto& c = C.cells[ci];
         if (c.best_params.empty()) continue;
-        md << "| `" << c.solver << "` | " << format_params(G.problem, c.best_params) << " | "
+        md << "| " << md_code(c.solver) << " | " << format_params(G.problem, c.best_params) << " | "
            << (c.objectives.empty() ? std::string("-") : num(c.objectives.front().mean)) << " |\n";
       }
     }
@@ -446,7 +447,7 @@ std::string format_markdown(const Comparison& C) {
       for (int ci : G.cells) {
         const auto& c = C.cells[ci];
         if (c.objectives.empty()) continue;
-        md << "| `" << c.solver << "` |";
+        md << "| " << md_code(c.solver) << " |";
         for (const auto& [n, u] : names) {
           auto it = std::find_if(c.objectives.begin(), c.objectives.end(), [&](auto& o) { return o.name == n; });
           md << " " << (it == c.objectives.end() ? std::string("-") : num(it->mean) + " ± " + num3(it->sd)) << " |";
@@ -458,12 +459,12 @@ std::string format_markdown(const Comparison& C) {
   if (C.solvers.size() > 1) {
     md << "\n## Pairwise win rates\n\nRow solver against column solver: share of run pairs on the same (instance, problem) "
           "that the row wins (ties count one half).\n\n| |";
-    for (const auto& s : C.solvers) md << " `" << s << "` |";
+    for (const auto& s : C.solvers) md << " " << md_code(s) << " |";
     md << "\n|---|";
     for (size_t i = 0; i < C.solvers.size(); ++i) md << "---:|";
     md << "\n";
     for (const auto& a : C.solvers) {
-      md << "| `" << a << "` |";
+      md << "| " << md_code(a) << " |";
       for (const auto& b : C.solvers) {
         auto it = std::find_if(C.win_rates.begin(), C.win_rates.end(), [&](const WinRate& w) { return w.a == a && w.b == b; });
         md << " " << (a == b || it == C.win_rates.end() ? std::string("") : pct(it->rate())) << " |";
@@ -478,7 +479,7 @@ std::string format_markdown(const Comparison& C) {
     for (size_t i = 0; i < taus.size(); ++i) md << "---:|";
     md << "\n";
     for (const auto& c : P) {
-      md << "| `" << c.solver << "` |";
+      md << "| " << md_code(c.solver) << " |";
       for (double t : taus) md << " " << num3(c.at(t)) << " |";
       md << "\n";
     }
@@ -495,7 +496,7 @@ std::string format_markdown(const Comparison& C) {
   md << "\n## ECDF of runtime to reach target gaps\n\nShare of (run, target) pairs reached by time t; targets " << targets
      << " (from the anytime progress table).\n\n| solver | t = 1 ms | 10 ms | 100 ms | 1 s | 10 s | 100 s |\n|---|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : C.ecdf) {
-    md << "| `" << c.solver << "` |";
+    md << "| " << md_code(c.solver) << " |";
     for (double t : {1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0}) md << " " << num3(c.at(t)) << " |";
     md << "\n";
   }
@@ -507,7 +508,7 @@ std::string format_markdown(const Comparison& C) {
                                                      pct(C.options.evaluation_targets.back()))
      << " (COCO's runtime to target).\n\n| solver | e = 10 | 100 | 1e3 | 1e4 | 1e5 | 1e6 |\n|---|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : C.ecdf_evaluations) {
-    md << "| `" << c.solver << "` |";
+    md << "| " << md_code(c.solver) << " |";
     for (double e : {1e1, 1e2, 1e3, 1e4, 1e5, 1e6}) md << " " << num3(c.at(e)) << " |";
     md << "\n";
   }

@@ -160,7 +160,7 @@ Database::Database(const std::string& path, bool read_only) : path_(path) {
     };
     try {
       read_header();
-    } catch (const std::runtime_error&) {
+    } catch (const std::exception&) {
       const int code = sqlite3_extended_errcode(db_);
       if (read_only && (code & 0xff) == SQLITE_CANTOPEN) {  // WAL without a writable -shm
         sqlite3_close(db_);
@@ -187,6 +187,14 @@ Database::Database(const std::string& path, bool read_only) : path_(path) {
                                   " (and upgrades version 1)");
     if (read_only && ver == 0)
       throw std::invalid_argument("'" + path + "' is not an areabench results database (empty: no schema)");
+    if (ver != 0) {  // a dropped table is reported on open, not as an SQL error later
+      std::string missing;
+      for (const auto& t : kTables)
+        if (!tables.count(t) && !(t == "claims" && ver == 1)) missing += (missing.empty() ? "" : ", ") + t;
+      if (!missing.empty())
+        throw std::invalid_argument("results database '" + path + "' lacks the table(s) " + missing +
+                                    " of schema version " + std::to_string(ver) + " (the database was edited or damaged)");
+    }
     // Damaged pages are reported on open, not half-way through compare.
     {
       Stmt qc(db_, "PRAGMA quick_check(5)");
@@ -197,6 +205,9 @@ Database::Database(const std::string& path, bool read_only) : path_(path) {
         throw std::invalid_argument("results database '" + path + "' is damaged (PRAGMA quick_check: " + problems + ")");
     }
     exec("PRAGMA foreign_keys=ON");
+    if (!read_only && sqlite3_db_readonly(db_, "main") == 1)  // SQLite fell back to read-only
+      throw std::invalid_argument("results database '" + path +
+                                  "': expected a writable file, it is read-only (file mode, a read-only mount or chattr +i)");
     if (!read_only) {
       exec("PRAGMA journal_mode=WAL");
       exec("PRAGMA synchronous=NORMAL");
@@ -239,9 +250,9 @@ Database::~Database() {
 void Database::exec(const std::string& sql) {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string m = err ? err : "unknown error";
+    const std::string m = err ? err : "unknown error";
     sqlite3_free(err);
-    throw std::runtime_error("sqlite (" + path_ + "): " + m);
+    sqlite_error(db_, sql, m.c_str());
   }
 }
 
@@ -468,6 +479,16 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter) {
            " FROM runs r JOIN instances i ON i.id = r.instance_id JOIN solver_configs s ON s.id = r.solver_id"
            " ORDER BY i.id, r.problem, s.id, r.repetition, r.id";
     Stmt q(db.handle(), sql.c_str());
+    // A stored JSON column of this row, or InputError naming the row (an edited or damaged database).
+    auto stored = [&](int col, const char* column, json::value_t type) {
+      json j = json::parse(q.text(col), nullptr, false);
+      if (j.is_null()) return json(type);
+      if (j.is_discarded() || j.type() != type)
+        throw InputError(db.path(), std::string("runs.") + column + " (run id " + std::to_string(q.i64(0)) + ")",
+                         std::string("the JSON ") + (type == json::value_t::array ? "array" : "object") +
+                             " areabench stores there (the database was edited or damaged), got '" + q.text(col).substr(0, 60) + "'");
+      return j;
+    };
     while (q.step()) {
       StoredRun s;
       s.id = q.i64(0);
@@ -485,7 +506,13 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter) {
       s.wall_s = q.dbl(12);
       s.cpu_s = q.dbl(13);
       s.evaluations = q.i64(14);
-      if (!q.is_null(15)) s.path_m = json::parse(q.text(15)).get<std::vector<double>>();
+      if (!q.is_null(15)) {
+        for (const auto& v : stored(15, "path_json", json::value_t::array)) {
+          if (!v.is_number())
+            throw InputError(db.path(), "runs.path_json (run id " + std::to_string(s.id) + ")", "an array of depths (numbers, m)");
+          s.path_m.push_back(v.get<double>());
+        }
+      }
       s.objective = q.text(16);
       s.unit = q.text(17);
       s.sense = sense_from_string(q.text(18));
@@ -501,11 +528,11 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter) {
       if (!q.is_null(27)) s.time_limit_s = q.dbl(27);
       if (!q.is_null(28)) s.max_evaluations = q.i64(28);
       if (!q.is_null(29)) {  // JSON has no inf: a null element (gamma = inf) comes back as +inf
-        const json pj = json::parse(q.text(29));
+        const json pj = stored(29, "params_json", json::value_t::array);
         for (const auto& v : pj) s.params.push_back(v.is_number() ? v.get<double>() : HUGE_VAL);
       }
       if (!q.is_null(30)) {
-        const json sj = json::parse(q.text(30));
+        const json sj = stored(30, "stats_json", json::value_t::object);
         for (const auto& [k, v] : sj.items()) s.stats[k] = v.is_number() ? v.get<double>() : std::nan("");
       }
       s.solution_json = q.text(31);

@@ -4,14 +4,14 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/params.hpp"
 #include "areabench/solver.hpp"
 #include "areabench/version.hpp"
@@ -51,7 +51,7 @@ void exec(sqlite3* db, const std::string& sql) {
   if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string m = err ? err : "unknown error";
     sqlite3_free(err);
-    throw std::runtime_error("sqlite: " + m + " in: " + sql);
+    sqlite_error(db, sql, m.c_str());
   }
 }
 
@@ -142,15 +142,14 @@ std::string format_iohanalyzer_csv(const std::vector<StoredRun>& runs) {
 
 void write_ompl_benchmark_db(const std::vector<StoredRun>& runs, const std::vector<StoredExperiment>& experiments,
                              const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(rd());
+  // The output-path policy of areabench/fileio.hpp: SQLite fills the temporary, commit() renames it.
+  AtomicOutput out(path, "--out");
+  const std::string& tmp = out.temp_path();
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(tmp.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    const std::string m = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    throw std::runtime_error("cannot create '" + tmp + "'");
+    throw InputError(path, "--out", "cannot create the SQLite database: " + m);
   }
   try {
     exec(db, "PRAGMA foreign_keys = ON");
@@ -233,19 +232,21 @@ void write_ompl_benchmark_db(const std::vector<StoredRun>& runs, const std::vect
       }
     }
     exec(db, "COMMIT");
+  } catch (const std::exception&) {
+    const int code = sqlite3_extended_errcode(db) & 0xff;
+    const std::string msg = sqlite3_errmsg(db);
+    sqlite3_close(db);
+    // A full disk or a file-size limit: the output's fault, not ours (the temporary is removed).
+    if (code == SQLITE_FULL || code == SQLITE_IOERR || code == SQLITE_CANTOPEN || code == SQLITE_READONLY)
+      throw InputError(path, "--out", "cannot write the SQLite database (sqlite: " + msg +
+                                          "; a full disk or a file-size limit?); nothing was replaced");
+    throw;
   } catch (...) {
     sqlite3_close(db);
-    std::error_code ec;
-    fs::remove(tmp, ec);
     throw;
   }
   sqlite3_close(db);
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot move the OMPL benchmark database into place at '" + path + "'");
-  }
+  out.commit();
 }
 
 }  // namespace areabench::runner

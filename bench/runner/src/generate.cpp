@@ -4,11 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 
+#include "areabench/fileio.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/protocol.hpp"
@@ -287,14 +287,16 @@ std::vector<std::string> generate_instances(const std::string& family, int count
                                             const std::string& out_dir,
                                             const std::function<void(int, const std::string&)>& written) {
   if (count < 1) throw std::invalid_argument("--count: expected a positive integer");
-  std::filesystem::create_directories(out_dir);
+  ensure_folder(out_dir, "--out");  // created when missing; its parent must exist
   std::vector<std::string> out;
+  auto path_of = [&](int i) {
+    return (std::filesystem::path(out_dir) / fmt::format("{}-{}-{:03}.json", family, seed, i)).string();
+  };
+  for (int i = 0; i < count; ++i) check_output_path(path_of(i), "--out");  // refuse before writing any
   for (int i = 0; i < count; ++i) {
-    const std::string name = fmt::format("{}-{}-{:03}.json", family, seed, i);
-    const std::string path = (std::filesystem::path(out_dir) / name).string();
+    const std::string path = path_of(i);
     const std::string text = generate_instance(family, seed, i);
-    std::ofstream f(path);
-    if (!(f << text)) throw std::runtime_error("cannot write '" + path + "'");
+    write_file_atomic(path, text, "--out");
     out.push_back(path);
     if (written) written(i, path);
   }

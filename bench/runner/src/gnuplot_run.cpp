@@ -7,12 +7,15 @@
 
 #include <cerrno>
 
+#include "areabench/fileio.hpp"
+
 namespace areabench::runner {
 
 int run_gnuplot(const std::string& gnuplot, const std::string& dir, const std::string& script, const std::string& log) {
   int in[2];
+  check_output_path(log, "report --out");  // the output-path policy of areabench/fileio.hpp
   if (pipe2(in, O_CLOEXEC) != 0) return -1;
-  const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (out < 0) {
     ::close(in[0]);
     ::close(in[1]);

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "areabench/fileio.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/params.hpp"
@@ -171,23 +172,7 @@ std::string md_to_html(const std::string& md, std::vector<std::pair<std::string,
 // A report file written whole or not at all: a temporary file beside it, then rename(). Throws
 // std::runtime_error naming the file and the system's reason (a full disk among them).
 void write_text_file(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("report: cannot write " + tmp + ": " + std::strerror(errno));
-    f.write(content.data(), static_cast<std::streamsize>(content.size()));
-    f.flush();
-    if (!f) {
-      const int e = errno;
-      std::remove(tmp.c_str());
-      throw std::runtime_error("report: cannot write " + path + ": " + std::strerror(e));
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error("report: cannot move " + tmp + " to " + path + ": " + std::strerror(e));
-  }
+  write_file_atomic(path, content, "report --out");  // the output-path policy of areabench/fileio.hpp
 }
 
 namespace {
@@ -350,20 +335,6 @@ std::vector<ReportFigure> problem_print_figures(const json& problem, Plotter& P,
 
 // Markdown text: characters that Markdown or HTML would read as markup are escaped, so a name
 // such as "<script>" prints as written in summary.md.
-std::string md_text(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '|': o += "\\|"; break;
-      case '*': case '_': case '`': case '[': case ']': case '\\': o += '\\'; o += c; break;
-      default: o += (static_cast<unsigned char>(c) < 0x20 ? ' ' : c);
-    }
-  }
-  return o;
-}
 
 std::string leaderboard_markdown(const json& data) {
   std::ostringstream md;

@@ -176,7 +176,7 @@ std::vector<ReportSection> scaling_sections(ReportContext& ctx) {
       h << "<tr><td><code>" << html_escape(f.solver) << "</code></td><td>" << html_escape(points) << "</td><td>" << f.points.size()
         << "</td><td>" << nodes << "</td><td>" << exponent(f.cpu) << "</td><td>" << exponent(f.evaluations) << "</td><td>" << cpu_ends
         << "</td></tr>\n";
-      md << "| `" << f.solver << "` | " << points << " | " << f.points.size() << " | " << nodes << " | " << exponent(f.cpu) << " | "
+      md << "| " << md_code(f.solver) << " | " << md_text(points) << " | " << f.points.size() << " | " << nodes << " | " << exponent(f.cpu) << " | "
          << exponent(f.evaluations) << " | " << cpu_ends << " |\n";
       if (!f.cpu.valid) continue;
       std::ostringstream d;

@@ -2,6 +2,7 @@
 
 #include "areabench/runner/report.hpp"
 #include "gnuplot_run.hpp"
+#include "areabench/fileio.hpp"
 #include "report_text.hpp"
 
 #include <algorithm>
@@ -187,7 +188,7 @@ StatsSection significance_section(const Comparison& C, const Significance& S, co
       << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\nset output '" << name << ".svg'\n"
       << b.str() << "set output\n";
     const std::string script = d + "/data/" + name + ".gp";  // kept for re-plotting by hand
-    std::ofstream(script) << s.str();
+    write_file_atomic(script, s.str(), "report --out");
     const std::string log = d + "/data/" + name + ".log";
     const int rc = run_gnuplot(gnuplot, d, s.str(), log);
     if (rc != 0)

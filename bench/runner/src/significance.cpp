@@ -11,6 +11,7 @@
 
 #include "areabench/runner/statistics.hpp"
 #include "areabench/runner/suite.hpp"
+#include "report_text.hpp"
 #include "report_yoyo.hpp"
 
 namespace areabench::runner {
@@ -446,7 +447,7 @@ std::string format_significance_markdown(const Significance& S) {
   out += "### Median and bootstrap " + show(100 * (1 - S.options.alpha), "{:g}") + " % CI per cell\n\n";
   out += "| instance | problem | solver | n | median [CI] | gap median [CI] |\n|---|---|---|---:|---|---|\n";
   for (const auto& c : S.cells)
-    out += "| " + c.instance + " | " + c.problem + " | " + c.solver + (c.deterministic ? " (det.)" : "") + " | " + std::to_string(c.n) + " | " + show(c.median) +
+    out += "| " + md_text(c.instance) + " | " + md_text(c.problem) + " | " + md_text(c.solver) + (c.deterministic ? " (det.)" : "") + " | " + std::to_string(c.n) + " | " + show(c.median) +
            " [" + show(c.ci_lo) + ", " + show(c.ci_hi) + "] | " + pct(c.gap_median) + " [" + pct(c.gap_lo) + ", " +
            pct(c.gap_hi) + "] |\n";
   out += "\n(det.): deterministic solver, its result does not depend on the seed; suites run it once.\n";
@@ -456,27 +457,27 @@ std::string format_significance_markdown(const Significance& S) {
   for (const auto& t : S.group_tests)
     if (t.significant && t.test != "deterministic") {
       ++listed;
-      const std::string worse = t.better == t.a ? t.b : t.a;
-      out += "| " + t.scope + " | " + t.problem + " | " + t.better + " | " + worse + " | " + t.test + " | " +
+      const std::string worse = md_text(t.better == t.a ? t.b : t.a);
+      out += "| " + md_text(t.scope) + " | " + md_text(t.problem) + " | " + md_text(t.better) + " | " + worse + " | " + t.test + " | " +
              std::to_string(t.n) + " | " + show(t.p, "{:.3g}") + " | " + show(t.p_holm, "{:.3g}") + " |\n";
     }
   if (listed == 0) out += "| (none) | | | | | | | |\n";
   if (!S.families.empty()) {
     out += "\n### Families: Friedman test, mean ranks (1 = best), Nemenyi critical difference\n\n";
     for (const auto& f : S.families) {
-      out += "**" + f.family + "** (" + f.problem + ", " + std::to_string(f.instances) + " instances): chi2 = " +
+      out += "**" + md_text(f.family) + "** (" + md_text(f.problem) + ", " + std::to_string(f.instances) + " instances): chi2 = " +
              show(f.chi2, "{:.4g}") + ", p = " + show(f.p, "{:.3g}") + "; Iman-Davenport F = " + show(f.f, "{:.4g}") +
              ", p = " + show(f.p_f, "{:.3g}") + "; CD = " + show(f.nemenyi_cd, "{:.3g}") + "\n\n";
       std::vector<size_t> idx(f.solvers.size());
       for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
       std::sort(idx.begin(), idx.end(), [&](size_t x, size_t y) { return f.mean_ranks[x] < f.mean_ranks[y]; });
       out += "| solver | mean rank |\n|---|---:|\n";
-      for (size_t i : idx) out += "| " + f.solvers[i] + " | " + show(f.mean_ranks[i], "{:.3f}") + " |\n";
+      for (size_t i : idx) out += "| " + md_text(f.solvers[i]) + " | " + show(f.mean_ranks[i], "{:.3f}") + " |\n";
       out += "\n";
       std::string pairs;
       for (const auto& t : S.family_tests)
         if (t.scope == f.family && t.problem == f.problem && t.significant)
-          pairs += "- " + t.better + " better than " + (t.better == t.a ? t.b : t.a) + " (Wilcoxon p = " + show(t.p, "{:.3g}") +
+          pairs += "- " + md_text(t.better) + " better than " + md_text(t.better == t.a ? t.b : t.a) + " (Wilcoxon p = " + show(t.p, "{:.3g}") +
                    ", Holm " + show(t.p_holm, "{:.3g}") + ")\n";
       out += pairs.empty() ? "No pair differs significantly.\n\n" : pairs + "\n";
     }
@@ -486,7 +487,7 @@ std::string format_significance_markdown(const Significance& S) {
     out += "`>>` means at least 10 % better. Fraction of a family's instances on which the ordering holds, Wilson interval.\n\n";
     out += "| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
     for (const auto& c : S.claims)
-      out += "| " + c.family + " | " + c.problem + " | " + c.claim + " | " + c.figure + " | " + std::to_string(c.holds) + "/" +
+      out += "| " + md_text(c.family) + " | " + md_text(c.problem) + " | " + md_text(c.claim) + " | " + c.figure + " | " + std::to_string(c.holds) + "/" +
              std::to_string(c.instances) + " | " + pct(static_cast<double>(c.holds) / c.instances) + " [" + pct(c.lo) +
              ", " + pct(c.hi) + "] |\n";
   }

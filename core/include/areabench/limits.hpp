@@ -22,6 +22,9 @@ struct Limits {
   // objective options (PE runs x range steps x depth points x Pade terms; the reference routing
   // test evaluation, 160 truths x 7 candidates x 20 realizations on mb06-b5, is about 8e10).
   double max_mc_work = 1e12;
+  // AREABENCH_MAX_INPUT_MB: size of an input file read whole (instances, suites, policies, CSV
+  // logs, ram.in, solutions; fileio.hpp).
+  double max_input_mb = 256;
 };
 
 // The limits in force: defaults, overridden by the environment variables above (a positive

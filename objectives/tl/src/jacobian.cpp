@@ -11,10 +11,11 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <random>
 #include <stdexcept>
 
 #include "areabench/pe/tangent.hpp"
+#include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/format.hpp"
 
 namespace areabench::tl {
@@ -102,6 +103,7 @@ Jacobian tangent(const PeSetup& setup, const oa::OaModel& model, const JacobianO
 constexpr char kMagic[8] = {'A', 'B', 'T', 'L', 'J', 'A', 'C', '1'};
 
 bool read_cache(const std::string& path, const std::string& key, int q, int n, Jacobian& J) {
+  if (path_kind(path) != "a regular file") return false;  // a link, FIFO or device planted there is not read
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   char magic[8];
@@ -125,34 +127,26 @@ bool read_cache(const std::string& path, const std::string& key, int q, int n, J
   return true;
 }
 
-// Atomic: temporary in the same directory, then rename. Failures are not fatal (no cache).
-void write_cache(const std::string& dir, const std::string& path, const Jacobian& J) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  std::random_device rd;
-  const std::string tmp = path + ".tmp." + std::to_string(rd()) + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return;
-    const std::uint64_t klen = J.key.size();
-    const std::int32_t q = static_cast<std::int32_t>(J.A.rows()), n = static_cast<std::int32_t>(J.A.cols());
-    out.write(kMagic, 8);
-    out.write(reinterpret_cast<const char*>(&klen), sizeof klen);
-    out.write(J.key.data(), static_cast<std::streamsize>(klen));
-    out.write(reinterpret_cast<const char*>(&q), 4);
-    out.write(reinterpret_cast<const char*>(&n), 4);
-    out.write(reinterpret_cast<const char*>(&J.seconds), sizeof J.seconds);
-    out.write(reinterpret_cast<const char*>(J.value0_db.data()), static_cast<std::streamsize>(sizeof(double) * q));
-    out.write(reinterpret_cast<const char*>(J.A.data()), static_cast<std::streamsize>(sizeof(double) * q * n));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp, ec);
-      return;
-    }
+// By core's one writer (areabench/fileio.hpp: atomic, a link or device at the path is refused).
+// Failures are not fatal (no cache), but said on stderr.
+void write_cache(const std::string& path, const Jacobian& J) {
+  const std::uint64_t klen = J.key.size();
+  const std::int32_t q = static_cast<std::int32_t>(J.A.rows()), n = static_cast<std::int32_t>(J.A.cols());
+  auto bytes = [](const void* p, std::size_t size) { return std::string_view(static_cast<const char*>(p), size); };
+  try {
+    AtomicOutput out(path, "TL Jacobian cache");
+    out.write(bytes(kMagic, 8));
+    out.write(bytes(&klen, sizeof klen));
+    out.write(J.key);
+    out.write(bytes(&q, 4));
+    out.write(bytes(&n, 4));
+    out.write(bytes(&J.seconds, sizeof J.seconds));
+    out.write(bytes(J.value0_db.data(), sizeof(double) * static_cast<std::size_t>(q)));
+    out.write(bytes(J.A.data(), sizeof(double) * static_cast<std::size_t>(q) * static_cast<std::size_t>(n)));
+    out.commit();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "areabench: the TL Jacobian is not cached: %s\n", e.what());
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) std::filesystem::remove(tmp, ec);
 }
 
 }  // namespace
@@ -204,6 +198,21 @@ std::string cache_directory(const JacobianOptions& opt) {
   return (ec ? std::string("/tmp") : tmp.string()) + "/areabench-cache";
 }
 
+static void prepare_cache_directory(const std::string& dir, const JacobianOptions& opt) {
+  const bool chosen = !opt.cache_dir.empty() || (std::getenv("AREABENCH_CACHE_DIR") && *std::getenv("AREABENCH_CACHE_DIR"));
+  if (chosen) {
+    // A folder the user named: only its last level is created (a typo does not grow a tree at
+    // the root); InputError (exit 2) otherwise.
+    if (ensure_folder(dir, opt.cache_dir.empty() ? "AREABENCH_CACHE_DIR" : "cache_dir"))
+      std::fprintf(stderr, "areabench: created the TL Jacobian cache folder %s\n", dir.c_str());
+    return;
+  }
+  // The default under $XDG_CACHE_HOME or ~/.cache: created with its parents, as usual for caches.
+  std::error_code ec;
+  if (std::filesystem::create_directories(dir, ec))
+    std::fprintf(stderr, "areabench: created the TL Jacobian cache folder %s\n", dir.c_str());
+}
+
 std::shared_ptr<const Jacobian> jacobian(const Instance& inst, const PeSetup& setup, const oa::OaModel& model,
                                          const JacobianOptions& opt) {
   if (!opt.use_cache) return std::make_shared<const Jacobian>(compute_jacobian(inst, setup, model, opt));
@@ -213,6 +222,7 @@ std::shared_ptr<const Jacobian> jacobian(const Instance& inst, const PeSetup& se
   static std::map<std::string, std::shared_ptr<std::mutex>> computing;
   const std::string key = jacobian_key(inst, setup, opt);
   const std::string dir = cache_directory(opt);
+  prepare_cache_directory(dir, opt);
   const std::string path = dir + "/A-" + key_hash(key) + ".bin";
   const std::string mkey = path + "|" + key;
   std::shared_ptr<std::mutex> km;
@@ -238,7 +248,7 @@ std::shared_ptr<const Jacobian> jacobian(const Instance& inst, const PeSetup& se
                  static_cast<int>(setup.grid.size()), static_cast<int>(model.size()), to_string(opt.method),
                  inst.name.c_str(), dir.c_str());
     *J = compute_jacobian(inst, setup, model, opt);
-    write_cache(dir, path, *J);
+    write_cache(path, *J);
   }
   std::shared_ptr<const Jacobian> out = J;
   std::lock_guard<std::mutex> lk(mu);

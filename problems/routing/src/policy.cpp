@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -13,6 +12,7 @@
 #include <stdexcept>
 
 #include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 #include "areabench/format.hpp"
 
 namespace areabench::routing {
@@ -615,16 +615,11 @@ Policy parse_policy(const std::string& text, const std::string& file) {
 }
 
 Policy load_policy(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "(file)", "expected a readable policy file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_policy(ss.str(), path);
+  return parse_policy(read_input_file(path, path), path);  // a regular file within AREABENCH_MAX_INPUT_MB
 }
 
 std::vector<CtdSample> read_ctd_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "(file)", "expected a readable CSV file of CTD samples");
+  std::istringstream in(read_input_file(path, path));  // a regular file within AREABENCH_MAX_INPUT_MB
   std::string line;
   int lineno = 0, ir = -1, iz = -1, ic = -1, ncol = 0;
   std::vector<CtdSample> out;

@@ -1,20 +1,17 @@
 #include "areabench/pe/ramio.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "areabench/errors.hpp"
+#include "areabench/fileio.hpp"
 
 namespace areabench::pe {
 namespace {
@@ -142,34 +139,20 @@ void read_profile_set(RecordReader& rr, RangeProfiles& s) {
   s.seabed_attn = read_profile(rr, "attn", kSeabedAttenuation);
 }
 
-// Atomic write: temporary in the same directory, fsync, rename.
+// The text is formatted in memory, then written by core's one writer (areabench/fileio.hpp: the
+// output-path policy, atomic rename, errno in the message).
 template <class Body>
-void atomic_write(const std::string& path, Body&& body) {
-  std::string tmpl = path + ".tmp.XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) throw std::runtime_error(path + ": cannot create temporary file: " + std::strerror(errno));
-  const std::string tmp(buf.data());
-  // mkstemp creates 0600; give the file the mode an ordinary open() would (0666 minus umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  std::FILE* f = ::fdopen(fd, "w");
-  if (f == nullptr) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": fdopen failed: " + std::strerror(errno));
-  }
-  bool ok = body(f);
-  ok = std::fflush(f) == 0 && ok;
-  ok = ::fsync(fd) == 0 && ok;
-  ok = std::fclose(f) == 0 && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(path + ": write failed: " + err);
-  }
+void atomic_write(const std::string& path, const std::string& label, Body&& body) {
+  char* data = nullptr;
+  std::size_t size = 0;
+  std::FILE* f = ::open_memstream(&data, &size);
+  if (f == nullptr) throw std::runtime_error(path + ": cannot format the output in memory: " + std::strerror(errno));
+  const bool ok = body(f);
+  std::fclose(f);
+  const std::string text(data != nullptr ? data : "", size);
+  std::free(data);
+  if (!ok) throw std::runtime_error(path + ": cannot format the output in memory");
+  write_file_atomic(path, text, label);
 }
 
 }  // namespace
@@ -240,8 +223,13 @@ RamInput parse_ram_in(std::istream& in, const std::string& name) {
 }
 
 RamInput read_ram_in(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw RamFormatError(path + ": cannot open for reading");
+  std::string text;
+  try {
+    text = read_input_file(path, path);  // a regular file within AREABENCH_MAX_INPUT_MB
+  } catch (const InputError& e) {
+    throw RamFormatError(e.what());
+  }
+  std::istringstream f(text);
   return parse_ram_in(f, path);
 }
 
@@ -256,19 +244,19 @@ RamRun run_ram_file(const std::string& ram_in_path) {
   return run;
 }
 
-void write_tl_line(const std::string& path, const Result& r) {
+void write_tl_line(const std::string& path, const Result& r, const std::string& label) {
   // Last guard: a non-finite TL is a numerical failure, never a result (nothing is written).
   for (std::size_t k = 0; k < r.line_range_m.size(); ++k)
     if (!std::isfinite(r.line_tl_db[k]) || !std::isfinite(r.line_range_m[k]))
       throw NumericalError(path + ": tl.line TL at range " + num(r.line_range_m[k]) + " m is " + num(r.line_tl_db[k]) + " dB");
-  atomic_write(path, [&](std::FILE* f) {
+  atomic_write(path, label, [&](std::FILE* f) {
     for (std::size_t k = 0; k < r.line_range_m.size(); ++k)
       if (std::fprintf(f, "%15.6f %15.7f\n", r.line_range_m[k], r.line_tl_db[k]) < 0) return false;
     return true;
   });
 }
 
-void write_tl_grid(const std::string& path, const Result& r) {
+void write_tl_grid(const std::string& path, const Result& r, const std::string& label) {
   const auto nr = static_cast<std::size_t>(r.grid_tl_db.cols());
   const auto nd = static_cast<std::size_t>(r.grid_tl_db.rows());
   for (std::size_t k = 0; k < nr; ++k)
@@ -276,7 +264,7 @@ void write_tl_grid(const std::string& path, const Result& r) {
       if (const double v = r.grid_tl_db(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k)); !std::isfinite(v))
         throw NumericalError(path + ": tl.grid TL at range " + num(r.grid_range_m[k]) + " m, depth " + num(r.grid_depth_m[d]) +
                              " m is " + num(v) + " dB");
-  atomic_write(path, [&](std::FILE* f) {
+  atomic_write(path, label, [&](std::FILE* f) {
     if (std::fprintf(f,
                      "# areabench tl.grid v1: line 2 n_ranges n_depths, line 3 depths (m), then per range: "
                      "range (m) and TL (dB re 1 m) at each depth\n%zu %zu\n",

@@ -24,7 +24,8 @@ std::string format_runs_csv(const std::vector<StoredRun>& runs, const Comparison
 // takes one direction per data set: filter with --problem).
 std::string format_iohanalyzer_csv(const std::vector<StoredRun>& runs);
 
-// Writes `path` atomically (temporary file, then rename); an existing file is replaced.
+// Writes `path` by areabench::AtomicOutput (fileio.hpp: a regular file is replaced atomically; a
+// symlink, device, FIFO or folder is refused, InputError).
 void write_ompl_benchmark_db(const std::vector<StoredRun>& runs, const std::vector<StoredExperiment>& experiments,
                              const std::string& path);
 

@@ -14,9 +14,11 @@
 // Cache: jacobian() keeps results in memory (per process) and on disk, keyed by a hash of
 // everything A depends on (instance content hash, the derived PE set-up, field, method, step and
 // kCodeVersion). Directory: options.cache_dir, else $AREABENCH_CACHE_DIR, else
-// $XDG_CACHE_HOME/areabench, else ~/.cache/areabench; a computation is announced on stderr.
-// Files are written to a temporary and renamed, so a concurrent reader sees a whole file or none;
-// an unreadable or mismatched file is recomputed.
+// $XDG_CACHE_HOME/areabench, else ~/.cache/areabench; a computation is announced on stderr. A
+// folder named by options.cache_dir or $AREABENCH_CACHE_DIR must have an existing parent (only its
+// last level is created; InputError otherwise); creating a cache folder is announced on stderr.
+// Files are written by areabench::AtomicOutput (temporary, rename), so a concurrent reader sees a
+// whole file or none; an unreadable, mismatched or non-regular file is recomputed.
 #include <Eigen/Core>
 #include <memory>
 #include <string>

@@ -59,9 +59,9 @@ struct RamRun {
 // Reads ram_in_path, validates, runs the march with RAM's tl.line and tl.grid outputs.
 RamRun run_ram_file(const std::string& ram_in_path);
 
-// Atomic writers: the file is written to a temporary in the same directory and renamed over
-// `path`; throws std::runtime_error naming the path on any I/O failure.
-void write_tl_line(const std::string& path, const Result& result);
-void write_tl_grid(const std::string& path, const Result& result);
+// Atomic writers by areabench::write_file_atomic (areabench/fileio.hpp: a symlink, device, FIFO or
+// folder at `path` is refused; InputError naming `label` and the errno on any I/O failure).
+void write_tl_line(const std::string& path, const Result& result, const std::string& label = "tl.line");
+void write_tl_grid(const std::string& path, const Result& result, const std::string& label = "tl.grid");
 
 }  // namespace areabench::pe
