@@ -169,8 +169,8 @@ std::string md_to_html(const std::string& md, std::vector<std::pair<std::string,
 
 }  // namespace
 
-// A report file written whole or not at all: a temporary file beside it, then rename(). Throws
-// std::runtime_error naming the file and the system's reason (a full disk among them).
+// A report file written whole or not at all (areabench/fileio.hpp: temporary beside it, fsync,
+// rename). Throws InputError (exit 2) naming the file and the errno of the failing call.
 void write_text_file(const std::string& path, const std::string& content) {
   write_file_atomic(path, content, "report --out");  // the output-path policy of areabench/fileio.hpp
 }
