@@ -1,6 +1,7 @@
 #pragma once
 // Text helpers shared by the report's sections (private to the runner; html_escape is public, in
 // areabench/runner/report.hpp).
+#include <algorithm>
 #include <cctype>
 #include <string>
 #include <utility>
@@ -32,10 +33,12 @@ inline std::string md_text(const std::string& s) {
   }
   return o;
 }
-// A code span `s` when s has nothing Markdown or HTML would read, else md_text(s).
+// A code span `s` (inside which _ * [ ] and backslash are literal) unless s holds a backtick, a table pipe,
+// an HTML-significant character or a control character; then md_text(s).
 inline std::string md_code(const std::string& s) {
-  if (s.find_first_of("&<>`|\\*_[]") == std::string::npos) return "`" + s + "`";
-  return md_text(s);
+  const bool plain = s.find_first_of("&<>`|") == std::string::npos &&
+                     std::none_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+  return plain ? "`" + s + "`" : md_text(s);
 }
 inline std::string md_unescape(const std::string& s) {
   std::string o;
