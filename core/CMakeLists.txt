@@ -1,7 +1,8 @@
 # areabench_core: instances, path graph, problem / solver / objective interfaces, registries.
 add_library(areabench_core STATIC
   src/grid.cpp src/bigcount.cpp src/json_reader.cpp src/instance.cpp src/graph.cpp
-  src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp src/plugin.cpp src/status_line.cpp src/fileio.cpp)
+  src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp src/plugin.cpp src/status_line.cpp src/fileio.cpp
+  src/distribute.cpp)
 target_include_directories(areabench_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 # Where the plugin loader looks (core/include/areabench/plugin.hpp): relative to the command

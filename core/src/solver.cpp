@@ -1,6 +1,7 @@
 #include "areabench/solver.hpp"
 
 #include "areabench/budget.hpp"
+#include "areabench/distribute.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -51,14 +52,24 @@ bool Problem::has_space(DecisionSpace s) const {
   return false;
 }
 
+namespace {
+// Under MPI Monte-Carlo distribution (areabench/distribute.hpp) the budget reads rank 0's clock
+// as of the last exchange, the same on every rank, so that every rank stops at the same point.
+std::chrono::steady_clock::time_point context_now() {
+  if (dist::size() <= 1) return std::chrono::steady_clock::now();
+  return std::chrono::steady_clock::time_point(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(dist::lockstep_seconds())));
+}
+}  // namespace
+
 SolveContext::SolveContext(Problem& p, const SolveOptions& o)
-    : problem_(p), options_(o), t0_(std::chrono::steady_clock::now()) {
+    : problem_(p), options_(o), t0_(context_now()) {
   evals0_ = p.objective().evaluations();
   segs0_ = p.objective().segment_evaluations();
 }
 
 double SolveContext::elapsed_s() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  return std::chrono::duration<double>(context_now() - t0_).count();
 }
 
 long long SolveContext::evaluations() const { return problem_.objective().evaluations() - evals0_; }

@@ -11,6 +11,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "areabench/distribute.hpp"
 #include "areabench/random.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/limits.hpp"
@@ -350,7 +351,18 @@ RoutingSimulation AdaptiveRoutingProblem::simulate_stream(const std::vector<std:
   const auto& shifts = I.routing ? I.routing->regime_shift_m : std::vector<double>{};
   std::vector<std::vector<sim::TrackSample>> measured(G);
   std::vector<routing::CtdSample> buf;
+  // Under MPI each rank flies its share of the truths (areabench/distribute.hpp); a truth's row:
+  // truth id, regime, costs, their SEs, features. Seeds are per truth, so the rows do not depend
+  // on the rank that computed them.
+  const int F = G * groups;
+  dist::Split split("routing truths", count, 2 + 2 * C + F);
+  double pe_runs = 0, jacobians = 0, jacobian_s = 0;  // this rank's part, summed over the ranks
+  split.add_total(&pe_runs);
+  split.add_total(&jacobians);
+  split.add_total(&jacobian_s);
+  split.run([&] {
   for (int ti = 0; ti < count; ++ti) {
+    if (!split.mine(ti)) continue;
     const int t = first + ti;
     out.truth_ids[ti] = t;
     const sim::TruthField field = truths.truth(t);
@@ -390,6 +402,31 @@ RoutingSimulation AdaptiveRoutingProblem::simulate_stream(const std::vector<std:
       out.pe_runs += r.pe_runs;
     }
     if (progress) progress(ti + 1, count);
+  }
+  pe_runs = static_cast<double>(out.pe_runs);
+  jacobians = static_cast<double>(out.jacobians);
+  jacobian_s = out.jacobian_seconds;
+  },
+  [&](int ti, double* row) {
+    const std::size_t o = static_cast<std::size_t>(ti) * C;
+    row[0] = out.truth_ids[ti];
+    row[1] = out.regime[ti];
+    std::copy_n(out.cost.data() + o, C, row + 2);
+    std::copy_n(out.cost_se.data() + o, C, row + 2 + C);
+    std::copy_n(out.features.data() + static_cast<std::size_t>(ti) * F, F, row + 2 + 2 * C);
+  },
+  [&](int ti, const double* row) {
+    const std::size_t o = static_cast<std::size_t>(ti) * C;
+    out.truth_ids[ti] = static_cast<int>(row[0]);
+    out.regime[ti] = static_cast<int>(row[1]);
+    std::copy_n(row + 2, C, out.cost.data() + o);
+    std::copy_n(row + 2 + C, C, out.cost_se.data() + o);
+    std::copy_n(row + 2 + 2 * C, F, out.features.data() + static_cast<std::size_t>(ti) * F);
+  });
+  if (split.active()) {
+    out.pe_runs = static_cast<long long>(pe_runs);
+    out.jacobians = static_cast<long long>(jacobians);
+    out.jacobian_seconds = jacobian_s;
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

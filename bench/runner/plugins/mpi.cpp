@@ -4,7 +4,9 @@
 #include <dlfcn.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -85,6 +87,29 @@ void barrier() {
   if (g_world.active) MPI_Barrier(MPI_COMM_WORLD);
 }
 
+// Collective: every rank's blob, in rank order (sizes first, then MPI_Allgatherv of the bytes).
+std::vector<std::string> allgather(const std::string& mine) {
+  const int size = g_world.size;
+  const long long n = static_cast<long long>(mine.size());
+  std::vector<long long> sizes(static_cast<size_t>(size));
+  MPI_Allgather(&n, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+  std::vector<int> counts(static_cast<size_t>(size)), displs(static_cast<size_t>(size));
+  long long total = 0;
+  for (int r = 0; r < size; ++r) {
+    if (sizes[r] > 0x7fffffffLL || total + sizes[r] > 0x7fffffffLL)
+      throw std::runtime_error("MPI all-gather: more than 2 GB in one exchange");
+    counts[r] = static_cast<int>(sizes[r]);
+    displs[r] = static_cast<int>(total);
+    total += sizes[r];
+  }
+  std::vector<char> buf(static_cast<size_t>(std::max(1LL, total)));
+  MPI_Allgatherv(mine.data(), static_cast<int>(n), MPI_CHAR, buf.data(), counts.data(), displs.data(), MPI_CHAR,
+                 MPI_COMM_WORLD);
+  std::vector<std::string> out(static_cast<size_t>(size));
+  for (int r = 0; r < size; ++r) out[r].assign(buf.data() + displs[r], static_cast<size_t>(counts[r]));
+  return out;
+}
+
 }  // namespace
 }  // namespace areabench::runner::mpi_plugin
 
@@ -95,7 +120,7 @@ AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {
       plugin_function_entry("start", &m::start),         plugin_function_entry("stop", &m::stop),
       plugin_function_entry("send_task", &m::send_task), plugin_function_entry("recv_task", &m::recv_task),
       plugin_function_entry("send_result", &m::send_result), plugin_function_entry("poll_result", &m::poll_result),
-      plugin_function_entry("barrier", &m::barrier)};
+      plugin_function_entry("barrier", &m::barrier), plugin_function_entry("allgather", &m::allgather)};
   static const Plugin plugin{kPluginAbi, kVersion, "MPI", nullptr, 0, functions, std::size(functions)};
   return &plugin;
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "areabench/distribute.hpp"
 #include "areabench/plugin.hpp"
 
 namespace areabench::runner::mpi {
@@ -64,6 +65,11 @@ void barrier() {
   f();
 }
 
+std::vector<std::string> allgather(const std::string& mine) {
+  static auto* const f = mpi_function<std::vector<std::string>(const std::string&)>("allgather");
+  return f(mine);
+}
+
 #else  // built with AREABENCH_WITH_MPI=OFF: one rank; under a launcher, say why it cannot work
 
 World start() {
@@ -77,7 +83,27 @@ int recv_task() { return -1; }
 void send_result(int, const std::string&) {}
 bool poll_result(int&, int&, std::string&) { return false; }
 void barrier() {}
+std::vector<std::string> allgather(const std::string& mine) { return {mine}; }
 
 #endif
+
+struct DistributionScope::Backend : dist::Backend {
+  World w;
+  int rank() const override { return w.rank; }
+  int size() const override { return w.size; }
+  std::vector<std::string> allgather(const std::string& mine) override { return mpi::allgather(mine); }
+};
+
+DistributionScope::DistributionScope(const World& w) {
+  if (!w.active || w.size < 2) return;
+  backend_ = std::make_unique<Backend>();
+  backend_->w = w;
+  dist::install(backend_.get());
+}
+
+DistributionScope::~DistributionScope() {
+  if (!backend_) return;
+  dist::install(nullptr);
+}
 
 }  // namespace areabench::runner::mpi

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "areabench/distribute.hpp"
 #include "areabench/runner/database.hpp"
 #include "areabench/runner/execute.hpp"
 #include "areabench/runner/external.hpp"
@@ -372,6 +373,20 @@ void worker_loop(const Suite& suite, const std::vector<RunSpec>& runs, const Swe
   }
 }
 
+// --distribute truths, ranks > 0: every run rank 0 sends is run here too, in lockstep, its
+// Monte-Carlo loops split (the result is rank 0's to record).
+void study_worker_loop(const Suite& suite, const std::vector<RunSpec>& runs, const mpi::World& world) {
+  Job job{&suite, &runs, world.rank};
+  for (;;) {
+    const int index = mpi::recv_task();
+    if (index < 0) break;
+    const RunSpec& r = runs[index];
+    mpi::DistributionScope scope(world);
+    execute_run(job.instance(index), r.problem, job.solver(index).spec, job.solver(index).budget, r.seed, {}, true,
+                [] { dist::sync(); });
+  }
+}
+
 }  // namespace
 
 SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
@@ -381,9 +396,11 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
   SweepSummary sum;
   sum.ranks = world.size;
   sum.total = static_cast<int>(runs.size());
+  const bool study = o.distribute_truths && world.size > 1;
   if (world.rank != 0) {
     sum.root = false;
-    worker_loop(suite, runs, o, world.rank);
+    if (study) study_worker_loop(suite, runs, world);
+    else worker_loop(suite, runs, o, world.rank);
     mpi::barrier();
     mpi::stop();
     return sum;
@@ -460,6 +477,36 @@ SweepSummary run_suite(const Suite& suite, const SweepOptions& o) {
     ++sum.statuses[status_text(r.status, r.env_error)];
     prog.finished(++done_total, describe(suite, runs[index]), r);
   };
+  if (study) {
+    // One run at a time on every rank (external solvers on rank 0 alone, undistributed).
+    for (int index = next_claimed(); index >= 0; index = next_claimed()) {
+      const RunSpec& r = runs[index];
+      const SuiteSolver& sv = suite.solvers[r.solver];
+      RunResult res;
+      if (sv.is_external()) {
+        prog.started(describe(suite, r));
+        res = execute_external_run(suite.instances[r.instance], r, sv, suite.seed, {});
+      } else {
+        prog.started(describe(suite, r) + " (" + std::to_string(world.size) + " ranks)");
+        for (int w = 1; w < world.size; ++w) mpi::send_task(w, index);
+        mpi::DistributionScope scope(world);
+        dist::reset_counters();
+        res = execute_run(job.instance(index), r.problem, sv.spec, sv.budget, r.seed, {}, true, [] { dist::sync(); });
+        const dist::Counters c = dist::counters();
+        if (mode != ProgressMode::Bar)
+          log << "run " << r.key << ": " << c.loops << " Monte-Carlo loops over " << world.size << " ranks, rank 0 computed "
+              << c.local_jobs << " of " << c.jobs << " jobs\n";
+      }
+      res.rank = 0;
+      record(index, res);
+    }
+    for (int w = 1; w < world.size; ++w) mpi::send_task(w, -1);
+    prog.close();
+    mpi::barrier();
+    mpi::stop();
+    sum.wall_s = since(t0);
+    return sum;
+  }
   // Workers first get one run each; each result earns the next.
   for (int w = 1; w < world.size; ++w) {
     const int index = next_claimed();

@@ -3,6 +3,7 @@
 #include "areabench/limits.hpp"
 
 #include "areabench/random.hpp"
+#include "areabench/distribute.hpp"
 #include "areabench/parallel.hpp"
 
 #include <Eigen/Cholesky>
@@ -372,18 +373,39 @@ McResult MonteCarloTl::run(const McPrepared& p, int R, Field field, bool keep, E
   const bool both = tl_map != nullptr || tlr_map != nullptr;
   if (both) S_other.assign(T, Eigen::MatrixXd(R, q));
   const int jobs = T * R;
-  // One leased PE workspace per thread (WorkerPool); a job is one (truth, realization).
-  parallel_jobs(
-      jobs, resolve_threads(opt_.threads), [&] { return WorkerLease(workers_->mutex, workers_->idle, setup_); },
-      [&](WorkerLease& lease, int job) {
-        McWorker& w = *lease;
+  // Under MPI each rank runs its share of the (truth, realization) jobs (areabench/distribute.hpp)
+  // and every rank receives every row of S: step 7 below is the same arithmetic on every rank.
+  dist::Split split("mc_tl realizations", jobs, both ? 2 * q : q);
+  const std::vector<int>& mine = split.local_jobs();
+  split.run(
+      [&] {
+        // One leased PE workspace per thread (WorkerPool); a job is one (truth, realization).
+        parallel_jobs(
+            static_cast<int>(mine.size()), resolve_threads(opt_.threads),
+            [&] { return WorkerLease(workers_->mutex, workers_->idle, setup_); },
+            [&](WorkerLease& lease, int i) {
+              McWorker& w = *lease;
+              const int job = mine[i];
+              const int t = job / R, k = job % R;
+              realization(p, t, k, w.ck, w.scratch);
+              for (int j = 0; j < n; ++j) w.c[M.svp_grid_index(j)] = w.ck[j];
+              solve_tl(w.solver, setup_, w.c, w.res, w.field);
+              const TlField& f = w.field;
+              S[t].row(k) = (field == Field::Tlr ? f.tlr_db : f.tl_db).transpose();
+              if (both) S_other[t].row(k) = (field == Field::Tlr ? f.tl_db : f.tlr_db).transpose();
+            });
+      },
+      [&](int job, double* row) {
         const int t = job / R, k = job % R;
-        realization(p, t, k, w.ck, w.scratch);
-        for (int i = 0; i < n; ++i) w.c[M.svp_grid_index(i)] = w.ck[i];
-        solve_tl(w.solver, setup_, w.c, w.res, w.field);
-        const TlField& f = w.field;
-        S[t].row(k) = (field == Field::Tlr ? f.tlr_db : f.tl_db).transpose();
-        if (both) S_other[t].row(k) = (field == Field::Tlr ? f.tl_db : f.tlr_db).transpose();
+        for (int j = 0; j < q; ++j) row[j] = S[t](k, j);
+        if (both)
+          for (int j = 0; j < q; ++j) row[q + j] = S_other[t](k, j);
+      },
+      [&](int job, const double* row) {
+        const int t = job / R, k = job % R;
+        for (int j = 0; j < q; ++j) S[t](k, j) = row[j];
+        if (both)
+          for (int j = 0; j < q; ++j) S_other[t](k, j) = row[q + j];
       });
 
   // Step 7.

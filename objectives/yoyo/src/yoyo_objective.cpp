@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "areabench/distribute.hpp"
 #include "areabench/random.hpp"
 #include "areabench/limits.hpp"
 #include "areabench/oa/svp_variance.hpp"
@@ -141,8 +142,25 @@ YoyoScore YoyoObjective::score(int p, double gamma) const {
   YoyoScore r;
   r.truths = opt_.truths;
   r.per_truth.resize(opt_.truths);
-  parallel_jobs(opt_.truths, resolve_thread_count(opt_.threads), [] { return 0; },
-                [&](int&, int t) { r.per_truth[t] = score_truth(p, gamma, t); });
+  // Under MPI each rank scores its share of the truths (areabench/distribute.hpp); the sums
+  // below run over every truth in truth order on every rank.
+  dist::Split split("yoyo truths", opt_.truths, 4);
+  const std::vector<int>& mine = split.local_jobs();
+  split.run(
+      [&] {
+        parallel_jobs(static_cast<int>(mine.size()), resolve_thread_count(opt_.threads), [] { return 0; },
+                      [&](int&, int i) { r.per_truth[mine[i]] = score_truth(p, gamma, mine[i]); });
+      },
+      [&](int t, double* row) {
+        const TruthScore& s = r.per_truth[t];
+        row[0] = s.posterior;
+        row[1] = s.std_error;
+        row[2] = static_cast<double>(s.samples);
+        row[3] = s.turns;
+      },
+      [&](int t, const double* row) {
+        r.per_truth[t] = {row[0], row[1], static_cast<long long>(row[2]), static_cast<int>(row[3])};
+      });
   double sum = 0;
   for (const auto& s : r.per_truth) sum += s.posterior;
   r.value = sum / r.truths;

@@ -11,6 +11,8 @@
 // an error or a set-up kill) is run again and its row replaced. MPI (mpirun -np K): rank 0 owns the database and
 // hands out runs; every rank parses the same suite (shared filesystem), so run k is the same
 // (instance, problem, solver, repetition, seed) on every rank and the results equal a serial run.
+// With distribute_truths every rank runs every run in lockstep (in process, one at a time) and
+// only the Monte-Carlo loops are split; rank 0 records, the figures equal a one-rank run's.
 #include <iosfwd>
 #include <map>
 #include <string>
@@ -27,6 +29,9 @@ struct SweepOptions {
   int progress = -1;      // -1: a bar when the log stream is a terminal, else log lines; 0: lines; 1: bar
   std::ostream* log = nullptr;  // null: std::cerr
   RetryPolicy retry;            // which recorded runs are run again
+  // Under MPI: false hands whole runs to the ranks; true runs every run on all ranks at once, its
+  // Monte-Carlo truths and realizations split between them (areabench/distribute.hpp), in process.
+  bool distribute_truths = false;
 };
 
 struct SweepSummary {
