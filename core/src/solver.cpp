@@ -63,7 +63,7 @@ std::chrono::steady_clock::time_point context_now() {
 }  // namespace
 
 SolveContext::SolveContext(Problem& p, const SolveOptions& o)
-    : problem_(p), options_(o), t0_(context_now()) {
+    : problem_(p), options_(o), t0_(context_now()), wall_t0_(std::chrono::steady_clock::now()) {
   evals0_ = p.objective().evaluations();
   segs0_ = p.objective().segment_evaluations();
 }
@@ -98,7 +98,7 @@ SolveSummary SolveContext::finish(SolveStatus status, std::string message) const
   s.status = status;
   s.message = std::move(message);
   if (status != SolveStatus::Unsupported) s.solution = best_;
-  s.wall_s = elapsed_s();
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0_).count();
   s.evaluations = evaluations();
   s.segment_evaluations = problem_.objective().segment_evaluations() - segs0_;
   return s;

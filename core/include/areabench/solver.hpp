@@ -77,7 +77,8 @@ class SolveContext {
  private:
   Problem& problem_;
   const SolveOptions& options_;
-  std::chrono::steady_clock::time_point t0_;
+  std::chrono::steady_clock::time_point t0_;  // the budget's clock (under MPI distribution: lockstep)
+  std::chrono::steady_clock::time_point wall_t0_;  // this process's clock (SolveSummary::wall_s)
   long long evals0_ = 0, segs0_ = 0;
   bool has_best_ = false;
   Solution best_;
