@@ -84,6 +84,10 @@ if(AREABENCH_WITH_PAGMO)
   areabench_require(Pagmo_FOUND "pagmo2 (or configure with -DAREABENCH_WITH_PAGMO=OFF)" "libpagmo-dev")
 endif()
 
+# MPI: `mpirun -np K areabench run SUITE` (runs over the ranks) and `--distribute truths` (one run's
+# Monte-Carlo truths over the ranks; bench/runner/README.md). OpenMPI refuses to start as root
+# without --allow-run-as-root, and more ranks than cores without --oversubscribe: the tests and
+# bench/mpi/mpi_study.sh pass both (`mpirun --oversubscribe --allow-run-as-root -np 2 ...`).
 if(AREABENCH_WITH_MPI)
   find_package(MPI QUIET COMPONENTS CXX)
   areabench_require(MPI_FOUND "MPI (OpenMPI; or configure with -DAREABENCH_WITH_MPI=OFF)" "libopenmpi-dev openmpi-bin")

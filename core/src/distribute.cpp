@@ -12,10 +12,10 @@ namespace areabench::dist {
 
 namespace {
 
-Backend* g_backend = nullptr;
+std::atomic<Backend*> g_backend{nullptr};
 thread_local bool t_lockstep = false;  // the thread that installed the back end
 thread_local bool t_inside = false;    // inside a split loop (nested loops run locally)
-double g_synced = 0;                   // rank 0's clock at the last exchange, s
+std::atomic<double> g_synced{0};        // rank 0's clock at the last exchange, s (read by any thread)
 long long g_seq = 0;                   // exchanges so far (divergence check)
 std::atomic<long long> g_loops{0}, g_jobs{0}, g_local{0};
 
@@ -139,12 +139,18 @@ void install(Backend* b) {
   g_synced = steady_now();
 }
 
-int rank() { return g_backend ? g_backend->rank() : 0; }
-int size() { return g_backend ? g_backend->size() : 1; }
+int rank() {
+  Backend* b = g_backend;
+  return b ? b->rank() : 0;
+}
+int size() {
+  Backend* b = g_backend;
+  return b ? b->size() : 1;
+}
 
-bool can_split() { return g_backend && t_lockstep && !t_inside && g_backend->size() > 1; }
+bool can_split() { return t_lockstep && !t_inside && size() > 1; }
 
-double lockstep_seconds() { return g_backend && g_backend->size() > 1 ? g_synced : steady_now(); }
+double lockstep_seconds() { return size() > 1 ? g_synced.load() : steady_now(); }
 
 void sync() {
   Split s("sync", 0, 0);
@@ -161,8 +167,8 @@ void reset_counters() {
 Split::Split(const char* what, int jobs, int width) : what_(what), jobs_(std::max(0, jobs)), width_(std::max(0, width)) {
   active_ = can_split();
   if (active_) {
-    rank_ = g_backend->rank();
-    size_ = g_backend->size();
+    rank_ = rank();
+    size_ = size();
   }
   for (int j = 0; j < jobs_; ++j)
     if (mine(j)) local_.push_back(j);
@@ -197,7 +203,7 @@ std::vector<double> Split::exchange(const std::vector<double>& rows, std::except
   for (double* v : totals_) totals.push_back(*v);
   w.put_doubles(totals);
   w.put(steady_now());
-  const std::vector<std::string> blobs = g_backend->allgather(w.str());
+  const std::vector<std::string> blobs = g_backend.load()->allgather(w.str());
   if (static_cast<int>(blobs.size()) != size_) throw std::logic_error("MPI split loop: all-gather returned a wrong rank count");
 
   // Every rank reads every blob in rank order, so every rank takes the same branch below.

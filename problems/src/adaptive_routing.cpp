@@ -531,7 +531,13 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
       sim_.seeding == Seeding::Legacy ? splitmix64(sim_.seed ^ 0x706c616eull) : stream_seed_of("plan", sim_.seed);
   long long pe = 0;
   std::vector<int> chosen(ts.truths, 0);
+  // Under MPI each rank plans its share of the test truths (areabench/distribute.hpp).
+  dist::Split split("routing planning truths", ts.truths, 1);
+  double pe_total = 0;  // this rank's part, summed over the ranks
+  split.add_total(&pe_total);
+  split.run([&] {
   for (int i = 0; i < ts.truths; ++i) {
+    if (!split.mine(i)) continue;
     const int t = ts.stream.first + i;
     const sim::TruthField field = truths.truth(t);
     const double shift = ts.regime[i] >= 0 ? shifts[ts.regime[i]] : 0.0;
@@ -644,6 +650,11 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
     }
     chosen[i] = *std::min_element(set.begin(), set.end());
   }
+  pe_total = static_cast<double>(pe);
+  },
+  [&](int i, double* row) { row[0] = chosen[i]; },
+  [&](int i, const double* row) { chosen[i] = static_cast<int>(row[0]); });
+  if (split.active()) pe = static_cast<long long>(pe_total);
   std::lock_guard<std::mutex> lk(impl_->cache_mu);
   impl_->plan_pe_runs += pe;
   impl_->plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
