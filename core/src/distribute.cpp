@@ -16,7 +16,7 @@ std::atomic<Backend*> g_backend{nullptr};
 thread_local bool t_lockstep = false;  // the thread that installed the back end
 thread_local bool t_inside = false;    // inside a split loop (nested loops run locally)
 std::atomic<double> g_synced{0};        // rank 0's clock at the last exchange, s (read by any thread)
-long long g_seq = 0;                   // exchanges so far (divergence check)
+thread_local long long g_seq = 0;      // exchanges so far on the lockstep thread (divergence check)
 std::atomic<long long> g_loops{0}, g_jobs{0}, g_local{0};
 
 double steady_now() {

@@ -1,4 +1,5 @@
-add_executable(test_core test_graph.cpp test_oa.cpp test_solvers_basic.cpp test_instance.cpp test_cli.cpp test_stats_lru.cpp)
+add_executable(test_core test_graph.cpp test_oa.cpp test_solvers_basic.cpp test_instance.cpp test_cli.cpp test_stats_lru.cpp
+  test_distribute.cpp)
 target_link_libraries(test_core PRIVATE areabench_all nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_core PRIVATE
   AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances"

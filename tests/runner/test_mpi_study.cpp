@@ -1,7 +1,7 @@
 // `mpirun -np 2 areabench run SUITE --distribute truths` (issue 25.4): the Monte-Carlo loops of
 // one run split over two ranks give the same database figures, bit for bit, as one process, for
 // each of the three Monte-Carlo workloads (yoyo_params evaluator=mc, adaptive_routing training and
-// test simulation, mc_tl), and rank 1 really computed part of the jobs.
+// test simulation and planning, mc_tl), and rank 1 really computed part of the jobs.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -122,6 +122,12 @@ TEST(MpiStudy, YoyoMonteCarloTwoRanksBitIdentical) {
 TEST(MpiStudy, RoutingTrainingAndTestTwoRanksBitIdentical) {
   expect_two_ranks_identical("routing", "thermocline-regimes.json", "adaptive_routing:test_truths=5,realizations=3,threads=1",
                              "kernel_q:T_train=7", "routing_mc_tl.policy");
+}
+
+// replan: the receding-horizon decisions on the test truths (plan_choices) are split too.
+TEST(MpiStudy, RoutingPlanningTwoRanksBitIdentical) {
+  expect_two_ranks_identical("replan", "thermocline-regimes.json", "adaptive_routing:test_truths=2,realizations=3,threads=1",
+                             "replan", "routing_mc_tl.policy");
 }
 
 TEST(MpiStudy, McTlTwoRanksBitIdentical) {
