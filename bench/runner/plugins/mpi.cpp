@@ -5,9 +5,11 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "areabench/plugin.hpp"
@@ -23,6 +25,18 @@ using mpi::World;
 constexpr int kTagTask = 101, kTagResult = 102;
 World g_world;
 bool g_started = false;
+
+// Completes a non-blocking request without spinning: OpenMPI's blocking collectives busy-poll, and
+// a rank that finished its share early would burn a core (the one its peer needs when ranks
+// share cores) until the slowest rank arrives. Sleeps 50 us, doubling up to 2 ms, between tests.
+void wait_politely(MPI_Request& req) {
+  int done = 0;
+  auto nap = std::chrono::microseconds(50);
+  for (MPI_Test(&req, &done, MPI_STATUS_IGNORE); !done; MPI_Test(&req, &done, MPI_STATUS_IGNORE)) {
+    std::this_thread::sleep_for(nap);
+    nap = std::min(nap * 2, std::chrono::microseconds(2000));
+  }
+}
 
 // Ipopt's sequential MUMPS (libmpiseq) exports stub MPI_Init, MPI_Comm_rank and MPI_Finalize that
 // interpose over OpenMPI's; the profiling names PMPI_* always reach OpenMPI, so start-up and
@@ -56,7 +70,9 @@ void send_task(int dest, int index) { MPI_Send(&index, 1, MPI_INT, dest, kTagTas
 
 int recv_task() {
   int index = -1;
-  MPI_Recv(&index, 1, MPI_INT, 0, kTagTask, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Request req;
+  MPI_Irecv(&index, 1, MPI_INT, 0, kTagTask, MPI_COMM_WORLD, &req);
+  wait_politely(req);
   return index;
 }
 
@@ -92,7 +108,9 @@ std::vector<std::string> allgather(const std::string& mine) {
   const int size = g_world.size;
   const long long n = static_cast<long long>(mine.size());
   std::vector<long long> sizes(static_cast<size_t>(size));
-  MPI_Allgather(&n, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+  MPI_Request req;
+  MPI_Iallgather(&n, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD, &req);
+  wait_politely(req);
   std::vector<int> counts(static_cast<size_t>(size)), displs(static_cast<size_t>(size));
   long long total = 0;
   for (int r = 0; r < size; ++r) {
@@ -103,8 +121,9 @@ std::vector<std::string> allgather(const std::string& mine) {
     total += sizes[r];
   }
   std::vector<char> buf(static_cast<size_t>(std::max(1LL, total)));
-  MPI_Allgatherv(mine.data(), static_cast<int>(n), MPI_CHAR, buf.data(), counts.data(), displs.data(), MPI_CHAR,
-                 MPI_COMM_WORLD);
+  MPI_Iallgatherv(mine.data(), static_cast<int>(n), MPI_CHAR, buf.data(), counts.data(), displs.data(), MPI_CHAR,
+                  MPI_COMM_WORLD, &req);
+  wait_politely(req);
   std::vector<std::string> out(static_cast<size_t>(size));
   for (int r = 0; r < size; ++r) out[r].assign(buf.data() + displs[r], static_cast<size_t>(counts[r]));
   return out;
