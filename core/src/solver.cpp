@@ -77,6 +77,10 @@ long long SolveContext::evaluations() const { return problem_.objective().evalua
 bool SolveContext::out_of_budget() const {
   const auto& b = options_.budget;
   if (b.max_evaluations >= 0 && evaluations() >= b.max_evaluations) return true;
+  // Under MPI distribution the lockstep clock moves only at exchanges: a solver looping on
+  // memoised points would never see its time pass. Every rank checks at the same points, so a
+  // check refreshes it (one small all-gather) whenever the limit is finite.
+  if (std::isfinite(b.time_limit_s) && dist::can_split()) dist::sync();
   return elapsed_s() >= b.time_limit_s;
 }
 

@@ -114,9 +114,10 @@ void expect_two_ranks_identical(const std::string& tag, const std::string& insta
 #endif
 }
 
+// A finite time limit: every budget check is an exchange of the lockstep clock (SolveContext).
 TEST(MpiStudy, YoyoMonteCarloTwoRanksBitIdentical) {
   expect_two_ranks_identical("yoyo", "mb06-b5.json", "yoyo_params:evaluator=mc,truths=3,realizations=3,threads=1",
-                             "lattice", "yoyo_mc.posterior", {{"evaluations", 6}});
+                             "lattice", "yoyo_mc.posterior", {{"evaluations", 6}, {"time_s", 600}});
 }
 
 TEST(MpiStudy, RoutingTrainingAndTestTwoRanksBitIdentical) {

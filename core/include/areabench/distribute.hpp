@@ -8,7 +8,8 @@
 // are split. A loop is split only on the lockstep thread (the thread that installed the back
 // end) and never inside another split loop, so every rank takes the same decisions. Anything
 // that depends on the clock must read lockstep_seconds() (SolveContext does): rank 0's clock as
-// of the last exchange, the same number on every rank.
+// of the last exchange, the same number on every rank (SolveContext::out_of_budget() refreshes
+// it with sync() when the time limit is finite).
 //
 // No MPI here: the back end is provided by the MPI plugin (bench/runner, runner::mpi) and
 // installed for the run; without one every Split is inactive (one rank computes everything).
