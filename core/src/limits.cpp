@@ -55,6 +55,10 @@ void check_environment() {
   for (const char* v : kIntegerLimitVars) (void)env_limit(v, true);
   if (const char* e = std::getenv("AREABENCH_KERNEL"); e && *e && std::strcmp(e, "portable") != 0 && std::strcmp(e, "avx2") != 0)
     throw InputError("environment", "AREABENCH_KERNEL", std::string("expected portable or avx2, got '") + e + "'");
+  if (const char* e = std::getenv("AREABENCH_OA"); e && *e && std::strcmp(e, "banded") != 0 && std::strcmp(e, "dense") != 0)
+    throw InputError("environment", "AREABENCH_OA", std::string("expected banded or dense, got '") + e + "'");
+  if (const auto t = env_limit("AREABENCH_OA_TOL", false); t && *t > 1e-3)
+    throw InputError("environment", "AREABENCH_OA_TOL", "expected a relative tolerance in (0, 1e-3], got '" + std::string(std::getenv("AREABENCH_OA_TOL")) + "'");
 }
 
 namespace {

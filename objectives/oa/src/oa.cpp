@@ -3,10 +3,12 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "areabench/errors.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/oa/correlation.hpp"
 #include "dense_kernels.hpp"
 
@@ -15,6 +17,13 @@ namespace areabench::oa {
 namespace {
 double gauss(double d, double L) { return prior_correlation_1d(d, L); }  // Eq. 5.16, one axis
 }  // namespace
+
+OaOptions oa_options_from_environment() {
+  OaOptions o;
+  if (const char* e = std::getenv("AREABENCH_OA"); e && *e) o.method = std::string(e) == "dense" ? OaMethod::Dense : OaMethod::Banded;
+  if (const auto t = env_limit("AREABENCH_OA_TOL", false)) o.tol = std::min(*t, 1e-3);
+  return o;
+}
 
 OaGrid::OaGrid(const Instance& inst) : dr_(inst.oa.range_step_m), dz_(inst.oa.depth_step_m) {
   nr_ = static_cast<int>(std::ceil(inst.section.max_range_m / dr_ - 1e-9)) + 1;
@@ -274,6 +283,10 @@ Eigen::VectorXd OaModel::ur_diagonal(const DataSet& d) const {
   const int m = static_cast<int>(d.size()), n = size();
   Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
   if (d.empty()) return u;
+  if (opts_.method == OaMethod::Banded) {
+    banded_reduction(d, Eigen::VectorXd(), &u);
+    return u;
+  }
   const double* Y = whitened(d, workspace());
   for (int j = 0; j < m; ++j) u += Eigen::Map<const Eigen::VectorXd>(Y + static_cast<long>(j) * n, n).cwiseAbs2();
   return u;
@@ -312,6 +325,7 @@ Eigen::VectorXd OaModel::posterior_mean(const DataSet& d, const Eigen::VectorXd&
 double OaModel::trace_reduction(const DataSet& d, const Eigen::VectorXd& b_diag,
                                 const Eigen::MatrixXd& B_dense) const {
   if (d.empty()) return 0.0;
+  if (B_dense.size() == 0 && opts_.method == OaMethod::Banded) return banded_reduction(d, b_diag, nullptr);
   OaWorkspace& ws = workspace();
   const int m = static_cast<int>(d.size()), n = size();
   factor_data_cov(d, ws);

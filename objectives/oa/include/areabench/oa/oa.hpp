@@ -55,6 +55,36 @@ std::vector<Eigen::Vector2d> sample_path(const Instance& inst, const std::vector
 
 struct OaWorkspace;  // per-thread scratch of the full-path evaluations (oa.cpp)
 
+// How a whole data set is assimilated (trace_reduction with a diagonal weight, ur_diagonal).
+//  - Banded (default): C1's correlation (Eq. 5.16) is a Gaussian, so with the data sorted by range
+//    Cov(d', d') is banded up to entries below rho_cut·σσ; banded_oa.cpp factors the band and
+//    solves Cov(c1, d') by column blocks, each stopped when a rigorous bound on the rest of its
+//    solve is below tol·(its value so far). rho_cut is chosen per data set from tol (the bound of
+//    the truncated covariance, ||E||/λ_min ≤ tol/4). The objective then differs from the dense
+//    one by at most `tol` relative (BandedOaStats::error_bound states the bound per call), and
+//    time and memory grow with the data nodes × the band, i.e. linearly in the section length.
+//  - Dense: the full Cholesky of Cov(d', d') (m³/3) and solve (m²·n): the reference.
+// The weighted-dense form (linear_tl, B_dense) is always dense.
+// AREABENCH_OA=banded|dense and AREABENCH_OA_TOL (a positive decimal, default 1e-10) set the
+// defaults of every model of the process (parsed strictly by check_environment()).
+enum class OaMethod { Banded, Dense };
+struct OaOptions {
+  OaMethod method = OaMethod::Banded;
+  double tol = 1e-10;  // relative bound on the objective's difference from the dense path
+};
+OaOptions oa_options_from_environment();
+
+// What one banded evaluation did (banded_oa.cpp), for tests and the benchmarks.
+struct BandedOaStats {
+  double rho_cut = 0;       // correlation below which a covariance entry is dropped
+  double range_cut_m = 0;   // Lr·sqrt(2 ln(1/rho_cut))
+  double error_bound = 0;   // rigorous bound on |f − f_dense| / f (exact arithmetic)
+  int band_rows = 0;        // widest band of the factor, rows
+  int columns = 0;          // SVP points solved (the others are beyond the cut of every datum)
+  long long rows_solved = 0;  // Σ over column blocks of the rows of their forward solves
+  double bytes = 0;         // peak working memory of the call (factor panels, window, solve buffers)
+};
+
 // The prior on the SVP grid restricted to points in the water (z <= seabed at their range), the
 // weights, and covariance assembly. Immutable after construction; thread-safe.
 class OaModel {
@@ -105,6 +135,14 @@ class OaModel {
   double trace_reduction(const DataSet& d, const Eigen::VectorXd& b_diag,
                          const Eigen::MatrixXd& B_dense) const;
 
+  // The method of trace_reduction (diagonal B) and ur_diagonal; set before sharing the model.
+  const OaOptions& options() const { return opts_; }
+  void set_options(const OaOptions& o) { opts_ = o; }
+  // Σ_i b_i² UR_ii by the banded method whatever options() says (b_diag empty: b = 1); fills
+  // diag(UR) when ur is given and the call's statistics when st is. Throws NotPositiveDefinite.
+  double banded_reduction(const DataSet& d, const Eigen::VectorXd& b_diag, Eigen::VectorXd* ur,
+                          BandedOaStats* st = nullptr) const;
+
  private:
   void factor_data_cov(const DataSet& d, OaWorkspace& ws) const;
   void fill_cross_rows(const OaWorkspace& ws, int m, const double* scale, double* X) const;
@@ -117,6 +155,7 @@ class OaModel {
   // Separable correlation tables: OA-OA by index difference, SVP-OA by (svp axis index, oa index).
   std::vector<double> rr_oa_, rz_oa_;
   Eigen::MatrixXd rr_svp_oa_, rz_svp_oa_;
+  OaOptions opts_ = oa_options_from_environment();
 };
 
 // Cholesky of a covariance that must be positive definite; throws NotPositiveDefinite with `what`.
