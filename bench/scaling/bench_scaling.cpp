@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -79,8 +80,8 @@ struct OaPoint {
 // Thread CPU seconds of one trace_reduction of the yoyo path's data (the uncached kernel, the
 // same call SvpVarianceObjective::reduction(depths) makes).
 OaPoint time_oa(const Instance& inst) {
-  const oa::SvpVarianceObjective obj(inst);
-  const oa::OaModel& M = obj.model();
+  oa::OaModel M(inst);
+  M.set_options({oa::OaMethod::Dense, 1e-10});  // the dense cost model above
   const oa::DataSet d = oa::project_path(inst, M.grid(), solvers::yoyo_path(PathGraph(inst)));
   const Eigen::VectorXd b = M.weights().cwiseSqrt();
   const Eigen::MatrixXd none;
@@ -169,6 +170,61 @@ void BM_ScalingOaStages(benchmark::State& state) {
   state.counters["n_first"] = pts.front().n, state.counters["n_last"] = pts.back().n;
 }
 BENCHMARK(BM_ScalingOaStages)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// ---- Banded OA against the dense reference over the section length (issue 25) ---------------
+// One SVP-variance evaluation of the yoyo path on mb06-b5 mirrored to 10, 25, 50, 100, 200 km,
+// by the banded method (objectives/oa/src/banded_oa.cpp) and the dense one in the same run.
+// Banded cost: band Cholesky m·W² (W the band rows, fixed by Lr, the OA grid and the path once
+// the section is longer than the cut ~9 Lr) plus the column-block solves (n·W·rows per block):
+// expected exponent 1 in the length. Memory: the factor panels m·W, the window W², the solve
+// buffers (BandedOaStats::bytes) against the dense path's Cov(d',d') and Cov(c1,d')ᵀ (8·(m² + m·n)
+// bytes, its workspace). Dense is timed up to AREABENCH_BENCH_DENSE_KM (default 200) km.
+void BM_OaBandedVsDenseLength(benchmark::State& state) {
+  const std::vector<int> km = {10, 25, 50, 100, 200};
+  double dense_max_km = 200;
+  if (const char* e = std::getenv("AREABENCH_BENCH_DENSE_KM")) dense_max_km = std::atof(e);
+  std::vector<double> x, tb, mb, td, md;
+  for (auto _ : state) {
+    x.clear(), tb.clear(), mb.clear(), td.clear(), md.clear();
+    for (int L : km) {
+      const Instance inst = long_section(L);
+      oa::OaModel B(inst), D(inst);
+      B.set_options({oa::OaMethod::Banded, 1e-10});
+      D.set_options({oa::OaMethod::Dense, 1e-10});
+      const oa::DataSet d = oa::project_path(inst, B.grid(), solvers::yoyo_path(PathGraph(inst)));
+      const Eigen::VectorXd b = B.weights().cwiseSqrt();
+      const Eigen::MatrixXd none;
+      oa::BandedOaStats st;
+      const double fb = B.banded_reduction(d, b, nullptr, &st);
+      const double t_b = cpu_per_call([&] { benchmark::DoNotOptimize(B.trace_reduction(d, b, none)); }, 0.3);
+      x.push_back(L), tb.push_back(t_b), mb.push_back(st.bytes);
+      const std::string k = std::to_string(L);
+      state.counters["t_banded_" + k + "_ms"] = 1e3 * t_b;
+      state.counters["mem_banded_" + k + "_MB"] = st.bytes / 1e6;
+      state.counters["m_" + k] = static_cast<double>(d.size());
+      state.counters["band_" + k] = st.band_rows;
+      state.counters["rows_per_column_block_" + k] = st.rows_solved / std::ceil(st.columns / 64.0);
+      if (L <= dense_max_km) {
+        double fd = 0;
+        const double t_d = cpu_per_call([&] { fd = D.trace_reduction(d, b, none); }, 0.3);
+        const double mem_d = 8.0 * (static_cast<double>(d.size()) * d.size() + static_cast<double>(d.size()) * D.size());
+        td.push_back(t_d), md.push_back(mem_d);
+        state.counters["time_ratio_dense_over_banded_" + k] = t_d / t_b;
+        state.counters["mem_ratio_dense_over_banded_" + k] = mem_d / st.bytes;
+        state.counters["rel_diff_" + k] = std::abs(fb - fd) / fd;
+      }
+    }
+  }
+  state.counters["fitted_exponent_time"] = loglog_slope(x, tb);
+  state.counters["fitted_exponent_memory"] = loglog_slope(x, mb);
+  state.counters["expected_exponent"] = 1;
+  if (td.size() >= 2) {
+    const std::vector<double> xd(x.begin(), x.begin() + static_cast<long>(td.size()));
+    state.counters["dense_fitted_exponent_time"] = loglog_slope(xd, td);
+    state.counters["dense_fitted_exponent_memory"] = loglog_slope(xd, md);
+  }
+}
+BENCHMARK(BM_OaBandedVsDenseLength)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // ---- Look-back over long sections (solvers/lookback) ------------------------------------------
 // Thesis Eq. 5.2-5.3: O(M·N·l^(n+1)) windows, each an incremental push whose cost is set by the

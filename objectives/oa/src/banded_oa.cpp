@@ -9,8 +9,9 @@
 // ||L_{>J}⁻¹ p||² with p the pending right-hand side, is provably below tol/4 of its value
 // (||·||² ≤ ||p||²/λ_min(K̃), the Schur complements of K̃ being at least λ_min(K̃)).
 // Error bound, relative to f (exact arithmetic), every term stated in BandedOaStats::error_bound:
-//  - K̃:  |f − f̃| ≤ ||E||₂/(λ − ||E||₂) · sqrt(f f̃), ||E||₂ ≤ (m − 1)·σ_max²·rho_cut (Gershgorin),
-//         λ = min_j Rω/N_j ≤ λ_min(K); rho_cut = tol·λ/(4 (m − 1) σ_max²) makes it ≤ tol/4;
+//  - K̃:  |f − f̃| ≤ ||E||₂/(λ − ||E||₂) · sqrt(f f̃), ||E||₂ ≤ σ_max² times the sum of the
+//         dropped correlations of one OA node with all others (Gershgorin), λ = min_j Rω/N_j ≤
+//         λ_min(K); rho_cut is the largest decade (≤ 1e-12) that makes it ≤ tol/4;
 //  - δH: |√f̃ − √f'| ≤ ||δH||_F/sqrt(λ − ||E||), ||δH||_F² ≤ rho_cut²·Σ_i b_i²σ_i²·Σ_j σ_j²;
 //         checked after the solve (rho_cut lowered and the call repeated if above tol/4);
 //  - the stopped solves: Σ tails ≤ tol/4 · f'.
@@ -36,7 +37,7 @@ struct BandedWorkspace {
   std::vector<double> sig, noise;
   std::vector<long> panel_off;
   std::vector<int> panel_ld;
-  std::vector<double> panels, window, Wt, S, X, acc, tail;
+  std::vector<double> panels, window, Wt, S, X, acc, tail, zsuffix, rsuffix;
   std::vector<int> cols;
   template <class T>
   static T* grow(std::vector<T>& v, size_t n) {
@@ -86,12 +87,37 @@ double OaModel::banded_reduction(const DataSet& d, const Eigen::VectorXd& b_diag
   double sum_b2s2 = 0;
   for (int i = 0; i < n; ++i) sum_b2s2 += bw(i) * bw(i) * sigma_[i] * sigma_[i];
 
-  // ||E||₂ ≤ (m − 1) σ_max² rho_cut ≤ tol/4 · λ.
-  double rho_cut = m > 1 && sig_max > 0 ? tol * lambda / (4.0 * (m - 1) * sig_max * sig_max) : 1e-12;
-  rho_cut = std::min(rho_cut, 1e-12);
+  // ||E||₂ ≤ σ_max² · e(rho_cut) (Gershgorin over one row; the data are distinct OA nodes):
+  //   e = Σ_{Δr} rr(Δr) · Σ_{Δz : rr(Δr) rz(Δz) < rho_cut} rz(Δz), over every grid offset,
+  // independent of m; rho_cut is lowered by decades until σ_max² e ≤ tol/4 · λ.
+  const int nr = grid_.nr(), nzg = grid_.nz();
+  std::vector<double>& zs = ws.zsuffix;  // zs[k] = Σ_{k' ≥ k} rz(k')
+  zs.assign(nzg + 1, 0.0);
+  for (int k = nzg - 1; k >= 0; --k) zs[k] = zs[k + 1] + rz_oa_[k];
+  std::vector<double>& rs_ = ws.rsuffix;  // rs_[k] = Σ_{k' ≥ k} rr(k')
+  rs_.assign(nr + 1, 0.0);
+  for (int k = nr - 1; k >= 0; --k) rs_[k] = rs_[k + 1] + rr_oa_[k];
+  auto row_bound = [&](double cut) {
+    double e = 0;
+    for (int dr = 0; dr < nr; ++dr) {
+      if (rr_oa_[dr] < cut) {  // this and every farther range offset: all depths dropped
+        e += (dr == 0 ? 2 * rs_[0] - rr_oa_[0] : 2 * rs_[dr]) * (2 * zs[0] - rz_oa_[0]);
+        break;
+      }
+      const double t = cut / rr_oa_[dr];  // depth offsets with rz < t are dropped
+      // rz is decreasing in k: the dropped offsets are k ≥ k0 (both signs; k = 0 only if 1 < t).
+      const int k0 = static_cast<int>(std::partition_point(rz_oa_.begin(), rz_oa_.end(), [t](double v) { return v >= t; }) - rz_oa_.begin());
+      const double z = k0 == 0 ? 2 * zs[0] - rz_oa_[0] : 2 * zs[k0];
+      e += (dr == 0 ? 1.0 : 2.0) * rr_oa_[dr] * z;
+    }
+    return e;
+  };
+  double rho_cut = 1e-12;
+  if (sig_max > 0)
+    while (rho_cut > 1e-300 && sig_max * sig_max * row_bound(rho_cut) > tol * lambda / 4) rho_cut *= 0.1;
   const double Lr = inst_->svp.Lr_m;
   for (int attempt = 0;; ++attempt) {
-    const double E = m > 1 ? (m - 1) * sig_max * sig_max * rho_cut : 0.0;
+    const double E = sig_max * sig_max * row_bound(rho_cut);
     const double lam = lambda - E;  // ≤ λ_min(K̃) and of its Schur complements
     const double r_cut = Lr * std::sqrt(2.0 * std::log(1.0 / rho_cut));
     int kr = 0;
