@@ -17,6 +17,7 @@
 #include "areabench/bench/scaling.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
+#include "areabench/limits.hpp"
 #include "areabench/oa/svp_variance.hpp"
 #include "areabench/pe/solver.hpp"
 #include "areabench/problem.hpp"
@@ -225,6 +226,45 @@ void BM_OaBandedVsDenseLength(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_OaBandedVsDenseLength)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One banded OA evaluation of the yoyo path on the instance file AREABENCH_BENCH_OA_INSTANCE
+// (e.g. the Gulf Stream import, bench/README.md), and the dense one when its workspace
+// 8·(m² + m·n) is below AREABENCH_MAX_MEMORY_MB (default 2048). Skipped when the variable is unset.
+void BM_OaInstanceFile(benchmark::State& state) {
+  const char* file = std::getenv("AREABENCH_BENCH_OA_INSTANCE");
+  if (!file || !*file) {
+    state.SkipWithError("set AREABENCH_BENCH_OA_INSTANCE to an instance file");
+    return;
+  }
+  const Instance inst = load_instance(file);
+  oa::OaModel B(inst), D(inst);
+  B.set_options({oa::OaMethod::Banded, 1e-10});
+  D.set_options({oa::OaMethod::Dense, 1e-10});
+  const oa::DataSet d = oa::project_path(inst, B.grid(), solvers::yoyo_path(PathGraph(inst)));
+  const Eigen::VectorXd b = B.weights().cwiseSqrt();
+  const Eigen::MatrixXd none;
+  oa::BandedOaStats st;
+  double fb = 0;
+  for (auto _ : state) fb = B.banded_reduction(d, b, nullptr, &st);
+  const double t_b = cpu_per_call([&] { benchmark::DoNotOptimize(B.trace_reduction(d, b, none)); }, 0.5);
+  state.counters["m"] = static_cast<double>(d.size());
+  state.counters["n"] = B.size();
+  state.counters["band"] = st.band_rows;
+  state.counters["t_banded_ms"] = 1e3 * t_b;
+  state.counters["mem_banded_MB"] = st.bytes / 1e6;
+  state.counters["error_bound"] = st.error_bound;
+  state.counters["reduction"] = fb;
+  const double mem_d = 8.0 * (static_cast<double>(d.size()) * d.size() + static_cast<double>(d.size()) * D.size());
+  state.counters["mem_dense_MB"] = mem_d / 1e6;
+  if (mem_d / 1e6 <= limits().max_memory_mb) {
+    double fd = 0;
+    const double t0 = thread_cpu_s();
+    fd = D.trace_reduction(d, b, none);
+    state.counters["t_dense_ms"] = 1e3 * (thread_cpu_s() - t0);
+    state.counters["rel_diff"] = std::abs(fb - fd) / fd;
+  }
+}
+BENCHMARK(BM_OaInstanceFile)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // ---- Look-back over long sections (solvers/lookback) ------------------------------------------
 // Thesis Eq. 5.2-5.3: O(M·N·l^(n+1)) windows, each an incremental push whose cost is set by the

@@ -1,6 +1,7 @@
 #include "areabench/instance.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -623,13 +624,31 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     // At least 1e-8 (m/s)² (a 1e-4 m/s CTD): a smaller Rω makes Cov(d',d') numerically singular.
     I.svp.noise_variance = p.at("noise_variance_m2_s2").in_range(1e-8, 1e4, "(m/s)^2");
     I.svp.unresolved_variance = p.range_or("unresolved_variance_m2_s2", 0.0, 0, 1e4, "(m/s)^2");
-    // OA memory of one evaluation: Cov(d',d') (M x M, and its Cholesky factor) and Cov(c1,d')
-    // (SVP points x M), M = OA data of the longest path; plus the range/depth correlation tables.
+    // OA memory of one evaluation, M = OA data of the longest path, plus the range/depth
+    // correlation tables. Dense (AREABENCH_OA=dense): Cov(d',d') (M x M, and its Cholesky factor)
+    // and Cov(c1,d') (SVP points x M). Banded (the default, objectives/oa/src/banded_oa.cpp): the
+    // factor's panels M x W, its window (W + 256)², one column block's solve (64 x 4R of data)
+    // and the per-point sums, W = the data within the range cut R of one datum plus a 64-row
+    // block; R = 10.5 Lr (rho_cut = 1e-24, below what the default tolerance picks on sections
+    // of up to 10^6 data with σ/√Rω up to 10^4).
     const double n_svp = static_cast<double>(nr) * nz;
     const double oa_nr = I.section.max_range_m / I.oa.range_step_m + 2, oa_nz = I.auv.depth_max_m / I.oa.depth_step_m + 3;
-    check_memory(file, "oa_grid", "objective analysis of one path (" + std::to_string(static_cast<long long>(max_data)) +
-                 " OA data, " + std::to_string(static_cast<long long>(n_svp)) + " SVP points)",
-                 8.0 * (2 * max_data * max_data + 2 * n_svp * max_data + nr * oa_nr + nz * oa_nz + 4 * oa_nr * oa_nz));
+    const char* oa_env = std::getenv("AREABENCH_OA");
+    const bool dense_oa = oa_env && std::string(oa_env) == "dense";
+    double oa_bytes = 8.0 * (nr * oa_nr + nz * oa_nz + 4 * oa_nr * oa_nz);
+    if (dense_oa) {
+      oa_bytes += 8.0 * (2 * max_data * max_data + 2 * n_svp * max_data);
+    } else {
+      const double per_m = max_data / std::max(I.section.max_range_m, 1.0);  // data per metre of range
+      const double r_cut = 10.5 * I.svp.Lr_m;
+      const double W = std::min(max_data, per_m * (r_cut + I.graph.stage_spacing_m) + 64);
+      const double chunk_rows = std::min(max_data, per_m * 4 * r_cut + 128);
+      oa_bytes += 8.0 * (max_data * W + (W + 256) * (W + 256) + 64 * chunk_rows + 2 * n_svp) + 4.0 * 8 * max_data;
+    }
+    check_memory(file, "oa_grid", std::string("objective analysis of one path (") + (dense_oa ? "dense, " : "banded, ") +
+                 std::to_string(static_cast<long long>(max_data)) + " OA data, " +
+                 std::to_string(static_cast<long long>(n_svp)) + " SVP points)",
+                 oa_bytes);
   }
 
   if (auto w = root.opt("weights")) {
