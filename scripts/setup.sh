@@ -11,6 +11,7 @@ packages=(build-essential cmake ninja-build ccache pkg-config git
   libsqlite3-dev sqlite3 libopenmpi-dev openmpi-bin python3-jsonschema python3-numpy
   libnetcdf-dev netcdf-bin ferret-datasets
   chromium-headless-shell  # the report is checked in headless Chromium (tests/report)
+  time  # /usr/bin/time: per-rank CPU in bench/mpi/mpi_study.sh
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest)  # python/
 # gnuplot without its X11/Qt recommendations: reports render SVG/PNG offline.
 packages_norec=(gnuplot-nox help2man)  # help2man: the man page (cmake/Install.cmake)
