@@ -176,5 +176,28 @@ TEST(BandedOa, EnvironmentIsParsedStrictly) {
   EXPECT_EQ(oa_options_from_environment().method, OaMethod::Banded);
 }
 
+// The instance parser's OA memory estimate (field oa_grid, the refusal import netcdf reports)
+// follows the method: the refusal names the method whose estimate it states.
+TEST(BandedOa, MemoryEstimateFollowsTheMethod) {
+  const std::string file = std::string(AREABENCH_INSTANCES) + "/mb06-b5.json";
+  auto refusal = [&](const char* method) {
+    ::setenv("AREABENCH_MAX_MEMORY_MB", "0.01", 1);
+    if (method) ::setenv("AREABENCH_OA", method, 1);
+    std::string what;
+    try {
+      (void)load_instance(file);
+    } catch (const InputError& e) {
+      what = e.what();
+    }
+    ::unsetenv("AREABENCH_MAX_MEMORY_MB");
+    ::unsetenv("AREABENCH_OA");
+    return what;
+  };
+  const std::string banded = refusal(nullptr), dense = refusal("dense");
+  EXPECT_NE(banded.find("objective analysis of one path (banded"), std::string::npos) << banded;
+  EXPECT_NE(dense.find("objective analysis of one path (dense"), std::string::npos) << dense;
+  EXPECT_NO_THROW((void)load_instance(file));
+}
+
 }  // namespace
 }  // namespace areabench::oa
