@@ -108,6 +108,7 @@ void add_evaluate(CLI::App& app) {
   c->add_option("--tl-maps-mc", *tl_maps_mc, "prior realizations for the MC maps of --tl-maps (0: linear only)")
       ->check(CLI::NonNegativeNumber);
   c->callback([=] {
+    const McRanks ranks;  // under mpirun: the Monte-Carlo truths over the ranks
     if (*with_maps && !*as_json)
       throw Exit{kExitBadInput, "evaluate: --maps needs --json (the maps are JSON arrays; see README.md, JSON contract)"};
     const Instance inst = load_valid_instance(*file);

@@ -107,6 +107,8 @@ void add_solve(CLI::App& app) {
   c->add_flag("--json", o->json, "JSON output");
   c->add_option("--policy-out", o->policy_out, "adaptive_routing: write the policy file (JSON) here");
   c->callback([=] {
+    // Under mpirun: the Monte-Carlo truths over the ranks (an external solver: every rank alone).
+    const std::unique_ptr<McRanks> ranks = o->external.empty() ? std::make_unique<McRanks>() : nullptr;
     // Every option first: bad input ends here with exit 2, before any work.
     SolveOptions so;
     const double time_limit = parse_seconds_option("--time-limit", o->time_limit);

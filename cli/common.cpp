@@ -1,8 +1,10 @@
 #include "common.hpp"
 
+#include "areabench/distribute.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/fileio.hpp"
 #include "areabench/params.hpp"
+#include "areabench/runner/mpi.hpp"
 
 #include <cmath>
 #include <limits>
@@ -10,6 +12,7 @@
 #include <iostream>
 #include <iostream>
 #include <sstream>
+#include <streambuf>
 
 #include <fmt/format.h>
 
@@ -94,7 +97,44 @@ void print_json(const json& j, bool guard) {
 }
 
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option) {
+  if (dist::rank() != 0) return;  // under McRanks rank 0 writes
   areabench::write_file_atomic(path, text, option);
+}
+
+namespace {
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c == EOF ? 0 : c; }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+}  // namespace
+
+struct McRanks::Impl {
+  runner::mpi::World world;
+  std::unique_ptr<runner::mpi::DistributionScope> scope;
+  NullBuffer null;
+  std::streambuf* cout_buf = nullptr;
+};
+
+McRanks::McRanks() : impl_(std::make_unique<Impl>()) {
+  impl_->world = runner::mpi::start();
+  if (!impl_->world.active) return;
+  impl_->scope = std::make_unique<runner::mpi::DistributionScope>(impl_->world);
+  dist::reset_counters();
+  if (impl_->world.rank != 0) impl_->cout_buf = std::cout.rdbuf(&impl_->null);
+}
+
+McRanks::~McRanks() {
+  if (!impl_->world.active) return;
+  std::cout.flush();
+  if (impl_->cout_buf) std::cout.rdbuf(impl_->cout_buf);
+  const dist::Counters c = dist::counters();
+  if (impl_->world.rank == 0 && impl_->world.size > 1)
+    std::cerr << "areabench: " << c.loops << " Monte-Carlo loops over " << impl_->world.size << " ranks, rank 0 computed "
+              << c.local_jobs << " of " << c.jobs << " jobs\n";
+  impl_->scope.reset();
+  runner::mpi::barrier();
+  runner::mpi::stop();
 }
 
 CLI::App& export_group(CLI::App& app) {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,21 @@ std::string totals_note(const std::vector<ObjectiveValue>& v);
 // areabench::write_file_atomic (areabench/fileio.hpp: the output-path policy): `option` names the
 // CLI option in errors (exit 2).
 void write_file_atomic(const std::string& path, const std::string& text, const std::string& option = "--out");
+
+// `mpirun -np K areabench evaluate|solve ...`: while alive, the command's Monte-Carlo loops are
+// split over the ranks (areabench/distribute.hpp, figures identical to one process) and only rank
+// 0 prints to stdout and writes files (write_file_atomic above). Without a launcher: nothing.
+class McRanks {
+ public:
+  McRanks();
+  ~McRanks();
+  McRanks(const McRanks&) = delete;
+  McRanks& operator=(const McRanks&) = delete;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // The `export` subcommand group, created on first use: every `export <what>` adds itself here
 // (cmd_export_*.cpp), so the adders stay independent of each other.

@@ -131,6 +131,36 @@ TEST(MpiStudy, RoutingPlanningTwoRanksBitIdentical) {
                              "replan", "routing_mc_tl.policy");
 }
 
+// evaluate and solve under mpirun (cli McRanks): the same stdout, byte for byte, as one process.
+TEST(MpiStudy, EvaluateAndSolveTwoRanksPrintTheSameJson) {
+#if !AREABENCH_TEST_WITH_MPI
+  GTEST_SKIP() << "this build has no MPI back end (configured with -DAREABENCH_WITH_MPI=OFF): nothing to distribute";
+#else
+  const std::string dir = test::temp_dir("mpi-evaluate");
+  const std::string inst = "'" + test::instance_path("mb06-b5.json") + "'";
+  const std::string problem = "yoyo_params:evaluator=mc,truths=3,realizations=3,threads=1";
+  for (const std::string& args : {"evaluate " + inst + " --problem " + problem + " --params p=20,gamma=0.5 --json",
+                                  "solve " + inst + " --problem " + problem + " --solver lattice --max-evals 3 --json"}) {
+    const auto one = test::cli(args + " 2> /dev/null");
+    ASSERT_EQ(one.code, 0) << args << "\n" << one.output;
+    const std::string out = dir + "/two.json", err = dir + "/two.err";
+    const std::string cmd = "mpirun --oversubscribe --allow-run-as-root -np 2 '" + std::string(AREABENCH_CLI) + "' " + args +
+                            " > '" + out + "' 2> '" + err + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << args << "\n" << test::read_file(err);
+    nlohmann::json a = without_times(nlohmann::json::parse(one.output)), b = without_times(nlohmann::json::parse(test::read_file(out)));
+    EXPECT_EQ(a.dump(), b.dump()) << args;
+    EXPECT_NE(a.dump().find("yoyo_mc.posterior"), std::string::npos) << a.dump();
+    const std::string log = test::read_file(err);
+    long long mine = 0, total = 0;
+    const auto at = log.find("Monte-Carlo loops over 2 ranks, rank 0 computed ");
+    ASSERT_NE(at, std::string::npos) << log;
+    ASSERT_EQ(std::sscanf(log.c_str() + at, "Monte-Carlo loops over 2 ranks, rank 0 computed %lld of %lld", &mine, &total), 2);
+    EXPECT_GT(mine, 0);
+    EXPECT_LT(mine, total);
+  }
+#endif
+}
+
 TEST(MpiStudy, McTlTwoRanksBitIdentical) {
   expect_two_ranks_identical("mctl", "small.json", "linear_tl_path:mc=true,mc_truths=3,mc_realizations=5,mc_threads=1",
                              "greedy", "mc_tl.posterior");
