@@ -64,8 +64,9 @@ std::vector<double> parse_param_values(const ParamProblem& p, const std::string&
 
 namespace {
 
+// The tracks of the reported figure's truths (the test stream under seeding=streams).
 json tracks_json(const YoyoParamsProblem& yp, const std::vector<double>& x) {
-  const auto& obj = yp.yoyo_objective();
+  const auto& obj = yp.report_objective();
   const int p = static_cast<int>(std::lround(x[0]));
   const auto score = obj.score(p, x[1]);
   const auto tracks = obj.tracks(p, x[1]);
@@ -114,10 +115,14 @@ void evaluate_param_problem(const Instance& inst, const std::string& file, Probl
     json j = {{"instance", inst.name}, {"file", file}, {"problem", problem.name()}, {"params", params_object(*pp, x)},
               {"objectives", objectives_json(values)}};
     if (yp) {
-      const auto& o = yp->yoyo_objective();
+      const auto& o = yp->report_objective();
+      const YoyoStreams& st = yp->streams();
       j["evaluator"] = yoyo::to_string(o.options().evaluator);
       j["truths"] = o.options().truths;
-      j["seed"] = o.options().seed;
+      j["seed"] = st.key;
+      j["seeding"] = to_string(st.seeding);
+      j["figures_stream"] = st.seeding == Seeding::Streams ? "test" : "legacy";
+      j["streams"] = runner::yoyo_streams_json(*yp);
       if (o.options().evaluator == yoyo::Evaluator::MonteCarlo) j["realizations"] = o.options().realizations;
     }
     if (!tracks_file.empty()) j["tracks_file"] = tracks_file;

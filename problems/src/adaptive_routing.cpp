@@ -145,7 +145,6 @@ Objective& AdaptiveRoutingProblem::objective() { return *impl_->objective; }
 std::string AdaptiveRoutingProblem::unit() const { return impl_->unit; }
 
 const char* to_string(TerminalCost c) { return c == TerminalCost::McTl ? "mc_tl" : "relin_tl"; }
-const char* to_string(Seeding s) { return s == Seeding::Streams ? "streams" : "legacy"; }
 const char* to_string(TruthStream s) {
   switch (s) {
     case TruthStream::Test: return "test";
@@ -154,19 +153,6 @@ const char* to_string(TruthStream s) {
   }
   return "?";
 }
-
-namespace {
-
-// FNV-1a of a stream name: the name enters the stream seed, so streams with one key differ.
-std::uint64_t name_hash(const char* s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (; *s; ++s) h = (h ^ static_cast<unsigned char>(*s)) * 0x100000001b3ull;
-  return h;
-}
-
-std::uint64_t stream_seed_of(const char* name, std::uint64_t key) { return splitmix64(name_hash(name) ^ splitmix64(key)); }
-
-}  // namespace
 
 StreamInfo AdaptiveRoutingProblem::stream_info(TruthStream s) const {
   StreamInfo i;
@@ -179,7 +165,7 @@ StreamInfo AdaptiveRoutingProblem::stream_info(TruthStream s) const {
     return i;
   }
   i.key = s == TruthStream::Test ? sim_.test_key : sim_.seed;
-  i.seed = stream_seed_of(to_string(s), i.key);
+  i.seed = stream_seed(to_string(s), i.key);
   // A derived seed equal to the legacy seed would alias the legacy TruthSet (never in practice).
   if (i.seed == sim_.seed) i.seed ^= 0x5bd1e995ull;
   return i;
@@ -528,7 +514,7 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
   const sim::TruthSet& truths = impl_->truth_set(ts.stream.seed, sim_.seed);
   const auto& shifts = I.routing ? I.routing->regime_shift_m : std::vector<double>{};
   const std::uint64_t plan_seed =
-      sim_.seeding == Seeding::Legacy ? splitmix64(sim_.seed ^ 0x706c616eull) : stream_seed_of("plan", sim_.seed);
+      sim_.seeding == Seeding::Legacy ? splitmix64(sim_.seed ^ 0x706c616eull) : stream_seed("plan", sim_.seed);
   long long pe = 0;
   std::vector<int> chosen(ts.truths, 0);
   // Under MPI each rank plans its share of the test truths (areabench/distribute.hpp).

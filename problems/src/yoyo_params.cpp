@@ -1,5 +1,6 @@
 #include "areabench/problems/yoyo_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "areabench/errors.hpp"
@@ -9,8 +10,19 @@
 
 namespace areabench {
 
-YoyoParamsProblem::YoyoParamsProblem(const Instance& inst, yoyo::YoyoOptions opt)
-    : objective_(std::make_unique<yoyo::YoyoObjective>(inst, std::move(opt))) {
+namespace {
+yoyo::YoyoOptions choice_options(yoyo::YoyoOptions o, const YoyoStreams& st) {
+  if (st.seeding == Seeding::Streams) o.seed = stream_seed("validation", o.seed);
+  return o;
+}
+}  // namespace
+
+YoyoParamsProblem::YoyoParamsProblem(const Instance& inst, yoyo::YoyoOptions opt, YoyoStreams streams)
+    : objective_(std::make_unique<yoyo::YoyoObjective>(inst, choice_options(opt, streams))), streams_(streams) {
+  streams_.key = opt.seed;
+  if (streams_.seeding == Seeding::Streams)
+    test_ = std::make_unique<yoyo::YoyoObjective>(*objective_, stream_seed("test", streams_.test_key),
+                                                  streams_.test_truths > 0 ? streams_.test_truths : opt.truths);
   const YoyoSpec& Y = objective_->instance().yoyo;
   ParamVariable p{"p", "", true, static_cast<double>(Y.p_min), static_cast<double>(Y.p_max), {}};
   for (int v : Y.grid_p) p.grid.push_back(v);
@@ -45,7 +57,7 @@ void YoyoParamsProblem::check(const Solution& s) const {
 
 std::vector<ObjectiveValue> YoyoParamsProblem::report(const Solution& s) {
   check(s);
-  return objective_->details(s);
+  return report_objective().details(s);
 }
 
 namespace {
@@ -56,6 +68,9 @@ struct YoyoParamsConfig {
   int truths = 0;
   int realizations = 0;
   long long seed = -1;
+  Seeding seeding = Seeding::Streams;
+  std::uint64_t test_key = 1;
+  int test_truths = 0;
   int threads = 0;
   double memo_mb = 0;
 };
@@ -71,8 +86,17 @@ const ParamSet<YoyoParamsConfig>& yoyo_params_params() {
           "mc: posterior realizations R per truth (0: the instance's yoyo.realizations)")
         .range(0, 100000);
     s.add("seed", &YoyoParamsConfig::seed,
-          "seed of truths and noise, common to every (p, gamma) (-1: the instance's yoyo.seed)")
+          "seed of truths and noise, common to every (p, gamma) (-1: the instance's yoyo.seed); seeding=streams: key "
+          "of the validation stream every choice reads")
         .min(-1);
+    s.add_enum("seeding", &YoyoParamsConfig::seeding, {{"streams", Seeding::Streams}, {"legacy", Seeding::Legacy}},
+               "streams: solvers compare (p, gamma) on the validation stream (key seed), the reported figures fly the "
+               "test stream (key test_key); legacy: one stream (seed) for both, the figures before issue 26");
+    s.add("test_key", &YoyoParamsConfig::test_key,
+          "seeding=streams: key of the test stream of the reported figures (no choice reads it)");
+    s.add("test_truths", &YoyoParamsConfig::test_truths,
+          "seeding=streams: truths of the reported figures (0: truths)")
+        .range(0, 100000);
     s.add("threads", &YoyoParamsConfig::threads, "threads over truths (0: all cores)").range(0, 1024);
     s.add("memo_mb", &YoyoParamsConfig::memo_mb,
           "cap (MB) of the score and per-truth memo tables, least recently used evicted; results do not depend on it "
@@ -109,13 +133,13 @@ ProblemInfo yoyo_params_info() {
             o.memo_mb = c.memo_mb;
             // One score f(p, gamma): T truths flown, each with R PE realizations (mc).
             if (o.evaluator == yoyo::Evaluator::MonteCarlo) {
-              const double runs = static_cast<double>(o.truths) * o.realizations;
+              const double runs = static_cast<double>(std::max(o.truths, c.test_truths)) * o.realizations;
               check_mc_options("yoyo_params: evaluator=mc, truths=" + std::to_string(o.truths) + ", realizations=" +
                                    std::to_string(o.realizations) + " (0 or absent: the instance's yoyo block)",
                                runs, pe_march_ops(inst), runs * tl_point_bound(inst));
             }
             o.jacobian = tl::jacobian_options(p);
-            return std::make_unique<YoyoParamsProblem>(inst, o);
+            return std::make_unique<YoyoParamsProblem>(inst, o, YoyoStreams{c.seeding, o.seed, c.test_key, c.test_truths});
           },
           "nothing beyond the instance (the linear and mc evaluators need its \"acoustics\" object)",
           {DecisionSpace::IntegerReal}};

@@ -117,7 +117,7 @@ TEST(LinearTlPath, ExhaustiveAndLookbackFindTheBruteForceOptimum) {
   EXPECT_TRUE(has_svp);
   for (const auto& v : rep) EXPECT_NE(v.name, "mc_tl.posterior");  // MC only on request
   // mc=true: report() adds the Monte-Carlo value, which the same seed reproduces.
-  auto mcp = make_problem("linear_tl_path:mc=true,mc_truths=2,mc_realizations=4", inst);
+  auto mcp = make_problem("linear_tl_path:mc=true,mc_truths=2,mc_realizations=4,mc_seeding=legacy", inst);
   const auto rep_mc = mcp->report(s);
   McOptions mo;
   mo.truths = 2;
@@ -259,6 +259,54 @@ TEST(MonteCarlo, WorkspacesKeepEveryBit) {
       for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], first[i]) << "threads " << threads << ", call " << rep << ", " << i;
     }
   }
+}
+
+// Seed streams of the mc_tl objective (issue 26): evaluate() (what an optimiser compares) reads
+// the validation stream of `seed`, details() (the reported figure) the test stream of test_key.
+// Two paths (a zigzag, a level path): the one picked by evaluate() and every evaluate() value are the same whatever
+// test_key; the reported figures differ. legacy: one stream, the engine on `seed` itself.
+TEST(MonteCarlo, ObjectiveChoosesOnValidationAndReportsOnTheTestStream) {
+  const Instance inst = test::bundled("fig7-10.json");
+  const PathGraph g(inst);
+  std::vector<std::vector<double>> paths{test::zigzag(inst), std::vector<double>(g.stages() + 1, g.start_depth())};
+  auto pick = [&](Objective& o, std::vector<double>& values) {
+    int best = 0;
+    for (size_t i = 0; i < paths.size(); ++i) {
+      Solution s;
+      s.depths_m = paths[i];
+      values.push_back(o.evaluate(s));
+      if (values.back() < values[best]) best = static_cast<int>(i);
+    }
+    return best;
+  };
+  auto a = make_objective("mc_tl:truths=2,realizations=4,threads=1,test_key=1", inst);
+  auto b = make_objective("mc_tl:truths=2,realizations=4,threads=1,test_key=2", inst);
+  std::vector<double> va, vb;
+  const int ca = pick(*a, va), cb = pick(*b, vb);
+  EXPECT_EQ(ca, cb);
+  EXPECT_EQ(va, vb);
+  Solution chosen;
+  chosen.depths_m = paths[ca];
+  const auto da = a->details(chosen), db = b->details(chosen);
+  ASSERT_EQ(da[0].name, "mc_tl.posterior");
+  EXPECT_GT(da[0].value, 0.0);
+  EXPECT_NE(da[0].value, db[0].value);
+  EXPECT_NE(da[0].value, va[ca]);  // the figure is not the one the choice saw
+  McOptions o;
+  o.truths = 2;
+  o.realizations = 4;
+  o.threads = 1;
+  o.seed = stream_seed("test", 1);
+  EXPECT_EQ(da[0].value, MonteCarloTl(inst, o).posterior(paths[ca]).value);
+  // test_truths sizes the reported figure only.
+  auto c = make_objective("mc_tl:truths=2,realizations=4,threads=1,test_truths=3", inst);
+  EXPECT_EQ(c->evaluate(chosen), va[ca]);
+  EXPECT_EQ(c->details(chosen)[2].value, 12.0);  // pe_runs = 3 test truths x 4 realizations
+  auto legacy = make_objective("mc_tl:truths=2,realizations=4,threads=1,seeding=legacy,test_key=5", inst);
+  o.seed = 1;
+  const double direct = MonteCarloTl(inst, o).posterior(paths[ca]).value;
+  EXPECT_EQ(legacy->evaluate(chosen), direct);
+  EXPECT_EQ(legacy->details(chosen)[0].value, direct);
 }
 
 }  // namespace

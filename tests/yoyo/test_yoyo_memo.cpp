@@ -20,7 +20,8 @@ Solution params(double p, double g) {
   return s;
 }
 
-const yoyo::YoyoObjective& yoyo_of(Problem& p) { return dynamic_cast<YoyoParamsProblem&>(p).yoyo_objective(); }
+// The objective behind report() (the test stream under seeding=streams), whose memo the reports fill.
+const yoyo::YoyoObjective& yoyo_of(Problem& p) { return dynamic_cast<YoyoParamsProblem&>(p).report_objective(); }
 
 void expect_within_cap(const LruCacheStats& s, const char* what, bool evicted = true) {
   SCOPED_TRACE(what);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "areabench/problems/adaptive_routing.hpp"
+#include "areabench/problems/yoyo_params.hpp"
 #include "areabench/routing/policy.hpp"
 
 namespace areabench::runner {
@@ -83,6 +84,23 @@ json routing_json(Problem& problem, const SolveSummary& s, const std::string& po
   return r;
 }
 
+json yoyo_streams_json(const Problem& problem) {
+  const auto* y = dynamic_cast<const YoyoParamsProblem*>(&problem);
+  if (!y) return nullptr;
+  const YoyoParamsProblem& yp = *y;
+  const YoyoStreams& st = yp.streams();
+  const auto& v = yp.yoyo_objective().options();
+  const auto& t = yp.report_objective().options();
+  json j = {{"seeding", to_string(st.seeding)}};
+  if (st.seeding == Seeding::Legacy) {
+    j["legacy"] = {{"key", st.key}, {"seed", v.seed}, {"truths", v.truths}, {"used_by", "choices and figures"}};
+    return j;
+  }
+  j["validation"] = {{"key", st.key}, {"seed", v.seed}, {"truths", v.truths}, {"used_by", "every choice (solver evaluations)"}};
+  j["test"] = {{"key", st.test_key}, {"seed", t.seed}, {"truths", t.truths}, {"used_by", "the reported figures only"}};
+  return j;
+}
+
 json solve_json(Problem& problem, const std::string& solver_spec, std::uint64_t seed, const RunOutcome& run,
                 const json& routing) {
   const SolveSummary& s = run.summary;
@@ -94,6 +112,8 @@ json solve_json(Problem& problem, const std::string& solver_spec, std::uint64_t 
   j["objectives"] = objectives_json(run.objectives);
   if (auto* pp = dynamic_cast<ParamProblem*>(&problem)) j["params"] = params_object(*pp, s.solution.params);
   if (!routing.is_null()) j["routing"] = routing;
+  const json ys = yoyo_streams_json(problem);
+  if (!ys.is_null()) j["streams"] = ys;
   return j;
 }
 

@@ -435,8 +435,25 @@ McResult MonteCarloTl::run(const McPrepared& p, int R, Field field, bool keep, E
   return out;
 }
 
+namespace {
+McOptions test_stream_options(McOptions o) {
+  if (o.seeding == Seeding::Legacy) return o;
+  o.seed = stream_seed("test", o.test_key);
+  if (o.test_truths > 0) o.truths = o.test_truths;
+  return o;
+}
+}  // namespace
+
 McTlObjective::McTlObjective(const Instance& inst, McOptions opt, Field field)
-    : mc_(inst, opt), field_(field), unit_(tl_variance_unit(inst)) {}
+    : mc_(inst, test_stream_options(opt)), choice_opt_(opt), field_(field), unit_(tl_variance_unit(inst)) {
+  choice_opt_.seed = stream_seed("validation", opt.seed);
+}
+
+const MonteCarloTl& McTlObjective::choice_engine() {
+  if (choice_opt_.seeding == Seeding::Legacy) return mc_;
+  if (!choice_) choice_ = std::make_unique<MonteCarloTl>(mc_.instance(), choice_opt_);
+  return *choice_;
+}
 
 std::vector<ObjectiveValue> McTlObjective::details(const Solution& s) const {
   const McResult r = mc_.posterior(s.depths_m, field_);
@@ -457,7 +474,17 @@ const ParamSet<McOptions>& mc_params() {
     s.add("realizations", &McOptions::realizations, "posterior realizations R per truth (PE runs = T*R)")
         .range(2, 10000)
         .limit_env("AREABENCH_MC_MAX_REALIZATIONS");
-    s.add("seed", &McOptions::seed, "seed of the common random numbers (same truths and noise for every path)");
+    s.add("seed", &McOptions::seed,
+          "seed of the common random numbers (same truths and noise for every path); seeding=streams: key of the "
+          "validation stream that evaluate() (an optimiser's comparisons) reads");
+    s.add_enum("seeding", &McOptions::seeding, {{"streams", Seeding::Streams}, {"legacy", Seeding::Legacy}},
+               "streams: the reported figure on the test stream (key test_key), comparisons on the validation stream "
+               "(key seed); legacy: both on seed (the figures before issue 26)");
+    s.add("test_key", &McOptions::test_key,
+          "seeding=streams: key of the test stream of the reported figure (nothing that compares paths reads it)");
+    s.add("test_truths", &McOptions::test_truths, "seeding=streams: truths of the reported figure (0: truths)")
+        .range(0, 1000)
+        .limit_env("AREABENCH_MC_MAX_TRUTHS");
     s.add("threads", &McOptions::threads, "worker threads over realizations (0: all cores)")
         .range(0, 256)
         .limit_env("AREABENCH_MAX_THREADS");
@@ -495,8 +522,9 @@ ObjectiveInfo mc_tl_info() {
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Objective> {
             const McObjectiveOptions o = mc_objective_params().read(p);
             // T x R PE runs per path scored, T x R x TL points samples kept.
-            const double runs = static_cast<double>(o.mc.truths) * o.mc.realizations;
-            check_mc_options("mc_tl: truths=" + std::to_string(o.mc.truths) + ", realizations=" +
+            const int T = std::max(o.mc.truths, o.mc.test_truths);
+            const double runs = static_cast<double>(T) * o.mc.realizations;
+            check_mc_options("mc_tl: truths=" + std::to_string(T) + ", realizations=" +
                                  std::to_string(o.mc.realizations),
                              runs, pe_march_ops(inst), runs * tl_point_bound(inst));
             return std::make_unique<McTlObjective>(inst, o.mc, o.field);

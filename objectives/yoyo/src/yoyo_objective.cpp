@@ -61,7 +61,7 @@ YoyoObjective::YoyoObjective(const Instance& inst, YoyoOptions opt)
   if (opt_.truths < 1) throw std::invalid_argument("yoyo: truths must be >= 1 (got " + std::to_string(opt_.truths) + ")");
   if (opt_.evaluator == Evaluator::MonteCarlo && opt_.realizations < 2)
     throw std::invalid_argument("yoyo: realizations must be >= 2 (got " + std::to_string(opt_.realizations) + ")");
-  svp_ = std::make_unique<oa::SvpVarianceObjective>(*inst_);
+  svp_ = std::make_shared<oa::SvpVarianceObjective>(*inst_);
   sim::TruthOptions to;
   to.seed = opt_.seed;
   truths_ = std::make_unique<sim::TruthSet>(svp_->model(), to);
@@ -73,7 +73,7 @@ YoyoObjective::YoyoObjective(const Instance& inst, YoyoOptions opt)
       break;
     case Evaluator::Linear: {
       tl::JacobianOptions jo = opt_.jacobian;
-      linear_ = std::make_unique<tl::LinearTlObjective>(*inst_, jo);
+      linear_ = std::make_shared<tl::LinearTlObjective>(*inst_, jo);
       unit_ = linear_->unit();
       prior_total_ = linear_->prior_total();
       unresolved_total_ = linear_->unresolved_total();
@@ -85,11 +85,39 @@ YoyoObjective::YoyoObjective(const Instance& inst, YoyoOptions opt)
       mo.realizations = opt_.realizations;
       mo.seed = opt_.seed;
       mo.threads = 1;  // the truths run in parallel here
-      mc_ = std::make_unique<tl::MonteCarloTl>(*inst_, mo);
+      mc_ = std::make_shared<tl::MonteCarloTl>(*inst_, mo);
       unit_ = tl::tl_variance_unit(*inst_);
       break;
     }
   }
+}
+
+YoyoObjective::YoyoObjective(const YoyoObjective& other, std::uint64_t seed, int truths)
+    : inst_(other.inst_),
+      opt_(other.opt_),
+      svp_(other.svp_),
+      linear_(other.linear_),
+      mc_(other.mc_),
+      unit_(other.unit_),
+      prior_total_(other.prior_total_),
+      unresolved_total_(other.unresolved_total_),
+      scores_(memo_bytes(opt_.memo_mb) / 4,
+              [](const std::pair<int, double>&, const YoyoScore& v) {
+                return sizeof(std::pair<int, double>) + sizeof(YoyoScore) + v.per_truth.capacity() * sizeof(TruthScore);
+              }),
+      reductions_(memo_bytes(opt_.memo_mb) / 4 * 3,
+                  [](const ReductionKey& k, const double&) {
+                    return sizeof(ReductionKey) + k.capacity() * sizeof(ReductionKey::value_type) + sizeof(double);
+                  }),
+      mc_memo_(memo_bytes(opt_.memo_mb) / 4 * 3, [](const McKey& k, const TruthScore&) {
+        return sizeof(McKey) + k.second.capacity() * sizeof(double) + sizeof(TruthScore);
+      }) {
+  if (truths < 1) throw std::invalid_argument("yoyo: truths must be >= 1 (got " + std::to_string(truths) + ")");
+  opt_.seed = seed;
+  opt_.truths = truths;
+  sim::TruthOptions to;
+  to.seed = seed;
+  truths_ = std::make_unique<sim::TruthSet>(svp_->model(), to);
 }
 
 YoyoObjective::~YoyoObjective() = default;

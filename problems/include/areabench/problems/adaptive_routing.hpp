@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "areabench/problem.hpp"
+#include "areabench/random.hpp"
 #include "areabench/registry.hpp"
 
 namespace areabench {
@@ -54,8 +55,7 @@ inline constexpr int kValidationTruthBase = 2000000;  // base-path validation tr
 enum class TerminalCost { McTl, RelinTl };
 const char* to_string(TerminalCost c);  // "mc_tl" | "relin_tl"
 
-enum class Seeding { Streams, Legacy };
-const char* to_string(Seeding s);  // "streams" | "legacy"
+// Seeding (streams | legacy) and stream_seed(): areabench/random.hpp.
 enum class TruthStream { Test, Train, Validation };
 const char* to_string(TruthStream s);  // "test" | "train" | "validation"
 

@@ -25,8 +25,11 @@ nlohmann::json params_object(const ParamProblem& p, const std::vector<double>& x
 // other problem, a run without a policy, or an invalid one. Runs the test evaluation of the policy
 // (cached by the problem).
 nlohmann::json routing_json(Problem& problem, const SolveSummary& s, const std::string& policy_file);
+// yoyo_params: which truths produced what (issue 26): {"seeding", "validation": {key, seed,
+// truths, used_by}, "test": {...}} (streams) or {"seeding", "legacy": {...}}. Null for any other problem.
+nlohmann::json yoyo_streams_json(const Problem& problem);
 // summary_json plus solver (the spec as given), problem, instance, seed, objectives, params
-// (parameter problems) and routing (when not null).
+// (parameter problems), routing (when not null) and streams (yoyo_params).
 nlohmann::json solve_json(Problem& problem, const std::string& solver_spec, std::uint64_t seed, const RunOutcome& run,
                           const nlohmann::json& routing);
 

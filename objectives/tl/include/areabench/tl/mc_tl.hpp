@@ -32,6 +32,7 @@
 #include "areabench/oa/dataset_cache.hpp"
 #include "areabench/oa/oa.hpp"
 #include "areabench/params.hpp"
+#include "areabench/random.hpp"
 #include "areabench/tl/jacobian.hpp"
 #include "areabench/tl/setup.hpp"
 
@@ -77,6 +78,13 @@ struct McOptions {
   std::uint64_t seed = 1;
   int threads = 0;            // 0: hardware concurrency
   bool unresolved = true;     // add N(0, Λc2) at SVP points to posterior realizations
+  // Read by McTlObjective only (the engine uses `seed` as given). streams: the objective's
+  // evaluate() (what an optimiser compares) draws from the validation stream
+  // stream_seed("validation", seed), details() (the reported figure) from the test stream
+  // stream_seed("test", test_key) with test_truths truths (0: truths). legacy: `seed` for both.
+  Seeding seeding = Seeding::Streams;
+  std::uint64_t test_key = 1;
+  int test_truths = 0;
 };
 
 struct McResult {
@@ -135,6 +143,7 @@ class MonteCarloTl {
   const PeSetup& setup() const { return setup_; }
   const oa::OaModel& model() const { return *model_; }
   const McOptions& options() const { return opt_; }
+  const Instance& instance() const { return *inst_; }
   // Posterior (Eq. 5.23) for a path of depths z0..zN; field Tlr (default) or Tl.
   McResult posterior(const std::vector<double>& depths_m, Field field = Field::Tlr, bool keep_samples = false) const;
   // A-priori variance: realizations c̄ + C1 (no data, no Λc2), `realizations` of them (truths
@@ -189,6 +198,9 @@ class MonteCarloTl {
   std::shared_ptr<WorkerPool> workers_;
 };
 
+// Seed streams (McOptions::seeding): evaluate() scores a path on the validation stream, details()
+// on the test stream (legacy: both on `seed`), so a path chosen by comparing evaluate() values is
+// reported on truths the choice never read.
 class McTlObjective : public Objective {
  public:
   McTlObjective(const Instance& inst, McOptions opt, Field field);
@@ -197,13 +209,18 @@ class McTlObjective : public Objective {
   Sense sense() const override { return Sense::Minimize; }
   // posterior (primary, expected posterior variance), std_error, pe_runs.
   std::vector<ObjectiveValue> details(const Solution& s) const override;
+  // The engine of the reported figure (details(): the test stream under seeding=streams).
   const MonteCarloTl& engine() const { return mc_; }
+  // The engine of evaluate() (the validation stream under seeding=streams; legacy: engine()).
+  const MonteCarloTl& choice_engine();
 
  protected:
-  double do_evaluate(const Solution& s) override { return mc_.posterior(s.depths_m, field_).value; }
+  double do_evaluate(const Solution& s) override { return choice_engine().posterior(s.depths_m, field_).value; }
 
  private:
   MonteCarloTl mc_;
+  McOptions choice_opt_;
+  std::unique_ptr<MonteCarloTl> choice_;  // built on first evaluate() (streams only)
   Field field_;
   std::string unit_;
 };

@@ -85,6 +85,9 @@ struct YoyoScore {
 class YoyoObjective : public Objective {
  public:
   YoyoObjective(const Instance& inst, YoyoOptions opt);
+  // The evaluators of `other` (PE set-up, Jacobian, MC engine: shared, not rebuilt) on other
+  // truths: `truths` truths of seed `seed` (the test stream of yoyo_params), own memo tables.
+  YoyoObjective(const YoyoObjective& other, std::uint64_t seed, int truths);
   ~YoyoObjective() override;
   std::string name() const override;   // "yoyo_linear" | "yoyo_mc" | "yoyo_svp"
   std::string unit() const override { return unit_; }
@@ -118,9 +121,9 @@ class YoyoObjective : public Objective {
   std::shared_ptr<const Instance> inst_;
   YoyoOptions opt_;
   std::unique_ptr<sim::TruthSet> truths_;
-  std::unique_ptr<oa::SvpVarianceObjective> svp_;
-  std::unique_ptr<tl::LinearTlObjective> linear_;
-  std::unique_ptr<tl::MonteCarloTl> mc_;
+  std::shared_ptr<oa::SvpVarianceObjective> svp_;
+  std::shared_ptr<tl::LinearTlObjective> linear_;
+  std::shared_ptr<tl::MonteCarloTl> mc_;
   std::string unit_;
   double prior_total_ = 0, unresolved_total_ = 0;
   mutable LruCache<std::pair<int, double>, YoyoScore> scores_;
