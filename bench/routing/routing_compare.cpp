@@ -2,7 +2,10 @@
 // rules share the test simulation (and kernel_q / knn their training simulation), scored on the
 // same test truths. Prints, per rule, the test mean ± SE, the paired difference to the base path
 // and to the best static candidate in hindsight (a bound: picked on the test truths), with z, and
-// the oracle; JSON with --json. Which stream produced which number is printed with them.
+// the oracle; JSON with --json. Which stream produced which number is printed with them. With
+// power_truths >= 2 in the problem spec (default 20) each rule is also flown on that many
+// validation truths: the power calculation (test truths needed at 3 SE, 95 % power, and the
+// smallest effect the test count resolves), and a plain "NOT significant" line when |z| < 3.
 //   routing_compare INSTANCE PROBLEM_SPEC SOLVER_SPEC... [--json] [--policy-dir DIR]
 // e.g. routing_compare instances/mb06-b5.json adaptive_routing:test_truths=200,realizations=10
 //        static oracle kernel_q:T_train=60 knn:T_train=60 replan:R=6 rollout:R=4,M=2 (one line)
@@ -110,12 +113,46 @@ int main(int argc, char** argv) {
       }
       if (meta.contains("training") && meta["training"].contains("adaptivity")) r["adaptivity"] = meta["training"]["adaptivity"];
       for (const auto& [k, v] : s.stats) r["stats"][k] = v;
+      const int n = static_cast<int>(e.policy_cost.size());
+      const bool sig_static = dse > 0 && std::abs(dm) > kPowerZ * dse, sig_base = bse > 0 && std::abs(bm) > kPowerZ * bse;
+      r["significant_vs_best_static"] = sig_static;
+      r["significant_vs_base"] = sig_base;
+      std::string power_line;
+      if (rp.sim_options().power_truths >= 2 && pol.rule != routing::Rule::Static) {
+        const RoutingPower w = rp.validation_power(pol);
+        const long long need_b = test_truths_needed(w.minus_base_sd, w.minus_base_mean);
+        const long long need_s = test_truths_needed(w.minus_best_static_sd, w.minus_best_static_mean);
+        const double mde_b = min_detectable_effect(w.minus_base_sd, n), mde_s = min_detectable_effect(w.minus_best_static_sd, n);
+        r["power"] = {{"stream", "validation"}, {"key", w.stream.key}, {"truths", w.truths},
+                      {"vs_base", {{"validation_mean", w.minus_base_mean}, {"validation_sd", w.minus_base_sd},
+                                   {"test_truths_needed", need_b < 0 ? json(nullptr) : json(need_b)}, {"min_detectable_effect", mde_b}}},
+                      {"vs_best_static", {{"validation_candidate", w.best_static}, {"validation_mean", w.minus_best_static_mean},
+                                          {"validation_sd", w.minus_best_static_sd},
+                                          {"test_truths_needed", need_s < 0 ? json(nullptr) : json(need_s)},
+                                          {"min_detectable_effect", mde_s}}}};
+        auto need_text = [](long long k) { return k < 0 ? std::string("no count (zero effect)") : std::to_string(k); };
+        power_line = "    power (validation, " + std::to_string(w.truths) + " truths): vs base " + std::to_string(w.minus_base_mean) +
+                     " (sd " + std::to_string(w.minus_base_sd) + ") needs " + need_text(need_b) +
+                     " test truths, vs best static " + std::to_string(w.minus_best_static_mean) + " (sd " +
+                     std::to_string(w.minus_best_static_sd) + ") needs " + need_text(need_s) + "; " + std::to_string(n) +
+                     " test truths resolve |diff| >= " + std::to_string(mde_s) + " vs best static, " + std::to_string(mde_b) +
+                     " vs base (3 SE, 95 % power)\n";
+      }
       out["rules"].push_back(r);
-      if (!as_json)
+      if (!as_json) {
         std::printf("%-34s %10.2f ± %7.2f  −base %9.2f ± %6.2f  −best_static(c%d) %9.2f ± %6.2f (z %5.2f)  left %3.0f %%  "
                     "oracle %9.2f  %6.0f s\n",
                     args[i].c_str(), e.policy_mean, e.policy_se, bm, bse, e.best_static, dm, dse, dse > 0 ? dm / dse : 0.0,
                     100 * e.left_base_fraction, e.oracle_mean, wall);
+        if (pol.rule != routing::Rule::Static && pol.rule != routing::Rule::Oracle) {
+          std::printf("    vs best static: %s (z %.2f); vs base: %s (z %.2f)\n",
+                      sig_static ? (dm < 0 ? "better by more than 3 SE" : "WORSE by more than 3 SE") : "NOT significant at 3 SE",
+                      dse > 0 ? dm / dse : 0.0,
+                      sig_base ? (bm < 0 ? "better by more than 3 SE" : "WORSE by more than 3 SE") : "NOT significant at 3 SE",
+                      bse > 0 ? bm / bse : 0.0);
+          std::fputs(power_line.c_str(), stdout);
+        }
+      }
       std::fflush(stdout);
     }
     if (as_json) std::cout << out.dump(1) << "\n";

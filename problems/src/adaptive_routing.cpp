@@ -418,27 +418,43 @@ RoutingSimulation AdaptiveRoutingProblem::simulate_stream(const std::vector<std:
   return out;
 }
 
-int AdaptiveRoutingProblem::regime_of(int t) const {
+RoutingSimulation AdaptiveRoutingProblem::simulate_truths(const std::vector<std::vector<double>>& cands, int groups,
+                                                          TruthStream stream, int first, int count) const {
+  if (first < 0) throw std::invalid_argument("adaptive_routing: truth index must be >= 0");
+  StreamInfo si = stream_info(stream);
+  si.first += first;
+  return simulate_stream(cands, groups, si, count, {});
+}
+
+int AdaptiveRoutingProblem::regime_of(int i, TruthStream stream) const {
   const auto& shifts = impl_->inst.routing ? impl_->inst.routing->regime_shift_m : std::vector<double>{};
   if (shifts.empty()) return -1;
-  return static_cast<int>(splitmix64(sim_.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
+  const StreamInfo si = stream_info(stream);
+  const std::uint64_t t = static_cast<std::uint64_t>(si.first + i);
+  return static_cast<int>(splitmix64(si.seed * 0x100000001b3ull + t + 0x7e9) % shifts.size());
 }
 
-double AdaptiveRoutingProblem::measured_c(const sim::TruthField& field, int t, double shift, double r_m, double z_m) const {
+double AdaptiveRoutingProblem::measured_c(const sim::TruthSet& truths, const sim::TruthField& field, int t, double shift,
+                                          double r_m, double z_m) const {
   const bool regimes = impl_->inst.routing && !impl_->inst.routing->regime_shift_m.empty();
   const double truth = regimes ? field.mean(r_m, std::max(0.0, z_m - shift)) + field.c1(r_m, z_m) : field.c(r_m, z_m);
-  return truth + impl_->truths->noise_at(t, r_m, z_m);
+  return truth + truths.noise_at(t, r_m, z_m);
 }
 
-std::vector<routing::CtdSample> AdaptiveRoutingProblem::measure_path(const std::vector<double>& path, int t) const {
+std::vector<routing::CtdSample> AdaptiveRoutingProblem::measure_path(const std::vector<double>& path, int i,
+                                                                     TruthStream stream) const {
   check_candidates({path});
-  const sim::TruthField field = impl_->truths->truth(t);
-  const int regime = regime_of(t);
+  if (i < 0) throw std::invalid_argument("adaptive_routing: truth index must be >= 0");
+  const StreamInfo si = stream_info(stream);
+  const sim::TruthSet& truths = impl_->truth_set(si.seed, sim_.seed);
+  const int t = si.first + i;
+  const sim::TruthField field = truths.truth(t);
+  const int regime = regime_of(i, stream);
   const double shift = regime < 0 ? 0.0 : impl_->inst.routing->regime_shift_m[regime];
   const sim::Track track = sim::path_track(impl_->inst, path);
   std::vector<routing::CtdSample> out;
   out.reserve(track.samples.size());
-  for (const auto& s : track.samples) out.push_back({s.r_m, s.z_m, measured_c(field, t, shift, s.r_m, s.z_m)});
+  for (const auto& s : track.samples) out.push_back({s.r_m, s.z_m, measured_c(truths, field, t, shift, s.r_m, s.z_m)});
   return out;
 }
 
@@ -492,7 +508,8 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
   const PlanningOptions po = planning_of(p);
   const bool rollout = p.rule == routing::Rule::Rollout;
   const std::string key = nlohmann::json(p.candidates).dump() + "|" + routing::to_string(p.rule) + "|" +
-                          std::to_string(po.realizations) + "|" + std::to_string(po.completions);
+                          std::to_string(po.realizations) + "|" + std::to_string(po.completions) + "|" +
+                          to_string(ts.stream.stream) + "|" + std::to_string(ts.stream.seed) + "|" + std::to_string(ts.truths);
   {
     std::lock_guard<std::mutex> lk(impl_->cache_mu);
     auto it = impl_->plan_cache.find(key);
@@ -648,8 +665,42 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
   return chosen;
 }
 
-RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy& p) {
-  const RoutingSimulation& s = test_simulation(p);
+RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy& p) { return evaluate_on(p, test_simulation(p)); }
+
+double min_detectable_effect(double sd, int n) { return n > 0 ? (kPowerZ + kPowerZQuantile) * sd / std::sqrt(static_cast<double>(n)) : HUGE_VAL; }
+
+long long test_truths_needed(double sd, double delta) {
+  if (delta == 0) return -1;
+  const double n = std::ceil(std::pow((kPowerZ + kPowerZQuantile) * sd / std::abs(delta), 2));
+  return n < 9e18 ? static_cast<long long>(n) : -1;
+}
+
+RoutingPower AdaptiveRoutingProblem::validation_power(const routing::Policy& p) {
+  if (sim_.power_truths < 2)
+    throw std::invalid_argument("adaptive_routing: the power calculation needs power_truths >= 2 (got " +
+                                std::to_string(sim_.power_truths) + ")");
+  const auto vs = simulate_cached(p.candidates, p.groups, TruthStream::Validation, sim_.power_truths);
+  const RoutingEvaluation e = evaluate_on(p, *vs);
+  RoutingPower w;
+  w.stream = vs->stream;
+  w.truths = vs->truths;
+  w.best_static = e.best_static;
+  auto mean_sd = [](const std::vector<double>& a, const std::vector<double>& b, double& m, double& sd) {
+    const size_t n = a.size();
+    m = 0;
+    for (size_t i = 0; i < n; ++i) m += (a[i] - b[i]) / static_cast<double>(n);
+    double ss = 0;
+    for (size_t i = 0; i < n; ++i) ss += (a[i] - b[i] - m) * (a[i] - b[i] - m);
+    sd = n >= 2 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
+  };
+  std::vector<double> bs(vs->truths);
+  for (int t = 0; t < vs->truths; ++t) bs[t] = vs->c(t, e.best_static);
+  mean_sd(e.policy_cost, e.base_cost, w.minus_base_mean, w.minus_base_sd);
+  mean_sd(e.policy_cost, bs, w.minus_best_static_mean, w.minus_best_static_sd);
+  return w;
+}
+
+RoutingEvaluation AdaptiveRoutingProblem::evaluate_on(const routing::Policy& p, const RoutingSimulation& s) {
   RoutingEvaluation e;
   const int T = s.truths;
   int left = 0;
@@ -767,6 +818,10 @@ const ParamSet<ProblemConfig>& problem_params() {
                "(test t = 0.., training 1000000.., validation 2000000..), the results before issue 26");
     s.add("test_key", &ProblemConfig::test_key,
           "seeding=streams: key of the test stream (read by the evaluation only: no training or choice sees it)");
+    s.add("power_truths", &ProblemConfig::power_truths,
+          "validation truths of the power calculation of solve --json (routing.power; 0: none): the policy's paired "
+          "differences there give the test truths needed at 3 SE")
+        .range(0, kTrainTruthBase - 1);
     s.add("threads", &ProblemConfig::threads, "MC / tangent-PE threads (0: hardware concurrency)").range(0, 1024).limit_env("AREABENCH_MAX_THREADS");
     s.add_enum("terminal_cost", &ProblemConfig::terminal_cost, {{"mc_tl", TerminalCost::McTl}, {"relin_tl", TerminalCost::RelinTl}},
                "g_N per (truth, candidate): mc_tl (MC posterior TLr variance) or relin_tl (TLr re-linearised at the truth's "

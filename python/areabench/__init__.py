@@ -199,10 +199,12 @@ class RoutingEnv:
     path), else the candidates of a policy file's JSON text ``policy`` (e.g. kernel_q's, from
     ``solve(..., policy_out=...)``), else the tree the routing solvers build by default.
 
-    ``obs = env.reset(truth)`` flies truth ``truth`` (the test truths are 0..test_truths-1, the
-    ones ``solve`` scores kernel_q on) to the first decision node; ``obs, cost, done =
+    ``obs = env.reset(truth, stream="test")`` flies truth ``truth`` of the problem's ``stream``
+    ("test", "train" or "validation", under the problem's ``seeding``; the test truths are
+    0..test_truths-1, the ones ``solve`` scores kernel_q on: learn on "train" / "validation",
+    report on "test") to the first decision node; ``obs, cost, done =
     env.step(z)`` flies to the next waypoint ``z`` (one of ``obs["choices_m"]``) and on to the next
-    decision node. ``obs``: ``truth``, ``stage`` (waypoints flown), ``path_m``, ``samples`` ((n, 3)
+    decision node. ``obs``: ``truth``, ``stream``, ``stage`` (waypoints flown), ``path_m``, ``samples`` ((n, 3)
     array of r_m, z_m, c_m_s: every CTD sample so far, in flight order, truth plus noise),
     ``new_samples`` (how many of them are new), ``choices_m``, ``candidates`` (still possible).
     ``cost`` is 0 until ``done``, then the problem's terminal cost of the path flown on that truth
@@ -225,19 +227,19 @@ class RoutingEnv:
     done = property(lambda self: self._e.done)
     cost = property(lambda self: self._e.cost, doc="the terminal cost once done, else None")
 
-    def reset(self, truth):
-        return self._e.reset(truth)
+    def reset(self, truth, stream="test"):
+        return self._e.reset(truth, stream)
 
     def step(self, z):
         return self._e.step(float(z))
 
-    def score(self, policy, truths=None):
-        """Mean cost ± standard error of ``policy(obs) -> next waypoint`` over the test truths
-        (default 0..test_truths-1); returns {"mean", "se", "costs", "unit"}."""
+    def score(self, policy, truths=None, stream="test"):
+        """Mean cost ± standard error of ``policy(obs) -> next waypoint`` over truths of ``stream``
+        (default the test truths 0..test_truths-1); returns {"mean", "se", "costs", "unit"}."""
         truths = range(self.test_truths) if truths is None else truths
         costs = []
         for t in truths:
-            obs = self.reset(t)
+            obs = self.reset(t, stream)
             while not self.done:
                 obs, _, _ = self.step(policy(obs))
             costs.append(self.cost)

@@ -1,10 +1,12 @@
 // areabench.RoutingEnv: the adaptive_routing problem as an environment (python/README.md). A
 // vehicle flies a candidate tree (base path + branches, thesis Fig. 7-15) on one truth of the
-// problem's truth stream: reset(t) flies to the first decision node, step(z) flies to the next
+// problem's truth streams (under its seeding; test by default): reset(t, stream) flies to the first
+// decision node, step(z) flies to the next
 // waypoint z and on to the next decision node; the observations are the CTD samples measured so
 // far (AdaptiveRoutingProblem::measure_path: the values the problem's own simulation measures),
 // the cost at the end is the problem's terminal cost of the candidate flown on that truth
-// (AdaptiveRoutingProblem::simulate), the number the test evaluation of kernel_q uses.
+// (AdaptiveRoutingProblem::simulate_truths), on the test stream the number the test evaluation of
+// kernel_q uses.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -36,6 +38,7 @@ struct PyRoutingEnv {
   std::mutex mutex;
   // Episode.
   int truth = -1;
+  TruthStream stream = TruthStream::Test;
   int stage = 0;                          // waypoints flown after z0
   std::vector<int> live;                  // candidates whose z0..z_stage match the path flown
   std::vector<routing::CtdSample> track;  // the samples of a live candidate (prefix shared)
@@ -45,7 +48,7 @@ struct PyRoutingEnv {
 
   // The terminal cost of the (only) live candidate on this truth.
   void conclude() {
-    const RoutingSimulation s = problem->simulate({candidates[live.front()]}, 1, truth, 1);
+    const RoutingSimulation s = problem->simulate_truths({candidates[live.front()]}, 1, stream, truth, 1);
     cost = s.cost.front();
   }
 
@@ -101,6 +104,7 @@ py::dict observation(PyRoutingEnv& e) {
   std::vector<double> path(e.candidates[e.live.front()].begin(), e.candidates[e.live.front()].begin() + e.stage + 1);
   py::dict d;
   d["truth"] = e.truth;
+  d["stream"] = to_string(e.stream);
   d["stage"] = e.stage;
   d["path_m"] = path;
   d["samples"] = all;  // (n, 3): r_m, z_m, c_m_s of every sample so far, in flight order
@@ -157,25 +161,31 @@ void bind_routing(py::module_& m) {
                              })
       .def(
           "reset",
-          [](PyRoutingEnv& e, int truth) {
+          [](PyRoutingEnv& e, int truth, const std::string& stream) {
             if (truth < 0) throw InputError("(RoutingEnv)", "truth", "a truth index >= 0");
+            TruthStream st;
+            if (stream == "test") st = TruthStream::Test;
+            else if (stream == "train") st = TruthStream::Train;
+            else if (stream == "validation") st = TruthStream::Validation;
+            else throw InputError("(RoutingEnv)", "stream", "test, train or validation, got '" + stream + "'");
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(e.mutex);
               e.truth = truth;
+              e.stream = st;
               e.stage = 0;
               e.seen = 0;
               e.done = false;
               e.live.clear();
               for (size_t c = 0; c < e.candidates.size(); ++c) e.live.push_back(static_cast<int>(c));
               e.cost = std::nan("");
-              e.track = e.problem->measure_path(e.candidates.front(), truth);
+              e.track = e.problem->measure_path(e.candidates.front(), truth, st);
               e.advance();
               if (e.done) e.conclude();
             }
             return observation(e);
           },
-          py::arg("truth"))
+          py::arg("truth"), py::arg("stream") = "test")
       .def(
           "step",
           [](PyRoutingEnv& e, double z) {
@@ -196,7 +206,7 @@ void bind_routing(py::module_& m) {
               e.fly(z);
               // The samples so far belong to every live candidate (a segment's samples depend on its
               // two waypoints only): re-measure along one of them.
-              e.track = e.problem->measure_path(e.candidates[e.live.front()], e.truth);
+              e.track = e.problem->measure_path(e.candidates[e.live.front()], e.truth, e.stream);
               e.advance();
               if (e.done) {
                 e.conclude();

@@ -10,14 +10,16 @@ import pytest
 import areabench
 from conftest import cli, instance_file
 
-# RoutingEnv numbers its truths as the legacy single stream (python/README.md).
-PROBLEM = {"test_truths": 4, "realizations": 4, "seeding": "legacy"}
+# RoutingEnv follows the problem's seeding (python/README.md): the default disjoint streams
+# (truth t = test truth t of test_key's stream) and the legacy single stream (truth ids as before).
+PROBLEM = {"test_truths": 4, "realizations": 4}
 
 
-@pytest.fixture(scope="module")
-def routing(tmp_path_factory):
+@pytest.fixture(scope="module", params=["streams", "legacy"])
+def routing(tmp_path_factory, request):
     d = tmp_path_factory.mktemp("routing")
-    prob = areabench.Problem(instance_file("thermocline-regimes.json"), "adaptive_routing", **PROBLEM)
+    prob = areabench.Problem(instance_file("thermocline-regimes.json"), "adaptive_routing", seeding=request.param,
+                             **PROBLEM)
     kq = areabench.solve(prob, "kernel_q", T_train=8, policy_out=str(d / "kq.json"))
     assert kq["status"] == "feasible", kq["message"]
     return prob, kq, str(d / "kq.json")
@@ -94,3 +96,19 @@ def test_bad_steps_and_problems(routing):
         areabench.RoutingEnv(areabench.Problem(instance_file("small.json"), "svp_path"))
     with pytest.raises(areabench.InfeasibleError):
         areabench.RoutingEnv(prob, candidates=[[5.0] * 3])
+
+
+def test_streams_are_other_truths(routing):
+    prob, kq, policy_file = routing
+    env = areabench.RoutingEnv(prob, policy=open(policy_file).read())
+    test0 = env.reset(0)
+    assert test0["stream"] == "test"
+    s_test = test0["samples"].copy()
+    train0 = env.reset(0, "train")
+    assert train0["stream"] == "train" and train0["samples"].shape == s_test.shape
+    assert not np.array_equal(train0["samples"][:, 2], s_test[:, 2])  # another truth, same positions
+    assert np.array_equal(train0["samples"][:, :2], s_test[:, :2])
+    val = env.score(lambda obs: env.candidates[0][obs["stage"] + 1], truths=[0, 1], stream="validation")
+    assert val["costs"] != kq["routing"]["base_cost"][:2]
+    with pytest.raises(areabench.InputError, match="stream"):
+        env.reset(0, "tset")

@@ -12,7 +12,7 @@ areabench_warnings(test_routing_training)
 gtest_discover_tests(test_routing_training DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_executable(test_routing_streams test_streams.cpp)
-target_link_libraries(test_routing_streams PRIVATE areabench_all nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(test_routing_streams PRIVATE areabench_all areabench_runner nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_routing_streams PRIVATE AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances")
 areabench_warnings(test_routing_streams)
 gtest_discover_tests(test_routing_streams DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

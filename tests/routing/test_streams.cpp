@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "areabench/problems/adaptive_routing.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/routing/policy.hpp"
+#include "areabench/runner/solve_json.hpp"
 #include "areabench/version.hpp"
 
 using namespace areabench;
@@ -137,6 +139,78 @@ TEST(RoutingPlanning, ReplanAndRolloutDecideAtEveryNodeOnThePosterior) {
     // Replan reads the data on this instance (the regime); rollout at this tiny size (M = 2
     // completions of 2 realizations) stays on one candidate, so only its structure is checked.
     std::set<int> distinct(e.chosen.begin(), e.chosen.end());
-    if (!rollout) EXPECT_GE(distinct.size(), 2u) << spec << ": the same candidate for every truth";
+    if (!rollout) {
+      EXPECT_GE(distinct.size(), 2u) << spec << ": the same candidate for every truth";
+    }
   }
+}
+
+// The power calculation (solve --json routing.power) reads the validation stream only: the same
+// whatever test_key, and its figures follow from the validation paired differences:
+// min_detectable_effect = (3 + 1.645) sd / sqrt(test truths), test_truths_needed =
+// ceil(((3 + 1.645) sd / |mean|)^2). routing.best_static.significant says whether |diff| > 3 SE.
+TEST(RoutingStreams, PowerCalculationReadsTheValidationStreamOnly) {
+  const Instance inst = regimes();
+  const std::string spec = "kernel_q:T_train=12";
+  auto a = make_problem("adaptive_routing:test_truths=6,realizations=3,test_key=1,power_truths=8", inst);
+  auto b = make_problem("adaptive_routing:test_truths=6,realizations=3,test_key=2,power_truths=8", inst);
+  const SolveSummary sa = make_solver(spec)->solve(*a, SolveOptions{});
+  const SolveSummary sb = make_solver(spec)->solve(*b, SolveOptions{});
+  ASSERT_EQ(sa.status, SolveStatus::Feasible) << sa.message;
+  const nlohmann::json ja = runner::routing_json(*a, sa, ""), jb = runner::routing_json(*b, sb, "");
+  const nlohmann::json pa = ja.at("power"), pb = jb.at("power");
+  EXPECT_EQ(pa.at("stream"), "validation");
+  EXPECT_EQ(pa.at("truths"), 8);
+  EXPECT_EQ(pa.at("test_truths"), 6);
+  for (const char* side : {"vs_base", "vs_best_static"}) {
+    SCOPED_TRACE(side);
+    for (const char* k : {"validation_mean", "validation_sd", "test_truths_needed", "min_detectable_effect"})
+      EXPECT_EQ(pa.at(side).at(k), pb.at(side).at(k)) << k;
+    EXPECT_NE(pa.at(side).at("test_diff"), pb.at(side).at("test_diff"));  // the test figures do move
+    const double sd = pa.at(side).at("validation_sd").get<double>(), m = pa.at(side).at("validation_mean").get<double>();
+    EXPECT_GT(sd, 0.0);
+    EXPECT_NEAR(pa.at(side).at("min_detectable_effect").get<double>(), (3 + 1.6448536269514722) * sd / std::sqrt(6.0),
+                1e-12 * sd);
+    ASSERT_TRUE(pa.at(side).at("test_truths_needed").is_number_integer());
+    EXPECT_EQ(pa.at(side).at("test_truths_needed").get<long long>(),
+              static_cast<long long>(std::ceil(std::pow((3 + 1.6448536269514722) * sd / std::abs(m), 2))));
+    const double d = pa.at(side).at("test_diff").get<double>(), se = pa.at(side).at("test_se").get<double>();
+    EXPECT_EQ(pa.at(side).at("significant").get<bool>(), se > 0 && std::abs(d) > 3 * se);
+  }
+  EXPECT_EQ(ja.at("best_static").at("significant"), pa.at("vs_best_static").at("significant"));
+  // The oracle's validation differences, recomputed from the validation simulation itself:
+  // min over candidates minus the base, per truth; sd of those over the 8 truths.
+  auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*a);
+  const Policy pol = parse_policy(sa.solution.policy_json, spec);
+  Policy oracle = pol;
+  oracle.rule = Rule::Oracle;
+  const RoutingPower w = rp.validation_power(oracle);
+  EXPECT_EQ(w.stream.stream, TruthStream::Validation);
+  EXPECT_EQ(w.truths, 8);
+  const RoutingSimulation vs = rp.simulate(pol.candidates, pol.groups, TruthStream::Validation, 8);
+  std::vector<double> d(8);
+  double m = 0;
+  for (int t = 0; t < 8; ++t) {
+    double best = vs.c(t, 0);
+    for (int c = 1; c < vs.candidates; ++c) best = std::min(best, vs.c(t, c));
+    d[t] = best - vs.c(t, 0);
+    m += d[t] / 8;
+  }
+  double ss = 0;
+  for (double v : d) ss += (v - m) * (v - m);
+  EXPECT_LT(m, 0.0);
+  EXPECT_NEAR(w.minus_base_mean, m, 1e-9 * std::abs(m));
+  EXPECT_NEAR(w.minus_base_sd, std::sqrt(ss / 7), 1e-9 * std::abs(m));
+  // The static rule equals its base on every truth: zero effect, no count resolves it.
+  Policy stat = pol;
+  stat.rule = Rule::Static;
+  const RoutingPower z = rp.validation_power(stat);
+  EXPECT_EQ(z.minus_base_mean, 0.0);
+  EXPECT_EQ(z.minus_base_sd, 0.0);
+  EXPECT_EQ(test_truths_needed(z.minus_base_sd, z.minus_base_mean), -1);
+  // power_truths = 0: no power block.
+  auto c = make_problem("adaptive_routing:test_truths=6,realizations=3,power_truths=0", inst);
+  const SolveSummary sc = make_solver(spec)->solve(*c, SolveOptions{});
+  EXPECT_TRUE(runner::routing_json(*c, sc, "").at("power").is_null());
+  EXPECT_THROW(dynamic_cast<AdaptiveRoutingProblem&>(*c).validation_power(pol), std::invalid_argument);
 }

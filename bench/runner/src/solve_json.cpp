@@ -42,6 +42,40 @@ json params_object(const ParamProblem& p, const std::vector<double>& x) {
   return j;
 }
 
+namespace {
+// routing.power (issue 26): the power calculation on the validation stream, null with power_truths = 0.
+json routing_power_json(AdaptiveRoutingProblem& rp, const routing::Policy& pol, const RoutingEvaluation& test) {
+  if (rp.sim_options().power_truths < 2) return nullptr;
+  const RoutingPower w = rp.validation_power(pol);
+  const int n = static_cast<int>(test.policy_cost.size());
+  auto side = [&](double m, double sd, double test_diff, double test_se) {
+    const long long need = test_truths_needed(sd, m);
+    return json{{"validation_mean", m},
+                {"validation_sd", sd},
+                {"test_truths_needed", need < 0 ? json(nullptr) : json(need)},
+                {"min_detectable_effect", min_detectable_effect(sd, n)},
+                {"test_diff", test_diff},
+                {"test_se", test_se},
+                {"significant", test_se > 0 && std::abs(test_diff) > kPowerZ * test_se}};
+  };
+  json j = {{"stream", "validation"},
+            {"key", w.stream.key},
+            {"seed", w.stream.seed},
+            {"truths", w.truths},
+            {"z", kPowerZ},
+            {"power", kPower},
+            {"test_truths", n},
+            {"vs_base", side(w.minus_base_mean, w.minus_base_sd, test.diff_mean, test.diff_se)},
+            {"vs_best_static", side(w.minus_best_static_mean, w.minus_best_static_sd, test.diff_vs_best_static,
+                                    test.diff_vs_best_static_se)}};
+  j["vs_best_static"]["validation_candidate"] = w.best_static;
+  j["note"] = "test_truths_needed: test truths for which the validation mean difference is detected at 3 SE with 95 % "
+              "power, ((3 + 1.645) sd / |mean|)^2; min_detectable_effect: the smallest difference the " +
+              std::to_string(n) + " test truths detect so, (3 + 1.645) sd / sqrt(" + std::to_string(n) + ")";
+  return j;
+}
+}  // namespace
+
 json routing_json(Problem& problem, const SolveSummary& s, const std::string& policy_file) {
   auto* rp = dynamic_cast<AdaptiveRoutingProblem*>(&problem);
   if (!rp || s.solution.policy_json.empty() || s.status == SolveStatus::Invalid) return nullptr;
@@ -80,7 +114,9 @@ json routing_json(Problem& problem, const SolveSummary& s, const std::string& po
                       {"se", e.best_static_se},
                       {"policy_minus_best_static", e.diff_vs_best_static},
                       {"policy_minus_best_static_se", e.diff_vs_best_static_se},
+                      {"significant", e.diff_vs_best_static_se > 0 && std::abs(e.diff_vs_best_static) > kPowerZ * e.diff_vs_best_static_se},
                       {"note", "the best single candidate in hindsight on the test truths: a bound, not a rule"}};
+  r["power"] = routing_power_json(*rp, pol, e);
   return r;
 }
 

@@ -47,6 +47,7 @@ struct CtdSample;
 }
 namespace sim {
 class TruthField;
+class TruthSet;
 }
 
 inline constexpr int kTrainTruthBase = 1000000;       // training truth t = kTrainTruthBase + i (i < 10^6)
@@ -76,6 +77,7 @@ struct RoutingSimOptions {
   TerminalCost terminal_cost = TerminalCost::McTl;
   Seeding seeding = Seeding::Streams;
   std::uint64_t test_key = 1;  // seeding=streams: key of the test stream (read by the evaluation only)
+  int power_truths = 20;       // validation truths of the power calculation (0: none)
 };
 
 // Features and terminal costs of a set of truths flown on every candidate of a tree.
@@ -119,6 +121,26 @@ struct RoutingEvaluation {
   double diff_vs_best_static = 0, diff_vs_best_static_se = 0;  // paired policy - best static
 };
 
+// Power calculation (issue 26): the policy flown on `truths` truths of the validation stream (never
+// the test stream), paired differences per truth. The test count needed to detect an effect delta
+// at kPowerZ SE with probability kPower is n = ((kPowerZ + z_power) sd / delta)^2; the smallest
+// effect the test count n resolves so is (kPowerZ + z_power) sd / sqrt(n).
+inline constexpr double kPowerZ = 3.0;
+inline constexpr double kPower = 0.95;
+inline constexpr double kPowerZQuantile = 1.6448536269514722;  // Phi^-1(kPower)
+struct RoutingPower {
+  StreamInfo stream;   // validation
+  int truths = 0;
+  int best_static = 0;  // the candidate with the smallest validation mean (a choice on validation)
+  double minus_base_mean = 0, minus_base_sd = 0;                // policy − base per truth
+  double minus_best_static_mean = 0, minus_best_static_sd = 0;  // policy − best_static per truth
+};
+// Smallest effect resolved at kPowerZ SE with power kPower by n test truths.
+double min_detectable_effect(double sd, int n);
+// Test truths needed for an effect of |delta| (0 when sd = 0 and delta != 0; -1 when delta = 0:
+// no count resolves a zero effect).
+long long test_truths_needed(double sd, double delta);
+
 // Receding-horizon planning on the OA posterior (rules replan and rollout, problems/routing/README.md):
 // parameters read from the policy's meta.planning.
 struct PlanningOptions {
@@ -148,13 +170,19 @@ class AdaptiveRoutingProblem : public Problem {
   // The same for truth ids [first, first + count) of the legacy single stream (seed `seed`).
   RoutingSimulation simulate(const std::vector<std::vector<double>>& candidates, int groups, int first, int count,
                              const std::function<void(int, int)>& progress = {}) const;
-  // The CTD samples (r, z, measured c) that truth id t of the legacy single stream (seed `seed`,
-  // simulate(candidates, groups, t, 1)) gives on a graph path z0..zN, in flight order: the values
-  // simulate() measures there (same truth, regime shift and noise). The Python
-  // RoutingEnv flies a tree step by step with them (python/README.md).
-  std::vector<routing::CtdSample> measure_path(const std::vector<double>& path, int t) const;
-  // The regime of truth t (index into routing.regime_shift_m), -1 without regimes.
-  int regime_of(int t) const;
+  // Truths i = first..first+count-1 of `stream` under the problem's seeding (legacy: truth ids
+  // stream_info(stream).first + i of the single stream).
+  RoutingSimulation simulate_truths(const std::vector<std::vector<double>>& candidates, int groups, TruthStream stream,
+                                    int first, int count) const;
+  // The CTD samples (r, z, measured c) that truth i of `stream` (simulate_truths(candidates, groups,
+  // stream, i, 1)) gives on a graph path z0..zN, in flight order: the values the simulation
+  // measures there (same truth, regime shift and noise). The Python RoutingEnv flies a tree step
+  // by step with them (python/README.md). With seeding=legacy and the test stream, i is the
+  // legacy truth id (as before issue 26).
+  std::vector<routing::CtdSample> measure_path(const std::vector<double>& path, int i,
+                                               TruthStream stream = TruthStream::Test) const;
+  // The regime of truth i of `stream` (index into routing.regime_shift_m), -1 without regimes.
+  int regime_of(int i, TruthStream stream = TruthStream::Test) const;
   // simulate(stream) kept in memory per (tree, groups, stream, count): rules trained on one
   // problem object share their training simulation.
   std::shared_ptr<const RoutingSimulation> simulate_cached(const std::vector<std::vector<double>>& candidates, int groups,
@@ -164,6 +192,9 @@ class AdaptiveRoutingProblem : public Problem {
   // The test-truth evaluation of a policy (test simulation cached per tree and group count).
   RoutingEvaluation evaluate_policy(const routing::Policy& p);
   const RoutingSimulation& test_simulation(const routing::Policy& p);
+  // The power calculation on power_truths validation truths (simulation cached); throws
+  // std::invalid_argument when power_truths < 2.
+  RoutingPower validation_power(const routing::Policy& p);
   int test_truths() const { return test_truths_; }
   const RoutingSimOptions& sim_options() const { return sim_; }
   std::string unit() const;
@@ -179,11 +210,14 @@ class AdaptiveRoutingProblem : public Problem {
 
  private:
   // A sample's measured sound speed on truth t (truth, regime shift, noise), m/s.
-  double measured_c(const sim::TruthField& field, int t, double shift, double r_m, double z_m) const;
+  double measured_c(const sim::TruthSet& truths, const sim::TruthField& field, int t, double shift, double r_m,
+                    double z_m) const;
   RoutingSimulation simulate_stream(const std::vector<std::vector<double>>& candidates, int groups, const StreamInfo& si,
                                     int count, const std::function<void(int, int)>& progress) const;
   // replan / rollout: the candidate flown per test truth (cached per policy tree and planning options).
   std::vector<int> plan_choices(const routing::Policy& p, const RoutingSimulation& test);
+  // The policy flown on the truths of simulation s (any stream).
+  RoutingEvaluation evaluate_on(const routing::Policy& p, const RoutingSimulation& s);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   RoutingSimOptions sim_;
