@@ -131,12 +131,14 @@ int main(int argc, char** argv) {
                                           {"test_truths_needed", need_s < 0 ? json(nullptr) : json(need_s)},
                                           {"min_detectable_effect", mde_s}}}};
         auto need_text = [](long long k) { return k < 0 ? std::string("no count (zero effect)") : std::to_string(k); };
-        power_line = "    power (validation, " + std::to_string(w.truths) + " truths): vs base " + std::to_string(w.minus_base_mean) +
-                     " (sd " + std::to_string(w.minus_base_sd) + ") needs " + need_text(need_b) +
-                     " test truths, vs best static " + std::to_string(w.minus_best_static_mean) + " (sd " +
-                     std::to_string(w.minus_best_static_sd) + ") needs " + need_text(need_s) + "; " + std::to_string(n) +
-                     " test truths resolve |diff| >= " + std::to_string(mde_s) + " vs best static, " + std::to_string(mde_b) +
-                     " vs base (3 SE, 95 % power)\n";
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "    power (validation, %d truths): vs base %.2f (sd %.2f) needs %s test truths, vs best static "
+                      "(c%d on validation) %.2f (sd %.2f) needs %s; %d test truths resolve |diff| >= %.2f vs best "
+                      "static, %.2f vs base (3 SE, 95 %% power)\n",
+                      w.truths, w.minus_base_mean, w.minus_base_sd, need_text(need_b).c_str(), w.best_static,
+                      w.minus_best_static_mean, w.minus_best_static_sd, need_text(need_s).c_str(), n, mde_s, mde_b);
+        power_line = buf;
       }
       out["rules"].push_back(r);
       if (!as_json) {
