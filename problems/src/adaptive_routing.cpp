@@ -355,7 +355,7 @@ RoutingSimulation AdaptiveRoutingProblem::simulate_stream(const std::vector<std:
     double shift = 0;
     if (!shifts.empty()) {
       out.regime[ti] = static_cast<int>(splitmix64(si.seed * 0x100000001b3ull + static_cast<std::uint64_t>(t) + 0x7e9) % shifts.size());
-      shift = shifts[out.regime[ti]];
+      shift = shifts[out.regime[ti]] * sim_.regime_scale;
     }
     for (int g = 0; g < G; ++g) {
       measured[g] = seg_samples[g];
@@ -450,7 +450,7 @@ std::vector<routing::CtdSample> AdaptiveRoutingProblem::measure_path(const std::
   const int t = si.first + i;
   const sim::TruthField field = truths.truth(t);
   const int regime = regime_of(i, stream);
-  const double shift = regime < 0 ? 0.0 : impl_->inst.routing->regime_shift_m[regime];
+  const double shift = regime < 0 ? 0.0 : impl_->inst.routing->regime_shift_m[regime] * sim_.regime_scale;
   const sim::Track track = sim::path_track(impl_->inst, path);
   std::vector<routing::CtdSample> out;
   out.reserve(track.samples.size());
@@ -543,7 +543,7 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
     if (!split.mine(i)) continue;
     const int t = ts.stream.first + i;
     const sim::TruthField field = truths.truth(t);
-    const double shift = ts.regime[i] >= 0 ? shifts[ts.regime[i]] : 0.0;
+    const double shift = ts.regime[i] >= 0 ? shifts[ts.regime[i]] * sim_.regime_scale : 0.0;
     auto measure = [&](double r, double z) {
       const double truth = shifts.empty() ? field.c(r, z) : field.mean(r, std::max(0.0, z - shift)) + field.c1(r, z);
       return truth + truths.noise_at(t, r, z);
@@ -818,6 +818,10 @@ const ParamSet<ProblemConfig>& problem_params() {
                "(test t = 0.., training 1000000.., validation 2000000..), the results before issue 26");
     s.add("test_key", &ProblemConfig::test_key,
           "seeding=streams: key of the test stream (read by the evaluation only: no training or choice sees it)");
+    s.add("regime_scale", &ProblemConfig::regime_scale,
+          "multiplies the instance's routing.truth_regimes shifts (the regime-shift strength; 0: one regime, the "
+          "forecast's thermocline; 1: the instance's)")
+        .range(0, 100);
     s.add("power_truths", &ProblemConfig::power_truths,
           "validation truths of the power calculation of solve --json (routing.power; 0: none): the policy's paired "
           "differences there give the test truths needed at 3 SE")

@@ -78,6 +78,7 @@ struct RoutingSimOptions {
   Seeding seeding = Seeding::Streams;
   std::uint64_t test_key = 1;  // seeding=streams: key of the test stream (read by the evaluation only)
   int power_truths = 20;       // validation truths of the power calculation (0: none)
+  double regime_scale = 1;     // factor on routing.truth_regimes shifts (the "where adaptivity pays" walk)
 };
 
 // Features and terminal costs of a set of truths flown on every candidate of a tree.
