@@ -14,6 +14,8 @@
 #include "areabench/registry.hpp"
 #include "areabench/routing/policy.hpp"
 #include "areabench/runner/solve_json.hpp"
+#include "areabench/oa/oa.hpp"
+#include "areabench/sim/truth.hpp"
 #include "areabench/version.hpp"
 
 using namespace areabench;
@@ -213,4 +215,32 @@ TEST(RoutingStreams, PowerCalculationReadsTheValidationStreamOnly) {
   const SolveSummary sc = make_solver(spec)->solve(*c, SolveOptions{});
   EXPECT_TRUE(runner::routing_json(*c, sc, "").at("power").is_null());
   EXPECT_THROW(dynamic_cast<AdaptiveRoutingProblem&>(*c).validation_power(pol), std::invalid_argument);
+}
+
+// regime_scale scales the truth regimes' thermocline shifts: at 0 every truth of the test stream
+// measures its own field plus the CTD noise (no shift), at 1 the shifted regimes differ from it.
+TEST(RoutingStreams, RegimeScaleZeroIsTheUnshiftedTruth) {
+  const Instance inst = regimes();
+  auto p0 = make_problem("adaptive_routing:test_truths=2,realizations=3,regime_scale=0", inst);
+  auto p1 = make_problem("adaptive_routing:test_truths=2,realizations=3", inst);
+  auto& r0 = dynamic_cast<AdaptiveRoutingProblem&>(*p0);
+  auto& r1 = dynamic_cast<AdaptiveRoutingProblem&>(*p1);
+  const oa::OaModel model(inst);
+  sim::TruthOptions to;
+  to.seed = r0.stream_info(TruthStream::Test).seed;
+  const sim::TruthSet truths(model, to);
+  const std::vector<double>& path = inst.routing->base_path_m;
+  int shifted = 0;
+  for (int t = 0; t < 4; ++t) {
+    const auto a = r0.measure_path(path, t), b = r1.measure_path(path, t);
+    ASSERT_EQ(a.size(), b.size());
+    const sim::TruthField f = truths.truth(t);
+    double maxdiff = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(a[i].c_m_s, f.c(a[i].r_m, a[i].z_m) + truths.noise_at(t, a[i].r_m, a[i].z_m), 1e-9);
+      maxdiff = std::max(maxdiff, std::abs(a[i].c_m_s - b[i].c_m_s));
+    }
+    shifted += maxdiff > 0.5;  // a 15 m shift of a 25 m/s thermocline drop moves some samples by metres per second
+  }
+  EXPECT_EQ(shifted, 4);
 }
