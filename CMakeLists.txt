@@ -47,6 +47,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Dependencies)
 include(Warnings)
 include(Plugins)
+include(areabenchSolverPlugin)  # areabench_add_solver_plugin(), also installed for find_package users
 
 if(AREABENCH_BUILD_TESTS)
   enable_testing()

@@ -202,6 +202,7 @@ void add_list(CLI::App& app) {
         json sp = json::array();
         for (auto d : s.spaces) sp.push_back(to_string(d));
         out.push_back({{"name", s.name}, {"summary", s.summary}, {"spaces", sp}, {"params", params_json(s.params)}});
+        if (!s.plugin.empty()) out.back()["plugin"] = s.plugin;  // registered by a solver plugin (--plugin)
       }
     } else if (*what == "problems") {
       for (const auto& p : problem_registry().all()) {
@@ -218,7 +219,8 @@ void add_list(CLI::App& app) {
       return;
     }
     for (const auto& e : out) {
-      std::cout << e["name"].get<std::string>() << "  -  " << e["summary"].get<std::string>() << "\n";
+      std::cout << e["name"].get<std::string>() << "  -  " << e["summary"].get<std::string>()
+                << (e.contains("plugin") ? " [plugin " + e["plugin"].get<std::string>() + "]" : std::string()) << "\n";
       for (const auto& p : e["params"])
         std::cout << "    " << p["name"].get<std::string>() << " (" << p["type"].get<std::string>()
                   << (p.contains("range") ? " " + p["range"].get<std::string>() : std::string()) << ", default "

@@ -7,6 +7,8 @@
 
 #include "areabench/errors.hpp"
 #include "areabench/limits.hpp"
+#include "areabench/plugin.hpp"
+#include "areabench/registry.hpp"
 #include "areabench/version.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -22,6 +24,18 @@ int main(int argc, char** argv) {
                                         kBuildType + ", " + kCompiler + ")");
   // Inherited by every subcommand created after it (CLI11 copies the parent's footer).
   app.footer(cli::kExitCodesHelp);
+  // --plugin FILE (repeatable, before or after the subcommand): solver plugins loaded and
+  // registered once the command line is parsed, before any command runs (plugin.hpp).
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "load a solver plugin (a shared library built with areabench_add_solver_plugin, solvers/README.md); "
+                 "repeatable; its solvers are then listed, solved, run and compared like built-ins")
+      ->type_name("FILE")
+      ->allow_extra_args(false);  // one FILE per --plugin: what follows is the command's
+  app.fallthrough();  // subcommands pass --plugin up to here (set before they are added: inherited)
+  app.parse_complete_callback([&plugins] {
+    for (const auto& f : plugins) load_solver_plugin(f, solver_registry());
+  });
   for (auto add : cli::commands()) add(app);
   bool help = false;
   for (int i = 1; i < argc; ++i) {

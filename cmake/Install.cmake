@@ -89,7 +89,8 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/areabenchConfig.cmake.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/areabenchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/areabenchDependencies.cmake.in ${PROJECT_BINARY_DIR}/areabenchDependencies.cmake @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/areabenchConfig.cmake ${PROJECT_BINARY_DIR}/areabenchConfigVersion.cmake
-              ${PROJECT_BINARY_DIR}/areabenchDependencies.cmake DESTINATION ${_cmake_dir})
+              ${PROJECT_BINARY_DIR}/areabenchDependencies.cmake ${PROJECT_SOURCE_DIR}/cmake/areabenchSolverPlugin.cmake
+        DESTINATION ${_cmake_dir})
 
 
 # The man page (help2man, from `areabench --help` and every subcommand's --help) and the bash

@@ -2,7 +2,7 @@
 add_library(areabench_core STATIC
   src/grid.cpp src/bigcount.cpp src/json_reader.cpp src/instance.cpp src/graph.cpp
   src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp src/plugin.cpp src/status_line.cpp src/fileio.cpp
-  src/distribute.cpp)
+  src/distribute.cpp src/plugin_abi_guard.cpp)
 target_include_directories(areabench_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 # Where the plugin loader looks (core/include/areabench/plugin.hpp): relative to the command
@@ -26,18 +26,6 @@ add_custom_target(areabench_build_info
   COMMENT "areabench: recording the commit being built" VERBATIM)
 target_sources(areabench_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_dependencies(areabench_core areabench_build_info)
-# areabench/plugin_abi.hpp: the fingerprint of every public header (cmake/PluginAbi.cmake), part
-# of kPluginAbi (areabench/plugin.hpp); regenerated when a header changes, a new header re-runs the
-# configure step. Listed as a source of areabench_core so that it exists before anything compiles.
-include(PluginAbi)
-areabench_plugin_abi_headers(${PROJECT_SOURCE_DIR} _abi_headers)
-set(_abi_out ${CMAKE_CURRENT_BINARY_DIR}/include/areabench/plugin_abi.hpp)
-add_custom_command(OUTPUT ${_abi_out}
-  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${_abi_out} -P ${PROJECT_SOURCE_DIR}/cmake/PluginAbi.cmake
-  DEPENDS ${_abi_headers} ${PROJECT_SOURCE_DIR}/cmake/PluginAbi.cmake
-  COMMENT "areabench: plugin ABI fingerprint of the public headers" VERBATIM)
-target_sources(areabench_core PRIVATE ${_abi_out})
-
 # The registry accessors call every component's registration function; link this last.
 add_library(areabench_registry STATIC src/registry_access.cpp src/protocol.cpp)
 target_link_libraries(areabench_registry PUBLIC areabench_core areabench_solvers areabench_problems areabench_objectives)

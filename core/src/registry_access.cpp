@@ -2,12 +2,17 @@
 // This translation unit is its own library (areabench_registry), linked after them.
 #include "areabench/registry.hpp"
 
+#include "areabench/plugin.hpp"
+
 namespace areabench {
 
 Registry<SolverInfo>& solver_registry() {
   static Registry<SolverInfo> r = [] {
     Registry<SolverInfo> x("solver");
     register_builtin_solvers(x);
+    // Solver plugins found in $AREABENCH_PLUGIN_DIR (areabench_solver_*.so; plugin.hpp). A
+    // refused one throws PluginError out of the first use, which is then retried.
+    load_solver_plugin_dir(x);
     return x;
   }();
   return r;

@@ -326,6 +326,6 @@ GriddedField read_gridded_netcdf(const std::string& file, const std::string& var
 AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {
   using namespace areabench;
   static const PluginFunction functions[] = {plugin_function_entry("read_gridded", &io::read_gridded_netcdf)};
-  static const Plugin plugin{kPluginAbi, kVersion, "NetCDF", nullptr, 0, functions, std::size(functions)};
+  static const Plugin plugin{kPluginAbi, kVersion, "NetCDF", nullptr, 0, functions, std::size(functions), nullptr};
   return &plugin;
 }

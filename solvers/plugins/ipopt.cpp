@@ -10,7 +10,7 @@ using namespace areabench;
 constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::IpoptOptions, &solvers::make_ipopt>("ipopt"),
 };
-constexpr Plugin kPlugin{kPluginAbi, kVersion, "Ipopt", kSolvers, std::size(kSolvers), nullptr, 0};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "Ipopt", kSolvers, std::size(kSolvers), nullptr, 0, nullptr};
 }  // namespace
 
 AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

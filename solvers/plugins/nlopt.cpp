@@ -12,7 +12,7 @@ constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::NloptOptions, &solvers::make_nlopt>("nlopt"),
     plugin_solver<solvers::NloptGammaConfig, &solvers::make_nlopt_gamma>("nlopt_gamma"),
 };
-constexpr Plugin kPlugin{kPluginAbi, kVersion, "NLopt", kSolvers, std::size(kSolvers), nullptr, 0};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "NLopt", kSolvers, std::size(kSolvers), nullptr, 0, nullptr};
 }  // namespace
 
 AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

@@ -10,7 +10,7 @@ using namespace areabench;
 constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::OmplOptions, &solvers::make_ompl>("ompl"),
 };
-constexpr Plugin kPlugin{kPluginAbi, kVersion, "OMPL", kSolvers, std::size(kSolvers), nullptr, 0};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "OMPL", kSolvers, std::size(kSolvers), nullptr, 0, nullptr};
 }  // namespace
 
 AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

@@ -12,7 +12,7 @@ constexpr SolverPluginEntry kSolvers[] = {
     plugin_solver<solvers::GaOptions, &solvers::make_ga>("ga"),
     plugin_solver<solvers::GaMixedConfig, &solvers::make_ga_mixed>("ga_mixed"),
 };
-constexpr Plugin kPlugin{kPluginAbi, kVersion, "pagmo2", kSolvers, std::size(kSolvers), nullptr, 0};
+constexpr Plugin kPlugin{kPluginAbi, kVersion, "pagmo2", kSolvers, std::size(kSolvers), nullptr, 0, nullptr};
 }  // namespace
 
 AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() { return &kPlugin; }

@@ -95,3 +95,75 @@ print('python module ok', v, d)")
       ${PYTHON} -c "${script}" ${INSTANCE} ${cli_value} ${prefix}/${PLUGIN_DIR} ${WITH_PAGMO})
   message(STATUS "${out}")
 endif()
+
+# The plugin SDK (solvers/README.md): examples/cpp_plugin built against the installed package
+# only (find_package(areabench) + areabench_add_solver_plugin), then used by the installed command
+# through --plugin, through AREABENCH_PLUGIN_DIR, and from a suite through run + compare, beside
+# lookback.
+file(GLOB_RECURSE found ${prefix}/*/cmake/areabench/areabenchSolverPlugin.cmake)
+if(NOT found)
+  message(FATAL_ERROR "areabenchSolverPlugin.cmake not installed under ${prefix}")
+endif()
+set(pbuild ${WORK_DIR}/plugin-build)
+run(${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${pbuild} -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} ${launcher}
+    -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build ${pbuild})
+set(plugin ${pbuild}/areabench_solver_random_path.so)
+if(NOT EXISTS ${plugin})
+  message(FATAL_ERROR "the example plugin was not built: ${plugin}")
+endif()
+function(check_summary what max_evals)
+  string(JSON status GET "${out}" status)
+  string(JSON evals GET "${out}" evaluations)
+  string(JSON n LENGTH "${out}" path_m)
+  if(NOT status MATCHES "^(feasible|timeout)$" OR evals LESS 1 OR evals GREATER ${max_evals} OR n LESS 2)
+    message(FATAL_ERROR "${what}: status ${status}, ${evals} evaluations, ${n} depths\n${out}")
+  endif()
+  message(STATUS "${what}: ${status}, ${evals} evaluations")
+endfunction()
+run(${CMAKE_COMMAND} -E env --unset=AREABENCH_PLUGIN_DIR ${prefix}/bin/areabench solve ${INSTANCE} --solver random_path
+    --plugin ${plugin} --max-evals 200 --json)
+check_summary("solve --plugin" 200)
+run(${CMAKE_COMMAND} -E env AREABENCH_PLUGIN_DIR=${pbuild} ${prefix}/bin/areabench solve ${INSTANCE}
+    --solver random_path:paths=30 --json)
+check_summary("AREABENCH_PLUGIN_DIR" 30)
+run(${CMAKE_COMMAND} -E env AREABENCH_PLUGIN_DIR=${pbuild} ${prefix}/bin/areabench list solvers --json)
+string(JSON n LENGTH "${out}")
+math(EXPR last "${n} - 1")
+set(listed FALSE)
+foreach(i RANGE ${last})
+  string(JSON name GET "${out}" ${i} name)
+  if(name STREQUAL "random_path")
+    string(JSON from GET "${out}" ${i} plugin)
+    set(listed TRUE)
+  endif()
+endforeach()
+if(NOT listed OR NOT from MATCHES "areabench_solver_random_path.so$")
+  message(FATAL_ERROR "list solvers does not show random_path from its plugin:\n${out}")
+endif()
+# A suite that names the plugin (relative to the suite file) and runs it beside lookback.
+file(COPY ${plugin} DESTINATION ${WORK_DIR}/suite/plugins)
+file(WRITE ${WORK_DIR}/suite/plugin-suite.json "{
+  \"name\": \"plugin-smoke\",
+  \"seed\": 3,
+  \"repetitions\": 2,
+  \"budget\": {\"time_s\": 2, \"evaluations\": 300},
+  \"plugins\": [\"plugins/areabench_solver_random_path.so\"],
+  \"instances\": [\"${INSTANCE}\"],
+  \"problems\": [\"svp_path\"],
+  \"solvers\": [\"random_path\", \"lookback:n=2\"]
+}
+")
+run(${CMAKE_COMMAND} -E env --unset=AREABENCH_PLUGIN_DIR ${prefix}/bin/areabench run ${WORK_DIR}/suite/plugin-suite.json
+    --db ${WORK_DIR}/suite/results.sqlite --no-progress-bar)
+run(${prefix}/bin/areabench compare --db ${WORK_DIR}/suite/results.sqlite)
+message(STATUS "compare:\n${out}")
+foreach(s random_path lookback)
+  string(FIND "${out}" "${s}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "compare does not show ${s}:\n${out}")
+  endif()
+endforeach()
+run(${prefix}/bin/areabench compare --db ${WORK_DIR}/suite/results.sqlite --format json)
+string(JSON cmp_len LENGTH "${out}")
+message(STATUS "compare --format json: ${cmp_len} top-level entries")

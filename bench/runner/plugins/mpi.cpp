@@ -140,6 +140,6 @@ AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {
       plugin_function_entry("send_task", &m::send_task), plugin_function_entry("recv_task", &m::recv_task),
       plugin_function_entry("send_result", &m::send_result), plugin_function_entry("poll_result", &m::poll_result),
       plugin_function_entry("barrier", &m::barrier), plugin_function_entry("allgather", &m::allgather)};
-  static const Plugin plugin{kPluginAbi, kVersion, "MPI", nullptr, 0, functions, std::size(functions)};
+  static const Plugin plugin{kPluginAbi, kVersion, "MPI", nullptr, 0, functions, std::size(functions), nullptr};
   return &plugin;
 }

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "areabench/protocol.hpp"
+#include "areabench/plugin.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/runner/ask_tell.hpp"
 #include "areabench/runner/generate.hpp"
@@ -115,7 +116,7 @@ Suite parse_suite(const std::string& text, const std::string& file) {
   const detail::json doc = detail::parse_json_text(text, file);
   JNode root(doc, "", file);
   if (!root.is_object()) root.fail("expected a JSON object at the top level");
-  root.only({"$schema", "name", "description", "seed", "repetitions", "budget", "instances", "problems", "solvers"});
+  root.only({"$schema", "name", "description", "seed", "repetitions", "budget", "instances", "problems", "solvers", "plugins"});
   Suite s;
   s.file = file;
   s.name = root.string_or("name", fs::path(file).stem().string());
@@ -136,6 +137,23 @@ Suite parse_suite(const std::string& text, const std::string& file) {
   s.repetitions = reps;
   s.hard_limit_s = hard;
   const fs::path dir = fs::path(file).parent_path();
+
+  // "plugins": solver plugin files (relative to the suite file), registered before the solvers
+  // are read so that "solvers" may name theirs (core/include/areabench/plugin.hpp).
+  if (auto v = root.opt("plugins")) {
+    if (!v->is_array()) v->fail("expected an array of solver plugin files (areabench_add_solver_plugin libraries)");
+    for (size_t i = 0; i < v->size(); ++i) {
+      JNode e = (*v)[i];
+      if (!e.is_string()) e.fail("expected a solver plugin file name (relative to the suite file)");
+      const std::string name = e.string();
+      const std::string full = fs::path(name).is_absolute() ? name : (dir / name).lexically_normal().string();
+      try {
+        load_solver_plugin(full, solver_registry());
+      } catch (const PluginError& x) {
+        e.fail(std::string("a loadable solver plugin: ") + x.what());
+      }
+    }
+  }
 
   // instances
   {

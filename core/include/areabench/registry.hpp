@@ -20,6 +20,8 @@ struct SolverInfo {
   // Results depend on SolveOptions::seed (for some parameter values, e.g. local:method=anneal).
   // Suites run a solver that is not stochastic once unless its entry sets "repetitions".
   bool stochastic = false;
+  // The solver plugin file that registered it ("" for a solver of this build; plugin.hpp).
+  std::string plugin = {};
 };
 
 struct ProblemInfo {
