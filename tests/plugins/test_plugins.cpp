@@ -343,7 +343,9 @@ TEST(SolverPlugins, TruncatedCopiesAreRefusedBeforeMapping) {
     int st = 0;
     waitpid(pid, &st, 0);
     EXPECT_TRUE(WIFEXITED(st)) << "cut at " << cut << " of " << size << ": signal " << (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-    if (WIFEXITED(st)) EXPECT_EQ(WEXITSTATUS(st), 2) << "cut at " << cut << " of " << size;
+    if (WIFEXITED(st)) {
+      EXPECT_EQ(WEXITSTATUS(st), 2) << "cut at " << cut << " of " << size;
+    }
   }
 }
 
