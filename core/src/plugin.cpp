@@ -60,24 +60,23 @@ std::string abi_mismatch(const PluginAbiStamp& theirs) {
   const std::string ours = plugin_abi_text(kPluginAbiMajor, kPluginAbiMinor);
   if (theirs.magic != kPluginMagic)
     return "it has no versioned plugin ABI stamp (a plugin of areabench 0.1 before ABI 2, or not an areabench "
-           "plugin); this areabench " + std::string(kVersion) + " has plugin ABI " + ours + "; rebuild the plugin";
+           "plugin); this areabench " + std::string(kVersion) + " has plugin ABI " + ours;
   if (theirs.major != kPluginAbiMajor)
     return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + ", this areabench " + kVersion +
-           " has plugin ABI " + ours + " (another major version: the types it shares with areabench changed); rebuild "
-           "it against this areabench";
+           " has plugin ABI " + ours + " (another major version: the types it shares with areabench changed)";
   if (theirs.minor > kPluginAbiMinor)
     return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + ", newer than this areabench " +
-           kVersion + "'s plugin ABI " + ours + "; upgrade areabench or rebuild the plugin against this one";
+           kVersion + "'s plugin ABI " + ours + " (upgrade areabench, or rebuild the plugin against this one)";
   if (theirs.n_layout != kPluginLayoutFields)
     return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + " with " +
            std::to_string(theirs.n_layout) + " layout figures, this areabench " + kVersion + " (plugin ABI " + ours +
-           ") has " + std::to_string(kPluginLayoutFields) + "; rebuild the plugin";
+           ") has " + std::to_string(kPluginLayoutFields);
   for (std::size_t i = 0; i < kPluginLayoutFields; ++i)
     if (theirs.layout[i] != kPluginAbi.layout[i])
       return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + " but with another layout: " +
              kPluginLayoutNames[i] + " is " + std::to_string(theirs.layout[i]) + " in the plugin and " +
              std::to_string(kPluginAbi.layout[i]) + " in this areabench " + kVersion + " (plugin ABI " + ours +
-             "; another compiler or standard library, or headers changed without a version bump); rebuild the plugin";
+             "; another compiler or standard library, or headers changed without a version bump)";
   return {};
 }
 

@@ -23,7 +23,7 @@ struct RandomPathOptions {
 const ParamSet<RandomPathOptions>& random_path_params() {
   static const ParamSet<RandomPathOptions> ps = [] {
     ParamSet<RandomPathOptions> s("random_path");
-    s.add("paths", &RandomPathOptions::paths, "random paths drawn at most (the budget may stop it first)").min(1);
+    s.add("paths", &RandomPathOptions::paths, "random paths drawn at most (the budget may stop it first)").range(1, 1e9);
     return s;
   }();
   return ps;

@@ -15,9 +15,9 @@
 set(_plugins_dir ${CMAKE_CURRENT_BINARY_DIR})
 set(_comment_edits
   "areabench/solver.hpp|// Solver interface (Ceres-style Options / Summary value types).|// Solver interface (Ceres-style Options / Summary value types).\\n// A comment added after the plugin was built."
-  "areabench/solver.hpp|class Solver {|// A function added after the plugin was built.\\ninline int plugin_test_new_function() { return 42; }\\n\\nclass Solver {"
+  "areabench/solver.hpp|class Solver {|// A function added after the plugin was built.\\ninline int plugin_test_new_function() { return 42@SEMI@ }\\n\\nclass Solver {"
   "areabench/registry.hpp|// Name -> factory registries|// (edited comment) Name -> factory registries")
-set(_layout_edits "areabench/solver.hpp|struct SolveOptions {|struct SolveOptions {\\n  int added = 0;")
+set(_layout_edits "areabench/solver.hpp|struct SolveOptions {|struct SolveOptions {\\n  int added = 0@SEMI@")
 file(GLOB _core_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/include/areabench/*.hpp)
 foreach(kind comment layout)
   string(JOIN "@@" _edits ${_${kind}_edits})
