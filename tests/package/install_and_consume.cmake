@@ -147,21 +147,22 @@ file(WRITE ${WORK_DIR}/suite/plugin-suite.json "{
   \"name\": \"plugin-smoke\",
   \"seed\": 3,
   \"repetitions\": 2,
-  \"budget\": {\"time_s\": 2, \"evaluations\": 300},
+  \"budget\": {\"time_s\": 10},
   \"plugins\": [\"plugins/areabench_solver_random_path.so\"],
   \"instances\": [\"${INSTANCE}\"],
   \"problems\": [\"svp_path\"],
-  \"solvers\": [\"random_path\", \"lookback:n=2\"]
+  \"solvers\": [\"random_path:paths=300\", \"lookback:n=2\"]
 }
 ")
 run(${CMAKE_COMMAND} -E env --unset=AREABENCH_PLUGIN_DIR ${prefix}/bin/areabench run ${WORK_DIR}/suite/plugin-suite.json
     --db ${WORK_DIR}/suite/results.sqlite --no-progress-bar)
 run(${prefix}/bin/areabench compare --db ${WORK_DIR}/suite/results.sqlite)
 message(STATUS "compare:\n${out}")
-foreach(s random_path lookback)
-  string(FIND "${out}" "${s}" at)
-  if(at LESS 0)
-    message(FATAL_ERROR "compare does not show ${s}:\n${out}")
+# Both rows of the first table carry a value: random_path:paths=300 twice (stochastic:
+# repetitions), lookback:n=2 once.
+foreach(row "`random_path:paths=300` \\| 2 \\| feasible:2" "`lookback:n=2` \\| 1 \\| (feasible|optimal):1")
+  if(NOT out MATCHES "\\| ${row} \\| [0-9]")
+    message(FATAL_ERROR "compare does not show the row '${row}' with a value:\n${out}")
   endif()
 endforeach()
 run(${prefix}/bin/areabench compare --db ${WORK_DIR}/suite/results.sqlite --format json)
