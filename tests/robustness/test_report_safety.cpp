@@ -78,6 +78,32 @@ TEST(ReportSafety, OutPathsWithQuotesSpacesAndFiles) {
   EXPECT_EQ(refused_cleanly(under, file, ""), "");
 }
 
+// A link planted at a figure's file (NAME.svg, which gnuplot would have opened and written through)
+// is refused like every other output path: exit 2, the link and its target untouched, and no
+// gnuplot temporary left in the folder.
+TEST(ReportSafety, LinkAtAFigureIsRefusedNotWrittenThrough) {
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
+  const std::string dir = temp_dir("svglink");
+  const std::string db = small_db(dir);
+  const std::string first = dir + "/first";
+  ASSERT_EQ(cli({"report", "--db", db, "--out", first}, 120).code, 0);
+  std::string figure;
+  for (const auto& e : fs::directory_iterator(first))
+    if (e.path().extension() == ".svg") figure = e.path().filename().string();
+  ASSERT_FALSE(figure.empty());
+  const std::string out = dir + "/second", victim = dir + "/victim.txt";
+  fs::create_directory(out);
+  write_file(victim, "keep me");
+  fs::create_symlink(victim, out + "/" + figure);
+  const CliRun r = cli({"report", "--db", db, "--out", out}, 120);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("symbolic link"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(victim), "keep me");
+  EXPECT_TRUE(fs::is_symlink(out + "/" + figure));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().rfind(".figure-", 0), std::string::npos) << e.path();
+}
+
 TEST(ReportSafety, SameNameDifferentContentNeverOverwrites) {
   const std::string dir = temp_dir("samename");
   json a = json::parse(read_file(source_path("instances/fig7-10.json")), nullptr, true, true);

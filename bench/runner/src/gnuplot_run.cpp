@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <vector>
 
 #include "areabench/fileio.hpp"
 
@@ -50,6 +52,29 @@ int run_gnuplot(const std::string& gnuplot, const std::string& dir, const std::s
   while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
   }
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+}
+
+int run_gnuplot_svg(const std::string& gnuplot, const std::string& dir, const std::string& head, const std::string& tail,
+                    const std::string& log, std::string* svg) {
+  std::string tmpl = dir + "/.figure-XXXXXX";
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  const int fd = ::mkstemp(buf.data());
+  if (fd < 0) return -1;
+  ::close(fd);
+  const std::string tmp(buf.data());
+  const std::string base = tmp.substr(dir.size() + 1);  // letters, digits, '.', '-' and '_' only
+  const int rc = run_gnuplot(gnuplot, dir, head + "set output '" + base + "'\n" + tail, log);
+  if (rc == 0) {
+    try {
+      *svg = read_input_file(tmp, tmp);
+    } catch (...) {
+      ::unlink(tmp.c_str());
+      throw;
+    }
+  }
+  ::unlink(tmp.c_str());
+  return rc;
 }
 
 std::string gnuplot_plain_quote(const std::string& s) {

@@ -201,22 +201,23 @@ class Plotter : public ReportPlotter {
     const std::string name = short_name(full_name);
     if (name != full_name) alias_[full_name] = name;
     if (on_figure_) on_figure_(name);
-    std::ostringstream s;
-    s << "set encoding utf8\n";
-    s << "set terminal svg size " << w << "," << h << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\n";
-    s << "set output '" << name << ".svg'\n" << body << "\nunset multiplot\nset output\n";
-    const std::string script = data(name + ".gp", s.str());  // kept for re-plotting by hand
+    std::ostringstream head;
+    head << "set encoding utf8\n";
+    head << "set terminal svg size " << w << "," << h << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\n";
+    const std::string tail = body + "\nunset multiplot\nset output\n";
+    const std::string script = data(name + ".gp", head.str() + "set output '" + name + ".svg'\n" + tail);  // for re-plotting by hand
     const std::string log = (fs::path(dir_) / "data" / (name + ".log")).string();
-    const int rc = run_gnuplot(gnuplot_, dir_, s.str(), log);
     const fs::path svg = fs::path(dir_) / (name + ".svg");
-    if (rc != 0 || !fs::exists(svg))
+    check_output_path(svg.string(), "report --out");  // before gnuplot's work
+    std::string content;
+    const int rc = run_gnuplot_svg(gnuplot_, dir_, head.str(), tail, log, &content);
+    if (rc != 0)
       throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
                                dir_ + "/" + script + ", log " + log + ")");
-    std::ifstream in(svg, std::ios::binary);
-    const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto [it, fresh] = by_content_.emplace(content, name);
-    if (!fresh) {
-      fs::remove(svg);
+    if (fresh) {
+      write_text_file(svg.string(), content);
+    } else {
       alias_[name] = it->second;
       alias_[full_name] = it->second;
     }

@@ -183,19 +183,21 @@ StatsSection significance_section(const Comparison& C, const Significance& S, co
     const std::string name = "cd-" + slug(f.family) + "-" + slug(f.problem);
     const int height = 170 + 34 * half + 18 * static_cast<int>(cliques.size());
     const std::string d = fs::absolute(dir).string();
-    std::ostringstream s;
-    s << "set encoding utf8\nset terminal svg size 900," << height
-      << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\nset output '" << name << ".svg'\n"
-      << b.str() << "set output\n";
+    std::ostringstream head;
+    head << "set encoding utf8\nset terminal svg size 900," << height
+         << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\n";
+    const std::string tail = b.str() + "set output\n";
     const std::string script = d + "/data/" + name + ".gp";  // kept for re-plotting by hand
-    write_file_atomic(script, s.str(), "report --out");
+    write_file_atomic(script, head.str() + "set output '" + name + ".svg'\n" + tail, "report --out");
     const std::string log = d + "/data/" + name + ".log";
-    const int rc = run_gnuplot(gnuplot, d, s.str(), log);
+    const std::string svg_path = d + "/" + name + ".svg";
+    check_output_path(svg_path, "report --out");  // before gnuplot's work
+    std::string svg;
+    const int rc = run_gnuplot_svg(gnuplot, d, head.str(), tail, log, &svg);
     if (rc != 0)
       throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
                                script + ", log " + log + ")");
-    if (!fs::exists(d + "/" + name + ".svg"))
-      throw std::runtime_error("gnuplot wrote no " + name + ".svg (script " + script + ")");
+    write_file_atomic(svg_path, svg, "report --out");
     out.figures.push_back(name);
     const std::string title = "Critical-difference diagram: " + f.family + " (" + f.problem + ")";
     const std::string caption = "Mean Friedman ranks over " + std::to_string(f.instances) +
