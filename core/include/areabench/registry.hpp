@@ -1,6 +1,6 @@
 #pragma once
 // Name -> factory registries for solvers, problems and objectives. Registration lines live in
-// solvers/src/registry.cpp, problems/src/registry.cpp and objectives/registry.cpp.
+// solvers/registry.cpp, problems/src/registry.cpp and objectives/registry.cpp.
 #include <functional>
 #include <memory>
 #include <string>
