@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "areabench/bench/long_section.hpp"
 #include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/limits.hpp"
@@ -37,32 +38,8 @@ std::vector<double> random_path(const PathGraph& g, std::mt19937_64& rng) {
   }
 }
 
-// mb06-b5 mirrored about every multiple of 10 km out to `stages` km (as bench_scaling's
-// long_section): every 10 km has the statistics of the bundled section.
-Instance long_section(int stages) {
-  const Instance base = load_instance(std::string(AREABENCH_INSTANCES) + "/mb06-b5.json");
-  Instance inst = base;
-  const double P = base.section.max_range_m, R = stages * base.graph.stage_spacing_m;
-  auto fold = [P](double r) {
-    const double t = std::fmod(r, 2 * P);
-    return t <= P ? t : 2 * P - t;
-  };
-  const Axis& z = base.svp.mean_m_s.z;
-  const double step = base.svp.mean_m_s.r.x[1] - base.svp.mean_m_s.r.x[0];
-  Axis r;
-  for (int i = 0; i * step <= R + 1e-9; ++i) r.x.push_back(i * step);
-  for (Field2D* f : {&inst.svp.mean_m_s, &inst.svp.sigma_m_s}) {
-    const Field2D& b = f == &inst.svp.mean_m_s ? base.svp.mean_m_s : base.svp.sigma_m_s;
-    f->r = r;
-    f->v.resize(r.size(), z.size());
-    for (int i = 0; i < r.size(); ++i)
-      for (int j = 0; j < z.size(); ++j) f->v(i, j) = b.at(fold(r.x[i]), z.x[j]);
-  }
-  inst.section.bathymetry_m.pts.clear();
-  for (double x = 0; x <= R + 1e-9; x += 50.0) inst.section.bathymetry_m.pts.emplace_back(x, base.section.seabed_depth(fold(x)));
-  inst.section.max_range_m = R;
-  return inst;
-}
+// mb06-b5 mirrored about every multiple of 10 km out to `stages` km (bench/common long_section.hpp).
+Instance long_section(int stages) { return bench::long_section(stages, AREABENCH_INSTANCES); }
 
 // Banded vs dense on the yoyo path and `random` random paths: objective and diag(UR).
 void expect_banded_equals_dense(const Instance& inst, int random, const std::string& what) {

@@ -38,6 +38,20 @@ std::uint64_t truth_stream_seed(std::uint64_t seed, int t) {
   return mix64(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(t) + 0x632BE59BD9B4E019ull);
 }
 
+namespace {
+// Bytes of one entry of each memo: the LruCache cost functions of both constructors. The keys are
+// YoyoObjective::ReductionKey ((OA node, count) per datum) and McKey (truth, values).
+std::size_t score_entry_bytes(const std::pair<int, double>&, const YoyoScore& v) {
+  return sizeof(std::pair<int, double>) + sizeof(YoyoScore) + v.per_truth.capacity() * sizeof(TruthScore);
+}
+std::size_t reduction_entry_bytes(const std::vector<std::pair<int, double>>& k, const double&) {
+  return sizeof(k) + k.capacity() * sizeof(std::pair<int, double>) + sizeof(double);
+}
+std::size_t mc_entry_bytes(const std::pair<int, std::vector<double>>& k, const TruthScore&) {
+  return sizeof(k) + k.second.capacity() * sizeof(double) + sizeof(TruthScore);
+}
+}  // namespace
+
 std::size_t YoyoObjective::memo_bytes(double memo_mb) {
   const double mb = memo_mb > 0 ? memo_mb : limits().memo_mb;
   if (!(mb > 0) || !std::isfinite(mb)) throw std::invalid_argument("yoyo: memo_mb must be a positive number of MB");
@@ -47,17 +61,9 @@ std::size_t YoyoObjective::memo_bytes(double memo_mb) {
 YoyoObjective::YoyoObjective(const Instance& inst, YoyoOptions opt)
     : inst_(std::make_shared<Instance>(inst)),
       opt_(std::move(opt)),
-      scores_(memo_bytes(opt_.memo_mb) / 4,
-              [](const std::pair<int, double>&, const YoyoScore& v) {
-                return sizeof(std::pair<int, double>) + sizeof(YoyoScore) + v.per_truth.capacity() * sizeof(TruthScore);
-              }),
-      reductions_(memo_bytes(opt_.memo_mb) / 4 * 3,
-                  [](const ReductionKey& k, const double&) {
-                    return sizeof(ReductionKey) + k.capacity() * sizeof(ReductionKey::value_type) + sizeof(double);
-                  }),
-      mc_memo_(memo_bytes(opt_.memo_mb) / 4 * 3, [](const McKey& k, const TruthScore&) {
-        return sizeof(McKey) + k.second.capacity() * sizeof(double) + sizeof(TruthScore);
-      }) {
+      scores_(memo_bytes(opt_.memo_mb) / 4, score_entry_bytes),
+      reductions_(memo_bytes(opt_.memo_mb) / 4 * 3, reduction_entry_bytes),
+      mc_memo_(memo_bytes(opt_.memo_mb) / 4 * 3, mc_entry_bytes) {
   if (opt_.truths < 1) throw std::invalid_argument("yoyo: truths must be >= 1 (got " + std::to_string(opt_.truths) + ")");
   if (opt_.evaluator == Evaluator::MonteCarlo && opt_.realizations < 2)
     throw std::invalid_argument("yoyo: realizations must be >= 2 (got " + std::to_string(opt_.realizations) + ")");
@@ -101,17 +107,9 @@ YoyoObjective::YoyoObjective(const YoyoObjective& other, std::uint64_t seed, int
       unit_(other.unit_),
       prior_total_(other.prior_total_),
       unresolved_total_(other.unresolved_total_),
-      scores_(memo_bytes(opt_.memo_mb) / 4,
-              [](const std::pair<int, double>&, const YoyoScore& v) {
-                return sizeof(std::pair<int, double>) + sizeof(YoyoScore) + v.per_truth.capacity() * sizeof(TruthScore);
-              }),
-      reductions_(memo_bytes(opt_.memo_mb) / 4 * 3,
-                  [](const ReductionKey& k, const double&) {
-                    return sizeof(ReductionKey) + k.capacity() * sizeof(ReductionKey::value_type) + sizeof(double);
-                  }),
-      mc_memo_(memo_bytes(opt_.memo_mb) / 4 * 3, [](const McKey& k, const TruthScore&) {
-        return sizeof(McKey) + k.second.capacity() * sizeof(double) + sizeof(TruthScore);
-      }) {
+      scores_(memo_bytes(opt_.memo_mb) / 4, score_entry_bytes),
+      reductions_(memo_bytes(opt_.memo_mb) / 4 * 3, reduction_entry_bytes),
+      mc_memo_(memo_bytes(opt_.memo_mb) / 4 * 3, mc_entry_bytes) {
   if (truths < 1) throw std::invalid_argument("yoyo: truths must be >= 1 (got " + std::to_string(truths) + ")");
   opt_.seed = seed;
   opt_.truths = truths;
