@@ -50,6 +50,16 @@ ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
     s.add("h", &RoutingTrainOptions::h, "conservatism: added to every non-base child, relative to the base child's mean training Q")
         .range(0, 1e6);
   }
+  if (rule == routing::Rule::KernelQ || rule == routing::Rule::Knn) {
+    s.add("features", &RoutingTrainOptions::features,
+          "distance space: raw (the CTD segment features, thesis Ch. 7.4) | posterior (per child the posterior mean of the "
+          "sound speed on its next and on its later segments given the flown features: best linear predictor on the "
+          "training truths, standardised) | both (raw and posterior)")
+        .choices({"raw", "posterior", "both"});
+    s.add("ridge", &RoutingTrainOptions::ridge,
+          "posterior features: ridge added to the diagonal of the raw features' training correlation matrix")
+        .range(1e-6, 1e6);
+  }
   if (rule == routing::Rule::KernelQ)
     s.add("L", &RoutingTrainOptions::L,
           "kernel width of f(d) = exp(-d^2/L), standardised feature units^2; 0: leave-one-out choice per node")
@@ -308,6 +318,120 @@ int kernel_choice(const NodeData& n, int i, double L) {
   return best;
 }
 
+// Solves (A) X = B in place for a symmetric positive definite n x n A (row-major) and n x m B
+// (Cholesky); false when A is not positive definite.
+bool spd_solve(std::vector<double> A, int n, std::vector<double>& B, int m) {
+  for (int j = 0; j < n; ++j) {
+    double d = A[static_cast<size_t>(j) * n + j];
+    for (int k = 0; k < j; ++k) d -= A[static_cast<size_t>(j) * n + k] * A[static_cast<size_t>(j) * n + k];
+    if (!(d > 0)) return false;
+    d = std::sqrt(d);
+    A[static_cast<size_t>(j) * n + j] = d;
+    for (int i = j + 1; i < n; ++i) {
+      double s = A[static_cast<size_t>(i) * n + j];
+      for (int k = 0; k < j; ++k) s -= A[static_cast<size_t>(i) * n + k] * A[static_cast<size_t>(j) * n + k];
+      A[static_cast<size_t>(i) * n + j] = s / d;
+    }
+  }
+  for (int c = 0; c < m; ++c) {
+    for (int i = 0; i < n; ++i) {
+      double s = B[static_cast<size_t>(i) * m + c];
+      for (int k = 0; k < i; ++k) s -= A[static_cast<size_t>(i) * n + k] * B[static_cast<size_t>(k) * m + c];
+      B[static_cast<size_t>(i) * m + c] = s / A[static_cast<size_t>(i) * n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      double s = B[static_cast<size_t>(i) * m + c];
+      for (int k = i + 1; k < n; ++k) s -= A[static_cast<size_t>(k) * n + i] * B[static_cast<size_t>(k) * m + c];
+      B[static_cast<size_t>(i) * m + c] = s / A[static_cast<size_t>(i) * n + i];
+    }
+  }
+  return true;
+}
+
+// Posterior-mean features of a node (features=posterior / both). Targets per child u, on the
+// lowest-index candidate through u: the mean sound speed of its segment k+1 and (if any) the mean
+// over its segments k+2..N (m/s; each segment's group features averaged). Their best linear
+// predictor from the standardised raw features x (T x d) on the training truths, ridge on the
+// correlation matrix: y^ = ȳ + Bᵀx, B = (XᵀX/(T-1) + ridge·I)⁻¹ XᵀY/(T-1); each predicted
+// feature is divided by its training sd, so the rows of `proj` (e x d) give standardised features.
+// Under a Gaussian prior the posterior variance does not depend on the data values, so it is not a
+// feature: the summary (prior sd, residual sd, R² on the training truths) goes to `info`.
+// The map is fitted on all training truths, also the one a leave-one-out step holds out.
+void posterior_projection(const RoutingSimulation& sim, const routing::DecisionNode& node, int N, int g,
+                          const std::vector<double>& x, int T, int d, double ridge, const std::vector<std::vector<double>>& cands,
+                          std::vector<double>& proj, std::vector<double>& z, json& info) {
+  struct Target {
+    int child = 0;
+    std::string what;
+    std::vector<int> segs;
+  };
+  std::vector<Target> tg;
+  const int k = node.stage;
+  for (int u = 0; u < node.child_count(); ++u) {
+    const int c = *std::min_element(node.child_candidates[u].begin(), node.child_candidates[u].end());
+    auto seg = [&](int s) {
+      const int si = sim.segment_index(s, cands[c][s - 1], cands[c][s]);
+      if (si < 0) throw std::logic_error("routing training: a candidate segment was not simulated");
+      return si;
+    };
+    tg.push_back({u, "segment " + std::to_string(k + 1), {seg(k + 1)}});
+    if (k + 2 <= N) {
+      Target far{u, "segments " + std::to_string(k + 2) + ".." + std::to_string(N), {}};
+      for (int s = k + 2; s <= N; ++s) far.segs.push_back(seg(s));
+      tg.push_back(std::move(far));
+    }
+  }
+  const int e = static_cast<int>(tg.size());
+  std::vector<double> Y(static_cast<size_t>(T) * e, 0.0), ymean(e, 0.0);
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < e; ++j) {
+      double s = 0;
+      for (int si : tg[j].segs) {
+        const double* f = sim.segment_features(t, si);
+        for (int q = 0; q < g; ++q) s += f[q] / g;
+      }
+      Y[static_cast<size_t>(t) * e + j] = s / tg[j].segs.size();
+      ymean[j] += Y[static_cast<size_t>(t) * e + j] / T;
+    }
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < e; ++j) Y[static_cast<size_t>(t) * e + j] -= ymean[j];
+  const double den = std::max(1, T - 1);
+  std::vector<double> A(static_cast<size_t>(d) * d, 0.0), B(static_cast<size_t>(d) * e, 0.0);
+  for (int t = 0; t < T; ++t) {
+    const double* xt = x.data() + static_cast<size_t>(t) * d;
+    for (int a = 0; a < d; ++a) {
+      for (int b = 0; b < d; ++b) A[static_cast<size_t>(a) * d + b] += xt[a] * xt[b] / den;
+      for (int j = 0; j < e; ++j) B[static_cast<size_t>(a) * e + j] += xt[a] * Y[static_cast<size_t>(t) * e + j] / den;
+    }
+  }
+  for (int a = 0; a < d; ++a) A[static_cast<size_t>(a) * d + a] += ridge;
+  if (!spd_solve(A, d, B, e)) throw std::runtime_error("routing training: the ridge-regularised feature covariance is not positive definite");
+  proj.assign(static_cast<size_t>(e) * d, 0.0);
+  z.assign(static_cast<size_t>(T) * e, 0.0);
+  info = json::array();
+  for (int j = 0; j < e; ++j) {
+    std::vector<double> pred(T, 0.0);
+    double vp = 0, vy = 0, vr = 0;
+    for (int t = 0; t < T; ++t) {
+      for (int a = 0; a < d; ++a) pred[t] += B[static_cast<size_t>(a) * e + j] * x[static_cast<size_t>(t) * d + a];
+      const double y = Y[static_cast<size_t>(t) * e + j];
+      vp += pred[t] * pred[t] / den;
+      vy += y * y / den;
+      vr += (y - pred[t]) * (y - pred[t]) / den;
+    }
+    // A predictor that never varies carries no information: scale 1 keeps it harmless (all zero).
+    const double sd = std::sqrt(vp) > 1e-9 * (1 + std::abs(ymean[j])) ? std::sqrt(vp) : 1.0;
+    for (int a = 0; a < d; ++a) proj[static_cast<size_t>(j) * d + a] = B[static_cast<size_t>(a) * e + j] / sd;
+    for (int t = 0; t < T; ++t) z[static_cast<size_t>(t) * e + j] = pred[t] / sd;
+    info.push_back({{"child", tg[j].child},
+                    {"target", "mean sound speed of " + tg[j].what},
+                    {"prior_mean_m_s", ymean[j]},
+                    {"prior_sd_m_s", std::sqrt(vy)},
+                    {"posterior_sd_m_s", std::sqrt(vr)},
+                    {"r2", vy > 0 ? 1 - vr / vy : 0.0}});
+  }
+}
+
 int knn_choice(const NodeData& n, int i, int k, const std::vector<int>& order) {
   std::vector<double> votes(n.C, 0.0);
   for (int r = 0; r < k && r < static_cast<int>(order.size()); ++r) {
@@ -333,6 +457,8 @@ routing::Policy train_policy(const RoutingSimulation& sim, const std::vector<std
   p.groups = o.groups;
   p.window = o.window;
   p.h = o.h;
+  p.space = o.rule == routing::Rule::KernelQ || o.rule == routing::Rule::Knn ? routing::parse_feature_space(o.features)
+                                                                              : routing::FeatureSpace::Raw;
   p.stage_spacing_m = inst.graph.stage_spacing_m;
   p.sample_spacing_m = inst.auv.sample_spacing_m();
   p.depth_tolerance_m = std::max(0.5, 0.25 * inst.graph.level_spacing_m);
@@ -371,6 +497,25 @@ routing::Policy train_policy(const RoutingSimulation& sim, const std::vector<std
     for (int t = 0; t < T; ++t)
       for (int j = 0; j < nd.d; ++j)
         nd.x[static_cast<size_t>(t) * nd.d + j] = (raw[static_cast<size_t>(t) * nd.d + j] - node.feature_mean[j]) / node.feature_sd[j];
+    json posterior;
+    if (p.space != routing::FeatureSpace::Raw) {
+      std::vector<double> z;
+      posterior_projection(sim, node, static_cast<int>(cands[0].size()) - 1, g, nd.x, T, nd.d, o.ridge, cands, node.projection, z,
+                           posterior);
+      node.projected = static_cast<int>(posterior.size());
+      node.raw_in_space = p.space == routing::FeatureSpace::Both;
+      const int e = node.projected, d0 = nd.d, dd = node.space_dims();
+      std::vector<double> v(static_cast<size_t>(T) * dd);
+      for (int t = 0; t < T; ++t) {
+        const double* xt = nd.x.data() + static_cast<size_t>(t) * d0;
+        double* vt = v.data() + static_cast<size_t>(t) * dd;
+        const int off = node.raw_in_space ? d0 : 0;
+        if (node.raw_in_space) std::copy(xt, xt + d0, vt);
+        std::copy(z.begin() + static_cast<long>(t) * e, z.begin() + static_cast<long>(t + 1) * e, vt + off);
+      }
+      nd.x = std::move(v);
+      nd.d = dd;
+    }
     // Q factors with one sample per truth (Eq. 7.2): Q_{N-1} = g_N of the candidate (Eq. 7.6),
     // Q_k(u) = min over continuations (Eq. 7.7) = min over the candidates through child u.
     nd.q.assign(static_cast<size_t>(T) * nd.C, 0.0);
@@ -393,6 +538,7 @@ routing::Policy train_policy(const RoutingSimulation& sim, const std::vector<std
         nd.D[static_cast<size_t>(a) * T + b] = nd.D[static_cast<size_t>(b) * T + a] = s;
       }
     json cvn = {{"stage", node.stage}};
+    if (!posterior.is_null()) cvn["posterior_features"] = {{"space", routing::to_string(p.space)}, {"ridge", o.ridge}, {"targets", posterior}};
     node.L = o.L > 0 ? o.L : std::max(1, nd.d);
     node.k = o.k > 0 ? o.k : std::min(5, T - 1);
     if (o.rule == routing::Rule::KernelQ && o.L == 0 && T >= 3) {

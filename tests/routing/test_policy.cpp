@@ -215,7 +215,8 @@ TEST(RoutingPolicyFile, ErrorsNameTheField) {
     EXPECT_NE(at, std::string::npos) << from;
     return t.replace(at, from.size(), to);
   };
-  expect_field(with("\"version\":1", "\"version\":2"), "version");
+  expect_field(with("\"version\":1", "\"version\":3"), "version");
+  expect_field(with("\"version\":1", "\"version\":2"), "features.space");  // version 2 names its posterior feature space
   expect_field(with("\"rule\":\"kernel_q\"", "\"rule\":\"magic\""), "rule");
   expect_field(with("\"L\":2.0", "\"L\":-1.0"), "nodes[0].L");
   expect_field(with("\"h\":0.0", "\"h\":null"), "h");

@@ -87,6 +87,15 @@ TEST(RoutingStreams, ChoicesDoNotReadTheTestKey) {
     EXPECT_LE(n["effective_neighbours"].get<double>(), 11.0 + 1e-9);
   }
   EXPECT_TRUE(sa.meta["training"]["adaptivity"]["note"].is_string());
+  // The posterior-feature projection is a choice too (fitted on training truths): the same for
+  // both keys, and it is used (version 2, a projection per node).
+  const std::string both = "kernel_q:T_train=12,features=both";
+  const Solved pa = solve(*a, both), pb = solve(*b, both);
+  EXPECT_EQ(trained_part(pa.policy), trained_part(pb.policy));
+  EXPECT_EQ(pa.meta["training"]["selection"], pb.meta["training"]["selection"]);
+  EXPECT_EQ(pa.policy.space, FeatureSpace::Both);
+  for (const auto& n : pa.policy.nodes) EXPECT_GT(n.projected, 0);
+  EXPECT_NE(pa.eval.policy_mean, pb.eval.policy_mean);
 }
 
 // seeding=legacy is the single stream of before: test truths 0.., training 1000000.. of `seed`.

@@ -74,6 +74,91 @@ TEST(RoutingTraining, QFactorsByBackwardRecursionAndLooKernel) {
   EXPECT_EQ(cand, 1);
 }
 
+// features=posterior (issue 26): the projection is the best linear predictor of each child's next
+// segment mean from the flown features. Here segment 1 has 2 groups, a and b; the (10->40)
+// segment reads 3a + noise-free, the (10->20) one reads b, so both predictors are exact (R² ≈ 1)
+// and the standardised posterior features are ±(a - ā)/sd(a) and ±(b - b̄)/sd(b).
+TEST(RoutingTraining, PosteriorFeaturesAreTheBestLinearPredictorAndRoundTrip) {
+  RoutingSimulation sim;
+  const int T = 30;
+  sim.truths = T;
+  sim.candidates = 2;
+  sim.groups = 2;
+  const std::vector<std::vector<double>> cands{{5, 10, 20}, {5, 10, 40}};
+  sim.segments = {{1, 5, 10}, {2, 10, 20}, {2, 10, 40}};
+  sim.features.assign(static_cast<size_t>(T) * 3 * 2, 0.0);
+  sim.cost.resize(static_cast<size_t>(T) * 2);
+  double am = 0, bm = 0;
+  for (int t = 0; t < T; ++t) {
+    const double a = 1500 + std::sin(1.3 * t), b = 1500 + std::cos(0.7 * t);
+    am += a / T;
+    bm += b / T;
+    double* f = sim.features.data() + static_cast<size_t>(t) * 6;
+    f[0] = a, f[1] = b;
+    f[2] = f[3] = b;                    // (10->20): b
+    f[4] = f[5] = 3 * (a - 1500) + 1490;  // (10->40): 3a, shifted
+    sim.cost[t * 2 + 0] = 1.0 + (b > 1500 ? 1.0 : 0.0);
+    sim.cost[t * 2 + 1] = 1.5;
+  }
+  Instance inst;
+  inst.graph.stage_spacing_m = 1000;
+  inst.graph.level_spacing_m = 10;
+  solvers::RoutingTrainOptions o;
+  o.groups = 2;
+  o.h = 0;
+  o.features = "posterior";
+  o.ridge = 1e-6;
+  const Policy p = solvers::train_policy(sim, cands, inst, o);
+  ASSERT_EQ(p.nodes.size(), 1u);
+  const auto& n = p.nodes[0];
+  EXPECT_EQ(p.space, FeatureSpace::Posterior);
+  ASSERT_EQ(n.projected, 2);  // one target per child (N = 2: no later segments)
+  EXPECT_EQ(n.space_dims(), 2);
+  const auto sel = nlohmann::json::parse(p.meta_json)["selection"][0]["posterior_features"];
+  ASSERT_EQ(sel["targets"].size(), 2u);
+  for (const auto& tg : sel["targets"]) EXPECT_GT(tg["r2"].get<double>(), 1 - 1e-5) << tg.dump();
+  EXPECT_NEAR(sel["targets"][1]["prior_mean_m_s"].get<double>(), 3 * (am - 1500) + 1490, 1e-9);
+  // Child 0's target is b: its standardised feature is (b - b̄)/sd(b) (sign +, no a).
+  for (int t = 0; t < T; ++t) {
+    const double* f = sim.features.data() + static_cast<size_t>(t) * 6;
+    const double xb = (f[1] - n.feature_mean[1]) / n.feature_sd[1];
+    EXPECT_NEAR(n.train_x[static_cast<size_t>(t) * 2 + 0], xb, 1e-4) << t;
+  }
+  EXPECT_NEAR(n.projection[0], 0.0, 1e-4);
+  EXPECT_NEAR(n.projection[1], 1.0, 1e-4);
+  EXPECT_NEAR(n.projection[2], 1.0, 1e-4);
+  EXPECT_NEAR(n.projection[3], 0.0, 1e-4);
+  (void)bm;
+  // Version 2 file; read back, it decides as the trained one (b > 1500: the branch).
+  const std::string text = policy_to_json(p);
+  EXPECT_NE(text.find("\"version\":2"), std::string::npos);
+  const Policy back = parse_policy(text, "(test)");
+  EXPECT_EQ(back.space, FeatureSpace::Posterior);
+  EXPECT_EQ(back.nodes[0].projected, 2);
+  std::vector<double> scratch(back.nodes[0].scratch_size());
+  for (double b : {1499.2, 1500.8}) {
+    const double raw[2] = {1500.0, b};
+    const Choice c1 = decide(p, p.nodes[0], raw, scratch.data()), c2 = decide(back, back.nodes[0], raw, scratch.data());
+    EXPECT_EQ(c1.child, c2.child);
+    EXPECT_EQ(c1.child, b > 1500 ? 1 : 0) << b;
+  }
+  // A version 1 file may not name a space, a version 2 file must.
+  auto j = nlohmann::json::parse(text);
+  j["version"] = 1;
+  EXPECT_THROW(parse_policy(j.dump(), "(v1)"), InputError);
+  j["version"] = 2;
+  j["features"].erase("space");
+  EXPECT_THROW(parse_policy(j.dump(), "(v2)"), InputError);
+  j = nlohmann::json::parse(text);
+  j["nodes"][0].erase("projection");
+  EXPECT_THROW(parse_policy(j.dump(), "(noproj)"), InputError);
+  // Raw (the default) stays version 1 with no projection.
+  o.features = "raw";
+  const Policy r = solvers::train_policy(sim, cands, inst, o);
+  EXPECT_EQ(r.nodes[0].projected, 0);
+  EXPECT_NE(policy_to_json(r).find("\"version\":1"), std::string::npos);
+}
+
 namespace {
 
 Instance bundled(const std::string& name) { return load_instance(std::string(AREABENCH_INSTANCES) + "/" + name + ".json"); }

@@ -3,7 +3,8 @@
 // that base path, the routing policies, the oracle) with ±1 SE error bars, the candidate tree
 // over the prior σ map, and the per-test-truth choices. Everything plotted comes from the runs'
 // objectives (routing_mc_tl.*, recomputed by the problem) and the policy the run stored
-// (solution JSON: candidates and meta.evaluation).
+// (solution JSON: candidates and meta.evaluation). After them, one "where adaptivity pays" table
+// over every (instance, problem) point (issue 26).
 #include "report_routing.hpp"
 
 #include <algorithm>
@@ -126,6 +127,117 @@ std::string terminal_cost_of(const std::vector<const StoredRun*>& runs) {
       return pol["meta"]["terminal_cost"]["kind"].get<std::string>();
   }
   return "mc_tl";
+}
+
+bool adaptive_rule(const std::string& solver) {
+  const std::string name = solver.substr(0, solver.find(':'));
+  return name != "static" && name != "oracle";
+}
+
+}  // namespace
+
+std::vector<AdaptivityPoint> adaptivity_points(const std::vector<StoredRun>& runs) {
+  std::map<std::string, std::vector<const StoredRun*>> groups;
+  std::vector<std::string> order;  // first appearance
+  for (const auto& r : runs)
+    if (r.problem.rfind("adaptive_routing", 0) == 0 && r.has_value) {
+      const std::string key = r.instance_hash + "|" + r.problem;
+      if (!groups.count(key)) order.push_back(key);
+      groups[key].push_back(&r);
+    }
+  std::vector<AdaptivityPoint> out;
+  for (const auto& key : order) {
+    const auto& M = groups[key];
+    AdaptivityPoint pt;
+    pt.instance = M.front()->instance;
+    pt.problem = M.front()->problem;
+    pt.unit = M.front()->unit;
+    const StoredRun* best = nullptr;
+    for (const auto* r : M) {
+      bool f1 = false, f2 = false;
+      const double d = objective(*r, "routing_mc_tl.diff_vs_best_static", &f1);
+      const double se = objective(*r, "routing_mc_tl.diff_vs_best_static_se", &f2);
+      if (!f1 || !f2) continue;
+      if (r->solver.rfind("oracle", 0) == 0) {
+        pt.oracle_gain = d;
+        pt.oracle_gain_se = se;
+        continue;
+      }
+      if (!adaptive_rule(r->solver)) continue;
+      ++pt.adaptive_rules;
+      if (!best || r->value < best->value) best = r;
+    }
+    if (!best) continue;
+    pt.best_rule = best->solver;
+    pt.gain = objective(*best, "routing_mc_tl.diff_vs_best_static");
+    pt.gain_se = objective(*best, "routing_mc_tl.diff_vs_best_static_se");
+    pt.best_static = objective(*best, "routing_mc_tl.best_static");
+    pt.best_static_candidate = static_cast<int>(objective(*best, "routing_mc_tl.best_static_candidate"));
+    pt.test_truths = static_cast<int>(objective(*best, "routing_mc_tl.test_truths"));
+    const json pol = policy_of(*best);
+    if (!pol.is_null() && pol.contains("meta") && pol["meta"].contains("streams")) {
+      const json& st = pol["meta"]["streams"];
+      pt.stream = "test (" + st.value("seeding", std::string("?")) + ", key " + std::to_string(st["test"].value("key", 0ull)) + ")";
+    } else {
+      pt.stream = "test (legacy single stream, truths 0..)";
+    }
+    out.push_back(std::move(pt));
+  }
+  return out;
+}
+
+namespace {
+
+// "Where adaptivity pays" (issue 26): one row per family point (instance x adaptive_routing
+// problem spec, e.g. a regime_scale walk or the members of routing-family.json).
+ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, ReportContext& ctx) {
+  ReportSection sec;
+  sec.id = "routing-where-adaptivity-pays";
+  sec.title = "Adaptive routing: where adaptivity pays";
+  const std::string intro =
+      "Per family point (instance x problem spec): the gain of the best adaptive policy (the rule with the smallest test mean "
+      "among every rule but static and oracle; picked on the test figures, so optimistic when several rules ran) over the best "
+      "static path (the best single candidate of the tree in hindsight on the same test truths: a bound that flatters the "
+      "static side), paired per truth: mean ± SE, 95 % CI (± 1.96 SE), z. Negative: adaptivity pays. \"significant\": |z| > 3. "
+      "The oracle row is the room no flyable policy can exceed.";
+  std::ostringstream h, md, dat;
+  h << "<p>" << html_escape(intro) << "</p>\n<table><tr><th>point</th><th>instance</th><th>problem</th><th>best adaptive rule (of n)</th>"
+       "<th>best static (cand.)</th><th>gain ± SE</th><th>95 % CI</th><th>z</th><th>significant</th><th>oracle − best static</th>"
+       "<th>test truths</th><th>stream</th></tr>\n";
+  md << intro << "\n\n| point | instance | problem | best adaptive rule (of n) | best static (cand.) | gain ± SE | 95 % CI | z | "
+        "significant | oracle − best static | test truths | stream |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const auto& p = pts[i];
+    const double z = p.gain_se > 0 ? p.gain / p.gain_se : 0.0;
+    const std::string sig = p.gain_se > 0 && std::abs(z) > 3 ? (z < 0 ? "yes, pays" : "yes, worse") : "no";
+    const std::string ci = "[" + num(p.gain - 1.96 * p.gain_se) + ", " + num(p.gain + 1.96 * p.gain_se) + "]";
+    const std::string orc = std::isfinite(p.oracle_gain) ? num(p.oracle_gain) + " ± " + num(p.oracle_gain_se) : "-";
+    const std::string rule = p.best_rule + " (of " + std::to_string(p.adaptive_rules) + ")";
+    const std::string bs = num(p.best_static) + " (c" + std::to_string(p.best_static_candidate) + ")";
+    h << "<tr><td>" << i + 1 << "</td><td>" << html_escape(p.instance) << "</td><td><code>" << html_escape(p.problem) << "</code></td><td><code>"
+      << html_escape(rule) << "</code></td><td>" << bs << "</td><td>" << num(p.gain) << " ± " << num(p.gain_se) << "</td><td>" << ci
+      << "</td><td>" << num(z, "%.2f") << "</td><td>" << sig << "</td><td>" << orc << "</td><td>" << p.test_truths << "</td><td>"
+      << html_escape(p.stream) << "</td></tr>\n";
+    md << "| " << i + 1 << " | " << p.instance << " | `" << p.problem << "` | `" << rule << "` | " << bs << " | " << num(p.gain) << " ± "
+       << num(p.gain_se) << " | " << ci << " | " << num(z, "%.2f") << " | " << sig << " | " << orc << " | " << p.test_truths << " | "
+       << p.stream << " |\n";
+    dat << i + 1 << " " << p.gain << " " << 1.96 * p.gain_se << " " << (std::isfinite(p.oracle_gain) ? p.oracle_gain : 0.0) << "\n";
+  }
+  h << "</table>\n";
+  sec.html = h.str();
+  sec.markdown = md.str();
+  const std::string f = ctx.plotter.data("routing-where-adaptivity-pays.dat", dat.str());
+  std::ostringstream b;
+  b << "set xlabel 'family point (table row)'\nset ylabel 'best adaptive − best static (" << pts.front().unit
+    << ")'\nset grid\nset xtics 1\nset xrange [0.5:" << pts.size() + 0.5 << "]\nset key outside right top\n"
+    << "set title 'Gain of the best adaptive policy over the best static path, test stream, 95 % CI (below 0: adaptivity pays)'\n"
+    << "plot '" << f << "' u 1:2:3 w yerrorbars pt 7 lc rgb '#4686fb' title 'best adaptive − best static', '' u 1:4 w points pt 6 "
+    << "lc rgb '#7a0403' title 'oracle − best static', 0 w lines lc rgb '#000000' notitle\n";
+  ctx.plotter.render(sec.id, 900, 420, b.str());
+  sec.figures.push_back({sec.id, "Where adaptivity pays",
+                         "Per family point, the paired gain of the best adaptive policy over the best static path in hindsight on "
+                         "the test truths, with its 95 % confidence interval; circles: the oracle's room."});
+  return sec;
 }
 
 }  // namespace
@@ -294,6 +406,8 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
     }
     if (!sec.figures.empty()) out.push_back(std::move(sec));
   }
+  const std::vector<AdaptivityPoint> pts = adaptivity_points(runs);
+  if (!pts.empty()) out.push_back(adaptivity_section(pts, ctx));
   return out;
 }
 

@@ -31,6 +31,22 @@ const char* to_string(Rule r) {
   return "?";
 }
 
+const char* to_string(FeatureSpace s) {
+  switch (s) {
+    case FeatureSpace::Raw: return "raw";
+    case FeatureSpace::Posterior: return "posterior";
+    case FeatureSpace::Both: return "both";
+  }
+  return "?";
+}
+
+FeatureSpace parse_feature_space(const std::string& s) {
+  if (s == "raw") return FeatureSpace::Raw;
+  if (s == "posterior") return FeatureSpace::Posterior;
+  if (s == "both") return FeatureSpace::Both;
+  throw std::invalid_argument("unknown feature space '" + s + "'; known: raw, posterior, both");
+}
+
 Rule parse_rule(const std::string& s) {
   if (s == "kernel_q") return Rule::KernelQ;
   if (s == "knn") return Rule::Knn;
@@ -138,10 +154,23 @@ Choice decide(const Policy& p, const DecisionNode& n, const double* raw, double*
   if (p.rule == Rule::Oracle) throw std::logic_error("an oracle policy cannot decide from data (it needs the future)");
   if (p.rule == Rule::Replan || p.rule == Rule::Rollout)
     throw std::logic_error(std::string("a ") + to_string(p.rule) + " policy plans on the OA posterior with the PE: not on board");
-  const int d = n.dims(), T = n.train_count;
-  double* x = scratch;           // d
-  double* dist = scratch + d;    // T
-  for (int j = 0; j < d; ++j) x[j] = (raw[j] - n.feature_mean[j]) / n.feature_sd[j];
+  const int d0 = n.dims(), T = n.train_count, d = n.space_dims();
+  double* x = scratch;           // d0: standardised raw features
+  double* dist = scratch + d0;   // T
+  for (int j = 0; j < d0; ++j) x[j] = (raw[j] - n.feature_mean[j]) / n.feature_sd[j];
+  if (n.projected > 0) {
+    // The distance space: [x (Both)] followed by the posterior-mean features P·x.
+    double* v = scratch + d0 + T + 1;  // d
+    const int o = n.raw_in_space ? d0 : 0;
+    if (n.raw_in_space) std::copy(x, x + d0, v);
+    for (int e = 0; e < n.projected; ++e) {
+      const double* pr = n.projection.data() + static_cast<size_t>(e) * d0;
+      double s = 0;
+      for (int j = 0; j < d0; ++j) s += pr[j] * x[j];
+      v[o + e] = s;
+    }
+    x = v;
+  }
   double dmin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < T; ++i) {
     const double* xi = n.train_x.data() + static_cast<size_t>(i) * d;
@@ -225,7 +254,7 @@ std::vector<double> walk(const Policy& p, const FeatureSource& src, int stages, 
       const double* f = src.segment(s, path[s - 1], path[s]);
       std::copy(f, f + p.groups, feats.begin() + o);
     }
-    scratch.resize(n.dims() + n.train_count + 1);
+    scratch.resize(n.scratch_size());
     const Choice ch = decide(p, n, feats.data(), scratch.data());
     if (decisions) decisions->emplace_back(ni, ch.child);
     path.push_back(n.children_m[ch.child]);
@@ -327,7 +356,7 @@ RouteResult route(const Policy& p, const std::vector<CtdSample>& samples) {
       next = only_continuation(p, res.path_m);
     } else {
       const DecisionNode& n = p.nodes[ni];
-      std::vector<double> feats(n.dims()), scratch(n.dims() + n.train_count + 1);
+      std::vector<double> feats(n.dims()), scratch(n.scratch_size());
       for (int s = n.first_segment, o = 0; s <= k; ++s, o += p.groups) {
         const double* f = src.segment(s, 0, 0);
         std::copy(f, f + p.groups, feats.begin() + o);
@@ -435,6 +464,7 @@ constexpr Range kQ{0, 1e100, false, "(terminal-cost unit)"};
 constexpr Range kFeatureMean{1000, 2500, false, "m/s"};
 constexpr Range kFeatureSd{1e-9, 1e4, false, "m/s"};
 constexpr Range kTrainX{-1e6, 1e6, false, "(standardised)"};
+constexpr Range kProjection{-1e6, 1e6, false, "(standardised units per standardised feature)"};
 constexpr Range kAny{-1e300, 1e300, false, ""};
 
 // Training rows are written with 7 significant digits (far below the noise of a feature or a Q
@@ -476,7 +506,7 @@ std::vector<double> flat_rows(const json& v, int nrows, int cols, const std::str
 std::string policy_to_json(const Policy& p) {
   json j;
   j["format"] = kPolicyFormat;
-  j["version"] = kPolicyVersion;
+  j["version"] = p.space == FeatureSpace::Raw ? kPolicyVersion : kPolicyVersionProjected;
   j["rule"] = to_string(p.rule);
   j["stage_spacing_m"] = p.stage_spacing_m;
   j["sample_spacing_m"] = p.sample_spacing_m;
@@ -486,6 +516,12 @@ std::string policy_to_json(const Policy& p) {
                    {"groups", p.groups},
                    {"window", p.window},
                    {"standardised", "(x - feature_mean) / feature_sd, training statistics per node"}};
+  if (p.space != FeatureSpace::Raw) {
+    j["features"]["space"] = to_string(p.space);
+    j["features"]["projection"] =
+        "nodes[].projection rows map the standardised raw features to standardised posterior-mean features (best linear "
+        "predictor on the training truths of the mean sound speed of each child's next segment and of its later segments)";
+  }
   j["h"] = p.h;
   j["candidates"] = p.candidates;
   json nodes = json::array();
@@ -502,7 +538,8 @@ std::string policy_to_json(const Policy& p) {
     o["q_scale"] = n.q_scale;
     o["feature_mean"] = n.feature_mean;
     o["feature_sd"] = n.feature_sd;
-    o["train_x"] = rows(n.train_x, n.dims());
+    if (n.projected > 0) o["projection"] = rows(n.projection, n.dims());
+    o["train_x"] = rows(n.train_x, n.space_dims());
     o["train_q"] = rows(n.train_q, n.child_count());
     nodes.push_back(std::move(o));
   }
@@ -518,8 +555,11 @@ Policy parse_policy(const std::string& text, const std::string& file) {
   if (!j.is_object()) bad(file, "(document)", "expected a JSON object");
   if (!j.contains("format") || j["format"] != kPolicyFormat) bad(file, "format", std::string("expected \"") + kPolicyFormat + "\"");
   const json& vj = member(j, "version", file, "");
-  if (!vj.is_number_integer() || vj.get<double>() != kPolicyVersion)
-    bad(file, "version", "expected " + std::to_string(kPolicyVersion) + " (this build reads version 1), got " + vj.dump());
+  if (!vj.is_number_integer() || (vj.get<double>() != kPolicyVersion && vj.get<double>() != kPolicyVersionProjected))
+    bad(file, "version",
+        "expected " + std::to_string(kPolicyVersion) + " or " + std::to_string(kPolicyVersionProjected) +
+            " (this build reads versions 1 and 2), got " + vj.dump());
+  const int version = vj.get<int>();
   Policy p;
   const json& rule = member(j, "rule", file, "");
   if (!rule.is_string()) bad(file, "rule", "expected a string");
@@ -534,6 +574,19 @@ Policy parse_policy(const std::string& text, const std::string& file) {
   const json& f = member(j, "features", file, "");
   p.groups = static_cast<int>(integer(f, "groups", file, "features", 1, 10000));
   p.window = static_cast<int>(integer(f, "window", file, "features", 0, 10000));
+  // Version 2 names its distance space (posterior / both); version 1 is the raw features.
+  if (version == kPolicyVersionProjected) {
+    const json& sj = member(f, "space", file, "features");
+    try {
+      p.space = sj.is_string() ? parse_feature_space(sj.get<std::string>()) : FeatureSpace::Raw;
+    } catch (const std::invalid_argument& e) {
+      bad(file, "features.space", e.what());
+    }
+    if (!sj.is_string() || p.space == FeatureSpace::Raw)
+      bad(file, "features.space", "expected \"posterior\" or \"both\" in a version 2 file (raw features are version 1)");
+  } else if (f.contains("space")) {
+    bad(file, "features.space", "expected no space in a version 1 file (raw features); posterior / both are version 2");
+  }
   p.h = number(j, "h", file, "", kH);
   const json& cj = member(j, "candidates", file, "");
   if (!cj.is_array() || cj.empty()) bad(file, "candidates", "expected a non-empty array of paths");
@@ -598,7 +651,17 @@ Policy parse_policy(const std::string& text, const std::string& file) {
     if (!tx.is_array()) bad(file, path + ".train_x", "expected an array of rows");
     n.train_count = static_cast<int>(tx.size());
     if (trained && n.train_count < 1) bad(file, path + ".train_x", "expected at least one training point");
-    n.train_x = flat_rows(tx, n.train_count, dims, file, path + ".train_x", kTrainX);
+    n.raw_in_space = p.space != FeatureSpace::Posterior;
+    if (p.space != FeatureSpace::Raw) {
+      const json& pj = member(o, "projection", file, path);
+      if (!pj.is_array() || pj.empty() || pj.size() > 10000)
+        bad(file, path + ".projection", "expected 1..10000 rows of " + std::to_string(dims) + " values (features.space = " + to_string(p.space) + ")");
+      n.projected = static_cast<int>(pj.size());
+      n.projection = flat_rows(pj, n.projected, dims, file, path + ".projection", kProjection);
+    } else if (o.contains("projection")) {
+      bad(file, path + ".projection", "expected none with raw features (features.space absent)");
+    }
+    n.train_x = flat_rows(tx, n.train_count, n.space_dims(), file, path + ".train_x", kTrainX);
     n.train_q = flat_rows(member(o, "train_q", file, path), n.train_count, n.child_count(), file, path + ".train_q", kQ);
     if (trained) {
       // q_scale is the mean training Q of the reference child (rows carry 7 digits).

@@ -31,9 +31,16 @@
 namespace areabench::routing {
 
 inline constexpr const char* kPolicyFormat = "areabench-routing-policy";
-inline constexpr int kPolicyVersion = 1;
+inline constexpr int kPolicyVersion = 1;          // raw features (the thesis's): unchanged files
+inline constexpr int kPolicyVersionProjected = 2; // features.space posterior / both (an older reader refuses it)
 
 enum class Rule { KernelQ, Knn, Static, Oracle, Replan, Rollout };
+// What the kernel / knn distance is measured on (issue 26): the standardised raw features x (the
+// thesis's), the posterior-mean features P·x (a linear map fitted on the training truths: the
+// best linear predictor of the sound speed each child flies next / later, standardised), or both.
+enum class FeatureSpace { Raw, Posterior, Both };
+const char* to_string(FeatureSpace s);           // "raw" | "posterior" | "both"
+FeatureSpace parse_feature_space(const std::string& s);  // invalid_argument
 const char* to_string(Rule r);
 Rule parse_rule(const std::string& s);  // "kernel_q" | "knn" | "static" | "oracle" | "replan" | "rollout"; invalid_argument
 
@@ -51,12 +58,19 @@ struct DecisionNode {
   int first_segment = 1;               // features use segments first_segment..stage
   std::vector<double> feature_mean, feature_sd;    // training statistics, m/s (sd > 0)
   int train_count = 0;                 // T_train
-  std::vector<double> train_x;         // T x dims, standardised, row-major
+  // FeatureSpace Posterior / Both: projection rows (projected x dims), applied to the standardised
+  // raw features; empty for Raw.
+  int projected = 0;
+  std::vector<double> projection;
+  std::vector<double> train_x;         // T x space_dims(), standardised, row-major
   std::vector<double> train_q;         // T x children, terminal-cost unit, row-major
   double q_scale = 0;                  // mean training Q of the reference child
   double L = 1;                        // kernel width (standardised units²), > 0
   int k = 5;                           // knn neighbours, >= 1
-  int dims() const { return static_cast<int>(feature_mean.size()); }
+  int dims() const { return static_cast<int>(feature_mean.size()); }  // raw features
+  bool raw_in_space = true;            // the raw features are part of the distance (Raw, Both)
+  int space_dims() const { return (raw_in_space ? dims() : 0) + projected; }
+  int scratch_size() const { return 2 * dims() + projected + train_count + 1; }  // decide()'s scratch
   int child_count() const { return static_cast<int>(children_m.size()); }
 };
 
@@ -64,6 +78,7 @@ struct Policy {
   Rule rule = Rule::KernelQ;
   int groups = 4;                      // g: feature groups per segment
   int window = 0;                      // segments of history in the features (0: all)
+  FeatureSpace space = FeatureSpace::Raw;
   double h = 0;                        // conservatism, relative to q_scale (dimensionless)
   double stage_spacing_m = 1000;       // Δr between waypoints
   double sample_spacing_m = 1.54;      // v·dt along the path (segment completion tolerance)
@@ -101,7 +116,8 @@ struct Choice {
   std::vector<double> score;   // per child: kernel Q + h (kernel_q), votes (knn), empty otherwise
 };
 // One decision at a node from the raw features of segments node.first_segment..node.stage,
-// concatenated (dims values). Oracle policies throw std::logic_error.
+// concatenated (dims values); scratch holds node.scratch_size() values. Oracle policies throw
+// std::logic_error.
 Choice decide(const Policy& p, const DecisionNode& node, const double* raw_features, double* scratch);
 
 // Follows the policy from the start through `stages` segments (0..N) with features from src;

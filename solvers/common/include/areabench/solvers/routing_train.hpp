@@ -30,6 +30,10 @@ struct RoutingTrainOptions {
   double L = 0;             // kernel width, standardised units²; 0: leave-one-out choice per node
   double h = 0.002;         // conservatism relative to the reference child's mean Q
   int k = 0;                // knn neighbours; 0: leave-one-out choice per node
+  // Distance space (issue 26): raw (the thesis's segment features) | posterior (posterior-mean
+  // features, a linear map fitted on the training truths) | both.
+  std::string features = "raw";
+  double ridge = 0.1;       // posterior features: ridge added to the training correlation matrix of the raw features
   // Receding horizon (replan, rollout): no training.
   int plan_realizations = 10;  // MC realizations per planning estimate
   int completions = 4;         // rollout: completions of the future data per child
