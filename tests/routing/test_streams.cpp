@@ -189,6 +189,21 @@ TEST(RoutingStreams, PowerCalculationReadsTheValidationStreamOnly) {
     EXPECT_EQ(pa.at(side).at("significant").get<bool>(), se > 0 && std::abs(d) > 3 * se);
   }
   EXPECT_EQ(ja.at("best_static").at("significant"), pa.at("vs_best_static").at("significant"));
+  // The thesis's quantity: reduction = prior - posterior, from the problem's MC prior and the test means.
+  {
+    auto& ra = dynamic_cast<AdaptiveRoutingProblem&>(*a);
+    const RoutingEvaluation ea = ra.evaluate_policy(parse_policy(sa.solution.policy_json, spec));
+    const nlohmann::json red = ja.at("reduction");
+    const double prior = ra.prior_variance();
+    EXPECT_GT(prior, ea.base_mean);
+    EXPECT_EQ(red.at("prior").get<double>(), prior);
+    EXPECT_EQ(red.at("prior_realizations"), 200);
+    EXPECT_DOUBLE_EQ(red.at("policy").get<double>(), prior - ea.policy_mean);
+    EXPECT_DOUBLE_EQ(red.at("best_static").get<double>(), prior - ea.best_static_mean);
+    EXPECT_DOUBLE_EQ(red.at("gain_vs_base").get<double>(), (ea.base_mean - ea.policy_mean) / (prior - ea.base_mean));
+    EXPECT_DOUBLE_EQ(red.at("gain_vs_best_static").get<double>(),
+                     (ea.best_static_mean - ea.policy_mean) / (prior - ea.best_static_mean));
+  }
   // The oracle's validation differences, recomputed from the validation simulation itself:
   // min over candidates minus the base, per truth; sd of those over the 8 truths.
   auto& rp = dynamic_cast<AdaptiveRoutingProblem&>(*a);

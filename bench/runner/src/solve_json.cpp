@@ -1,6 +1,7 @@
 #include "areabench/runner/solve_json.hpp"
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "areabench/problems/adaptive_routing.hpp"
@@ -117,6 +118,22 @@ json routing_json(Problem& problem, const SolveSummary& s, const std::string& po
                       {"significant", e.diff_vs_best_static_se > 0 && std::abs(e.diff_vs_best_static) > kPowerZ * e.diff_vs_best_static_se},
                       {"note", "the best single candidate in hindsight on the test truths: a bound, not a rule"}};
   r["power"] = routing_power_json(*rp, pol, e);
+  // The thesis's quantity (Fig. 9-15 / 9-17 compare reductions, dB²): prior − posterior, and the
+  // relative gain in it. mc_tl only (the prior is the MC a-priori TLr variance); null otherwise.
+  r["reduction"] = nullptr;
+  if (rp->sim_options().terminal_cost == TerminalCost::McTl) {
+    const double prior = rp->prior_variance();
+    auto rel = [&](double ref_mean) { return prior > ref_mean ? (ref_mean - e.policy_mean) / (prior - ref_mean) : 0.0; };
+    r["reduction"] = {{"prior", prior},
+                      {"prior_realizations", std::max(200, rp->sim_options().realizations)},
+                      {"policy", prior - e.policy_mean},
+                      {"base", prior - e.base_mean},
+                      {"best_static", prior - e.best_static_mean},
+                      {"gain_vs_base", rel(e.base_mean)},
+                      {"gain_vs_best_static", rel(e.best_static_mean)},
+                      {"note", "reduction = prior - posterior mean TLr variance (the thesis's bars); gain_vs_X = (reduction of the "
+                               "policy - reduction of X) / reduction of X, the thesis's relative gain"}};
+  }
   return r;
 }
 
