@@ -75,12 +75,12 @@ TEST(ReportRouting, WhereAdaptivityPaysPerFamilyPoint) {
   const ReportSection& s = secs.back();
   EXPECT_EQ(s.id, "routing-where-adaptivity-pays");
   // Row 1: -10 ± 10, CI -10 ± 19.6, z -1.00, not significant; row 2: -320 ± 40, z -8.00.
-  EXPECT_NE(s.markdown.find("| 1 | thermocline-regimes | `adaptive_routing:regime_scale=0` | `kernel_q (of 2)` | 1000 (c5) | -10 ± 10 | "
-                            "[-29.6, 9.6] | -1.00 | no | -100 ± 5 | 100 | test (streams, key 262) |"),
+  EXPECT_NE(s.markdown.find("| 1 | thermocline-regimes, `adaptive_routing:regime_scale=0` | `kernel_q (of 2)` | 1000 (c5) | "
+                            "-10 ± 10 [-29.6, 9.6] | -1.00 | no | -100 ± 5 | test (streams, key 262) (100) |"),
             std::string::npos)
       << s.markdown;
-  EXPECT_NE(s.markdown.find("| 2 | thermocline-regimes | `adaptive_routing:regime_scale=1` | `knn (of 2)` | 1000 (c5) | -320 ± 40 | "
-                            "[-398.4, -241.6] | -8.00 | yes, pays | - | 100 |"),
+  EXPECT_NE(s.markdown.find("| 2 | thermocline-regimes, `adaptive_routing:regime_scale=1` | `knn (of 2)` | 1000 (c5) | "
+                            "-320 ± 40 [-398.4, -241.6] | -8.00 | yes, pays | - |"),
             std::string::npos)
       << s.markdown;
   EXPECT_NE(s.html.find("<td>-8.00</td><td>yes, pays</td>"), std::string::npos) << s.html;

@@ -201,26 +201,29 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
       "static side), paired per truth: mean ± SE, 95 % CI (± 1.96 SE), z. Negative: adaptivity pays. \"significant\": |z| > 3. "
       "The oracle row is the room no flyable policy can exceed.";
   std::ostringstream h, md, dat;
-  h << "<p>" << html_escape(intro) << "</p>\n<table><tr><th>point</th><th>instance</th><th>problem</th><th>best adaptive rule (of n)</th>"
-       "<th>best static (cand.)</th><th>gain ± SE</th><th>95 % CI</th><th>z</th><th>significant</th><th>oracle − best static</th>"
-       "<th>test truths</th><th>stream</th></tr>\n";
-  md << intro << "\n\n| point | instance | problem | best adaptive rule (of n) | best static (cand.) | gain ± SE | 95 % CI | z | "
-        "significant | oracle − best static | test truths | stream |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  h << "<p>" << html_escape(intro) << "</p>\n<table><tr><th>point</th><th>instance, problem</th><th>best adaptive rule (of n)</th>"
+       "<th>best static (cand.)</th><th>gain ± SE [95 % CI]</th><th>z</th><th>significant</th><th>oracle − best static</th>"
+       "<th>stream (test truths)</th></tr>\n";
+  md << intro << "\n\n| point | instance, problem | best adaptive rule (of n) | best static (cand.) | gain ± SE [95 % CI] | z | "
+        "significant | oracle − best static | stream (test truths) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < pts.size(); ++i) {
     const auto& p = pts[i];
     const double z = p.gain_se > 0 ? p.gain / p.gain_se : 0.0;
     const std::string sig = p.gain_se > 0 && std::abs(z) > 3 ? (z < 0 ? "yes, pays" : "yes, worse") : "no";
-    const std::string ci = "[" + num(p.gain - 1.96 * p.gain_se) + ", " + num(p.gain + 1.96 * p.gain_se) + "]";
+    const std::string gain = num(p.gain) + " ± " + num(p.gain_se) + " [" + num(p.gain - 1.96 * p.gain_se) + ", " +
+                             num(p.gain + 1.96 * p.gain_se) + "]";
     const std::string orc = std::isfinite(p.oracle_gain) ? num(p.oracle_gain) + " ± " + num(p.oracle_gain_se) : "-";
     const std::string rule = p.best_rule + " (of " + std::to_string(p.adaptive_rules) + ")";
     const std::string bs = num(p.best_static) + " (c" + std::to_string(p.best_static_candidate) + ")";
-    h << "<tr><td>" << i + 1 << "</td><td>" << html_escape(p.instance) << "</td><td><code>" << html_escape(p.problem) << "</code></td><td><code>"
-      << html_escape(rule) << "</code></td><td>" << bs << "</td><td>" << num(p.gain) << " ± " << num(p.gain_se) << "</td><td>" << ci
-      << "</td><td>" << num(z, "%.2f") << "</td><td>" << sig << "</td><td>" << orc << "</td><td>" << p.test_truths << "</td><td>"
-      << html_escape(p.stream) << "</td></tr>\n";
-    md << "| " << i + 1 << " | " << p.instance << " | `" << p.problem << "` | `" << rule << "` | " << bs << " | " << num(p.gain) << " ± "
-       << num(p.gain_se) << " | " << ci << " | " << num(z, "%.2f") << " | " << sig << " | " << orc << " | " << p.test_truths << " | "
-       << p.stream << " |\n";
+    const std::string stream = p.stream + " (" + std::to_string(p.test_truths) + ")";
+    // Problem specs break at their commas (a long spec must not widen the page).
+    std::string spec = html_escape(p.problem);
+    for (size_t at = spec.find(','); at != std::string::npos; at = spec.find(',', at + 1)) spec.insert(at + 1, "<wbr>");
+    h << "<tr><td>" << i + 1 << "</td><td>" << html_escape(p.instance) << "<br><code>" << spec << "</code></td><td><code>"
+      << html_escape(rule) << "</code></td><td>" << bs << "</td><td>" << gain << "</td><td>" << num(z, "%.2f") << "</td><td>" << sig
+      << "</td><td>" << orc << "</td><td>" << html_escape(stream) << "</td></tr>\n";
+    md << "| " << i + 1 << " | " << p.instance << ", `" << p.problem << "` | `" << rule << "` | " << bs << " | " << gain << " | "
+       << num(z, "%.2f") << " | " << sig << " | " << orc << " | " << stream << " |\n";
     dat << i + 1 << " " << p.gain << " " << 1.96 * p.gain_se << " " << (std::isfinite(p.oracle_gain) ? p.oracle_gain : 0.0) << "\n";
   }
   h << "</table>\n";
