@@ -4,7 +4,10 @@
 // more than LOAD_LIMIT_MS to be ready, when the leaderboards do not have EXPECTED_ROWS rows (one
 // per (instance, problem)), when sorting a column does not reorder it, when a filter does not
 // hide rows, when hovering a chart point shows no tooltip with its value, or when the first
-// screen (screenshot OUT_PNG) is blank or does not show a leaderboard.
+// screen (screenshot OUT_PNG) is blank or does not show a leaderboard, when a section chart of the
+// data (data.sections[]) is not drawn or one of the kinds in AREABENCH_EXPECT_SECTION_CHARTS
+// (default "cd") is missing, or when hovering the CD chart's best solver or a yoyo grid
+// cell does not show the value the data file holds.
 'use strict';
 const puppeteer = require('puppeteer-core');
 const fs = require('fs');
@@ -136,6 +139,75 @@ function browserPath() {
       console.log('hover "' + target.name + '": ' + tip);
       if (!tip.includes(target.name)) fail('hovering a point of "' + target.name + '" showed no tooltip with its value');
     }
+
+    // Section charts (issue 21: the significance, yoyo and scaling sections are charts drawn from
+    // data.sections[], not images): each chart of the data is drawn, and hovering shows its values.
+    const sections = await page.evaluate(() => (window.AREABENCH_REPORT.sections || []).map((s) => ({ id: s.id, kinds: s.charts.map((c) => c.kind) })));
+    console.log('section charts: ' + JSON.stringify(sections));
+    const drawn = await page.$$eval('.section-charts .section-chart', (ds) => ds.map((d) => d.getAttribute('data-kind') + ':' + (d.querySelector('canvas') ? 1 : 0)));
+    const wanted = sections.reduce((n, s) => n + s.kinds.length, 0);
+    if (drawn.length !== wanted || drawn.some((d) => !d.endsWith(':1'))) fail('section charts drawn ' + JSON.stringify(drawn) + ', expected ' + wanted);
+    const expectKinds = (process.env.AREABENCH_EXPECT_SECTION_CHARTS || 'cd').split(',');
+    for (const k of expectKinds) if (!drawn.some((d) => d.startsWith(k + ':'))) fail('no section chart of kind ' + k);
+    // Hover a point of chart index i at data coordinates xy; returns the tooltip text.
+    async function hoverAt(i, seriesIndex, xy) {
+      const pos = await page.evaluate((i, si, xy) => {
+        const c = window.areabenchCharts[i];
+        c.getDom().scrollIntoView({ block: 'center' });
+        const px = c.convertToPixel({ seriesIndex: si }, xy);
+        const r = c.getDom().getBoundingClientRect();
+        return { x: r.left + px[0], y: r.top + px[1] };
+      }, i, seriesIndex, xy);
+      await page.mouse.move(pos.x, pos.y);
+      await new Promise((r) => setTimeout(r, 600));
+      return page.evaluate((i) => [...window.areabenchCharts[i].getDom().querySelectorAll('div')]
+        .filter((d) => getComputedStyle(d).display !== 'none' && d.style.position === 'absolute' && d.textContent.trim())
+        .map((d) => d.textContent.trim()).join(' | '), i);
+    }
+    // The CD chart: hovering the best-ranked solver's point shows its mean rank.
+    const cd = await page.evaluate(() => {
+      for (const S of window.AREABENCH_REPORT.sections || [])
+        for (const C of S.charts) if (C.kind === 'cd') {
+          const i = window.areabenchCharts.findIndex((c) => c.getDom().closest('.section-charts') && c.getDom().getAttribute('data-kind') === 'cd');
+          return { i, solver: C.ranks[0].solver, rank: C.ranks[0].rank };
+        }
+      return null;
+    });
+    if (cd && cd.i >= 0) {
+      const tip = await hoverAt(cd.i, 0, [cd.rank, 0]);
+      console.log('hover CD "' + cd.solver + '": ' + tip);
+      const want = cd.solver + ': mean rank ' + String(Number(cd.rank.toPrecision(4)));
+      if (!tip.includes(want)) fail('hovering the CD point of ' + cd.solver + ' showed "' + tip + '", expected "' + want + '"');
+    } else if (expectKinds.includes('cd')) fail('no CD chart to hover');
+    // A plane chart with cells (the yoyo grid): hovering a cell shows its f and se.
+    const cell = await page.evaluate(() => {
+      const dom = [...document.querySelectorAll('.section-charts .section-chart[data-kind=plane]')];
+      let k = 0;
+      for (const S of window.AREABENCH_REPORT.sections || [])
+        for (const C of S.charts) {
+          if (C.kind !== 'plane') continue;
+          const d = dom[k++];
+          if (!C.cells || !C.cells.length || !C.cell_info) continue;
+          // A cell with no marker over it (the markers' own tooltips would answer), lowest f first.
+          const marks = (C.series || []).flatMap((S) => S.points);
+          const free = C.cells.map((c, j) => j).filter((j) => !marks.some((m) => {
+            const c = C.cells[j];
+            return m[0] >= c[0] && m[0] <= c[1] && m[1] >= c[2] && m[1] <= c[3];
+          }));
+          if (!free.length) continue;
+          let best = free[0];
+          for (const j of free) if (C.cells[j][4] < C.cells[best][4]) best = j;
+          const b = C.cells[best];
+          return { i: window.areabenchCharts.findIndex((c) => c.getDom() === d), xy: [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2], f: b[4], se: C.cell_info[best][2] };
+        }
+      return null;
+    });
+    if (cell && cell.i >= 0) {
+      const tip = await hoverAt(cell.i, 0, cell.xy);
+      console.log('hover grid cell: ' + tip);
+      const f = String(Number(cell.f.toPrecision(5))), se = cell.se === null ? null : String(Number(cell.se.toPrecision(4)));
+      if (!tip.includes('f = ' + f) || (se !== null && !tip.includes('se = ' + se))) fail('hovering a grid cell showed "' + tip + '", expected f = ' + f + ', se = ' + se);
+    } else if (expectKinds.includes('plane')) fail('no plane chart with cells to hover');
   } finally {
     await browser.close();
   }

@@ -1,5 +1,6 @@
 # test_runner: suites, sweeps (isolation, resume after SIGKILL, MPI), database, compare, report, generator.
 add_executable(test_runner test_suite.cpp test_sweep.cpp test_compare.cpp test_report.cpp test_report_scaling.cpp test_export.cpp test_helpers.cpp
+  test_param_study.cpp
   test_statistics.cpp test_mpi_study.cpp test_report_routing.cpp)
 target_link_libraries(test_runner PRIVATE areabench_runner SQLite::SQLite3 nlohmann_json::nlohmann_json GTest::gtest_main)
 # report_stats.hpp, report_scaling.hpp: private headers of the runner (bench/runner/src), tested

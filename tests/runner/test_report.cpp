@@ -138,7 +138,7 @@ TEST(Report, SignificanceSectionWithCriticalDifferenceDiagramAndClaims) {
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string html = test::read_file(dir + "/out/index.html");
   const std::string md = test::read_file(dir + "/out/summary.md");
-  EXPECT_NE(html.find("<h2>Significance</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<h2 id=\"significance\">Significance</h2>"), std::string::npos);
   EXPECT_NE(md.find("## Significance"), std::string::npos);
   // Two instances cannot make four solvers differ: the summary says so.
   EXPECT_NE(html.find("Family bundled (svp_path, 2 instances, 4 solvers)"), std::string::npos) << html;

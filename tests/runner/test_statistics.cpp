@@ -340,10 +340,13 @@ TEST(Significance, YoyoClaimsScoreTheCheapChoiceByMonteCarlo) {
     for (double p : {10, 20, 30})
       for (double g : {0.5, 0.9}) {
         const double f = p == 30 && g == 0.9 ? 90 : p == 20 && g == 0.5 ? 100 : p == 10 && g == 0.5 ? 110 : 120;
-        m.stats[fmt::format("f(p={},gamma={})", p, g)] = f;
-        if (i != 2) m.stats[fmt::format("se(p={},gamma={})", p, g)] = 2;
+        areabench::runner::ScoredPoint q;  // the typed grid (runs.study_json)
+        q.x = {p, g};
+        q.f = f;
+        if (i != 2) q.se = 2;
+        if (i == 0 && p == 30 && g == 0.9) q.dse = 3;  // paired: a gain of 10 is 3.3 se
+        m.study.points.push_back(q);
       }
-    if (i == 0) m.stats["dse(p=30,gamma=0.9)"] = 3;  // paired: a gain of 10 is 3.3 se
     runs.push_back(m);
   }
   runs.push_back(grid_run(0, "yoyo_params:evaluator=svp", 10, 0.5, 1.0));

@@ -50,7 +50,7 @@ CREATE TABLE IF NOT EXISTS runs (
   wall_s REAL, cpu_s REAL, evaluations INTEGER, segment_evaluations INTEGER,
   path_json TEXT, params_json TEXT, stats_json TEXT,
   objective TEXT, objective_value REAL, unit TEXT, sense TEXT,
-  started TEXT, finished TEXT, rank INTEGER, solution_json TEXT);
+  started TEXT, finished TEXT, rank INTEGER, solution_json TEXT, study_json TEXT);
 CREATE TABLE IF NOT EXISTS claims (
   run_key TEXT PRIMARY KEY, host TEXT NOT NULL, pid INTEGER NOT NULL, claimed TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS runs_by_instance ON runs(instance_id, problem, solver_id);
@@ -221,6 +221,8 @@ Database::Database(const std::string& path, bool read_only) : path_(path) {
         exec(kMigrate1to2);
       }
       if (!has_column(db_, "experiments", "load_avg")) exec("ALTER TABLE experiments ADD COLUMN load_avg TEXT");
+      // runs.study_json (param_study.hpp: the typed grid and tracks of yoyo_params runs), additive.
+      if (!has_column(db_, "runs", "study_json")) exec("ALTER TABLE runs ADD COLUMN study_json TEXT");
       exec("PRAGMA user_version=" + std::to_string(kSchemaVersion));
       t.commit();
       version_ = kSchemaVersion;
@@ -357,8 +359,8 @@ bool Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSol
   }
   Stmt q(db_, "INSERT INTO runs(run_key, experiment_id, instance_id, problem, solver_id, repetition, seed, time_limit_s,"
               " max_evaluations, status, message, wall_s, cpu_s, evaluations, segment_evaluations, path_json, params_json,"
-              " stats_json, objective, objective_value, unit, sense, started, finished, rank, solution_json)"
-              " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT(run_key) DO NOTHING");
+              " stats_json, objective, objective_value, unit, sense, started, finished, rank, solution_json, study_json)"
+              " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) ON CONFLICT(run_key) DO NOTHING");
   q.bind(1, spec.key).bind(2, ids.experiment).bind(3, ids.instance).bind(4, spec.problem).bind(5, ids.solver)
       .bind(6, spec.repetition).bind(7, static_cast<long long>(spec.seed)).bind(8, sv.budget.time_limit_s)
       .bind(9, sv.budget.max_evaluations).bind(10, status_text(r.status, r.env_error)).bind(11, r.message).bind(12, r.wall_s).bind(13, r.cpu_s)
@@ -373,6 +375,9 @@ bool Database::insert_run(const RunIds& ids, const RunSpec& spec, const SuiteSol
   q.bind(21, r.unit).bind(22, std::string(to_string(r.sense))).bind(23, r.started).bind(24, r.finished).bind(25, r.rank);
   if (r.solution_json.empty()) q.null(26);
   else q.bind(26, r.solution_json);
+  const std::string study = study_to_json(r.study);
+  if (study.empty()) q.null(27);
+  else q.bind(27, study);
   q.step();
   if (sqlite3_changes(db_) == 0) return false;  // another process recorded this run first
   const long long run_id = sqlite3_last_insert_rowid(db_);
@@ -475,7 +480,8 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter) {
            " r.message, r.wall_s, r.cpu_s, r.evaluations, r.path_json, r.objective, r.unit, r.sense, r.objective_value,"
            " i.nodes, i.arcs, i.stages, i.levels, i.svp_points, i.paths, r.experiment_id, r.time_limit_s, r.max_evaluations,"
            " r.params_json, r.stats_json, " +
-           std::string(db.version() >= 2 ? "r.solution_json" : "NULL") +
+           std::string(db.version() >= 2 ? "r.solution_json" : "NULL") + ", " +
+           std::string(has_column(db.handle(), "runs", "study_json") ? "r.study_json" : "NULL") +
            " FROM runs r JOIN instances i ON i.id = r.instance_id JOIN solver_configs s ON s.id = r.solver_id"
            " ORDER BY i.id, r.problem, s.id, r.repetition, r.id";
     Stmt q(db.handle(), sql.c_str());
@@ -536,6 +542,16 @@ std::vector<StoredRun> load_runs(Database& db, const RunFilter& filter) {
         for (const auto& [k, v] : sj.items()) s.stats[k] = v.is_number() ? v.get<double>() : std::nan("");
       }
       s.solution_json = q.text(31);
+      if (!q.is_null(32)) {
+        try {
+          s.study = study_from_json(q.text(32));
+        } catch (const std::runtime_error& e) {
+          throw InputError(db.path(), "runs.study_json (run id " + std::to_string(s.id) + ")",
+                           std::string("the study JSON areabench stores there (the database was edited or damaged): ") + e.what());
+        }
+      } else {
+        s.study = study_from_legacy_stats(s.stats);  // a run recorded before study_json
+      }
       if (!filter.matches(s)) continue;
       by_id[s.id] = out.size();
       out.push_back(std::move(s));

@@ -48,6 +48,7 @@ std::string result_to_json(const RunResult& r) {
   j["path_m"] = r.path_m;
   j["params"] = r.params;
   j["solution"] = r.solution_json;
+  j["study"] = study_to_json(r.study);
   json st = json::object();
   for (const auto& [k, v] : r.stats) st[k] = num(v);
   j["stats"] = st;
@@ -79,6 +80,7 @@ RunResult result_from_json(const std::string& text) {
     r.path_m = j.at("path_m").get<std::vector<double>>();
     r.params = j.at("params").get<std::vector<double>>();
     r.solution_json = j.value("solution", std::string());
+    r.study = study_from_json(j.value("study", std::string()));
     for (const auto& [k, v] : j.at("stats").items()) r.stats[k] = get_num(v);
     for (const auto& o : j.at("objectives")) r.objectives.push_back({o[0].get<std::string>(), get_num(o[1]), o[2].get<std::string>()});
     for (const auto& e : j.at("progress")) r.progress.push_back({get_num(e[0]), e[1].get<long long>(), get_num(e[2])});
@@ -145,6 +147,12 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
     r.params = s.solution.params;
     if (!s.solution.empty()) r.solution_json = solution_to_json(s.solution);
     r.objectives = run.objectives;
+    // The typed figures of a parameter run (yoyo_params): a failure there costs the figures, not the run.
+    try {
+      r.study = param_study(*problem, s.solution);
+    } catch (const std::exception& e) {
+      r.message += std::string(r.message.empty() ? "" : "; ") + "no study figures: " + e.what();
+    }
   } catch (const PluginError& e) {  // not this run's fault: `run` retries it on resume
     r.status = SolveStatus::Error;
     r.env_error = true;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "areabench/runner/significance.hpp"
@@ -81,6 +82,22 @@ std::string num(double v, const char* f = "%.3g") {
 std::string exponent(const LogLogFit& f) {
   if (!f.valid) return "-";
   return num(f.slope, "%.2f") + " ± " + num(f.se, "%.2f") + " [" + num(f.lo, "%.2f") + ", " + num(f.hi, "%.2f") + "]";
+}
+
+// The page's chart: one point per instance (hover: its name), and the fitted power law.
+nlohmann::json scaling_points(const ScalingFit& f) {
+  nlohmann::json pts = nlohmann::json::array(), labels = nlohmann::json::array();
+  for (const auto& p : f.points) {
+    pts.push_back({p.nodes, p.cpu_s});
+    labels.push_back(p.instance);
+  }
+  return {{"name", f.solver + " (slope " + num(f.cpu.slope, "%.2f") + ")"}, {"solver", f.solver}, {"type", "points"},
+          {"points", pts}, {"labels", labels}, {"size", 7}};
+}
+nlohmann::json scaling_line(const ScalingFit& f, double nmin, double nmax) {
+  nlohmann::json pts = nlohmann::json::array();
+  for (double n : {nmin, nmax}) pts.push_back({n, std::exp(f.cpu.intercept) * std::pow(n, f.cpu.slope)});
+  return {{"name", f.solver + " (slope " + num(f.cpu.slope, "%.2f") + ")"}, {"solver", f.solver}, {"type", "line"}, {"points", pts}};
 }
 
 }  // namespace
@@ -161,6 +178,7 @@ std::vector<ReportSection> scaling_sections(ReportContext& ctx) {
     md << intro << "\n\n| solver | family points | instances | nodes | CPU exponent ± SE [95 % CI] | evaluations exponent ± SE [95 % CI] | "
                    "median CPU s, smallest / largest point |\n|---|---|---|---|---|---|---|\n";
     std::ostringstream plot;
+    nlohmann::json chart_series = nlohmann::json::array();
     for (size_t k = 0; k < F.size(); ++k) {
       const ScalingFit& f = *F[k];
       double nmin = f.points.front().nodes, nmax = nmin;
@@ -187,6 +205,8 @@ std::vector<ReportSection> scaling_sections(ReportContext& ctx) {
       plot << (plot.tellp() == 0 ? "plot " : ", ") << "'" << file << "' u 1:2 w points pt 7 ps 0.7 lc rgb '" << c << "' title \"" << q
            << "\", exp(" << num(f.cpu.intercept, "%.10g") << ") * x**" << num(f.cpu.slope, "%.10g") << " w lines lw 1.5 lc rgb '" << c
            << "' notitle";
+      chart_series.push_back(scaling_points(f));
+      chart_series.push_back(scaling_line(f, nmin, nmax));
     }
     h << "</table>\n";
     md << "\n";
@@ -198,10 +218,14 @@ std::vector<ReportSection> scaling_sections(ReportContext& ctx) {
       b << "set title \"" << gnuplot_plain_quote(series + " family, " + problem) << ": CPU time per instance and the fitted power law\" noenhanced\n";
       b << plot.str() << "\n";
       ctx.plotter.render(sec.id, 1000, 520, b.str());
-      sec.figures.push_back({sec.id, "CPU time against graph size, " + series + " family",
-                             "Median CPU seconds of each instance of the " + series + " family (" + problem +
-                                 ") against its graph nodes, log-log, with each solver's least-squares power law (the slope in the "
-                                 "key is the CPU exponent of the table)."});
+      const std::string title = "CPU time against graph size, " + series + " family";
+      const std::string caption = "Median CPU seconds of each instance of the " + series + " family (" + problem +
+                                  ") against its graph nodes, log-log, with each solver's least-squares power law (the slope in the "
+                                  "key is the CPU exponent of the table).";
+      sec.figures.push_back({sec.id, title, caption});
+      sec.charts.push_back({{"kind", "plane"}, {"title", title}, {"caption", caption}, {"height", 420},
+                            {"x", {{"name", "graph nodes"}, {"log", true}}}, {"y", {{"name", "CPU time (s)"}, {"log", true}}},
+                            {"series", chart_series}});
     }
     out.push_back(std::move(sec));
   }

@@ -2,22 +2,17 @@
 
 #include "areabench/runner/report.hpp"
 #include "gnuplot_run.hpp"
-#include "areabench/fileio.hpp"
 #include "report_text.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 namespace areabench::runner {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 std::string show(double v, fmt::format_string<double> f) {
   if (!std::isfinite(v)) return "-";
@@ -32,11 +27,6 @@ std::string gq(const std::string& s) { return gnuplot_plain_quote(s); }
 
 std::string slug(const std::string& s) { return file_slug(s, '_'); }
 
-// Pairs (i < j in rank order) whose mean ranks differ by more than the CD.
-struct Decision {
-  std::string better, worse;
-  double diff;
-};
 
 }  // namespace
 
@@ -106,99 +96,128 @@ std::string significance_summary(const Significance& S) {
   return out;
 }
 
-StatsSection significance_section(const Comparison& C, const Significance& S, const std::vector<StoredRun>& runs,
-                                  const std::string& gnuplot, const std::string& dir) {
-  (void)C;
-  (void)runs;
-  StatsSection out;
-  fs::create_directories(fs::path(dir) / "data");
-  std::ostringstream h, md;
-  const std::string summary = significance_summary(S);
-  h << "<h2>Significance</h2>\n";
-  md << "## Significance\n\n";
-  {
-    std::istringstream lines(summary);
-    std::string line;
-    while (std::getline(lines, line)) {
-      h << "<p>" << esc(line) << "</p>\n";
-      md << line << "\n\n";
+namespace {
+
+// The family's solvers by mean rank (1 = best): their indices into f.solvers and their ranks.
+void rank_order(const FamilyRanking& f, std::vector<size_t>& idx, std::vector<double>& r) {
+  idx.resize(f.solvers.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::stable_sort(idx.begin(), idx.end(), [&](size_t x, size_t y) { return f.mean_ranks[x] < f.mean_ranks[y]; });
+  r.clear();
+  for (size_t i : idx) r.push_back(f.mean_ranks[i]);
+}
+
+// The print CD diagram (gnuplot). Layout (data coordinates): rank axis at y = 0 from 1 to k, CD
+// bar above it, clique bars below it, then one row per solver, left half labelled on the left,
+// right half on the right.
+void cd_print_figure(const FamilyRanking& f, const std::vector<size_t>& idx, const std::vector<double>& r,
+                     const std::vector<std::pair<int, int>>& cliques, const std::string& name, ReportPlotter& plotter) {
+  const int k = static_cast<int>(r.size());
+  const int half = (k + 1) / 2;
+  const double w = 0.35 * k + 1.5;  // room for the labels on each side
+  const double y0 = -0.6 - 0.25 * static_cast<double>(cliques.size());
+  std::ostringstream b;
+  b << "unset key\nunset border\nunset xtics\nunset ytics\nset lmargin 1\nset rmargin 1\nset tmargin 1\nset bmargin 1\n";
+  b << "set xrange [" << 1 - w << ":" << k + w << "]\nset yrange [" << y0 - half - 0.6 << ":2.2]\n";
+  b << "set title \"" << gq(f.family + " (" + f.problem + ", " + std::to_string(f.instances) + " instances): mean rank, 1 = best")
+    << "\" noenhanced\n";
+  int a = 0;
+  auto line = [&](double x1, double y1, double x2, double y2, double lw) {
+    b << "set arrow " << ++a << " from " << x1 << "," << y1 << " to " << x2 << "," << y2 << " nohead lw " << lw << " lc rgb '#222222'\n";
+  };
+  int l = 0;
+  auto label = [&](const std::string& text, double x, double y, const char* align) {
+    b << "set label " << ++l << " \"" << gq(text) << "\" at " << x << "," << y << " " << align << " noenhanced font ',11'\n";
+  };
+  line(1, 0, k, 0, 1.5);
+  for (int t = 1; t <= k; ++t) {
+    line(t, 0, t, 0.18, 1);
+    label(std::to_string(t), t, 0.45, "center");
+  }
+  if (f.nemenyi_cd > 0 && std::isfinite(f.nemenyi_cd)) {
+    const double cd = std::min(f.nemenyi_cd, static_cast<double>(k - 1));
+    line(1, 1.3, 1 + cd, 1.3, 2);
+    line(1, 1.2, 1, 1.4, 1);
+    line(1 + cd, 1.2, 1 + cd, 1.4, 1);
+    label("CD = " + show(f.nemenyi_cd, "{:.3g}"), 1 + cd / 2, 1.7, "center");
+  }
+  for (size_t c = 0; c < cliques.size(); ++c) {
+    const double y = -0.35 - 0.25 * static_cast<double>(c);
+    line(r[cliques[c].first] - 0.03, y, r[cliques[c].second] + 0.03, y, 4);
+  }
+  for (int i = 0; i < k; ++i) {
+    const bool left = i < half;
+    const double y = y0 - (left ? i : k - 1 - i);
+    const std::string text = f.solvers[idx[i]] + " (" + show(r[i], "{:.2f}") + ")";
+    line(r[i], 0, r[i], y, 1);
+    if (left) {
+      line(r[i], y, 0.8, y, 1);
+      label(text, 0.7, y, "right");
+    } else {
+      line(r[i], y, k + 0.2, y, 1);
+      label(text, k + 0.3, y, "left");
     }
   }
+  b << "plot NaN notitle\n";
+  plotter.render(name, 900, 170 + 34 * half + 18 * static_cast<int>(cliques.size()), b.str());
+}
+
+// The page's CD chart (web/report.js kind "cd"): the same ranks, CD and cliques as data.
+nlohmann::json cd_chart(const FamilyRanking& f, const std::vector<size_t>& idx, const std::vector<double>& r,
+                        const std::vector<std::pair<int, int>>& cliques, double alpha, const std::string& title,
+                        const std::string& caption) {
+  nlohmann::json ranks = nlohmann::json::array(), cl = nlohmann::json::array();
+  for (size_t i = 0; i < idx.size(); ++i) ranks.push_back({{"solver", f.solvers[idx[i]]}, {"rank", r[i]}});
+  for (const auto& [a, b] : cliques) cl.push_back({a, b});
+  const int half = (static_cast<int>(r.size()) + 1) / 2;
+  return {{"kind", "cd"}, {"title", title}, {"caption", caption}, {"family", f.family}, {"problem", f.problem},
+          {"instances", f.instances}, {"ranks", ranks}, {"cliques", cl},
+          {"cd", std::isfinite(f.nemenyi_cd) ? nlohmann::json(f.nemenyi_cd) : nlohmann::json(nullptr)},
+          {"friedman_p", std::isfinite(f.p) ? nlohmann::json(f.p) : nlohmann::json(nullptr)}, {"alpha", alpha},
+          {"height", 120 + 30 * half + 16 * static_cast<int>(cliques.size())}};
+}
+
+// The robustness of the thesis's orderings: HTML and Markdown tables.
+void claims_table(const Significance& S, std::ostringstream& h, std::ostringstream& md) {
+  if (S.claims.empty()) return;
+  h << "<h3>Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)</h3>\n<p>Fraction of a family's instances on which each "
+       "ordering holds, with its Wilson " << show(100 * (1 - S.options.alpha), "{:g}") << " % interval; <code>&gt;&gt;</code>: at least 10 % better.</p>\n"
+    << "<table><tr><th>family</th><th>problem</th><th>ordering</th><th>thesis figure</th><th>holds</th><th>fraction [CI]</th></tr>\n";
+  md << "### Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)\n\n| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
+  for (const auto& c : S.claims) {
+    const std::string frac = pct(c.instances ? static_cast<double>(c.holds) / c.instances : NAN) + " [" + pct(c.lo) + ", " + pct(c.hi) + "]";
+    const std::string holds = std::to_string(c.holds) + "/" + std::to_string(c.instances);
+    h << "<tr><td>" << esc(c.family) << "</td><td>" << esc(c.problem) << "</td><td>" << esc(c.claim) << "</td><td>"
+      << esc(c.figure) << "</td><td>" << holds << "</td><td>" << frac << "</td></tr>\n";
+    md << "| " << c.family << " | " << c.problem << " | " << c.claim << " | " << c.figure << " | " << holds << " | " << frac << " |\n";
+  }
+  h << "</table>\n";
+  md << "\n";
+}
+
+}  // namespace
+
+std::vector<ReportSection> significance_sections(ReportContext& ctx) {
+  if (!ctx.significance) return {};
+  const Significance& S = *ctx.significance;
+  ReportSection sec;
+  sec.id = "significance";
+  sec.title = "Significance";
+  std::ostringstream h, md;
+  std::istringstream lines(significance_summary(S));
+  for (std::string line; std::getline(lines, line);) {
+    h << "<p>" << esc(line) << "</p>\n";
+    md << line << "\n\n";
+  }
+  claims_table(S, h, md);
   for (const auto& f : S.families) {
-    const int k = static_cast<int>(f.solvers.size());
-    if (k < 2) continue;
-    std::vector<size_t> idx(f.solvers.size());
-    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    std::stable_sort(idx.begin(), idx.end(), [&](size_t x, size_t y) { return f.mean_ranks[x] < f.mean_ranks[y]; });
+    if (f.solvers.size() < 2) continue;
+    std::vector<size_t> idx;
     std::vector<double> r;
-    for (size_t i : idx) r.push_back(f.mean_ranks[i]);
+    rank_order(f, idx, r);
     const auto cliques = cd_cliques(r, f.nemenyi_cd);
-    // Layout (data coordinates): rank axis at y = 0 from 1 to k, CD bar above it, clique bars
-    // below it, then one row per solver, left half labelled on the left, right half on the right.
-    const int half = (k + 1) / 2;
-    const double w = 0.35 * k + 1.5;  // room for the labels on each side
-    const double y0 = -0.6 - 0.25 * static_cast<double>(cliques.size());
-    std::ostringstream b;
-    b << "unset key\nunset border\nunset xtics\nunset ytics\nset lmargin 1\nset rmargin 1\nset tmargin 1\nset bmargin 1\n";
-    b << "set xrange [" << 1 - w << ":" << k + w << "]\nset yrange [" << y0 - half - 0.6 << ":2.2]\n";
-    b << "set title \"" << gq(f.family + " (" + f.problem + ", " + std::to_string(f.instances) + " instances): mean rank, 1 = best") << "\" noenhanced\n";
-    int a = 0;
-    auto line = [&](double x1, double y1, double x2, double y2, double lw) {
-      b << "set arrow " << ++a << " from " << x1 << "," << y1 << " to " << x2 << "," << y2 << " nohead lw " << lw << " lc rgb '#222222'\n";
-    };
-    int l = 0;
-    auto label = [&](const std::string& text, double x, double y, const char* align) {
-      b << "set label " << ++l << " \"" << gq(text) << "\" at " << x << "," << y << " " << align << " noenhanced font ',11'\n";
-    };
-    line(1, 0, k, 0, 1.5);
-    for (int t = 1; t <= k; ++t) {
-      line(t, 0, t, 0.18, 1);
-      label(std::to_string(t), t, 0.45, "center");
-    }
-    if (f.nemenyi_cd > 0 && std::isfinite(f.nemenyi_cd)) {
-      const double cd = std::min(f.nemenyi_cd, static_cast<double>(k - 1));
-      line(1, 1.3, 1 + cd, 1.3, 2);
-      line(1, 1.2, 1, 1.4, 1);
-      line(1 + cd, 1.2, 1 + cd, 1.4, 1);
-      label("CD = " + show(f.nemenyi_cd, "{:.3g}"), 1 + cd / 2, 1.7, "center");
-    }
-    for (size_t c = 0; c < cliques.size(); ++c) {
-      const double y = -0.35 - 0.25 * static_cast<double>(c);
-      line(r[cliques[c].first] - 0.03, y, r[cliques[c].second] + 0.03, y, 4);
-    }
-    for (int i = 0; i < k; ++i) {
-      const bool left = i < half;
-      const double y = y0 - (left ? i : k - 1 - i);
-      const std::string name = f.solvers[idx[i]] + " (" + show(r[i], "{:.2f}") + ")";
-      line(r[i], 0, r[i], y, 1);
-      if (left) {
-        line(r[i], y, 0.8, y, 1);
-        label(name, 0.7, y, "right");
-      } else {
-        line(r[i], y, k + 0.2, y, 1);
-        label(name, k + 0.3, y, "left");
-      }
-    }
-    b << "plot NaN notitle\n";
     const std::string name = "cd-" + slug(f.family) + "-" + slug(f.problem);
-    const int height = 170 + 34 * half + 18 * static_cast<int>(cliques.size());
-    const std::string d = fs::absolute(dir).string();
-    std::ostringstream head;
-    head << "set encoding utf8\nset terminal svg size 900," << height
-         << " dynamic enhanced font 'Helvetica,12' background '#ffffff'\n";
-    const std::string tail = b.str() + "set output\n";
-    const std::string script = d + "/data/" + name + ".gp";  // kept for re-plotting by hand
-    write_file_atomic(script, head.str() + "set output '" + name + ".svg'\n" + tail, "report --out");
-    const std::string log = d + "/data/" + name + ".log";
-    const std::string svg_path = d + "/" + name + ".svg";
-    check_output_path(svg_path, "report --out");  // before gnuplot's work
-    std::string svg;
-    const int rc = run_gnuplot_svg(gnuplot, d, head.str(), tail, log, &svg);
-    if (rc != 0)
-      throw std::runtime_error("gnuplot failed on figure '" + name + "' (exit status " + std::to_string(rc) + "; script " +
-                               script + ", log " + log + ")");
-    write_file_atomic(svg_path, svg, "report --out");
-    out.figures.push_back(name);
+    cd_print_figure(f, idx, r, cliques, name, ctx.plotter);
     const std::string title = "Critical-difference diagram: " + f.family + " (" + f.problem + ")";
     const std::string caption = "Mean Friedman ranks over " + std::to_string(f.instances) +
                                 " instances (1 = best; a solver's value on an instance is its median over repetitions). "
@@ -206,28 +225,12 @@ StatsSection significance_section(const Comparison& C, const Significance& S, co
                                 show(f.nemenyi_cd, "{:.3g}") + " (alpha " + show(S.options.alpha, "{:g}") +
                                 "): they are not significantly different. Friedman chi2 = " + show(f.chi2, "{:.4g}") +
                                 ", p = " + show(f.p, "{:.3g}") + ".";
-    h << "<figure><img src=\"" << name << ".svg\" alt=\"" << esc(title) << "\"><figcaption><b>" << esc(title) << ".</b> "
-      << esc(caption) << " (<a href=\"" << name << ".svg\">SVG</a>)</figcaption></figure>\n";
-    md << "![" << title << "](" << name << ".svg)\n\n*" << title << ".* " << caption << "\n\n";
+    sec.figures.push_back({name, title, caption});
+    sec.charts.push_back(cd_chart(f, idx, r, cliques, S.options.alpha, title, caption));
   }
-  if (!S.claims.empty()) {
-    h << "<h3>Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)</h3>\n<p>Fraction of a family's instances on which each "
-         "ordering holds, with its Wilson " << show(100 * (1 - S.options.alpha), "{:g}") << " % interval; <code>&gt;&gt;</code>: at least 10 % better.</p>\n"
-      << "<table><tr><th>family</th><th>problem</th><th>ordering</th><th>thesis figure</th><th>holds</th><th>fraction [CI]</th></tr>\n";
-    md << "### Robustness of the thesis's orderings (Fig. 9-13, 9-15 to 9-19)\n\n| family | problem | ordering | thesis figure | holds | fraction [CI] |\n|---|---|---|---|---:|---|\n";
-    for (const auto& c : S.claims) {
-      const std::string frac = pct(c.instances ? static_cast<double>(c.holds) / c.instances : NAN) + " [" + pct(c.lo) + ", " + pct(c.hi) + "]";
-      const std::string holds = std::to_string(c.holds) + "/" + std::to_string(c.instances);
-      h << "<tr><td>" << esc(c.family) << "</td><td>" << esc(c.problem) << "</td><td>" << esc(c.claim) << "</td><td>"
-        << esc(c.figure) << "</td><td>" << holds << "</td><td>" << frac << "</td></tr>\n";
-      md << "| " << c.family << " | " << c.problem << " | " << c.claim << " | " << c.figure << " | " << holds << " | " << frac << " |\n";
-    }
-    h << "</table>\n";
-    md << "\n";
-  }
-  out.html = h.str();
-  out.markdown = md.str();
-  return out;
+  sec.html = h.str();
+  sec.markdown = md.str();
+  return {sec};
 }
 
 }  // namespace areabench::runner

@@ -12,7 +12,6 @@
 #include "areabench/runner/statistics.hpp"
 #include "areabench/runner/suite.hpp"
 #include "report_text.hpp"
-#include "report_yoyo.hpp"
 
 namespace areabench::runner {
 
@@ -94,22 +93,14 @@ std::string yoyo_evaluator(const std::string& problem) {
 }
 
 // Whether the grid point x is (p, gamma), to 1e-9 relative (gamma may be inf).
-bool same_point(const std::pair<double, double>& x, double p, double g) {
-  return std::abs(x.first - p) <= 1e-9 * std::max(1.0, std::abs(p)) &&
-         (x.second == g || std::abs(x.second - g) <= 1e-9 * std::max(1.0, std::abs(g)));
-}
-
-// What a grid run recorded at (p, gamma): (value, standard error) or one figure; NaN when absent.
-std::pair<double, double> grid_value_at(const std::map<std::pair<double, double>, std::pair<double, double>>& f, double p,
-                                        double g) {
-  for (const auto& [x, v] : f)
-    if (same_point(x, p, g)) return v;
-  return {kNaN, kNaN};
-}
-double grid_value_at(const std::map<std::pair<double, double>, double>& f, double p, double g) {
-  for (const auto& [x, v] : f)
-    if (same_point(x, p, g)) return v;
-  return kNaN;
+// What a grid run recorded at (p, gamma): (value, standard error, paired SE of the difference to
+// the default point); NaN when absent.
+struct GridValue {
+  double f = kNaN, se = kNaN, dse = kNaN;
+};
+GridValue grid_value_at(const StoredRun& run, double p, double g) {
+  const ScoredPoint* q = find_point(run.study, {p, g});
+  return q ? GridValue{q->f, q->se, q->dse} : GridValue{};
 }
 
 // Fig. 9-18 / 9-19 across evaluators, per family: the thesis picks (p, gamma) on a cheap
@@ -120,8 +111,8 @@ double grid_value_at(const std::map<std::pair<double, double>, double>& f, doubl
 // the same way; (2) the cheap evaluator chooses the mc grid optimum. An instance counts when both
 // grid runs exist and the mc run recorded the values at both points (first repetition). (3) as
 // (1), decided: the gain is at least z = Φ⁻¹(1 − alpha/2) standard errors of the difference —
-// paired over the truths ("dse(..)", written by the param solvers when the empirical pair is the
-// problem's default point and was scored), else, for runs recorded without it, unpaired,
+// paired over the truths (the study's dse, recorded when the empirical pair is the problem's
+// default point and was scored), else, for runs recorded without it, unpaired,
 // sqrt(se_choice² + se_empirical²), which ignores the correlation of the two points' per-truth
 // values (it can be larger or smaller than the paired error: measured both ways on mb06-b5);
 // each kind is its own claim row. Instances with neither are left out of (3).
@@ -144,19 +135,20 @@ void yoyo_claims(const std::vector<StoredRun>& runs, const SignificanceOptions& 
     for (const auto& [key2, mc] : grid) {
       if (key2.first != key.first || yoyo_evaluator(key2.second) != "mc") continue;
       Tally& t = tally[{instance_family(*cheap), key.second, key2.second}];
-      const auto f = yoyo_grid_values(*mc);
-      const auto [at_choice, se_choice] = grid_value_at(f, cheap->params[0], cheap->params[1]);
+      const GridValue choice = grid_value_at(*mc, cheap->params[0], cheap->params[1]);
+      const double at_choice = choice.f, se_choice = choice.se;
       if (!std::isfinite(at_choice)) continue;
       ++t.n2;
       t.h2 += compare_values(at_choice, mc->value, mc->sense) >= 0;
       if (!mc->parsed) continue;
       const YoyoSpec& Y = mc->parsed->yoyo;
-      const auto [at_emp, se_emp] = grid_value_at(f, Y.empirical_p, Y.empirical_gamma_per_s);
+      const GridValue emp = grid_value_at(*mc, Y.empirical_p, Y.empirical_gamma_per_s);
+      const double at_emp = emp.f, se_emp = emp.se;
       if (!std::isfinite(at_emp)) continue;
       ++t.n1;
       t.h1 += compare_values(at_choice, at_emp, mc->sense) >= 0;
       const double gain = minimizing(mc->sense) ? at_emp - at_choice : at_choice - at_emp;
-      const double paired = grid_value_at(yoyo_grid_stat(*mc, "dse"), cheap->params[0], cheap->params[1]);
+      const double paired = choice.dse;
       if (paired >= 0) {
         ++t.n3;
         t.h3 += gain > 0 && gain >= z * paired;

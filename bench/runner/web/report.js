@@ -399,6 +399,116 @@
   });
   if (groupIds.length) drawExplorer(groupIds[0]);
 
+  // --- section charts (data.sections[]: significance, yoyo, scaling, ...; schema in the README) ---
+  const PALETTE = ['#30123b', '#4686fb', '#1be5b5', '#a4fc3c', '#fbb938', '#e4460a', '#7a0403'];
+  function axisOf(a, flip) {
+    const o = { type: a && a.log ? 'log' : 'value', name: (a && a.name) || '', nameLocation: 'middle', nameGap: flip ? 40 : 24, scale: true };
+    if (a && a.min !== undefined && a.min !== null) o.min = a.min;
+    if (a && a.max !== undefined && a.max !== null) o.max = a.max;
+    if (a && a.inverse) o.inverse = true;
+    return o;
+  }
+  // "plane": boxes coloured by a value (a heat map on value axes) under points and lines.
+  function planeOption(C) {
+    const series = [];
+    const xn = (C.x && C.x.name) || 'x', yn = (C.y && C.y.name) || 'y';
+    const fields = C.cell_fields || [];
+    if (C.cells && C.cells.length) {
+      series.push({ type: 'custom', name: (C.value && C.value.name) || 'value', data: C.cells.map((c, i) => c.concat([i])),
+        encode: { x: [0, 1], y: [2, 3], tooltip: 4 },
+        tooltip: { formatter: (p) => {
+          const info = C.cell_info ? C.cell_info[p.value[5]] : null;
+          let t = (C.value && C.value.name ? C.value.name + ' = ' : '') + num(p.value[4], 5) + ' ' + unit((C.value && C.value.unit) || '');
+          if (info) fields.forEach((f, k) => { if (info[k] !== null && info[k] !== undefined) t += '<br>' + f + ' = ' + num(info[k], 4); });
+          return t; } },
+        renderItem: (params, api) => {
+          const p0 = api.coord([api.value(0), api.value(2)]), p1 = api.coord([api.value(1), api.value(3)]);
+          return { type: 'rect', shape: { x: Math.min(p0[0], p1[0]), y: Math.min(p0[1], p1[1]), width: Math.abs(p1[0] - p0[0]), height: Math.abs(p1[1] - p0[1]) },
+                   style: { fill: api.visual('color') } };
+        } });
+    }
+    for (const S of C.series || []) {
+      const st = S.solver ? seriesStyle(S.solver) : { color: S.color || '#000', lineStyle: { color: S.color || '#000', width: S.width || 2 }, itemStyle: { color: S.color || '#000' } };
+      const line = S.type === 'line';
+      series.push(Object.assign({ name: S.name, type: line ? 'line' : 'scatter', data: S.points.map((q, i) => S.labels ? q.concat([S.labels[i]]) : q),
+        symbolSize: S.size || (line ? 3 : 10), showSymbol: !line || !!S.symbols, z: 4 }, st,
+        S.symbol ? { symbol: S.symbol } : {}, line && S.width ? { lineStyle: Object.assign({}, st.lineStyle, { width: S.width }) } : {}));
+    }
+    const o = {
+      title: { text: C.title, left: 'center', textStyle: { fontSize: 13 } },
+      tooltip: { trigger: 'item', formatter: (p) => p.seriesName + (p.value.length > 2 && typeof p.value[2] === 'string' ? ' (' + p.value[2] + ')' : '') +
+                 '<br>' + xn + ': ' + num(p.value[0], 5) + '<br>' + yn + ': ' + num(p.value[1], 5) },
+      legend: { type: 'scroll', bottom: 0, textStyle: { fontSize: 10 }, data: (C.series || []).map((s) => s.name) },
+      grid: { left: 70, right: C.cells && C.cells.length ? 90 : 20, top: 34, bottom: 64 },
+      xAxis: axisOf(C.x, false), yAxis: axisOf(C.y, true),
+      dataZoom: [{ type: 'inside', xAxisIndex: 0 }],
+      series: series,
+    };
+    if (C.cells && C.cells.length) {
+      let lo = Infinity, hi = -Infinity;
+      for (const c of C.cells) if (c[4] !== null && isFinite(c[4])) { lo = Math.min(lo, c[4]); hi = Math.max(hi, c[4]); }
+      if (C.value && C.value.scale) { lo = C.value.scale[0]; hi = C.value.scale[1]; }
+      o.visualMap = { type: 'continuous', min: lo, max: hi > lo ? hi : lo + 1, dimension: 4, seriesIndex: 0, right: 0, top: 'middle',
+                      text: [num(hi, 4), num(lo, 4)],
+                      itemHeight: 160, itemWidth: 10, precision: 3, calculable: false, textStyle: { fontSize: 9 }, inRange: { color: PALETTE } };
+    }
+    return o;
+  }
+  // "cd": critical-difference diagram (Demšar 2006): mean ranks on an axis, the CD bar, bars
+  // joining solvers whose mean ranks are within the CD, each solver's label on its side.
+  function cdOption(C) {
+    const k = C.ranks.length, half = Math.ceil(k / 2), series = [];
+    const xl = 1 - (0.35 * k + 1.2), xr = k + 0.35 * k + 1.2;
+    const y0 = -0.6 - 0.25 * C.cliques.length;
+    C.ranks.forEach((R, i) => {
+      const left = i < half, y = y0 - (left ? i : k - 1 - i), xe = left ? 0.8 : k + 0.2;
+      const st = seriesStyle(R.solver);
+      const text = R.solver + ' (' + num(R.rank, 3) + ')';
+      series.push(Object.assign({}, st, { name: R.solver, type: 'line', z: 3,
+        lineStyle: Object.assign({}, st.lineStyle, { width: 1.5 }),
+        data: [{ value: [R.rank, 0], symbolSize: 9 }, { value: [R.rank, y], symbol: 'none' }, { value: [xe, y], symbol: 'none' }],
+        endLabel: Object.assign({ show: true, formatter: text, color: '#222', fontSize: 11, distance: 6 }, left ? { align: 'right', offset: [-12, 0] } : {}),
+        tooltip: { formatter: () => R.solver + ': mean rank ' + num(R.rank, 4) + ' over ' + C.instances + ' instances' } }));
+    });
+    C.cliques.forEach((q, c) => {
+      const y = -0.35 - 0.25 * c;
+      series.push({ name: 'not significantly different', type: 'line', symbol: 'none', silent: true, z: 2,
+        lineStyle: { color: '#222', width: 5 }, itemStyle: { color: '#222' },
+        data: [[C.ranks[q[0]].rank - 0.03, y], [C.ranks[q[1]].rank + 0.03, y]], tooltip: { show: false } });
+    });
+    series.push({ name: 'rank', type: 'scatter', silent: true, symbol: 'rect', symbolSize: [1, 8], itemStyle: { color: '#222' },
+      data: Array.from({ length: k }, (_, i) => [i + 1, 0]), tooltip: { show: false },
+      label: { show: true, position: 'top', formatter: (p) => String(p.value[0]), color: '#222', fontSize: 11 } });
+    if (C.cd > 0 && isFinite(C.cd)) {
+      const cd = Math.min(C.cd, k - 1);
+      series.push({ name: 'CD', type: 'line', symbol: 'none', z: 2, lineStyle: { color: '#222', width: 2 }, itemStyle: { color: '#222' },
+        data: [[1, 1.3], [1 + cd, 1.3]], label: { show: false },
+        endLabel: { show: true, formatter: 'CD = ' + num(C.cd, 3), fontSize: 11 },
+        tooltip: { formatter: () => 'Nemenyi critical difference ' + num(C.cd, 4) + ' (alpha ' + C.alpha + ')' } });
+    }
+    return {
+      title: { text: C.title, left: 'center', textStyle: { fontSize: 13 } },
+      tooltip: { trigger: 'item' },
+      grid: { left: 10, right: 10, top: 36, bottom: 10, containLabel: false },
+      xAxis: { type: 'value', min: xl, max: xr, axisLine: { onZero: true }, splitLine: { show: false }, interval: 1,
+               axisTick: { show: false }, axisLabel: { show: false } },
+      yAxis: { type: 'value', min: y0 - half - 0.6, max: 2, show: false },
+      series: series,
+    };
+  }
+  const sectionCharts = { plane: planeOption, cd: cdOption };
+  for (const S of D.sections || []) {
+    const box = document.querySelector('.section-charts[data-section="' + CSS.escape(S.id) + '"]');
+    if (!box) continue;
+    for (const C of S.charts) {
+      const make = sectionCharts[C.kind];
+      if (!make) continue;
+      const div = el('div', { class: 'chart section-chart', 'data-kind': C.kind, style: 'height:' + (C.height || 380) + 'px' });
+      box.append(el('figure', null, div, C.caption ? el('figcaption', null, el('b', { text: C.title + '. ' }), C.caption) : null));
+      makeChart(div, make(C));
+    }
+  }
+
   // Static tables (compare's tables, the significance section) sort too.
   document.querySelectorAll('table.static').forEach(makeSortable);
 

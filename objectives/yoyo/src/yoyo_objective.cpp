@@ -204,6 +204,13 @@ YoyoScore YoyoObjective::score(int p, double gamma) const {
   return r;
 }
 
+std::vector<std::pair<std::pair<int, double>, YoyoScore>> YoyoObjective::scored() const {
+  std::vector<std::pair<std::pair<int, double>, YoyoScore>> out;
+  scores_.for_each([&](const std::pair<int, double>& k, const YoyoScore& v) { out.emplace_back(k, v); });
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return out;
+}
+
 std::vector<sim::Track> YoyoObjective::tracks(int p, double gamma, int count) const {
   const int n = count <= 0 ? opt_.truths : count;
   std::vector<sim::Track> out(n);

@@ -94,7 +94,10 @@ struct StoredRun {
   long long evaluations = 0;
   std::vector<double> path_m;
   std::vector<double> params;              // IntegerReal solutions (yoyo_params: {p, gamma})
-  std::map<std::string, double> stats;     // solver-specific figures (grid: "f(p=..,gamma=..)")
+  std::map<std::string, double> stats;     // solver-specific figures
+  // yoyo_params: the points scored and the tracks flown (runs.study_json; for a run recorded
+  // before that column, the points from the legacy stats keys "f(p=..,gamma=..)", no tracks).
+  ParamStudy study;
   std::string solution_json;           // runs.solution_json ("" for none or a version-1 database)
   std::string objective, unit;  // primary
   Sense sense = Sense::Maximize;

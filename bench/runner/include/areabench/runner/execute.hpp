@@ -9,6 +9,7 @@
 
 #include "areabench/instance.hpp"
 #include "areabench/objective.hpp"
+#include "areabench/runner/param_study.hpp"
 #include "areabench/solver.hpp"
 
 namespace areabench::runner {
@@ -35,6 +36,7 @@ struct RunResult {
   std::vector<double> params;  // IntegerReal solutions
   std::string solution_json;   // the whole Solution (solution_to_json; "" without a solution)
   std::map<std::string, double> stats;
+  ParamStudy study;                        // yoyo_params: scored points and flown tracks (runs.study_json)
   std::vector<ObjectiveValue> objectives;  // problem->report(solution), primary first
   std::vector<ProgressEvent> progress;     // incumbent improvements (SolveOptions::progress)
   std::string objective, unit;             // primary objective of the problem

@@ -13,11 +13,13 @@
 // Extra sections (e.g. the yoyo and routing problems) plug in through ReportSectionMaker: write a
 // function in your own .cpp and add one line to report_sections.cpp.
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "areabench/runner/compare.hpp"
 #include "areabench/runner/database.hpp"
+#include "areabench/runner/significance.hpp"
 
 namespace areabench::runner {
 
@@ -51,20 +53,25 @@ std::string find_gnuplot(const std::string& hint);
 
 // --- Extension points for extra report sections ---------------------------------------------
 struct ReportFigure {
-  std::string name, title, caption;  // name: NAME.svg / NAME.png rendered by ReportPlotter
+  std::string name, title, caption;  // name: NAME.svg rendered by ReportPlotter
 };
 struct ReportSection {
   std::string id, title;             // id: the HTML anchor (letters, digits, '-', '_')
   std::string html;                  // optional HTML before the figures (escaped by the maker)
-  std::vector<ReportFigure> figures;
+  std::vector<ReportFigure> figures;  // gnuplot print figures
   std::string markdown;              // optional Markdown before the figures in summary.md
+  // Interactive charts drawn by web/report.js from the data file (`sections[].charts`), each an
+  // object {"kind": "plane" | "cd", "title", "caption", ...} (bench/runner/README.md, "Section
+  // charts"). A section with charts shows them in place of its figures; the print SVGs of its
+  // figures are then listed under "Print figures".
+  nlohmann::json charts = nlohmann::json::array();
 };
 class ReportPlotter {
  public:
   virtual ~ReportPlotter() = default;
   // Writes data/NAME (relative to the report folder) and returns that relative path.
   virtual std::string data(const std::string& name, const std::string& content) = 0;
-  // Renders gnuplot commands `body` (run in the report folder) to NAME.svg and NAME.png.
+  // Renders gnuplot commands `body` (run in the report folder) to NAME.svg.
   virtual void render(const std::string& name, int width, int height, const std::string& body) = 0;
 };
 struct ReportContext {
@@ -72,6 +79,7 @@ struct ReportContext {
   const Comparison& comparison;
   ReportPlotter& plotter;
   std::function<std::string(const std::string& solver)> color;  // "#rrggbb", one per solver
+  const Significance* significance = nullptr;  // the Friedman / Nemenyi / Holm results of `comparison`
 };
 using ReportSectionMaker = std::function<std::vector<ReportSection>(ReportContext&)>;
 // The extra sections, one line each in bench/runner/src/report_sections.cpp.

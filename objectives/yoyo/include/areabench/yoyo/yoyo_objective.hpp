@@ -102,6 +102,8 @@ class YoyoObjective : public Objective {
   const sim::TruthSet& truth_set() const { return *truths_; }
   // f(p, gamma) with its standard error and per-truth parts (memoised).
   YoyoScore score(int p, double gamma) const;
+  // Every (p, gamma) scored so far and still in the score memo, by increasing (p, gamma).
+  std::vector<std::pair<std::pair<int, double>, YoyoScore>> scored() const;
   // The tracks flown for truths 0..count-1 (count <= 0: all T truths), CTD samples measured.
   std::vector<sim::Track> tracks(int p, double gamma, int count = 0) const;
   // Occupancy of the memo tables: per (p, gamma) scores, and per data set (linear, svp) or per
