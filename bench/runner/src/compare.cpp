@@ -106,14 +106,10 @@ double relative_gap(double v, double ref, Sense sense) {
   return (sense == Sense::Minimize ? v - ref : ref - v) / scale;
 }
 
-Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) {
-  Comparison C;
-  C.options = o;
-  C.runs = static_cast<int>(runs.size());
-  for (const auto& r : runs)
-    if (std::find(C.solvers.begin(), C.solvers.end(), r.solver) == C.solvers.end()) C.solvers.push_back(r.solver);
+namespace {
 
-  // Group runs by (instance hash, problem), keeping database order.
+// Group runs by (instance hash, problem), keeping database order; members[g] are group g's runs.
+std::vector<std::vector<const StoredRun*>> group_runs(const std::vector<StoredRun>& runs, Comparison& C) {
   std::vector<std::vector<const StoredRun*>> members;
   std::map<std::pair<std::string, std::string>, int> gi;
   for (const auto& r : runs) {
@@ -134,189 +130,167 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
     }
     members[it->second].push_back(&r);
   }
+  return members;
+}
 
-  std::vector<std::map<std::string, double>> qratio, tratio;
-  std::map<std::string, std::vector<double>> hits;   // solver -> hitting times (inf: never)
-  std::map<std::string, std::vector<double>> hits_e; // solver -> evaluations to hit (inf: never)
-  std::map<std::pair<std::string, std::string>, WinRate> wins;
+// The group's objective, its reference value (best_known, an optimal run, the best run) and the
+// tightest proven bound any run certifies.
+void set_reference(CompareGroup& G, const std::vector<const StoredRun*>& M) {
+  for (const auto* r : M)
+    if (!r->objective.empty()) {
+      G.objective = r->objective;
+      G.unit = r->unit;
+      G.sense = r->sense;
+      break;
+    }
+  double best_run = 0, best_opt = 0;
+  bool any = false, any_opt = false;
+  for (const auto* r : M) {
+    if (!r->has_value) continue;
+    if (!any || better(r->value, best_run, G.sense)) best_run = r->value, any = true;
+    if (r->status == SolveStatus::Optimal && (!any_opt || better(r->value, best_opt, G.sense))) best_opt = r->value, any_opt = true;
+  }
+  const BestKnown* bk = M.front()->parsed ? M.front()->parsed->best_for(G.objective) : nullptr;
+  if (bk) {
+    G.has_reference = true;
+    G.reference = bk->value;
+    G.reference_source = "best_known";
+  } else if (any_opt) {
+    G.has_reference = true;
+    G.reference = best_opt;
+    G.reference_source = "optimal run";
+  } else if (any) {
+    G.has_reference = true;
+    G.reference = best_run;
+    G.reference_source = "best run";
+  }
+  // A run beyond the reference (e.g. continuous depths beating the graph optimum) becomes it,
+  // so gaps stay >= 0.
+  if (G.has_reference && any && better(best_run, G.reference, G.sense) && !tie(best_run, G.reference)) {
+    G.reference = best_run;
+    G.reference_source = "best run (beats the " + G.reference_source + ")";
+  }
 
-  for (size_t g = 0; g < C.groups.size(); ++g) {
-    CompareGroup& G = C.groups[g];
-    const auto& M = members[g];
-    for (const auto* r : M)
-      if (!r->objective.empty()) {
-        G.objective = r->objective;
-        G.unit = r->unit;
-        G.sense = r->sense;
-        break;
-      }
-    // Reference value.
-    double best_run = 0, best_opt = 0;
-    bool any = false, any_opt = false;
-    for (const auto* r : M) {
-      if (!r->has_value) continue;
-      if (!any || better(r->value, best_run, G.sense)) best_run = r->value, any = true;
-      if (r->status == SolveStatus::Optimal && (!any_opt || better(r->value, best_opt, G.sense))) best_opt = r->value, any_opt = true;
+  // Proven bound: the tightest one any run certifies.
+  for (const auto* r : M) {
+    auto it = r->stats.find("bound");
+    if (it == r->stats.end() || !std::isfinite(it->second) || r->status == SolveStatus::Error ||
+        r->status == SolveStatus::Invalid || r->status == SolveStatus::Unsupported || r->env_error)
+      continue;
+    if (!G.has_bound || better(G.bound, it->second, G.sense)) {
+      G.has_bound = true;
+      G.bound = it->second;
+      G.bound_source = r->solver + " (run " + std::to_string(r->id) + ")";
     }
-    const BestKnown* bk = M.front()->parsed ? M.front()->parsed->best_for(G.objective) : nullptr;
-    if (bk) {
-      G.has_reference = true;
-      G.reference = bk->value;
-      G.reference_source = "best_known";
-    } else if (any_opt) {
-      G.has_reference = true;
-      G.reference = best_opt;
-      G.reference_source = "optimal run";
-    } else if (any) {
-      G.has_reference = true;
-      G.reference = best_run;
-      G.reference_source = "best run";
-    }
-    // A run beyond the reference (e.g. continuous depths beating the graph optimum) becomes it,
-    // so gaps stay >= 0.
-    if (G.has_reference && any && better(best_run, G.reference, G.sense) && !tie(best_run, G.reference)) {
-      G.reference = best_run;
-      G.reference_source = "best run (beats the " + G.reference_source + ")";
-    }
+  }
+  if (G.has_bound && G.has_reference) G.reference_gap_to_bound = relative_gap(G.reference, G.bound, G.sense);
+}
 
-    // Proven bound: the tightest one any run certifies.
-    for (const auto* r : M) {
-      auto it = r->stats.find("bound");
-      if (it == r->stats.end() || !std::isfinite(it->second) || r->status == SolveStatus::Error ||
-          r->status == SolveStatus::Invalid || r->status == SolveStatus::Unsupported || r->env_error)
-        continue;
-      if (!G.has_bound || better(G.bound, it->second, G.sense)) {
-        G.has_bound = true;
-        G.bound = it->second;
-        G.bound_source = r->solver + " (run " + std::to_string(r->id) + ")";
-      }
+// Only a path that is feasible for the instance (pitch, clearance, length) can be off graph; any
+// other is not marked. The group's path graph is built on the first path that needs it.
+class OnGraph {
+ public:
+  bool operator()(const StoredRun& r) {
+    try {
+      check_path(*r.parsed, r.path_m);
+    } catch (const std::exception&) {
+      return true;
     }
-    if (G.has_bound && G.has_reference) G.reference_gap_to_bound = relative_gap(G.reference, G.bound, G.sense);
+    try {
+      if (!graph_) graph_ = std::make_unique<PathGraph>(*r.parsed);
+      graph_->nodes_of(r.path_m);
+      return true;
+    } catch (const InfeasibleSolution&) {
+      return false;
+    } catch (const std::exception&) {  // no graph for this instance (a limit): nothing to mark
+      return true;
+    }
+  }
 
-    // Cells per solver.
-    std::map<std::string, std::vector<const StoredRun*>> by_solver;
-    for (const auto* r : M) by_solver[r->solver].push_back(r);
-    std::map<std::string, double> mean_value, mean_gap, mean_wall;
-    // The group's path graph, built on the first path that needs it. Only a path that is feasible
-    // for the instance (pitch, clearance, length) can be off graph; any other is not marked.
-    std::unique_ptr<PathGraph> graph;
-    auto on_graph = [&graph](const StoredRun& r) {
-      try {
-        check_path(*r.parsed, r.path_m);
-      } catch (const std::exception&) {
-        return true;
-      }
-      try {
-        if (!graph) graph = std::make_unique<PathGraph>(*r.parsed);
-        graph->nodes_of(r.path_m);
-        return true;
-      } catch (const InfeasibleSolution&) {
-        return false;
-      } catch (const std::exception&) {  // no graph for this instance (a limit): nothing to mark
-        return true;
-      }
-    };
-    for (const auto& s : C.solvers) {
-      auto it = by_solver.find(s);
-      if (it == by_solver.end()) continue;
-      CompareCell cell;
-      cell.instance = G.instance;
-      cell.problem = G.problem;
-      cell.solver = s;
-      std::vector<double> walls, cpus, evals, gaps;
-      std::map<std::string, std::vector<double>> vals;
-      std::map<std::string, std::string> units;
-      std::vector<std::string> order;  // report order, primary first
-      for (const auto* r : it->second) {
-        ++cell.runs;
-        ++cell.statuses[status_text(r->status, r->env_error)];
-        if (!r->path_m.empty() && r->parsed && !on_graph(*r)) ++cell.off_graph;
-        walls.push_back(r->wall_s);
-        cpus.push_back(r->cpu_s);
-        evals.push_back(static_cast<double>(r->evaluations));
-        if (!r->has_value) continue;
-        ++cell.with_value;
-        if (G.has_reference) gaps.push_back(relative_gap(r->value, G.reference, G.sense));
-        for (const auto& ov : r->objectives) {
-          if (!vals.count(ov.name)) order.push_back(ov.name);
-          vals[ov.name].push_back(ov.value);
-          units[ov.name] = ov.unit;
+ private:
+  std::unique_ptr<PathGraph> graph_;
+};
+
+// One solver's cell of group G from its runs R: statuses, means, gaps, objectives, best params.
+CompareCell make_cell(const CompareGroup& G, const std::string& s, const std::vector<const StoredRun*>& R, OnGraph& on_graph) {
+  CompareCell cell;
+  cell.instance = G.instance;
+  cell.problem = G.problem;
+  cell.solver = s;
+  std::vector<double> walls, cpus, evals, gaps;
+  std::map<std::string, std::vector<double>> vals;
+  std::map<std::string, std::string> units;
+  std::vector<std::string> order;  // report order, primary first
+  for (const auto* r : R) {
+    ++cell.runs;
+    ++cell.statuses[status_text(r->status, r->env_error)];
+    if (!r->path_m.empty() && r->parsed && !on_graph(*r)) ++cell.off_graph;
+    walls.push_back(r->wall_s);
+    cpus.push_back(r->cpu_s);
+    evals.push_back(static_cast<double>(r->evaluations));
+    if (!r->has_value) continue;
+    ++cell.with_value;
+    if (G.has_reference) gaps.push_back(relative_gap(r->value, G.reference, G.sense));
+    for (const auto& ov : r->objectives) {
+      if (!vals.count(ov.name)) order.push_back(ov.name);
+      vals[ov.name].push_back(ov.value);
+      units[ov.name] = ov.unit;
+    }
+  }
+  double sd;
+  mean_sd(walls, cell.wall_mean, cell.wall_sd);
+  mean_sd(cpus, cell.cpu_mean, sd);
+  mean_sd(evals, cell.evals_mean, sd);
+  if (!gaps.empty()) {
+    mean_sd(gaps, cell.gap_mean, cell.gap_sd);
+    cell.gap_best = *std::min_element(gaps.begin(), gaps.end());
+  }
+  for (const auto& name : order) {
+    ObjectiveStat st;
+    st.name = name;
+    st.unit = units[name];
+    st.n = static_cast<int>(vals[name].size());
+    mean_sd(vals[name], st.mean, st.sd);
+    cell.objectives.push_back(st);
+  }
+  {
+    const StoredRun* best_run = nullptr;
+    for (const auto* r : R)
+      if (r->has_value && !r->params.empty() &&
+          (!best_run || (G.sense == Sense::Minimize ? r->value < best_run->value : r->value > best_run->value)))
+        best_run = r;
+    if (best_run) cell.best_params = best_run->params;
+  }
+  return cell;
+}
+
+// Win rates: all cross pairs of runs of two solvers in one group.
+void add_win_rates(const std::vector<std::string>& solvers, const std::map<std::string, std::vector<const StoredRun*>>& by_solver,
+                   Sense sense, std::map<std::pair<std::string, std::string>, WinRate>& wins) {
+  for (const auto& a : solvers)
+    for (const auto& b : solvers) {
+      if (a == b || !by_solver.count(a) || !by_solver.count(b)) continue;
+      WinRate& w = wins[{a, b}];
+      w.a = a;
+      w.b = b;
+      for (const auto* ra : by_solver.at(a))
+        for (const auto* rb : by_solver.at(b)) {
+          if (!ra->has_value && !rb->has_value) continue;
+          // No contest: the solver does not apply, or the run could not be attempted here.
+          if (ra->status == SolveStatus::Unsupported || rb->status == SolveStatus::Unsupported || ra->env_error || rb->env_error)
+            continue;
+          if (ra->has_value && !rb->has_value) ++w.wins;
+          else if (!ra->has_value) ++w.losses;
+          else if (tie(ra->value, rb->value)) ++w.ties;
+          else if (better(ra->value, rb->value, sense)) ++w.wins;
+          else ++w.losses;
         }
-      }
-      double sd;
-      mean_sd(walls, cell.wall_mean, cell.wall_sd);
-      mean_sd(cpus, cell.cpu_mean, sd);
-      mean_sd(evals, cell.evals_mean, sd);
-      if (!gaps.empty()) {
-        mean_sd(gaps, cell.gap_mean, cell.gap_sd);
-        cell.gap_best = *std::min_element(gaps.begin(), gaps.end());
-      }
-      for (const auto& name : order) {
-        ObjectiveStat st;
-        st.name = name;
-        st.unit = units[name];
-        st.n = static_cast<int>(vals[name].size());
-        mean_sd(vals[name], st.mean, st.sd);
-        cell.objectives.push_back(st);
-      }
-      {
-        const StoredRun* best_run = nullptr;
-        for (const auto* r : it->second)
-          if (r->has_value && !r->params.empty() &&
-              (!best_run || (G.sense == Sense::Minimize ? r->value < best_run->value : r->value > best_run->value)))
-            best_run = r;
-        if (best_run) cell.best_params = best_run->params;
-      }
-      if (cell.with_value > 0) {
-        std::vector<double> pv;
-        for (const auto* r : it->second)
-          if (r->has_value) pv.push_back(r->value);
-        mean_sd(pv, mean_value[s], sd);
-        mean_gap[s] = cell.gap_mean;
-      }
-      mean_wall[s] = cell.wall_mean;
-      G.cells.push_back(static_cast<int>(C.cells.size()));
-      C.cells.push_back(std::move(cell));
     }
+}
 
-    // Win rates: all cross pairs of runs.
-    for (const auto& a : C.solvers)
-      for (const auto& b : C.solvers) {
-        if (a == b || !by_solver.count(a) || !by_solver.count(b)) continue;
-        WinRate& w = wins[{a, b}];
-        w.a = a;
-        w.b = b;
-        for (const auto* ra : by_solver[a])
-          for (const auto* rb : by_solver[b]) {
-            if (!ra->has_value && !rb->has_value) continue;
-            // No contest: the solver does not apply, or the run could not be attempted here.
-            if (ra->status == SolveStatus::Unsupported || rb->status == SolveStatus::Unsupported ||
-                ra->env_error || rb->env_error)
-              continue;
-            if (ra->has_value && !rb->has_value) ++w.wins;
-            else if (!ra->has_value) ++w.losses;
-            else if (tie(ra->value, rb->value)) ++w.ties;
-            else if (better(ra->value, rb->value, G.sense)) ++w.wins;
-            else ++w.losses;
-          }
-      }
-
-    // Profiles.
-    std::map<std::string, double> q, t;
-    bool have_best = false;
-    double mbest = 0;
-    for (const auto& [s, m] : mean_value)
-      if (!have_best || better(m, mbest, G.sense)) mbest = m, have_best = true;
-    for (const auto& [s, m] : mean_value) q[s] = 1 + std::abs(mbest - m) / (mbest != 0 ? std::abs(mbest) : 1.0);
-    double tmin = kInf;
-    for (const auto& [s, gap] : mean_gap)
-      if (std::isfinite(gap) && gap <= o.solved_gap) tmin = std::min(tmin, std::max(1e-6, mean_wall[s]));
-    for (const auto& [s, gap] : mean_gap)
-      if (std::isfinite(gap) && gap <= o.solved_gap) t[s] = std::max(1e-6, mean_wall[s]) / tmin;
-    qratio.push_back(q);
-    tratio.push_back(t);
-
-    // Hitting times for the ECDF.
+// Hitting times (s) and evaluations to each target gap of every run of a group, for the ECDFs.
+void add_hits(const CompareGroup& G, const std::vector<const StoredRun*>& M, const CompareOptions& o,
+              std::map<std::string, std::vector<double>>& hits, std::map<std::string, std::vector<double>>& hits_e) {
     for (const auto* r : M) {
       if (r->status == SolveStatus::Unsupported || r->env_error) continue;
       for (double target : o.target_gaps) {
@@ -356,25 +330,82 @@ Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) 
         hits_e[r->solver].push_back(hit);
       }
     }
+}
+
+Curve1D ecdf_of(const std::string& s, std::vector<double>& h) {
+  Curve1D c;
+  c.solver = s;
+  std::sort(h.begin(), h.end());
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (!std::isfinite(h[i])) break;
+    if (i + 1 < h.size() && h[i + 1] == h[i]) continue;
+    c.points.emplace_back(h[i], static_cast<double>(i + 1) / h.size());
+  }
+  return c;
+}
+
+}  // namespace
+
+Comparison compare(const std::vector<StoredRun>& runs, const CompareOptions& o) {
+  Comparison C;
+  C.options = o;
+  C.runs = static_cast<int>(runs.size());
+  for (const auto& r : runs)
+    if (std::find(C.solvers.begin(), C.solvers.end(), r.solver) == C.solvers.end()) C.solvers.push_back(r.solver);
+  const std::vector<std::vector<const StoredRun*>> members = group_runs(runs, C);
+
+  std::vector<std::map<std::string, double>> qratio, tratio;
+  std::map<std::string, std::vector<double>> hits;   // solver -> hitting times (inf: never)
+  std::map<std::string, std::vector<double>> hits_e; // solver -> evaluations to hit (inf: never)
+  std::map<std::pair<std::string, std::string>, WinRate> wins;
+  for (size_t g = 0; g < C.groups.size(); ++g) {
+    CompareGroup& G = C.groups[g];
+    const auto& M = members[g];
+    set_reference(G, M);
+    std::map<std::string, std::vector<const StoredRun*>> by_solver;
+    for (const auto* r : M) by_solver[r->solver].push_back(r);
+    std::map<std::string, double> mean_value, mean_gap, mean_wall;
+    OnGraph on_graph;
+    for (const auto& s : C.solvers) {
+      auto it = by_solver.find(s);
+      if (it == by_solver.end()) continue;
+      CompareCell cell = make_cell(G, s, it->second, on_graph);
+      if (cell.with_value > 0) {
+        std::vector<double> pv;
+        for (const auto* r : it->second)
+          if (r->has_value) pv.push_back(r->value);
+        double sd;
+        mean_sd(pv, mean_value[s], sd);
+        mean_gap[s] = cell.gap_mean;
+      }
+      mean_wall[s] = cell.wall_mean;
+      G.cells.push_back(static_cast<int>(C.cells.size()));
+      C.cells.push_back(std::move(cell));
+    }
+    add_win_rates(C.solvers, by_solver, G.sense, wins);
+    // Profiles.
+    std::map<std::string, double> q, t;
+    bool have_best = false;
+    double mbest = 0;
+    for (const auto& [s, m] : mean_value)
+      if (!have_best || better(m, mbest, G.sense)) mbest = m, have_best = true;
+    for (const auto& [s, m] : mean_value) q[s] = 1 + std::abs(mbest - m) / (mbest != 0 ? std::abs(mbest) : 1.0);
+    double tmin = kInf;
+    for (const auto& [s, gap] : mean_gap)
+      if (std::isfinite(gap) && gap <= o.solved_gap) tmin = std::min(tmin, std::max(1e-6, mean_wall[s]));
+    for (const auto& [s, gap] : mean_gap)
+      if (std::isfinite(gap) && gap <= o.solved_gap) t[s] = std::max(1e-6, mean_wall[s]) / tmin;
+    qratio.push_back(q);
+    tratio.push_back(t);
+    add_hits(G, M, o, hits, hits_e);
   }
 
   for (const auto& [k, w] : wins) C.win_rates.push_back(w);
   C.quality_profile = profile(C.solvers, qratio);
   C.time_profile = profile(C.solvers, tratio);
-  auto ecdf = [](const std::string& s, std::vector<double>& h) {
-    Curve1D c;
-    c.solver = s;
-    std::sort(h.begin(), h.end());
-    for (size_t i = 0; i < h.size(); ++i) {
-      if (!std::isfinite(h[i])) break;
-      if (i + 1 < h.size() && h[i + 1] == h[i]) continue;
-      c.points.emplace_back(h[i], static_cast<double>(i + 1) / h.size());
-    }
-    return c;
-  };
   for (const auto& s : C.solvers) {
-    C.ecdf.push_back(ecdf(s, hits[s]));
-    C.ecdf_evaluations.push_back(ecdf(s, hits_e[s]));
+    C.ecdf.push_back(ecdf_of(s, hits[s]));
+    C.ecdf_evaluations.push_back(ecdf_of(s, hits_e[s]));
   }
   return C;
 }

@@ -198,20 +198,30 @@ std::string instance_family(const StoredRun& r) {
   return "bundled";
 }
 
-Significance significance(const Comparison& c, const std::vector<StoredRun>& runs, const SignificanceOptions& o) {
-  namespace st = stats;
-  Significance S;
-  S.options = o;
+namespace {
+
+// The valued runs by (instance hash, problem, solver), and what the tests need about each group.
+struct RunValues {
   std::map<Key, std::vector<double>> values;
-  std::map<std::string, std::string> name_of, family_of;  // by instance hash
-  std::map<std::pair<std::string, std::string>, Sense> sense_of;  // (hash, problem)
-  for (const auto& r : runs) {
-    name_of[r.instance_hash] = r.instance;
-    family_of[r.instance_hash] = instance_family(r);
-    if (!r.has_value || !std::isfinite(r.value)) continue;
-    values[{r.instance_hash, r.problem, r.solver}].push_back(r.value);
-    sense_of[{r.instance_hash, r.problem}] = r.sense;
+  std::map<std::string, std::string> name_of, family_of;          // by instance hash
+  std::map<std::pair<std::string, std::string>, Sense> sense_of;   // (hash, problem)
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> group_solvers;  // (hash, problem)
+
+  explicit RunValues(const std::vector<StoredRun>& runs) {
+    for (const auto& r : runs) {
+      name_of[r.instance_hash] = r.instance;
+      family_of[r.instance_hash] = instance_family(r);
+      if (!r.has_value || !std::isfinite(r.value)) continue;
+      values[{r.instance_hash, r.problem, r.solver}].push_back(r.value);
+      sense_of[{r.instance_hash, r.problem}] = r.sense;
+    }
+    for (const auto& [k, v] : values) group_solvers[{k.hash, k.problem}].push_back(k.solver);
   }
+};
+
+// Per (instance, problem, solver): median, bootstrap CI of the value and of the gap.
+void cell_significance(const Comparison& c, const RunValues& V, const SignificanceOptions& o, Significance& S) {
+  namespace st = stats;
   auto reference = [&](const std::string& inst, const std::string& problem, double& ref, Sense& sense) {
     for (const auto& g : c.groups)
       if (g.instance == inst && g.problem == problem && g.has_reference) {
@@ -221,11 +231,9 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
       }
     return false;
   };
-
-  // Cells.
-  for (const auto& [k, v] : values) {
+  for (const auto& [k, v] : V.values) {
     CellSignificance cs;
-    cs.instance = name_of[k.hash];
+    cs.instance = V.name_of.at(k.hash);
     cs.problem = k.problem;
     cs.solver = k.solver;
     cs.n = static_cast<int>(v.size());
@@ -248,174 +256,224 @@ Significance significance(const Comparison& c, const std::vector<StoredRun>& run
     }
     S.cells.push_back(cs);
   }
+}
 
-  // Pairwise tests per group, Holm within the group.
-  std::map<std::pair<std::string, std::string>, std::vector<std::string>> group_solvers;
-  for (const auto& [k, v] : values) group_solvers[{k.hash, k.problem}].push_back(k.solver);
-  for (const auto& [g, solvers] : group_solvers) {
-    const Sense sense = sense_of[g];
+// Two solvers' values on one group: Mann-Whitney (both repeated), exact (both single runs) or the
+// one-sample Wilcoxon of the repeated one against the single value.
+PairTest group_pair_test(const std::string& scope, const std::string& problem, const std::string& a, const std::string& b,
+                         const std::vector<double>& va, const std::vector<double>& vb, Sense sense) {
+  namespace st = stats;
+  PairTest t;
+  t.scope = scope;
+  t.problem = problem;
+  t.a = a;
+  t.b = b;
+  t.n = static_cast<int>(va.size() + vb.size());
+  const int dir = compare_values(st::median(va), st::median(vb), sense);
+  t.better = dir > 0 ? t.a : dir < 0 ? t.b : "";
+  if (va.size() >= 2 && vb.size() >= 2) {
+    const auto r = st::mann_whitney_u(va, vb);
+    t.test = "mann-whitney";
+    t.statistic = r.statistic;
+    t.p = r.p;
+  } else if (va.size() == 1 && vb.size() == 1) {
+    t.test = "deterministic";
+    t.p = dir == 0 ? 1.0 : 0.0;
+  } else {
+    const bool a_single = va.size() == 1;
+    const auto& many = a_single ? vb : va;
+    const std::vector<double> fixed(many.size(), a_single ? va[0] : vb[0]);
+    const auto r = st::wilcoxon_signed_rank(many, fixed);
+    t.test = "wilcoxon-one-sample";
+    t.statistic = r.statistic;
+    t.p = r.p;
+    t.n = r.n;
+  }
+  return t;
+}
+
+// Pairwise tests per group, Holm within the group (deterministic comparisons are exact and stay
+// out of the correction).
+void group_tests(const RunValues& V, const SignificanceOptions& o, Significance& S) {
+  namespace st = stats;
+  for (const auto& [g, solvers] : V.group_solvers) {
+    const Sense sense = V.sense_of.at(g);
     std::vector<PairTest> tests;
     for (size_t i = 0; i < solvers.size(); ++i)
-      for (size_t j = i + 1; j < solvers.size(); ++j) {
-        const auto& va = values[{g.first, g.second, solvers[i]}];
-        const auto& vb = values[{g.first, g.second, solvers[j]}];
-        PairTest t;
-        t.scope = name_of[g.first];
-        t.problem = g.second;
-        t.a = solvers[i];
-        t.b = solvers[j];
-        t.n = static_cast<int>(va.size() + vb.size());
-        const int dir = compare_values(st::median(va), st::median(vb), sense);
-        t.better = dir > 0 ? t.a : dir < 0 ? t.b : "";
-        if (va.size() >= 2 && vb.size() >= 2) {
-          const auto r = st::mann_whitney_u(va, vb);
-          t.test = "mann-whitney";
-          t.statistic = r.statistic;
-          t.p = r.p;
-        } else if (va.size() == 1 && vb.size() == 1) {
-          t.test = "deterministic";
-          t.p = dir == 0 ? 1.0 : 0.0;
-        } else {
-          const bool a_single = va.size() == 1;
-          const auto& many = a_single ? vb : va;
-          const std::vector<double> fixed(many.size(), a_single ? va[0] : vb[0]);
-          const auto r = st::wilcoxon_signed_rank(many, fixed);
-          t.test = "wilcoxon-one-sample";
-          t.statistic = r.statistic;
-          t.p = r.p;
-          t.n = r.n;
-        }
-        tests.push_back(t);
-      }
-    std::vector<double> ps;
-    std::vector<size_t> idx;  // deterministic comparisons are exact and stay out of the correction
-    for (size_t i = 0; i < tests.size(); ++i)
-      if (tests[i].test != "deterministic") {
-        ps.push_back(tests[i].p);
-        idx.push_back(i);
-      }
-    const auto adj = st::holm_adjust(ps);
-    for (size_t i = 0; i < idx.size(); ++i) tests[idx[i]].p_holm = adj[i];
-    for (auto& t : tests) {
-      if (t.test == "deterministic") t.p_holm = t.p;
-      t.significant = t.test == "deterministic" ? !t.better.empty() : t.p_holm < o.alpha && !t.better.empty();
-      S.group_tests.push_back(t);
+      for (size_t j = i + 1; j < solvers.size(); ++j)
+        tests.push_back(group_pair_test(V.name_of.at(g.first), g.second, solvers[i], solvers[j],
+                                        V.values.at({g.first, g.second, solvers[i]}), V.values.at({g.first, g.second, solvers[j]}),
+                                        sense));
+  std::vector<double> ps;
+  std::vector<size_t> idx;  // deterministic comparisons are exact and stay out of the correction
+  for (size_t i = 0; i < tests.size(); ++i)
+    if (tests[i].test != "deterministic") {
+      ps.push_back(tests[i].p);
+      idx.push_back(i);
     }
+  const auto adj = st::holm_adjust(ps);
+  for (size_t i = 0; i < idx.size(); ++i) tests[idx[i]].p_holm = adj[i];
+  for (auto& t : tests) {
+    if (t.test == "deterministic") t.p_holm = t.p;
+    t.significant = t.test == "deterministic" ? !t.better.empty() : t.p_holm < o.alpha && !t.better.empty();
+    S.group_tests.push_back(t);
   }
+  }
+}
 
+// One (family, problem): its instances (hashes) and the per-instance medians of the solvers.
+struct FamilyView {
+  const RunValues& V;
+  std::string family, problem;
+  std::set<std::string> hashes;
+  Sense sense = Sense::Maximize;
+
+  bool med(const std::string& h, const std::string& s, double& out) const {
+    auto it = V.values.find({h, problem, s});
+    if (it == V.values.end()) return false;
+    out = stats::median(it->second);
+    return true;
+  }
+  // The one solver spec on instance h that `want` names: the spec itself, or with `bare` the
+  // only configuration of that solver name ("" when none or several ran).
+  std::string spec_on(const std::string& h, const std::string& want, bool bare) const {
+    if (V.values.count({h, problem, want})) return want;
+    if (!bare || want.find(':') != std::string::npos) return "";
+    std::string found;
+    auto it = V.group_solvers.find({h, problem});
+    if (it == V.group_solvers.end()) return "";
+    for (const auto& s : it->second)
+      if (bare_name(s) == want) {
+        if (!found.empty()) return "";
+        found = s;
+      }
+    return found;
+  }
+};
+
+// The thesis's orderings (kClaims) over the family's instances where both solvers have a value.
+void family_claims(const FamilyView& F, const SignificanceOptions& o, Significance& S) {
+  namespace st = stats;
+  const std::string& problem = F.problem;
+  const auto& hashes = F.hashes;
+  const Sense sense = F.sense;
+  auto med = [&](const std::string& h, const std::string& s, double& out) { return F.med(h, s, out); };
+  auto spec_on = [&](const std::string& h, const std::string& want, bool bare) { return F.spec_on(h, want, bare); };
+  for (const auto& cl : kClaims) {
+    if (bare_name(problem) != cl.problem) continue;
+    ClaimResult r;
+    r.family = F.family;
+    r.problem = problem;
+    r.figure = cl.figure;
+    r.a = cl.a;
+    r.b = cl.b;
+    r.claim = std::string(cl.a) + " " + cl.kind + " " + cl.b;
+    for (const auto& h : hashes) {
+      double a, b;
+      const std::string sa = spec_on(h, cl.a, cl.bare), sb = spec_on(h, cl.b, cl.bare);
+      if (!sa.empty() && !sb.empty() && med(h, sa, a) && med(h, sb, b)) {
+        ++r.instances;
+        r.holds += claim_holds(a, b, cl.kind, sense);
+      }
+    }
+    if (r.instances == 0) continue;
+    const auto w = st::wilson_interval(r.holds, r.instances, o.alpha);
+    r.lo = w.lo;
+    r.hi = w.hi;
+    S.claims.push_back(r);
+  }
+}
+
+// Friedman + Nemenyi over the solvers with a value on every instance of the family, and the
+// paired Wilcoxon tests between them with Holm.
+void family_ranking(const FamilyView& F, const SignificanceOptions& o, Significance& S) {
+  namespace st = stats;
+  const std::string& problem = F.problem;
+  const auto& hashes = F.hashes;
+  const Sense sense = F.sense;
+  auto med = [&](const std::string& h, const std::string& s, double& out) { return F.med(h, s, out); };
+  std::set<std::string> all_solvers;
+  for (const auto& h : hashes)
+    if (auto it = F.V.group_solvers.find({h, problem}); it != F.V.group_solvers.end())
+      for (const auto& s : it->second) all_solvers.insert(s);
+  std::vector<std::string> complete;
+  for (const auto& s : all_solvers) {
+    bool ok = true;
+    double x;
+    for (const auto& h : hashes) ok = ok && med(h, s, x);
+    if (ok) complete.push_back(s);
+  }
+  if (complete.size() < 2 || hashes.size() < 2) return;
+  std::vector<std::vector<double>> data;
+  for (const auto& h : hashes) {
+    std::vector<double> row;
+    for (const auto& s : complete) {
+      double x = 0;
+      med(h, s, x);
+      row.push_back(x);
+    }
+    data.push_back(row);
+  }
+  const auto f = st::friedman(data, minimizing(sense));
+  FamilyRanking fr;
+  fr.family = F.family;
+  fr.problem = problem;
+  fr.solvers = complete;
+  fr.mean_ranks = f.mean_ranks;
+  fr.instances = f.blocks;
+  fr.chi2 = f.chi2;
+  fr.p = f.p;
+  fr.f = f.iman_davenport_f;
+  fr.p_f = f.p_f;
+  fr.nemenyi_cd = st::nemenyi_cd(f.treatments, f.blocks, o.alpha);
+  S.families.push_back(fr);
+  std::vector<PairTest> tests;
+  for (size_t i = 0; i < complete.size(); ++i)
+    for (size_t j = i + 1; j < complete.size(); ++j) {
+      std::vector<double> a, b;
+      for (const auto& row : data) {
+        a.push_back(row[i]);
+        b.push_back(row[j]);
+      }
+      const auto r = st::wilcoxon_signed_rank(a, b);
+      PairTest t;
+      t.scope = F.family;
+      t.problem = problem;
+      t.a = complete[i];
+      t.b = complete[j];
+      t.test = "wilcoxon-paired";
+      t.n = r.n;
+      t.statistic = r.statistic;
+      t.p = r.p;
+      // Direction: the solver with the better mean rank.
+      t.better = f.mean_ranks[i] < f.mean_ranks[j] ? t.a : f.mean_ranks[j] < f.mean_ranks[i] ? t.b : "";
+      tests.push_back(t);
+    }
+  std::vector<double> ps;
+  for (const auto& t : tests) ps.push_back(t.p);
+  const auto adj = st::holm_adjust(ps);
+  for (size_t i = 0; i < tests.size(); ++i) {
+    tests[i].p_holm = adj[i];
+    tests[i].significant = adj[i] < o.alpha && !tests[i].better.empty();
+    S.family_tests.push_back(tests[i]);
+  }
+}
+
+}  // namespace
+
+Significance significance(const Comparison& c, const std::vector<StoredRun>& runs, const SignificanceOptions& o) {
+  Significance S;
+  S.options = o;
+  const RunValues V(runs);
+  cell_significance(c, V, o, S);
+  group_tests(V, o, S);
   // Families: per-instance medians, Friedman + Nemenyi, paired Wilcoxon with Holm, claims.
   std::map<std::pair<std::string, std::string>, std::set<std::string>> fam_instances;  // (family, problem) -> hashes
-  for (const auto& [k, v] : values) fam_instances[{family_of[k.hash], k.problem}].insert(k.hash);
+  for (const auto& [k, v] : V.values) fam_instances[{V.family_of.at(k.hash), k.problem}].insert(k.hash);
   for (const auto& [fp, hashes] : fam_instances) {
-    const std::string& problem = fp.second;
-    const Sense sense = sense_of[{*hashes.begin(), problem}];
-    std::set<std::string> all_solvers;
-    for (const auto& h : hashes)
-      for (const auto& s : group_solvers[{h, problem}]) all_solvers.insert(s);
-    auto med = [&](const std::string& h, const std::string& s, double& out) {
-      auto it = values.find({h, problem, s});
-      if (it == values.end()) return false;
-      out = st::median(it->second);
-      return true;
-    };
-    // The one solver spec on instance h that `want` names: the spec itself, or with `bare` the
-    // only configuration of that solver name ("" when none or several ran).
-    auto spec_on = [&](const std::string& h, const std::string& want, bool bare) -> std::string {
-      if (values.count({h, problem, want})) return want;
-      if (!bare || want.find(':') != std::string::npos) return "";
-      std::string found;
-      for (const auto& s : group_solvers[{h, problem}])
-        if (bare_name(s) == want) {
-          if (!found.empty()) return "";
-          found = s;
-        }
-      return found;
-    };
-    // Claims over the instances where both solvers have a value.
-    for (const auto& cl : kClaims) {
-      if (bare_name(problem) != cl.problem) continue;
-      ClaimResult r;
-      r.family = fp.first;
-      r.problem = problem;
-      r.figure = cl.figure;
-      r.a = cl.a;
-      r.b = cl.b;
-      r.claim = std::string(cl.a) + " " + cl.kind + " " + cl.b;
-      for (const auto& h : hashes) {
-        double a, b;
-        const std::string sa = spec_on(h, cl.a, cl.bare), sb = spec_on(h, cl.b, cl.bare);
-        if (!sa.empty() && !sb.empty() && med(h, sa, a) && med(h, sb, b)) {
-          ++r.instances;
-          r.holds += claim_holds(a, b, cl.kind, sense);
-        }
-      }
-      if (r.instances == 0) continue;
-      const auto w = st::wilson_interval(r.holds, r.instances, o.alpha);
-      r.lo = w.lo;
-      r.hi = w.hi;
-      S.claims.push_back(r);
-    }
-    std::vector<std::string> complete;
-    for (const auto& s : all_solvers) {
-      bool ok = true;
-      double x;
-      for (const auto& h : hashes) ok = ok && med(h, s, x);
-      if (ok) complete.push_back(s);
-    }
-    if (complete.size() < 2 || hashes.size() < 2) continue;
-    std::vector<std::vector<double>> data;
-    for (const auto& h : hashes) {
-      std::vector<double> row;
-      for (const auto& s : complete) {
-        double x = 0;
-        med(h, s, x);
-        row.push_back(x);
-      }
-      data.push_back(row);
-    }
-    const auto f = st::friedman(data, minimizing(sense));
-    FamilyRanking fr;
-    fr.family = fp.first;
-    fr.problem = problem;
-    fr.solvers = complete;
-    fr.mean_ranks = f.mean_ranks;
-    fr.instances = f.blocks;
-    fr.chi2 = f.chi2;
-    fr.p = f.p;
-    fr.f = f.iman_davenport_f;
-    fr.p_f = f.p_f;
-    fr.nemenyi_cd = st::nemenyi_cd(f.treatments, f.blocks, o.alpha);
-    S.families.push_back(fr);
-    std::vector<PairTest> tests;
-    for (size_t i = 0; i < complete.size(); ++i)
-      for (size_t j = i + 1; j < complete.size(); ++j) {
-        std::vector<double> a, b;
-        for (const auto& row : data) {
-          a.push_back(row[i]);
-          b.push_back(row[j]);
-        }
-        const auto r = st::wilcoxon_signed_rank(a, b);
-        PairTest t;
-        t.scope = fp.first;
-        t.problem = problem;
-        t.a = complete[i];
-        t.b = complete[j];
-        t.test = "wilcoxon-paired";
-        t.n = r.n;
-        t.statistic = r.statistic;
-        t.p = r.p;
-        // Direction: the solver with the better mean rank.
-        t.better = f.mean_ranks[i] < f.mean_ranks[j] ? t.a : f.mean_ranks[j] < f.mean_ranks[i] ? t.b : "";
-        tests.push_back(t);
-      }
-    std::vector<double> ps;
-    for (const auto& t : tests) ps.push_back(t.p);
-    const auto adj = st::holm_adjust(ps);
-    for (size_t i = 0; i < tests.size(); ++i) {
-      tests[i].p_holm = adj[i];
-      tests[i].significant = adj[i] < o.alpha && !tests[i].better.empty();
-      S.family_tests.push_back(tests[i]);
-    }
+    FamilyView F{V, fp.first, fp.second, hashes, V.sense_of.at({*hashes.begin(), fp.second})};
+    family_claims(F, o, S);
+    family_ranking(F, o, S);
   }
   yoyo_claims(runs, o, S);
   return S;
