@@ -39,12 +39,15 @@ function browserPath() {
     page.on('request', (r) => { const u = r.url(); if (!u.startsWith('file://') && !u.startsWith('data:')) fail('network request: ' + u.slice(0, 200)); });
     page.on('requestfailed', (r) => fail('failed request: ' + r.url()));
     const url = 'file://' + path.resolve(reportDir, 'index.html');
-    const t0 = Date.now();
     await page.goto(url, { waitUntil: 'load' });
     await page.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
-    const loadMs = Date.now() - t0;
+    // Since the navigation started, by the page's clock (report.js records it when ready).
+    const loadMs = Math.round(await page.evaluate(() => window.areabenchReadyMs));
     console.log('ready after ' + loadMs + ' ms');
     if (loadMs > LOAD_LIMIT_MS) fail('page took ' + loadMs + ' ms to be ready (limit ' + LOAD_LIMIT_MS + ')');
+    // The charts are drawn after the page is ready (report.js), all of them by body[data-charts].
+    await page.waitForSelector('body[data-charts="1"]', { timeout: 60000 });
+    console.log('every chart drawn after ' + Math.round(await page.evaluate(() => window.areabenchChartsMs)) + ' ms');
 
     // One leaderboard row per (instance, problem).
     const rows = await page.$$eval('table.leaderboard tbody tr', (r) => r.length);

@@ -70,6 +70,8 @@
     return c;
   }
   window.addEventListener('resize', () => charts.forEach((c) => c.resize()));
+  const deferred = [];  // chart drawing, run after the page is ready (see the end)
+  function later(fn) { deferred.push(fn); }
 
   function cellGap(c) {
     if (!c) return null;
@@ -271,7 +273,7 @@
       });
     }
     select.addEventListener('change', draw);
-    draw();
+    later(draw);
   });
 
   // --- explorer: one (instance, problem) group ---------------------------------------------------
@@ -283,7 +285,9 @@
   ex.append(el('h2', { text: 'Explorer: one instance and problem' }),
             el('div', { class: 'controls' }, el('label', null, 'Instance / problem: ', pick)), exBody);
   let exCharts = [];
+  let explorerDrawn = false;
   function drawExplorer(id) {
+    explorerDrawn = true;
     exCharts.forEach((c) => { const k = charts.indexOf(c); if (k >= 0) charts.splice(k, 1); c.dispose(); });
     exCharts = [];
     exBody.replaceChildren();
@@ -397,7 +401,7 @@
     const a = e.target.closest && e.target.closest('a[data-pick]');
     if (a) { pick.value = a.getAttribute('data-pick'); drawExplorer(pick.value); }
   });
-  if (groupIds.length) drawExplorer(groupIds[0]);
+  if (groupIds.length) later(() => { if (!explorerDrawn) drawExplorer(groupIds[0]); });
 
   // --- section charts (data.sections[]: significance, yoyo, scaling, ...; schema in the README) ---
   const PALETTE = ['#30123b', '#4686fb', '#1be5b5', '#a4fc3c', '#fbb938', '#e4460a', '#7a0403'];
@@ -505,7 +509,7 @@
       if (!make) continue;
       const div = el('div', { class: 'chart section-chart', 'data-kind': C.kind, style: 'height:' + (C.height || 380) + 'px' });
       box.append(el('figure', null, div, C.caption ? el('figcaption', null, el('b', { text: C.title + '. ' }), C.caption) : null));
-      makeChart(div, make(C));
+      later(() => makeChart(div, make(C)));
     }
   }
 
@@ -515,5 +519,19 @@
   navList('Leaderboards', navLb);
   navList('Profiles and ECDFs', navCharts);
   navList('Explore', [['explorer', 'one instance and problem']]);
+  // The page is ready (leaderboards, tables, navigation) before its charts: they are drawn after
+  // it in document order, about 50 ms of work per task, so that the first screen does not wait
+  // for every chart. body[data-charts="1"] once all are drawn.
+  window.areabenchReadyMs = performance.now();  // since navigation start (the tests' load time)
   document.body.setAttribute('data-ready', '1');
+  function step() {
+    const t = performance.now();
+    while (deferred.length && performance.now() - t < 50) deferred.shift()();
+    if (deferred.length) setTimeout(step, 0);
+    else {
+      window.areabenchChartsMs = performance.now();
+      document.body.setAttribute('data-charts', '1');
+    }
+  }
+  setTimeout(step, 0);
 })();
