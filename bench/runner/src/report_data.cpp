@@ -295,204 +295,224 @@ GroupKeys group_keys(const Comparison& C, const std::vector<StoredRun>& runs, in
   return k;
 }
 
+namespace {
+
+// Provenance: the commit of every experiment against the report's own.
+json provenance(const std::vector<StoredRun>& runs, const Comparison& C, const ReportDataOptions& o) {
+  const ReportOptions& ro = *o.report;
+  std::set<long long> used;
+  for (const auto& r : runs) used.insert(r.experiment_id);
+  json ex = json::array();
+  std::set<std::string> commits;
+  for (const auto& e : ro.experiments) {
+    if (!used.count(e.id)) continue;
+    commits.insert(e.git_commit);
+    ex.push_back({{"id", e.id}, {"suite", e.suite}, {"suite_file", e.suite_file}, {"seed", e.suite_seed}, {"date", e.date},
+                  {"commit", e.git_commit}, {"build", e.build_type}, {"compiler", e.compiler}, {"host", e.host},
+                  {"cpu", e.cpu}, {"cores", e.cores}, {"jobs", e.jobs}, {"ranks", e.ranks}, {"command", e.command},
+                  {"load_avg", e.load_avg}});
+  }
+  json warnings = json::array();
+  for (const auto& c : commits)
+    if (c != o.report_commit)
+      warnings.push_back("runs of this report were made by commit " + c + ", the report was written by commit " +
+                         o.report_commit + ": the numbers come from the older binary");
+  if (commits.size() > 1) warnings.push_back("the runs come from " + std::to_string(commits.size()) + " different commits");
+  return {{"report_commit", o.report_commit}, {"report_version", o.report_version},
+                       {"report_date", o.report_date},     {"report_host", o.report_host},
+                       {"report_load_avg", o.report_load}, {"database", ro.database},
+                       {"runs", runs.size()},              {"groups", C.groups.size()},
+                       {"experiments", ex},                {"warnings", warnings}};
+}
+
+// One group's leaderboard cells: the median gap over the runs (bootstrap CI beside it), else the
+// mean; the best of the row; statuses, means, a proven optimum.
+json group_cells(const Comparison& C, const Significance& S, const CompareGroup& G) {
+  json cells = json::object();
+  // The leaderboard's number: the median gap over the runs (bootstrap CI beside it), else the mean.
+  auto shown_gap = [&](const CompareCell& c) {
+    const CellSignificance* s = find_sig(S, c);
+    return s && std::isfinite(s->gap_median) ? s->gap_median : c.gap_mean;
+  };
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (int ci : G.cells) {
+    const CompareCell& c = C.cells[ci];
+    if (c.with_value > 0 && std::isfinite(shown_gap(c))) best_gap = std::min(best_gap, shown_gap(c));
+  }
+  for (int ci : G.cells) {
+    const CompareCell& c = C.cells[ci];
+    json cell = {{"runs", c.runs}, {"with_value", c.with_value}, {"statuses", c.statuses}};
+    if (!c.objectives.empty()) {
+      cell["value_mean"] = exact(c.objectives.front().mean);
+      cell["value_sd"] = exact(c.objectives.front().sd);
+    }
+    cell["gap_mean"] = exact(c.gap_mean);
+    cell["gap_sd"] = exact(c.gap_sd);
+    cell["gap_best"] = exact(c.gap_best);
+    if (const auto* s = find_sig(S, c)) {
+      cell["gap_median"] = exact(s->gap_median);
+      cell["gap_ci"] = {exact(s->gap_lo), exact(s->gap_hi)};
+      cell["deterministic"] = s->deterministic;
+    }
+    cell["wall_mean_s"] = exact(c.wall_mean);
+    cell["evaluations_mean"] = exact(c.evals_mean);
+    cell["best"] = c.with_value > 0 && std::isfinite(shown_gap(c)) && shown_gap(c) <= best_gap * (1 + 1e-12) + 1e-12;
+    cell["optimal"] = c.statuses.count("optimal") > 0;
+    cells[c.solver] = cell;
+  }
+  return cells;
+}
+
+// One group: its leaderboard row and, for the explorer, per-run final gaps, anytime curves, maps
+// (drawn groups) and print figures.
+json group_entry(const std::vector<StoredRun>& runs, const Comparison& C, const Significance& S, const GroupKeys& keys,
+                 size_t gi, const std::map<std::string, std::vector<ReportFigure>>& figures) {
+  const CompareGroup& G = C.groups[gi];
+  const std::string bp = base_problem(G.problem);
+  std::vector<const StoredRun*> M;
+  for (const auto& r : runs)
+    if (r.instance_hash == G.instance_hash && r.problem == G.problem) M.push_back(&r);
+  const bool proven = G.has_reference && (G.reference_source == "optimal run" ||
+                                          (G.has_bound && std::isfinite(G.reference_gap_to_bound) && G.reference_gap_to_bound <= 1e-9));
+  const json cells = group_cells(C, S, G);
+  json g = {{"id", keys.id[gi]},
+            {"instance", G.instance},
+            {"family", keys.family[gi]},
+            {"problem", G.problem},
+            {"problem_base", bp},
+            {"objective", G.objective},
+            {"unit", G.unit},
+            {"sense", G.sense == Sense::Maximize ? "max" : "min"},
+            {"reference", G.has_reference ? exact(G.reference) : json(nullptr)},
+            {"reference_source", G.reference_source},
+            {"proven_optimal", proven},
+            {"bound", G.has_bound ? exact(G.bound) : json(nullptr)},
+            {"bound_source", G.bound_source},
+            {"reference_gap_to_bound", exact(G.reference_gap_to_bound)},
+            {"nodes", G.nodes},
+            {"stages", G.stages},
+            {"levels", G.levels},
+            {"paths", G.paths},
+            {"cells", cells}};
+  // Details for the explorer: per-run final gaps, anytime curves; maps for drawn groups.
+  json run_gaps = json::object();
+  for (const auto* r : M)
+    if (r->has_value && G.has_reference) run_gaps[r->solver].push_back(num6(relative_gap(r->value, G.reference, G.sense)));
+  g["run_gaps"] = run_gaps;
+  g["drawn"] = static_cast<bool>(keys.drawn[gi]);
+  if (keys.drawn[gi]) {
+    g["anytime"] = anytime(G, M, C.solvers);
+    std::map<std::string, const StoredRun*> best;
+    for (const auto* r : M) {
+      if (!r->has_value || r->path_m.empty()) continue;
+      auto& b = best[r->solver];
+      if (!b || (G.sense == Sense::Minimize ? r->value < b->value : r->value > b->value)) b = r;
+    }
+    const Instance* inst = M.empty() ? nullptr : M.front()->parsed.get();
+    if (inst && !best.empty() && (bp == "svp_path" || bp == "linear_tl_path")) g["maps"] = maps(G, *inst, best);
+  }
+  json figs = json::array();
+  if (const auto it = figures.find(keys.id[gi]); it != figures.end())
+    for (const auto& f : it->second) figs.push_back({{"file", f.name + ".svg"}, {"title", f.title}, {"caption", f.caption}});
+  g["figures"] = figs;
+  return g;
+}
+
+// One problem: rows, rank rows per family, claims, curves for the whole problem and per family.
+json problem_entry(const std::string& bp, const std::vector<size_t>& group_indices, const std::vector<StoredRun>& runs,
+                   const Comparison& C, const Significance& S, const GroupKeys& keys, const CompareOptions& co) {
+  json p = {{"name", bp}};
+  json rows = json::array();
+  std::set<std::string> specs;
+  std::map<std::string, std::vector<size_t>> families;
+  for (size_t gi : group_indices) {
+    rows.push_back(keys.id[gi]);
+    specs.insert(C.groups[gi].problem);
+    families[keys.family[gi]].push_back(gi);
+  }
+  p["rows"] = rows;
+  std::set<std::string> present;
+  for (size_t gi : group_indices)
+    for (int ci : C.groups[gi].cells) present.insert(C.cells[ci].solver);
+  json solvers = json::array();
+  for (const auto& s : C.solvers)
+    if (present.count(s)) solvers.push_back(s);
+  p["solvers"] = solvers;
+  json ranks = json::array();
+  for (const auto& f : S.families) {
+    if (!specs.count(f.problem)) continue;
+    json mr = json::object();
+    for (size_t i = 0; i < f.solvers.size(); ++i) mr[f.solvers[i]] = exact(f.mean_ranks[i]);
+    json sig = json::array();
+    for (size_t i = 0; i < f.solvers.size(); ++i)
+      for (size_t j = 0; j < f.solvers.size(); ++j)
+        if (i != j && f.p < S.options.alpha && f.mean_ranks[j] - f.mean_ranks[i] > f.nemenyi_cd)
+          sig.push_back({f.solvers[i], f.solvers[j]});
+    ranks.push_back({{"family", f.family}, {"problem", f.problem}, {"instances", f.instances}, {"mean_ranks", mr},
+                     {"friedman_chi2", exact(f.chi2)}, {"friedman_p", exact(f.p)}, {"nemenyi_cd", exact(f.nemenyi_cd)},
+                     {"alpha", S.options.alpha}, {"better", sig}});
+  }
+  p["ranks"] = ranks;
+  json claims = json::array();
+  for (const auto& c : S.claims) {
+    const bool mine = specs.count(c.problem) || c.problem.find(bp) != std::string::npos;
+    if (!mine) continue;
+    claims.push_back({{"family", c.family}, {"problem", c.problem}, {"claim", c.claim}, {"figure", c.figure},
+                      {"instances", c.instances}, {"holds", c.holds}, {"lo", exact(c.lo)}, {"hi", exact(c.hi)}});
+  }
+  p["claims"] = claims;
+  // Curves: the whole problem, then each family of it (when there is more than one).
+  json sets = json::array();
+  auto subset_of = [&](const std::vector<size_t>& gis) {
+    std::set<std::pair<std::string, std::string>> keyset;
+    for (size_t gi : gis) keyset.insert({C.groups[gi].instance_hash, C.groups[gi].problem});
+    std::vector<const StoredRun*> sub;
+    for (const auto& r : runs)
+      if (keyset.count({r.instance_hash, r.problem})) sub.push_back(&r);
+    return sub;
+  };
+  {
+    json cs = curve_set(subset_of(group_indices), co);
+    cs["family"] = "all";
+    sets.push_back(cs);
+  }
+  if (families.size() > 1)
+    for (const auto& [fam, gis] : families) {
+      json cs = curve_set(subset_of(gis), co);
+      cs["family"] = fam;
+      sets.push_back(cs);
+    }
+  p["curves"] = sets;
+  return p;
+}
+
+}  // namespace
+
 json report_data(const std::vector<StoredRun>& runs, const Comparison& C, const Significance& S, const GroupKeys& keys,
                  const std::map<std::string, SolverStyle>& styles,
                  const std::map<std::string, std::vector<ReportFigure>>& figures, const ReportDataOptions& o) {
-  const ReportOptions& ro = *o.report;
   json doc;
   doc["schema"] = 1;
-  // Provenance: the commit of every experiment against the report's own.
-  {
-    std::set<long long> used;
-    for (const auto& r : runs) used.insert(r.experiment_id);
-    json ex = json::array();
-    std::set<std::string> commits;
-    for (const auto& e : ro.experiments) {
-      if (!used.count(e.id)) continue;
-      commits.insert(e.git_commit);
-      ex.push_back({{"id", e.id}, {"suite", e.suite}, {"suite_file", e.suite_file}, {"seed", e.suite_seed}, {"date", e.date},
-                    {"commit", e.git_commit}, {"build", e.build_type}, {"compiler", e.compiler}, {"host", e.host},
-                    {"cpu", e.cpu}, {"cores", e.cores}, {"jobs", e.jobs}, {"ranks", e.ranks}, {"command", e.command},
-                    {"load_avg", e.load_avg}});
-    }
-    json warnings = json::array();
-    for (const auto& c : commits)
-      if (c != o.report_commit)
-        warnings.push_back("runs of this report were made by commit " + c + ", the report was written by commit " +
-                           o.report_commit + ": the numbers come from the older binary");
-    if (commits.size() > 1) warnings.push_back("the runs come from " + std::to_string(commits.size()) + " different commits");
-    doc["provenance"] = {{"report_commit", o.report_commit}, {"report_version", o.report_version},
-                         {"report_date", o.report_date},     {"report_host", o.report_host},
-                         {"report_load_avg", o.report_load}, {"database", ro.database},
-                         {"runs", runs.size()},              {"groups", C.groups.size()},
-                         {"experiments", ex},                {"warnings", warnings}};
+  doc["provenance"] = provenance(runs, C, o);
+  json sv = json::array();
+  for (const auto& s : C.solvers) {
+    const SolverStyle& st = styles.at(s);
+    sv.push_back({{"name", s}, {"color", st.color}, {"dash", st.dash}, {"marker", st.marker}});
   }
-  {
-    json sv = json::array();
-    for (const auto& s : C.solvers) {
-      const SolverStyle& st = styles.at(s);
-      sv.push_back({{"name", s}, {"color", st.color}, {"dash", st.dash}, {"marker", st.marker}});
-    }
-    doc["solvers"] = sv;
-  }
-
+  doc["solvers"] = sv;
   // Groups: leaderboard rows, and their details for the explorer.
   json groups = json::object();
   std::map<std::string, std::vector<size_t>> by_problem;  // base problem -> group indices
   std::vector<std::string> problem_order;
   for (size_t gi = 0; gi < C.groups.size(); ++gi) {
-    const CompareGroup& G = C.groups[gi];
-    const std::string bp = base_problem(G.problem);
+    const std::string bp = base_problem(C.groups[gi].problem);
     if (!by_problem.count(bp)) problem_order.push_back(bp);
     by_problem[bp].push_back(gi);
-    std::vector<const StoredRun*> M;
-    for (const auto& r : runs)
-      if (r.instance_hash == G.instance_hash && r.problem == G.problem) M.push_back(&r);
-    const bool proven = G.has_reference && (G.reference_source == "optimal run" ||
-                                            (G.has_bound && std::isfinite(G.reference_gap_to_bound) && G.reference_gap_to_bound <= 1e-9));
-    json cells = json::object();
-    // The leaderboard's number: the median gap over the runs (bootstrap CI beside it), else the mean.
-    auto shown_gap = [&](const CompareCell& c) {
-      const CellSignificance* s = find_sig(S, c);
-      return s && std::isfinite(s->gap_median) ? s->gap_median : c.gap_mean;
-    };
-    double best_gap = std::numeric_limits<double>::infinity();
-    for (int ci : G.cells) {
-      const CompareCell& c = C.cells[ci];
-      if (c.with_value > 0 && std::isfinite(shown_gap(c))) best_gap = std::min(best_gap, shown_gap(c));
-    }
-    for (int ci : G.cells) {
-      const CompareCell& c = C.cells[ci];
-      json cell = {{"runs", c.runs}, {"with_value", c.with_value}, {"statuses", c.statuses}};
-      if (!c.objectives.empty()) {
-        cell["value_mean"] = exact(c.objectives.front().mean);
-        cell["value_sd"] = exact(c.objectives.front().sd);
-      }
-      cell["gap_mean"] = exact(c.gap_mean);
-      cell["gap_sd"] = exact(c.gap_sd);
-      cell["gap_best"] = exact(c.gap_best);
-      if (const auto* s = find_sig(S, c)) {
-        cell["gap_median"] = exact(s->gap_median);
-        cell["gap_ci"] = {exact(s->gap_lo), exact(s->gap_hi)};
-        cell["deterministic"] = s->deterministic;
-      }
-      cell["wall_mean_s"] = exact(c.wall_mean);
-      cell["evaluations_mean"] = exact(c.evals_mean);
-      cell["best"] = c.with_value > 0 && std::isfinite(shown_gap(c)) && shown_gap(c) <= best_gap * (1 + 1e-12) + 1e-12;
-      cell["optimal"] = c.statuses.count("optimal") > 0;
-      cells[c.solver] = cell;
-    }
-    json g = {{"id", keys.id[gi]},
-              {"instance", G.instance},
-              {"family", keys.family[gi]},
-              {"problem", G.problem},
-              {"problem_base", bp},
-              {"objective", G.objective},
-              {"unit", G.unit},
-              {"sense", G.sense == Sense::Maximize ? "max" : "min"},
-              {"reference", G.has_reference ? exact(G.reference) : json(nullptr)},
-              {"reference_source", G.reference_source},
-              {"proven_optimal", proven},
-              {"bound", G.has_bound ? exact(G.bound) : json(nullptr)},
-              {"bound_source", G.bound_source},
-              {"reference_gap_to_bound", exact(G.reference_gap_to_bound)},
-              {"nodes", G.nodes},
-              {"stages", G.stages},
-              {"levels", G.levels},
-              {"paths", G.paths},
-              {"cells", cells}};
-    // Details for the explorer: per-run final gaps, anytime curves; maps for drawn groups.
-    json run_gaps = json::object();
-    for (const auto* r : M)
-      if (r->has_value && G.has_reference) run_gaps[r->solver].push_back(num6(relative_gap(r->value, G.reference, G.sense)));
-    g["run_gaps"] = run_gaps;
-    g["drawn"] = static_cast<bool>(keys.drawn[gi]);
-    if (keys.drawn[gi]) {
-      g["anytime"] = anytime(G, M, C.solvers);
-      std::map<std::string, const StoredRun*> best;
-      for (const auto* r : M) {
-        if (!r->has_value || r->path_m.empty()) continue;
-        auto& b = best[r->solver];
-        if (!b || (G.sense == Sense::Minimize ? r->value < b->value : r->value > b->value)) b = r;
-      }
-      const Instance* inst = M.empty() ? nullptr : M.front()->parsed.get();
-      if (inst && !best.empty() && (bp == "svp_path" || bp == "linear_tl_path")) g["maps"] = maps(G, *inst, best);
-    }
-    json figs = json::array();
-    if (const auto it = figures.find(keys.id[gi]); it != figures.end())
-      for (const auto& f : it->second) figs.push_back({{"file", f.name + ".svg"}, {"title", f.title}, {"caption", f.caption}});
-    g["figures"] = figs;
-    groups[keys.id[gi]] = g;
+    groups[keys.id[gi]] = group_entry(runs, C, S, keys, gi, figures);
   }
   doc["groups"] = groups;
-
-  // Problems: rows, rank rows per family, curves per family and for the whole problem, claims.
   json problems = json::array();
-  for (const auto& bp : problem_order) {
-    json p = {{"name", bp}};
-    json rows = json::array();
-    std::set<std::string> specs;
-    std::map<std::string, std::vector<size_t>> families;
-    for (size_t gi : by_problem[bp]) {
-      rows.push_back(keys.id[gi]);
-      specs.insert(C.groups[gi].problem);
-      families[keys.family[gi]].push_back(gi);
-    }
-    p["rows"] = rows;
-    std::set<std::string> present;
-    for (size_t gi : by_problem[bp])
-      for (int ci : C.groups[gi].cells) present.insert(C.cells[ci].solver);
-    json solvers = json::array();
-    for (const auto& s : C.solvers)
-      if (present.count(s)) solvers.push_back(s);
-    p["solvers"] = solvers;
-    json ranks = json::array();
-    for (const auto& f : S.families) {
-      if (!specs.count(f.problem)) continue;
-      json mr = json::object();
-      for (size_t i = 0; i < f.solvers.size(); ++i) mr[f.solvers[i]] = exact(f.mean_ranks[i]);
-      json sig = json::array();
-      for (size_t i = 0; i < f.solvers.size(); ++i)
-        for (size_t j = 0; j < f.solvers.size(); ++j)
-          if (i != j && f.p < S.options.alpha && f.mean_ranks[j] - f.mean_ranks[i] > f.nemenyi_cd)
-            sig.push_back({f.solvers[i], f.solvers[j]});
-      ranks.push_back({{"family", f.family}, {"problem", f.problem}, {"instances", f.instances}, {"mean_ranks", mr},
-                       {"friedman_chi2", exact(f.chi2)}, {"friedman_p", exact(f.p)}, {"nemenyi_cd", exact(f.nemenyi_cd)},
-                       {"alpha", S.options.alpha}, {"better", sig}});
-    }
-    p["ranks"] = ranks;
-    json claims = json::array();
-    for (const auto& c : S.claims) {
-      const bool mine = specs.count(c.problem) || c.problem.find(bp) != std::string::npos;
-      if (!mine) continue;
-      claims.push_back({{"family", c.family}, {"problem", c.problem}, {"claim", c.claim}, {"figure", c.figure},
-                        {"instances", c.instances}, {"holds", c.holds}, {"lo", exact(c.lo)}, {"hi", exact(c.hi)}});
-    }
-    p["claims"] = claims;
-    // Curves: the whole problem, then each family of it (when there is more than one).
-    json sets = json::array();
-    auto subset_of = [&](const std::vector<size_t>& gis) {
-      std::set<std::pair<std::string, std::string>> keyset;
-      for (size_t gi : gis) keyset.insert({C.groups[gi].instance_hash, C.groups[gi].problem});
-      std::vector<const StoredRun*> sub;
-      for (const auto& r : runs)
-        if (keyset.count({r.instance_hash, r.problem})) sub.push_back(&r);
-      return sub;
-    };
-    {
-      json cs = curve_set(subset_of(by_problem[bp]), ro.compare);
-      cs["family"] = "all";
-      sets.push_back(cs);
-    }
-    if (families.size() > 1)
-      for (const auto& [fam, gis] : families) {
-        json cs = curve_set(subset_of(gis), ro.compare);
-        cs["family"] = fam;
-        sets.push_back(cs);
-      }
-    p["curves"] = sets;
-    problems.push_back(p);
-  }
+  for (const auto& bp : problem_order) problems.push_back(problem_entry(bp, by_problem[bp], runs, C, S, keys, o.report->compare));
   doc["problems"] = problems;
   // "What this shows": from the rows' cells, the rank rows and the claims.
   for (auto& p : doc["problems"]) {
