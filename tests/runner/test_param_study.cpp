@@ -2,8 +2,10 @@
 // equals the grid the solver scored, the tracks are the runs' own, old result keys still read, and
 // the report's yoyo section draws those numbers.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "areabench/runner/database.hpp"
@@ -115,6 +117,36 @@ TEST(ParamStudy, YoyoGridInTheDatabaseEqualsTheSolversGrid) {
       drawn = true;
     }
   EXPECT_TRUE(drawn);
+
+  // A database written before runs.study_json (the column dropped): the grid comes from the legacy
+  // result keys, equal to the typed one; no tracks, so the report draws the heat map alone.
+  std::filesystem::copy_file(dir + "/db.sqlite", dir + "/old.sqlite");
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/old.sqlite").c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, "ALTER TABLE runs DROP COLUMN study_json", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(h);
+  std::vector<StoredRun> old;
+  {
+    Database db(dir + "/old.sqlite", true);
+    old = load_runs(db);
+  }
+  ASSERT_EQ(old.size(), runs.size());
+  for (size_t i = 0; i < old.size(); ++i) {
+    ASSERT_EQ(old[i].study.points.size(), runs[i].study.points.size());
+    for (const auto& q : old[i].study.points) EXPECT_EQ(find_point(runs[i].study, q.x)->f, q.f);
+    EXPECT_TRUE(old[i].study.tracks.empty());
+  }
+  ASSERT_EQ(test::cli("report --db '" + dir + "/old.sqlite' --out '" + dir + "/out-old'").code, 0);
+  const std::string js_old = test::read_file(dir + "/out-old/data/report-data.js");
+  const auto data_old = nlohmann::json::parse(js_old.substr(js_old.find('{'), js_old.rfind('}') - js_old.find('{') + 1));
+  bool drawn_old = false;
+  for (const auto& s : data_old["sections"])
+    if (s["id"].get<std::string>().rfind("yoyo-", 0) == 0) {
+      ASSERT_EQ(s["charts"].size(), 1u);
+      EXPECT_EQ(s["charts"][0]["cells"].size(), grid_points);
+      drawn_old = true;
+    }
+  EXPECT_TRUE(drawn_old);
 }
 
 }  // namespace
