@@ -149,5 +149,28 @@ TEST(ParamStudy, YoyoGridInTheDatabaseEqualsTheSolversGrid) {
   EXPECT_TRUE(drawn_old);
 }
 
+// An external solver (the ask-tell pipe's (1+1)-ES) writes no result keys: its study comes from
+// the problem all the same, one point per distinct (p, gamma) it had scored.
+TEST(ParamStudy, AnExternalSolverGetsItsStudyFromTheProblem) {
+  const std::string dir = test::temp_dir("param-study-external");
+  test::write_file(dir + "/suite.json", R"({"seed": 1, "repetitions": 1, "budget": {"time_s": 20, "evaluations": 12}, "instances": [")" +
+                                             test::instance_path("mb06-b5.json") +
+                                             R"("], "problems": ["yoyo_params:evaluator=svp,truths=3"], "solvers": [{"external": )"
+                                             R"({"name": "one_plus_one_es", "version": "1", "command": ["/usr/bin/python3", ")" +
+                                             std::string(AREABENCH_SOURCE_DIR) + R"(/examples/pipe/one_plus_one_es.py"]}}]})");
+  ASSERT_EQ(test::cli("run '" + dir + "/suite.json' --db '" + dir + "/db.sqlite'").code, 0);
+  Database db(dir + "/db.sqlite", true);
+  const std::vector<StoredRun> runs = load_runs(db);
+  ASSERT_EQ(runs.size(), 1u);
+  const StoredRun& r = runs[0];
+  ASSERT_TRUE(r.has_value) << r.message;
+  EXPECT_TRUE(study_from_legacy_stats(r.stats).empty());
+  ASSERT_GE(r.study.points.size(), 2u);
+  EXPECT_LE(r.study.points.size(), 12u);  // at most the evaluation budget
+  ASSERT_NE(find_point(r.study, r.params), nullptr);
+  ASSERT_EQ(r.study.tracks.size(), 3u);
+  EXPECT_EQ(r.study.tracks[0].params, r.params);
+}
+
 }  // namespace
 }  // namespace areabench::runner

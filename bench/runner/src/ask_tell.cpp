@@ -246,6 +246,12 @@ void AskTellTask::conclude(RunOutcome out) {
   result_.params = s.solution.params;
   result_.solution_json = s.solution.empty() ? "" : solution_to_json(s.solution);
   result_.objectives = out.objectives;
+  // The typed figures of a parameter run (yoyo_params), as execute_run records them.
+  try {
+    result_.study = param_study(*problem_, s.solution);
+  } catch (const std::exception& e) {
+    result_.message += std::string(result_.message.empty() ? "" : "; ") + "no study figures: " + e.what();
+  }
   result_.finished = now_utc_iso();
   finished_ = true;
 }
