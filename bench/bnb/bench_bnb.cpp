@@ -7,6 +7,8 @@
 //   BM_BnbMb06Monotone: the previous bound (bound=monotone) with a 60-s budget: its proven gap.
 //   BM_WindowBoundTables/before/after: the tables alone on mb06-b5; root_bound and its size.
 //   BM_BnbSmallVsExhaustive: bnb and exhaustive search on small.json (4183 paths), same optimum.
+//   BM_BnbSetupLength: the set-up (look-back incumbent, window tables) against the section length,
+//     10-100 stages, with fitted exponents, and a 100-stage bnb run's proven gap (issue 25).
 //   BM_ParallelJobsCall/threads: the cost of one parallel_jobs call (threads started and joined per
 //     call, core/include/areabench/parallel.hpp) with 8 empty jobs (bnb hands out its leaves in
 //     batches of 4·threads); the wall time per call times leaves / 8 is a run's thread start-up cost.
@@ -16,9 +18,14 @@
 #include <time.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "areabench/bench/long_section.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/oa/svp_variance.hpp"
@@ -110,6 +117,103 @@ BENCHMARK(BM_WindowBoundTables)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);
+
+// Peak resident memory of the process since the last reset (Linux: VmHWM, reset by writing 5 to
+// /proc/self/clear_refs), MB; 0 where that is not available.
+void reset_peak_rss() {
+  if (FILE* f = std::fopen("/proc/self/clear_refs", "w")) std::fputs("5", f), std::fclose(f);
+}
+double rss_mb(const char* key) {
+  double kb = 0;
+  if (FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    const size_t n = std::strlen(key);
+    while (std::fgets(line, sizeof line, f))
+      if (std::strncmp(line, key, n) == 0) kb = std::atof(line + n + 1);
+    std::fclose(f);
+  }
+  return kb / 1024;
+}
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0, sxx = 0, sxy = 0;
+  for (size_t i = 0; i < x.size(); ++i) mx += std::log(x[i]) / x.size(), my += std::log(std::max(y[i], 1e-12)) / x.size();
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double dx = std::log(x[i]) - mx;
+    sxx += dx * dx, sxy += dx * (std::log(std::max(y[i], 1e-12)) - my);
+  }
+  return sxy / sxx;
+}
+
+// bnb's set-up against the section length (issue 25 item 3), long_section(N) (mb06-b5 mirrored,
+// 1-km stages), N = 10, 25, 50, 100 in one run, one thread:
+//   lb_*: the look-back n=1 run bnb starts with (its incumbent), CPU s and peak RSS growth (MB);
+//   wb_*: the window tables (default 2/2 windows) under a 60-s budget (WindowBoundOptions::
+//     seconds_left = 60): CPU s, peak RSS growth, columns tabled / bounded by R_c(U) (banded OA),
+//     the root bound over the look-back value (a proven gap);
+//   fitted exponents (log-log slope over N) of both times and memories;
+//   old_*: the same tables without a time limit (every column tabled, the set-up before this change
+//     when the budget allowed it) at N = 10 and 20 only, with its exponent: each conditioning is a
+//     Cholesky of all the dominating data (cubic in N), so the set-up is quartic in N;
+//   bnb100_*: a whole bnb run on N = 100 with a 30-s budget: status (1 timeout, 0 optimal), gap,
+//     set-up (tables) s, wall s.
+void BM_BnbSetupLength(benchmark::State& state) {
+  const std::vector<int> Ns{10, 25, 50, 100};
+  std::vector<double> x, lb_t, lb_m, wb_t, wb_m;
+  for (auto _ : state) {
+    for (int N : Ns) {
+      const Instance inst = bench::long_section(N, AREABENCH_INSTANCES);
+      const std::string k = std::to_string(N);
+      auto p = make_problem("svp_path", inst);
+      reset_peak_rss();
+      double m0 = rss_mb("VmRSS:"), c0 = process_cpu_s();
+      const SolveSummary lr = make_solver("lookback:n=1,threads=1")->solve(*p, SolveOptions{});
+      lb_t.push_back(process_cpu_s() - c0), lb_m.push_back(rss_mb("VmHWM:") - m0);
+      const PathGraph g(inst);
+      const oa::SvpVarianceObjective obj(inst);
+      solvers::WindowBoundOptions o;
+      o.threads = 1;
+      o.seconds_left = [] { return 60.0; };
+      reset_peak_rss();
+      m0 = rss_mb("VmRSS:"), c0 = process_cpu_s();
+      double root = 0;
+      {
+        const solvers::WindowBound wb(g, obj.model(), o);
+        wb_t.push_back(process_cpu_s() - c0), wb_m.push_back(rss_mb("VmHWM:") - m0);
+        root = wb.root();
+        state.counters["wb_tabled_" + k] = wb.columns() - wb.monotone_columns() - wb.prior_columns();
+        state.counters["wb_monotone_" + k] = wb.monotone_columns();
+      }
+      x.push_back(N);
+      const double lv = p->report(lr.solution).front().value;
+      state.counters["lb_s_" + k] = lb_t.back(), state.counters["lb_MB_" + k] = lb_m.back();
+      state.counters["wb_s_" + k] = wb_t.back(), state.counters["wb_MB_" + k] = wb_m.back();
+      state.counters["wb_gap_" + k] = root / lv - 1;
+    }
+  }
+  state.counters["lb_exp_time"] = slope(x, lb_t), state.counters["lb_exp_mem"] = slope(x, lb_m);
+  state.counters["wb_exp_time"] = slope(x, wb_t), state.counters["wb_exp_mem"] = slope(x, wb_m);
+  std::vector<double> ox, ot;
+  for (int N : {10, 20}) {
+    const Instance inst = bench::long_section(N, AREABENCH_INSTANCES);
+    const PathGraph g(inst);
+    const oa::SvpVarianceObjective obj(inst);
+    solvers::WindowBoundOptions o;
+    o.threads = 1;
+    reset_peak_rss();
+    const double m0 = rss_mb("VmRSS:"), c0 = process_cpu_s();
+    const solvers::WindowBound wb(g, obj.model(), o);
+    ox.push_back(N), ot.push_back(process_cpu_s() - c0);
+    state.counters["old_s_" + std::to_string(N)] = ot.back();
+    state.counters["old_MB_" + std::to_string(N)] = rss_mb("VmHWM:") - m0;
+  }
+  state.counters["old_exp_time"] = slope(ox, ot);
+  const Run b = solve(bench::long_section(100, AREABENCH_INSTANCES), "bnb:threads=1", 30);
+  state.counters["bnb100_timeout"] = b.s.status == SolveStatus::Timeout ? 1 : 0;
+  state.counters["bnb100_gap"] = b.s.stats.at("gap_rel");
+  state.counters["bnb100_tables_s"] = b.s.stats.at("window_tables_s");
+  state.counters["bnb100_wall_s"] = b.wall;
+}
+BENCHMARK(BM_BnbSetupLength)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_BnbSmallVsExhaustive(benchmark::State& state) {
   const Instance inst = load("small");

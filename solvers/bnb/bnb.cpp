@@ -445,10 +445,17 @@ class BranchAndBound : public Solver {
     s.stats["window_tuples"] = static_cast<double>(wb.windows());
     s.stats["window_columns_untabled"] = wb.incomplete_columns();
     s.stats["window_columns_prior"] = wb.prior_columns();
+    s.stats["window_columns_monotone"] = wb.monotone_columns();
+    s.stats["window_column_mb"] = wb.column_bytes() / 1e6;
+    s.stats["window_tables_mb"] = wb.table_bytes() / 1e6;
+    if (wb.monotone_columns() > 0)
+      s.message += "; " + std::to_string(wb.monotone_columns()) + " of " + std::to_string(wb.columns()) +
+                   " SVP columns bounded by R_c(all dominating data) (their conditioning would not fit the time left or "
+                   "AREABENCH_MAX_MEMORY_MB: a valid, weaker bound)";
     if (wb.prior_columns() > 0)
       s.message += "; " + std::to_string(wb.prior_columns()) + " of " + std::to_string(wb.columns()) +
-                   " SVP columns bounded by their prior variance (their conditioning on the dominating data would not "
-                   "fit the time left or AREABENCH_MAX_MEMORY_MB: a valid, weaker bound)";
+                   " SVP columns bounded by their prior variance (no time was left for R_c(all dominating data): a valid, "
+                   "weaker bound)";
     s.stats["window_before"] = wb.before();
     s.stats["window_after"] = wb.after();
     return s;

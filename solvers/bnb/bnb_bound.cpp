@@ -158,29 +158,43 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     targets.push_back(pts);
   }
 
-  // Dominating data of the stages outside [lo, hi) (lo = hi: of every stage): per stage and node
-  // the largest count any arc of the stage puts on the node, summed over those stages.
-  auto dominating = [&](int lo, int hi) {
-    std::vector<double> cnt(M.grid().size(), 0.0), mx(M.grid().size(), 0.0);
+  // Per stage: the largest count any arc of the stage puts on each node (in first-hit order).
+  std::vector<std::vector<std::pair<int, double>>> smax(N_);
+  {
+    std::vector<double> mx(M.grid().size(), 0.0);
     for (int k = 0; k < N_; ++k) {
-      if (k >= lo && k < hi) continue;
       std::vector<int> touched;
       for (const Arc& a : arcs[k])
         for (const oa::Datum& d : a.d) {
           if (mx[d.node] == 0) touched.push_back(d.node);
           mx[d.node] = std::max(mx[d.node], d.count);
         }
-      for (int x : touched) cnt[x] += mx[x], mx[x] = 0;
+      for (int x : touched) smax[k].push_back({x, mx[x]}), mx[x] = 0;
     }
+  }
+  // Dominating data of the stages outside [lo, hi) (lo = hi: of every stage): the stage shares
+  // summed per node in stage order, nodes in index order.
+  auto dominating = [&](int lo, int hi) {
+    std::vector<double> cnt(M.grid().size(), 0.0);
+    std::vector<int> touched;
+    for (int k = 0; k < N_; ++k) {
+      if (k >= lo && k < hi) continue;
+      for (const auto& [x, c] : smax[k]) {
+        if (cnt[x] == 0) touched.push_back(x);
+        cnt[x] += c;
+      }
+    }
+    std::sort(touched.begin(), touched.end());
     oa::DataSet D;
-    for (int x = 0; x < M.grid().size(); ++x)
-      if (cnt[x] > 0) D.push_back({x, cnt[x]});
+    D.reserve(touched.size());
+    for (int x : touched) D.push_back({x, cnt[x]});
     return D;
   };
 
   const Eigen::VectorXd sw = M.weights().cwiseSqrt();
   std::vector<long long> evaluated(cols_.size(), 0);
-  std::vector<char> done(cols_.size(), 0), prior(cols_.size(), 0);
+  std::vector<char> done(cols_.size(), 0), prior(cols_.size(), 0), monotone(cols_.size(), 0);
+  std::vector<double> column_bytes(cols_.size(), 0.0);
   auto stopped = [&] { return o.stop && o.stop(); };
   // Whether a factorization of `flops` operations holding `bytes` (per thread) fits the time left
   // and the memory limit (see WindowBoundOptions::seconds_left).
@@ -195,10 +209,38 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     for (int t : targets[ci]) r += M.weights()[t] * M.sigma()[t] * M.sigma()[t];
     return r;
   };
+  // Conditioning cost of every column (flops, bytes): one Cholesky of its dominating data, solves
+  // for the window's nodes and targets, the window's incremental factor.
+  auto cost = [&](int no, int nx, int q) {
+    const double dno = no, dnx = nx, dq = q;
+    return std::pair<double, double>{dno * dno * dno / 3 + dno * dno * (dnx + dq) + dno * (dnx + dq) * (dnx + dq),
+                                     8.0 * (dno * dno + dno * (dnx + dq) + dnx * dnx + 4 * dnx * (dnx + dq))};
+  };
+  // The columns tabled: in column order, while their estimated costs together fit
+  // table_time_fraction of the time left (on `threads` cores) and each fits the memory limit; the
+  // others are bounded by R_c(U) below. Without a time limit every column that fits the memory.
+  {
+    const double left = o.seconds_left ? std::max(0.0, o.seconds_left()) : std::numeric_limits<double>::infinity();
+    const double budget = o.table_time_fraction * left * kSetupFlopsPerSecond * std::max(1, o.threads);
+    double used = 0;
+    for (size_t ci = 0; ci < cols_.size(); ++ci) {
+      const Column& c = cols_[ci];
+      std::vector<char> seen(M.grid().size(), 0);
+      int nx = 0;
+      for (int k = c.lo; k < c.hi; ++k)
+        for (const Arc& a : arcs[k])
+          for (const oa::Datum& d : a.d)
+            if (!seen[d.node]) seen[d.node] = 1, ++nx;
+      const auto [flops, bytes] = cost(static_cast<int>(dominating(c.lo, c.hi).size()), nx, static_cast<int>(targets[ci].size()));
+      column_bytes[ci] = bytes;
+      if (bytes * std::max(1, o.threads) <= mem_bytes && used + flops <= budget) used += flops;
+      else monotone[ci] = 1;
+    }
+  }
   parallel_jobs(
       static_cast<int>(cols_.size()), std::max(1, o.threads), [] { return 0; },
       [&](int&, int ci) {
-        if (stopped()) return;
+        if (stopped() || monotone[ci]) return;
         Column& c = cols_[ci];
         const std::vector<int>& tg = targets[ci];
         const int q = static_cast<int>(tg.size());
@@ -211,13 +253,9 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
               if (xi[d.node] < 0) xi[d.node] = static_cast<int>(X.size()), X.push_back(d.node);
         const int nx = static_cast<int>(X.size()), no = static_cast<int>(O.size());
         {
-          const double dno = no, dnx = nx, dq = q;
-          const double flops = dno * dno * dno / 3 + dno * dno * (dnx + dq) + dno * (dnx + dq) * (dnx + dq);
-          const double bytes = 8.0 * (dno * dno + dno * (dnx + dq) + dnx * dnx + 4 * dnx * (dnx + dq));
+          const auto [flops, bytes] = cost(no, nx, q);
           if (!affordable(flops, bytes, std::max(1, o.threads))) {
-            std::fill(c.table.begin(), c.table.end(), prior_term(ci));
-            prior[ci] = 1;
-            done[ci] = 1;
+            monotone[ci] = 1;  // bounded by R_c(U) below
             return;
           }
         }
@@ -286,21 +324,41 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
         done[ci] = !halted;
       });
   for (long long n : evaluated) windows_ += n;
-  incomplete_ = static_cast<int>(std::count(done.begin(), done.end(), 0));
-  if (incomplete_ > 0) {
-    // R_c(U), U = every stage's dominating data: >= T_c of every window tuple (monotonicity); the
-    // prior variance when that factorization does not fit the time left or the memory.
+  for (double b : column_bytes) column_bytes_ = std::max(column_bytes_, b);
+  incomplete_ = static_cast<int>(std::count(done.begin(), done.end(), 0)) - static_cast<int>(std::count(monotone.begin(), monotone.end(), 1));
+  monotone_ = static_cast<int>(std::count(monotone.begin(), monotone.end(), 1));
+  if (incomplete_ + monotone_ > 0) {
+    // Every column without a table (stopped, or its conditioning does not fit): R_c(U), U = every
+    // stage's dominating data, >= T_c of every window tuple (monotonicity). It is computed by the
+    // banded OA (objectives/oa/src/banded_oa.cpp, time and memory linear in the section) for the
+    // targets of those columns only, plus its stated error bound, so it stays an upper bound. The
+    // prior variance when the time is up or the banded OA fails.
     const oa::DataSet U = dominating(0, 0);
-    const double nu = static_cast<double>(U.size()), ns = M.size();
-    const bool exact = affordable(nu * nu * nu / 3 + nu * nu * ns, 8.0 * (nu * nu + nu * ns), 1);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(M.size());
+    for (size_t ci = 0; ci < cols_.size(); ++ci)
+      if (!done[ci])
+        for (int t : targets[ci]) b[t] = sw[t];
     Eigen::VectorXd ur;
-    if (exact) ur = M.ur_diagonal(U);
+    oa::BandedOaStats st;
+    bool exact = !(o.seconds_left && o.seconds_left() <= 0);
+    if (exact) {
+      try {
+        M.banded_reduction(U, b, &ur, &st);
+      } catch (const NotPositiveDefinite&) {
+        exact = false;
+      } catch (const std::bad_alloc&) {
+        exact = false;
+      }
+    }
     for (size_t ci = 0; ci < cols_.size(); ++ci) {
       if (done[ci]) continue;
+      // The stated error is relative to the sum over these columns, and every path's bound
+      // holds each column once: raising each term by that fraction of itself covers it.
       double r = 0;
-      if (exact)
+      if (exact) {
         for (int t : targets[ci]) r += M.weights()[t] * ur[t];
-      else
+        r *= 1 + st.error_bound;
+      } else
         r = prior_term(static_cast<int>(ci)), prior[ci] = 1;
       std::fill(cols_[ci].table.begin(), cols_[ci].table.end(), r);
     }
@@ -378,5 +436,12 @@ double WindowBound::path_bound(const std::vector<int>& nodes) const {
 }
 
 double WindowBound::root() const { return V_[0][0]; }
+
+double WindowBound::table_bytes() const {
+  double b = 0;
+  for (const Column& c : cols_) b += 8.0 * static_cast<double>(c.table.size());
+  for (const auto& v : V_) b += 8.0 * static_cast<double>(v.size());
+  return b;
+}
 
 }  // namespace areabench::solvers

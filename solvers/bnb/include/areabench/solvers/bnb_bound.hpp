@@ -26,9 +26,15 @@ struct WindowBoundOptions {
   // Seconds left of the solver's budget (empty: no time limit). A column whose conditioning on
   // the dominating data (one Cholesky of their count, cubic) is estimated to need more than the
   // time left, or more memory than AREABENCH_MAX_MEMORY_MB with `threads` columns at once, gets
-  // its prior variance Σ w_i σ_i² as its term instead (valid: UR_ii <= σ_i², only weaker;
-  // prior_columns() counts them). The same holds for the R_c(all dominating data) fallback.
+  // R_c(all dominating data) as its term instead (valid by monotonicity, only weaker; computed by
+  // the banded OA, linear in the section; monotone_columns() counts them). When even that cannot
+  // be computed (no time left, or it fails), the prior variance Σ w_i σ_i² (prior_columns()).
   std::function<double()> seconds_left;
+  // Share of the time left (seconds_left) that the columns' conditionings may take together, by
+  // their estimates; the columns beyond it (in column order) get R_c(all dominating data). On a
+  // long section each conditioning is cubic in the stages, so this keeps the set-up within the
+  // budget and leaves the rest to the search.
+  double table_time_fraction = 0.5;
 };
 
 // Elementary operations per second assumed by the solvers' set-up estimates (a conservative
@@ -47,6 +53,11 @@ class WindowBound {
   bool complete() const { return incomplete_ == 0; }
   int incomplete_columns() const { return incomplete_; }
   int prior_columns() const { return prior_; }    // columns bounded by their prior variance (see options)
+  int monotone_columns() const { return monotone_; }  // columns bounded by R_c(U): conditioning unaffordable
+  // Largest working set of one column's conditioning (bytes, tabled or not: the estimate the
+  // affordability test used) and the bytes of the tables and the DP values.
+  double column_bytes() const { return column_bytes_; }
+  double table_bytes() const;
   int before() const { return before_; }          // the window actually used (after max_tuples)
   int after() const { return after_; }
   // Upper bound on the reduction of the path with graph nodes nodes[0..N], (m/s)²·m².
@@ -76,7 +87,8 @@ class WindowBound {
   std::vector<std::vector<double>> V_;         // DP value per state of waypoint k
   std::vector<std::vector<long long>> sstride_;  // state strides per waypoint k (last L waypoints)
   long long windows_ = 0;
-  int before_ = 0, after_ = 0, incomplete_ = 0, prior_ = 0;
+  int before_ = 0, after_ = 0, incomplete_ = 0, prior_ = 0, monotone_ = 0;
+  double column_bytes_ = 0;
 };
 
 }  // namespace areabench::solvers
