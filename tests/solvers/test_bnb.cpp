@@ -6,11 +6,13 @@
 // the largest path bound.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "areabench/bench/long_section.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/instance.hpp"
 #include "areabench/oa/svp_variance.hpp"
@@ -205,6 +207,79 @@ TEST(Bnb, WindowsNarrowToTheTupleLimit) {
   const solvers::WindowBound wb(g, obj.model(), o);
   EXPECT_EQ(wb.before() + wb.after(), 1);
   EXPECT_GE(wb.root(), solve_value(inst, "exhaustive"));
+}
+
+
+// The set-up under a time budget that fits every column's conditioning is the unlimited one:
+// the same tables (every path bound bit-identical), and bnb with that budget returns the same
+// proven optimum and path as without.
+TEST(Bnb, WindowBoundUnderAFittingBudgetIsTheUnlimitedOne) {
+  const Instance inst = load("small");
+  const PathGraph g(inst);
+  const oa::SvpVarianceObjective obj(inst);
+  const solvers::WindowBound free(g, obj.model(), window(2, 2, 1));
+  solvers::WindowBoundOptions o = window(2, 2, 1);
+  o.seconds_left = [] { return 1e6; };
+  const solvers::WindowBound timed(g, obj.model(), o);
+  EXPECT_EQ(timed.monotone_columns(), 0);
+  EXPECT_EQ(timed.prior_columns(), 0);
+  EXPECT_TRUE(timed.complete());
+  EXPECT_EQ(timed.root(), free.root());
+  for (const auto& path : all_paths(g)) ASSERT_EQ(timed.path_bound(path), free.path_bound(path));
+  auto p1 = make_problem("svp_path", inst), p2 = make_problem("svp_path", inst);
+  SolveOptions limited;
+  limited.budget.time_limit_s = 600;
+  const SolveSummary a = make_solver("bnb")->solve(*p1, SolveOptions{}), b = make_solver("bnb")->solve(*p2, limited);
+  ASSERT_EQ(a.status, SolveStatus::Optimal);
+  ASSERT_EQ(b.status, SolveStatus::Optimal);
+  EXPECT_EQ(a.solution.depths_m, b.solution.depths_m);
+  EXPECT_EQ(a.stats.at("bound"), b.stats.at("bound"));
+  EXPECT_EQ(b.stats.at("window_columns_monotone"), 0);
+  EXPECT_NEAR(p1->report(a.solution).front().value, solve_value(inst, "exhaustive"), 1e-9 * b.stats.at("bound"));
+}
+
+// No time for any conditioning: every column takes R_c(U) from the banded OA (raised by its stated
+// error), so the root is the monotonicity root R(U) of the dense code path to 1e-9 and bounds
+// every path; no column falls back to the prior.
+TEST(Bnb, UnaffordableColumnsTakeTheBandedMonotoneTerm) {
+  const Instance inst = load("small");
+  const PathGraph g(inst);
+  const oa::SvpVarianceObjective obj(inst);
+  solvers::WindowBoundOptions o = window(2, 2, 1);
+  o.seconds_left = [] { return 1e-6; };
+  const solvers::WindowBound wb(g, obj.model(), o);
+  EXPECT_EQ(wb.monotone_columns(), wb.columns());
+  EXPECT_EQ(wb.prior_columns(), 0);
+  EXPECT_EQ(wb.windows(), 0);
+  SolveSummary mono;
+  solve_value(inst, "bnb:bound=monotone,safety=0", &mono);
+  EXPECT_NEAR(wb.root(), mono.stats.at("root_bound"), 1e-9 * wb.root());
+  EXPECT_LT(wb.root(), obj.model().prior_total());
+  const std::vector<std::vector<int>> paths = all_paths(g);
+  for (size_t i = 0; i < paths.size(); i += 37) EXPECT_GE(wb.path_bound(paths[i]), obj.reduction(g.depths_of(paths[i])));
+}
+
+// A 40-stage section (mb06-b5 mirrored to 40 km): the conditioning of one column would be a
+// Cholesky of ~8000 dominating data, so under a 6-s budget bnb tables none, bounds every column
+// by R_c(U) and returns within its budget with a proven gap of a few per cent (the set-up is the
+// look-back and one banded OA: seconds, linear in the stages).
+TEST(Bnb, LongSectionReturnsAProvenGapWithinItsBudget) {
+  const Instance inst = bench::long_section(40, AREABENCH_INSTANCES);
+  auto p = make_problem("svp_path", inst);
+  SolveOptions so;
+  so.budget.time_limit_s = 6;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SolveSummary s = make_solver("bnb:threads=1")->solve(*p, so);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(s.status, SolveStatus::Timeout) << s.message;
+  EXPECT_LT(wall, 6 + 4.0);
+  EXPECT_EQ(s.stats.at("window_columns_monotone"), 41);
+  EXPECT_EQ(s.stats.at("window_columns_prior"), 0);
+  const double value = p->report(s.solution).front().value;
+  EXPECT_GE(s.stats.at("bound"), value);
+  EXPECT_GT(s.stats.at("gap_rel"), 0.005);
+  EXPECT_LT(s.stats.at("gap_rel"), 0.08);
+  EXPECT_NE(s.message.find("R_c(all dominating data)"), std::string::npos) << s.message;
 }
 
 }  // namespace
