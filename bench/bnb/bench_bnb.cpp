@@ -96,7 +96,10 @@ void BM_WindowBoundTables(benchmark::State& state) {
   const Instance inst = load("mb06-b5");
   const PathGraph g(inst);
   const oa::SvpVarianceObjective obj(inst);
-  const solvers::WindowBoundOptions o{static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 2};
+  solvers::WindowBoundOptions o;
+  o.before = static_cast<int>(state.range(0));
+  o.after = static_cast<int>(state.range(1));
+  o.threads = 2;
   double root = 0, tuples = 0, cpu = 0;
   for (auto _ : state) {
     const double c0 = process_cpu_s();
@@ -149,7 +152,8 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 //   lb_*: the look-back n=1 run bnb starts with (its incumbent), CPU s and peak RSS growth (MB);
 //   wb_*: the window tables (default 2/2 windows) under a 60-s budget (WindowBoundOptions::
 //     seconds_left = 60): CPU s, peak RSS growth, columns tabled / bounded by R_c(U) (banded OA),
-//     the root bound over the look-back value (a proven gap);
+//     the root bound over the look-back value (a proven gap), and prior_gap_N, the gap when every
+//     column falls back to its prior variance (what the set-up returned before on long sections);
 //   fitted exponents (log-log slope over N) of both times and memories;
 //   old_*: the same tables without a time limit (every column tabled, the set-up before this change
 //     when the budget allowed it) at N = 10 and 20 only, with its exponent: each conditioning is a
@@ -188,6 +192,7 @@ void BM_BnbSetupLength(benchmark::State& state) {
       state.counters["lb_s_" + k] = lb_t.back(), state.counters["lb_MB_" + k] = lb_m.back();
       state.counters["wb_s_" + k] = wb_t.back(), state.counters["wb_MB_" + k] = wb_m.back();
       state.counters["wb_gap_" + k] = root / lv - 1;
+      state.counters["prior_gap_" + k] = obj.model().prior_total() / lv - 1;
     }
   }
   state.counters["lb_exp_time"] = slope(x, lb_t), state.counters["lb_exp_mem"] = slope(x, lb_m);

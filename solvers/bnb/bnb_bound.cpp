@@ -3,9 +3,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -196,14 +198,7 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
   std::vector<char> done(cols_.size(), 0), prior(cols_.size(), 0), monotone(cols_.size(), 0);
   std::vector<double> column_bytes(cols_.size(), 0.0);
   auto stopped = [&] { return o.stop && o.stop(); };
-  // Whether a factorization of `flops` operations holding `bytes` (per thread) fits the time left
-  // and the memory limit (see WindowBoundOptions::seconds_left).
   const double mem_bytes = limits().max_memory_mb * 1024.0 * 1024.0;
-  auto affordable = [&](double flops, double bytes, int concurrent) {
-    if (!(bytes * concurrent <= mem_bytes)) return false;
-    const double left = o.seconds_left ? o.seconds_left() : std::numeric_limits<double>::infinity();
-    return flops / kSetupFlopsPerSecond <= std::max(0.0, left);
-  };
   auto prior_term = [&](int ci) {
     double r = 0;
     for (int t : targets[ci]) r += M.weights()[t] * M.sigma()[t] * M.sigma()[t];
@@ -216,31 +211,47 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     return std::pair<double, double>{dno * dno * dno / 3 + dno * dno * (dnx + dq) + dno * (dnx + dq) * (dnx + dq),
                                      8.0 * (dno * dno + dno * (dnx + dq) + dnx * dnx + 4 * dnx * (dnx + dq))};
   };
-  // The columns tabled: in column order, while their estimated costs together fit
-  // table_time_fraction of the time left (on `threads` cores) and each fits the memory limit; the
-  // others are bounded by R_c(U) below. Without a time limit every column that fits the memory.
-  {
-    const double left = o.seconds_left ? std::max(0.0, o.seconds_left()) : std::numeric_limits<double>::infinity();
-    const double budget = o.table_time_fraction * left * kSetupFlopsPerSecond * std::max(1, o.threads);
-    double used = 0;
-    for (size_t ci = 0; ci < cols_.size(); ++ci) {
-      const Column& c = cols_[ci];
-      std::vector<char> seen(M.grid().size(), 0);
-      int nx = 0;
-      for (int k = c.lo; k < c.hi; ++k)
-        for (const Arc& a : arcs[k])
-          for (const oa::Datum& d : a.d)
-            if (!seen[d.node]) seen[d.node] = 1, ++nx;
-      const auto [flops, bytes] = cost(static_cast<int>(dominating(c.lo, c.hi).size()), nx, static_cast<int>(targets[ci].size()));
-      column_bytes[ci] = bytes;
-      if (bytes * std::max(1, o.threads) <= mem_bytes && used + flops <= budget) used += flops;
-      else monotone[ci] = 1;
-    }
+  // Which columns are tabled: each must fit the memory limit (with `threads` columns at once);
+  // under a time limit, a column starts only while the tables' elapsed time plus its predicted
+  // time fits table_time_fraction of the time left at the start, so on a long section the set-up
+  // stays within the budget. The prediction: its conditioning's flops at the rate measured on the
+  // columns done so far (1e10 flops/s before the first) plus its tuples at the measured time per
+  // tuple (30 µs before the first). The others are bounded by R_c(U) below.
+  std::vector<double> flops_of(cols_.size(), 0.0);
+  for (size_t ci = 0; ci < cols_.size(); ++ci) {
+    const Column& c = cols_[ci];
+    std::vector<char> seen(M.grid().size(), 0);
+    int nx = 0;
+    for (int k = c.lo; k < c.hi; ++k)
+      for (const Arc& a : arcs[k])
+        for (const oa::Datum& d : a.d)
+          if (!seen[d.node]) seen[d.node] = 1, ++nx;
+    const auto [flops, bytes] = cost(static_cast<int>(dominating(c.lo, c.hi).size()), nx, static_cast<int>(targets[ci].size()));
+    flops_of[ci] = flops;
+    column_bytes[ci] = bytes;
+    if (!(bytes * std::max(1, o.threads) <= mem_bytes)) monotone[ci] = 1;
   }
+  const auto t_tables = std::chrono::steady_clock::now();
+  const double table_s =
+      o.table_time_fraction * (o.seconds_left ? std::max(0.0, o.seconds_left()) : std::numeric_limits<double>::infinity());
+  std::mutex rate_mu;
+  double flops_rate = 1e10, tuple_s = 30e-6;
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   parallel_jobs(
       static_cast<int>(cols_.size()), std::max(1, o.threads), [] { return 0; },
       [&](int&, int ci) {
         if (stopped() || monotone[ci]) return;
+        if (std::isfinite(table_s)) {
+          std::lock_guard<std::mutex> lock(rate_mu);
+          const double predicted = flops_of[ci] / flops_rate + static_cast<double>(cols_[ci].table.size()) * tuple_s;
+          if (since(t_tables) + predicted > table_s) {
+            monotone[ci] = 1;
+            return;
+          }
+        }
+        const auto t_column = std::chrono::steady_clock::now();
         Column& c = cols_[ci];
         const std::vector<int>& tg = targets[ci];
         const int q = static_cast<int>(tg.size());
@@ -252,13 +263,6 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
             for (const oa::Datum& d : a.d)
               if (xi[d.node] < 0) xi[d.node] = static_cast<int>(X.size()), X.push_back(d.node);
         const int nx = static_cast<int>(X.size()), no = static_cast<int>(O.size());
-        {
-          const auto [flops, bytes] = cost(no, nx, q);
-          if (!affordable(flops, bytes, std::max(1, o.threads))) {
-            monotone[ci] = 1;  // bounded by R_c(U) below
-            return;
-          }
-        }
         auto sig = [&](int a, int b) { return M.node_sigma(a) * M.node_sigma(b) * M.rho_nodes(a, b); };
         auto tcov = [&](int t, int node) { return sw[t] * M.sigma()[t] * M.node_sigma(node) * M.rho_svp_node(t, node); };
         Eigen::MatrixXd S(nx, nx), H(nx, q);
@@ -287,6 +291,11 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
           S.noalias() -= ZX.transpose() * ZX;
           H.noalias() -= ZX.transpose() * Zt;
         }
+        if (no > 0) {
+          std::lock_guard<std::mutex> lock(rate_mu);
+          flops_rate = flops_of[ci] / std::max(since(t_column), 1e-6);
+        }
+        const auto t_tuples = std::chrono::steady_clock::now();
         // Every window tuple, depth first, on one incremental factorization.
         std::vector<std::vector<std::pair<int, Block>>> out(nn);  // arc blocks by tail node
         int cap = 0;
@@ -322,6 +331,10 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
           if (live(u)) dfs(dfs, u, c.lo, 0.0);
         evaluated[ci] = n;
         done[ci] = !halted;
+        if (n > 0) {
+          std::lock_guard<std::mutex> lock(rate_mu);
+          tuple_s = since(t_tuples) / static_cast<double>(n);
+        }
       });
   for (long long n : evaluated) windows_ += n;
   for (double b : column_bytes) column_bytes_ = std::max(column_bytes_, b);

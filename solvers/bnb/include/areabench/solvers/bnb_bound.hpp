@@ -23,17 +23,17 @@ struct WindowBoundOptions {
   // columns not finished yet get the constant term R_c(all dominating data) instead of a table —
   // still a valid bound, only weaker (complete() is then false).
   std::function<bool()> stop;
-  // Seconds left of the solver's budget (empty: no time limit). A column whose conditioning on
-  // the dominating data (one Cholesky of their count, cubic) is estimated to need more than the
-  // time left, or more memory than AREABENCH_MAX_MEMORY_MB with `threads` columns at once, gets
-  // R_c(all dominating data) as its term instead (valid by monotonicity, only weaker; computed by
-  // the banded OA, linear in the section; monotone_columns() counts them). When even that cannot
-  // be computed (no time left, or it fails), the prior variance Σ w_i σ_i² (prior_columns()).
+  // Seconds left of the solver's budget (empty: no time limit). Read once, at the start of the
+  // tables: the columns' conditionings (one Cholesky of the dominating data outside the window,
+  // cubic in its count, which grows with the section) and tuples may take table_time_fraction of
+  // it; a column whose predicted time no longer fits, or whose conditioning would exceed
+  // AREABENCH_MAX_MEMORY_MB with `threads` columns at once, gets R_c(all dominating data) as its
+  // term instead (valid by monotonicity, only weaker; computed by the banded OA, linear in the
+  // section; monotone_columns() counts them). When even that cannot be computed (no time left,
+  // or it fails), the prior variance Σ w_i σ_i² (valid: UR_ii <= σ_i²; prior_columns()).
   std::function<double()> seconds_left;
-  // Share of the time left (seconds_left) that the columns' conditionings may take together, by
-  // their estimates; the columns beyond it (in column order) get R_c(all dominating data). On a
-  // long section each conditioning is cubic in the stages, so this keeps the set-up within the
-  // budget and leaves the rest to the search.
+  // Share of the time left (seconds_left) that the tables may take (see above): the rest is the
+  // search's.
   double table_time_fraction = 0.5;
 };
 
