@@ -202,7 +202,7 @@ void add_import(CLI::App& app) {
     for (const CLI::Option* opt : s->app->get_options()) {
       if (opt->count() == 0 || opt->get_lnames().empty() || opt->get_lnames().front() == "out" || opt->get_lnames().front() == "help") continue;
       o.command += " --" + opt->get_lnames().front();
-      if (opt->get_type_size() != 0)
+      if (opt->get_expected_max() != 0)  // a flag (--no-date, --no-acoustics) takes no value
         for (const auto& v : opt->results()) o.command += " " + shell_word(v);
     }
     check_output_path(s->out, "--out");  // before the import's work (areabench/fileio.hpp)

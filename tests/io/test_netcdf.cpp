@@ -247,5 +247,40 @@ TEST(BundledMonterey, ReimportEqualsTheBundledFile) {
   std::filesystem::remove_all(dir);
 }
 
+
+// The North Sea length family (instances/families/README.md): every file re-imports with its stored
+// command to the bundled file, passes `validate`, and is the section its name says (N km of 1-km
+// stages at the importer's default resolution, with the acoustic block).
+TEST(BundledNorthSea, EveryLengthReimportsValidatesAndHasItsLength) {
+  const std::string D = AREABENCH_FERRET_DATA;
+  ASSERT_TRUE(std::filesystem::exists(D + "/levitus_climatology.cdf")) << "ferret-datasets is installed by scripts/setup.sh";
+  const std::string dir = testing::temp_dir("ns");
+  for (int km : {10, 25, 50, 100, 200}) {
+    const std::string name = "northsea-" + std::to_string(km);
+    const std::string bundled = std::string(AREABENCH_INSTANCES) + "/families/" + name + ".json", out = dir + "/" + name + ".json";
+    const nlohmann::json b = nlohmann::json::parse(testing::slurp(bundled), nullptr, true, true);
+    const std::string cmd = b["provenance"]["command"].get<std::string>();
+    ASSERT_EQ(cmd.rfind("areabench import netcdf ", 0), 0u) << cmd;
+    const auto r = run_cli(cmd.substr(std::string("areabench ").size()) + " --out " + out, dir);
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_EQ(nlohmann::json::parse(testing::slurp(out)), b) << name;
+    const auto v = run_cli("validate " + bundled, dir);
+    EXPECT_EQ(v.code, 0) << name << ": " << v.err;
+    EXPECT_NE(v.out.find("valid instance '" + name + "'"), std::string::npos) << v.out;
+    const Instance inst = load_instance(bundled);
+    EXPECT_EQ(inst.name, name);
+    EXPECT_DOUBLE_EQ(inst.section.max_range_m, 1000.0 * km) << name;
+    EXPECT_DOUBLE_EQ(inst.graph.stage_spacing_m, 1000.0);
+    EXPECT_DOUBLE_EQ(inst.oa.range_step_m, 125.0);
+    EXPECT_DOUBLE_EQ(inst.oa.depth_step_m, 2.5);
+    EXPECT_TRUE(inst.has_acoustics) << name;
+    EXPECT_TRUE(inst.geo.present);
+    EXPECT_NEAR(inst.geo.origin_lat_deg, 56.0, 1e-12);
+    EXPECT_GE(inst.svp.sigma_m_s.v.minCoeff(), 0.1 - 1e-12);
+    EXPECT_GT(inst.section.seabed_depth(0), 60.0);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace areabench::io

@@ -11,7 +11,9 @@
 #include "areabench/graph.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/runner/generate.hpp"
+#include "areabench/runner/significance.hpp"
 #include "areabench/runner/suite.hpp"
+#include "report_scaling.hpp"
 #include "test_helpers.hpp"
 
 namespace areabench::runner {
@@ -146,6 +148,45 @@ TEST(Suite, BundledSuitesParse) {
   EXPECT_GE(d.solvers.size(), solver_registry().all().size());
   for (const char* f : {"smoke.json", "generated.json", "thesis.json", "families.json", "proofs.json", "routing-family.json",
                         "yoyo-family.json"}) EXPECT_FALSE(expand_runs(load_suite(kInstances + "/suites/" + f)).empty()) << f;
+}
+
+// The long-sections suite (issue 25 item 6): the five North Sea files x five solvers on svp_path,
+// and each file is a point of one family series, so the report's scaling section fits it.
+TEST(Suite, LongSectionsAreAFamilySeriesOfTheReport) {
+  const Suite s = load_suite(kInstances + "/suites/long-sections.json");
+  ASSERT_EQ(s.instances.size(), 5u);
+  EXPECT_EQ(expand_runs(s).size(), 25u);
+  std::set<std::string> families;
+  std::vector<StoredRun> runs;
+  for (const auto& si : s.instances) {
+    StoredRun r;
+    r.instance_source = si.source;
+    r.instance_hash = si.source;
+    r.instance = std::filesystem::path(si.source).stem().string();
+    families.insert(instance_family(r));
+    const int km = std::stoi(r.instance.substr(r.instance.rfind('-') + 1));
+    r.problem = "svp_path", r.solver = "lookback", r.status = SolveStatus::Feasible;
+    r.nodes = 6 * km + 2;                       // what validate reports: 62 .. 1202
+    r.cpu_s = 0.02 * km, r.evaluations = 4 * km;  // linear in the length
+    runs.push_back(r);
+  }
+  EXPECT_EQ(families, (std::set<std::string>{"northsea-10", "northsea-25", "northsea-50", "northsea-100", "northsea-200"}));
+  const std::vector<ScalingFit> fits = scaling_fits(runs);
+  ASSERT_EQ(fits.size(), 1u);
+  EXPECT_EQ(fits[0].series, "northsea");
+  EXPECT_EQ(fits[0].points.size(), 5u);
+  ASSERT_TRUE(fits[0].cpu.valid);
+  EXPECT_NEAR(fits[0].cpu.slope, 1.0, 0.02);  // cpu ∝ km, nodes ≈ 6 km
+  // Only a "families" folder and a SERIES-<digits> stem make a family; anything else is bundled.
+  for (const char* src : {"instances/mb06-b5.json", "x/families/notes.json", "x/families/a-1b.json", "x/families/-5.json",
+                          "x/family/a-5.json", "x/families/a-5.txt"}) {
+    StoredRun r;
+    r.instance_source = src;
+    EXPECT_EQ(instance_family(r), "bundled") << src;
+  }
+  StoredRun g;
+  g.instance_source = "generate:size-3/1/4";
+  EXPECT_EQ(instance_family(g), "size-3");
 }
 
 TEST(Suite, SeedsDependOnEveryPart) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <map>
@@ -195,6 +196,13 @@ std::string instance_family(const StoredRun& r) {
     const auto slash = r.instance_source.find('/', p.size());
     return r.instance_source.substr(p.size(), slash == std::string::npos ? std::string::npos : slash - p.size());
   }
+  const std::filesystem::path f(r.instance_source);
+  const std::string stem = f.stem().string();
+  const auto dash = stem.rfind('-');
+  if (f.extension() == ".json" && f.parent_path().filename() == "families" && dash != std::string::npos && dash > 0 &&
+      dash + 1 < stem.size() &&
+      std::all_of(stem.begin() + static_cast<long>(dash) + 1, stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+    return stem;
   return "bundled";
 }
 

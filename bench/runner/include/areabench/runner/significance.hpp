@@ -69,8 +69,10 @@ struct Significance {
   std::vector<ClaimResult> claims;
 };
 
-// Family of a run's instance: FAMILY of a generated member ("generate:FAMILY/SEED/INDEX"),
-// else "bundled".
+// Family of a run's instance: FAMILY of a generated member ("generate:FAMILY/SEED/INDEX"); the
+// file stem of an instance file SERIES-N.json in a directory named "families" (a bundled length
+// family such as instances/families/northsea-10 .. -200: point N of series SERIES, so the report's
+// scaling section fits it); else "bundled".
 std::string instance_family(const StoredRun& r);
 
 Significance significance(const Comparison& c, const std::vector<StoredRun>& runs, const SignificanceOptions& o = {});
