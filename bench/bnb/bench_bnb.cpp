@@ -150,10 +150,11 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 // bnb's set-up against the section length (issue 25 item 3), long_section(N) (mb06-b5 mirrored,
 // 1-km stages), N = 10, 25, 50, 100 in one run, one thread:
 //   lb_*: the look-back n=1 run bnb starts with (its incumbent), CPU s and peak RSS growth (MB);
-//   wb_*: the window tables (default 2/2 windows) under a 60-s budget (WindowBoundOptions::
-//     seconds_left = 60): CPU s, peak RSS growth, columns tabled / bounded by R_c(U) (banded OA),
-//     the root bound over the look-back value (a proven gap), and prior_gap_N, the gap when every
-//     column falls back to its prior variance (what the set-up returned before on long sections);
+//   wb_*: the window bound's set-up when no column's conditioning fits (seconds_left = 1e-6, as on
+//     a long section under any budget): every column on R_c(U) from the banded OA; CPU s, peak RSS
+//     growth, the columns so bounded, the root bound over the look-back value (a proven gap), and
+//     prior_gap_N, the gap when every column takes its prior variance instead (what the set-up
+//     returned before when no conditioning fitted);
 //   fitted exponents (log-log slope over N) of both times and memories;
 //   old_*: the same tables without a time limit (every column tabled, the set-up before this change
 //     when the budget allowed it) at N = 10 and 20 only, with its exponent: each conditioning is a
@@ -176,7 +177,7 @@ void BM_BnbSetupLength(benchmark::State& state) {
       const oa::SvpVarianceObjective obj(inst);
       solvers::WindowBoundOptions o;
       o.threads = 1;
-      o.seconds_left = [] { return 60.0; };
+      o.seconds_left = [] { return 1e-6; };  // no time for a table: every column on R_c(U)
       reset_peak_rss();
       m0 = rss_mb("VmRSS:"), c0 = process_cpu_s();
       double root = 0;
@@ -184,7 +185,6 @@ void BM_BnbSetupLength(benchmark::State& state) {
         const solvers::WindowBound wb(g, obj.model(), o);
         wb_t.push_back(process_cpu_s() - c0), wb_m.push_back(rss_mb("VmHWM:") - m0);
         root = wb.root();
-        state.counters["wb_tabled_" + k] = wb.columns() - wb.monotone_columns() - wb.prior_columns();
         state.counters["wb_monotone_" + k] = wb.monotone_columns();
       }
       x.push_back(N);

@@ -376,9 +376,18 @@ class BranchAndBound : public Solver {
     bool stop = false;
     std::vector<std::vector<double>> batch;
     std::vector<double> values;
+    // The open prefixes must stay within half of AREABENCH_MAX_MEMORY_MB (with the tables): where
+    // the bound is nearly flat (every column on R_c(U), a long section) best first degenerates to
+    // breadth first and would grow the queue by about 10^7 prefixes a minute.
+    const double open_bytes_max = 0.5 * limits().max_memory_mb * 1024.0 * 1024.0 - wb.table_bytes();
+    bool memory_stop = false;
     while (!open.empty()) {
       if (ctx.out_of_budget()) {
         stop = true;
+        break;
+      }
+      if (static_cast<double>(tree.size()) * sizeof(tree[0]) + static_cast<double>(open.size()) * sizeof(Open) > open_bytes_max) {
+        stop = memory_stop = true;
         break;
       }
       if (dominated(open.top().f)) break;
@@ -429,14 +438,16 @@ class BranchAndBound : public Solver {
     const double gap = incumbent > 0 ? (bound - incumbent) / incumbent : 0.0;
     const SolveStatus status = stop ? SolveStatus::Timeout : gap > 0 ? SolveStatus::Feasible : SolveStatus::Optimal;
     SolveSummary s = ctx.finish(
-        status, stop         ? "budget exhausted: best path with the window bound of the open subtrees (relative gap " +
-                                   gap_text(gap) + ")"
+        status, stop         ? std::string(memory_stop ? "open subtrees reached half of AREABENCH_MAX_MEMORY_MB"
+                                                       : "budget exhausted") +
+                                   ": best path with the window bound of the open subtrees (relative gap " + gap_text(gap) + ")"
                 : gap > 0 ? "within rel_tol of the optimum (every open subtree's window bound is below (1 + rel_tol) x the incumbent)"
                           : "optimal: every other subtree pruned by the window bound");
     s.stats["nodes_explored"] = static_cast<double>(expanded);
     s.stats["subtrees_pruned"] = static_cast<double>(pruned);
     s.stats["leaves_evaluated"] = static_cast<double>(leaves);
     s.stats["open_subtrees"] = static_cast<double>(open.size());
+    s.stats["open_memory_stop"] = memory_stop ? 1.0 : 0.0;
     s.stats["root_bound"] = root_bound;
     s.stats["bound"] = bound;
     s.stats["gap_rel"] = gap;
