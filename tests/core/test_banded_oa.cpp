@@ -1,6 +1,6 @@
 // The banded OA (objectives/oa/src/banded_oa.cpp) against the dense reference: the objective and
-// diag(UR) to 1e-9 relative on every bundled instance, on generated instances and on long
-// (mirrored) sections where the dense path fits; the stated error bound holds at loose
+// diag(UR) to 1e-9 relative on every bundled instance (and the real length family up to 100 km),
+// on generated instances and on long (mirrored) sections where the dense path fits; the stated error bound holds at loose
 // tolerances; the band is narrower than the data on a long section.
 #include <gtest/gtest.h>
 
@@ -74,6 +74,13 @@ TEST(BandedOa, EqualsDenseOnEveryBundledInstance) {
     ++seen;
   }
   EXPECT_GE(seen, 7);
+}
+
+// The bundled real length family (instances/families, North Sea): every member where the dense
+// path is cheap (10-100 km, seconds).
+TEST(BandedOa, EqualsDenseOnTheBundledLengthFamily) {
+  for (const char* name : {"northsea-10", "northsea-25", "northsea-50", "northsea-100"})
+    expect_banded_equals_dense(load_instance(std::string(AREABENCH_INSTANCES) + "/families/" + name + ".json"), 1, name);
 }
 
 TEST(BandedOa, EqualsDenseOnGeneratedInstances) {
