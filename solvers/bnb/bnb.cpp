@@ -76,6 +76,7 @@
 #include <string>
 #include <vector>
 
+#include "areabench/errors.hpp"
 #include "areabench/graph.hpp"
 #include "areabench/limits.hpp"
 #include "areabench/oa/oa.hpp"
@@ -234,13 +235,26 @@ class BranchAndBound : public Solver {
 
     oa::IncrementalOa ev(M, M.weights().cwiseSqrt(), Eigen::MatrixXd());
     // R(U of everything) needs one Cholesky of every datum the graph can take; where that does not
-    // fit the time left or the memory limit, the prior variance Σ w σ² bounds every path instead.
-    bool root_prior = false;
+    // fit the time left or the memory limit, the banded OA gives it (linear in the section, raised
+    // by its stated error), and where even that fails or no time is left, the prior variance Σ w σ²
+    // bounds every path instead.
+    bool root_prior = false, root_banded = false;
     const double root_bound = [&] {
       const oa::DataSet U = dominating(g.start(), 0);
       const double nu = static_cast<double>(U.size()), ns = M.size();
       const double flops = nu * nu * nu / 3 + nu * nu * ns, bytes = 8.0 * (2 * nu * nu + 2 * nu * ns);
       if (!(bytes <= limits().max_memory_mb * 1024.0 * 1024.0) || flops / kSetupFlopsPerSecond > seconds_left(ctx)) {
+        if (seconds_left(ctx) > 0) {
+          try {
+            oa::BandedOaStats st;
+            const double v = M.banded_reduction(U, M.weights().cwiseSqrt(), nullptr, &st);
+            obj.count_segment();
+            root_banded = true;
+            return v * (1.0 + st.error_bound) * (1.0 + o_.safety);
+          } catch (const NotPositiveDefinite&) {
+          } catch (const std::bad_alloc&) {
+          }
+        }
         root_prior = true;
         return M.prior_total() * (1.0 + o_.safety);
       }
@@ -323,9 +337,13 @@ class BranchAndBound : public Solver {
     s.stats["gap_rel"] = gap;
     s.stats["initial_incumbent"] = value0;
     s.stats["root_bound_prior"] = root_prior ? 1.0 : 0.0;
+    s.stats["root_bound_banded"] = root_banded ? 1.0 : 0.0;
     if (root_prior)
       s.message += "; root bound = the prior variance (R of all dominating data would not fit the time left or "
                    "AREABENCH_MAX_MEMORY_MB)";
+    if (root_banded)
+      s.message += "; root bound R(all dominating data) from the banded OA (its dense Cholesky would not fit the time "
+                   "left or AREABENCH_MAX_MEMORY_MB)";
     return s;
   }
 

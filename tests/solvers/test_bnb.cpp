@@ -284,5 +284,24 @@ TEST(Bnb, LongSectionReturnsAProvenGapWithinItsBudget) {
   EXPECT_NE(s.message.find("R_c(all dominating data)"), std::string::npos) << s.message;
 }
 
+// The same section with bound=monotone: R(U) of ~8000 dominating data does not fit a dense
+// Cholesky in 6 s, so the root bound comes from the banded OA (not the prior variance) and still
+// bounds the incumbent.
+TEST(Bnb, LongSectionMonotoneRootIsTheBandedRU) {
+  const Instance inst = bench::long_section(40, AREABENCH_INSTANCES);
+  auto p = make_problem("svp_path", inst);
+  SolveOptions so;
+  so.budget.time_limit_s = 6;
+  const SolveSummary s = make_solver("bnb:bound=monotone")->solve(*p, so);
+  EXPECT_EQ(s.status, SolveStatus::Timeout) << s.message;
+  EXPECT_EQ(s.stats.at("root_bound_banded"), 1.0);
+  EXPECT_EQ(s.stats.at("root_bound_prior"), 0.0);
+  const oa::SvpVarianceObjective obj(inst);
+  EXPECT_LT(s.stats.at("root_bound"), obj.model().prior_total());
+  const double value = p->report(s.solution).front().value;
+  EXPECT_GE(s.stats.at("bound"), value);
+  EXPECT_LT(s.stats.at("gap_rel"), 0.08);
+}
+
 }  // namespace
 }  // namespace areabench
