@@ -172,5 +172,24 @@ TEST(ParamStudy, AnExternalSolverGetsItsStudyFromTheProblem) {
   EXPECT_EQ(r.study.tracks[0].params, r.params);
 }
 
+// The yoyo sections follow report --family-figures like the maps: the first member of a generated
+// family by default, every member with -1.
+TEST(ParamStudy, YoyoSectionsFollowFamilyFigures) {
+  const std::string dir = test::temp_dir("param-study-family");
+  test::write_file(dir + "/suite.json", R"({"seed": 1, "repetitions": 1, "instances": [{"generate": "size-1", "count": 3, "seed": 2}],)"
+                                        R"( "problems": ["yoyo_params:evaluator=svp,truths=2"], "solvers": ["grid"]})");
+  ASSERT_EQ(test::cli("run '" + dir + "/suite.json' --db '" + dir + "/db.sqlite'").code, 0);
+  auto yoyo_sections = [&](const std::string& out, const std::string& extra) {
+    EXPECT_EQ(test::cli("report --db '" + dir + "/db.sqlite' --out '" + dir + "/" + out + "' " + extra).code, 0);
+    const std::string js = test::read_file(dir + "/" + out + "/data/report-data.js");
+    const auto data = nlohmann::json::parse(js.substr(js.find('{'), js.rfind('}') - js.find('{') + 1));
+    int n = 0;
+    for (const auto& s : data["sections"]) n += s["id"].get<std::string>().rfind("yoyo-", 0) == 0;
+    return n;
+  };
+  EXPECT_EQ(yoyo_sections("out", ""), 1);
+  EXPECT_EQ(yoyo_sections("all", "--family-figures -1"), 3);
+}
+
 }  // namespace
 }  // namespace areabench::runner

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -160,8 +161,11 @@ ReportFiles write_report(const std::vector<StoredRun>& runs, const ReportOptions
       f.name = P.file(f.name);
       page.print_figures.push_back(std::move(f));
     }
+  std::set<std::pair<std::string, std::string>> drawn;
+  for (size_t gi = 0; gi < C.groups.size(); ++gi)
+    if (keys.drawn[gi]) drawn.insert({C.groups[gi].instance_hash, C.groups[gi].problem});
   ReportContext ctx{runs, C, P, [&](const std::string& s) { return styles.count(s) ? styles.at(s).color : std::string("#000000"); },
-                    &S};
+                    &S, &drawn};
   page.sections = make_sections(ctx, P);
   for (const auto& s : page.sections)
     if (!s.charts.empty()) page.print_figures.insert(page.print_figures.end(), s.figures.begin(), s.figures.end());

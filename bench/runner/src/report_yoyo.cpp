@@ -207,7 +207,8 @@ void tracks_chart_and_figure(const YoyoGroup& Y, const Instance& inst, const std
 std::vector<ReportSection> yoyo_sections(ReportContext& ctx) {
   std::map<std::pair<std::string, std::string>, std::vector<const StoredRun*>> groups;  // (instance hash, problem)
   for (const auto& r : ctx.runs)
-    if (r.problem.rfind("yoyo_params", 0) == 0) groups[{r.instance_hash, r.problem}].push_back(&r);
+    if (r.problem.rfind("yoyo_params", 0) == 0 && ctx.is_drawn(r.instance_hash, r.problem))
+      groups[{r.instance_hash, r.problem}].push_back(&r);
   std::vector<ReportSection> out;
   for (const auto& [key, runs] : groups) {
     const YoyoGroup Y(runs);

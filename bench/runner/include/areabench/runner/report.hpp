@@ -14,7 +14,9 @@
 // function in your own .cpp and add one line to report_sections.cpp.
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "areabench/runner/compare.hpp"
@@ -80,6 +82,12 @@ struct ReportContext {
   ReportPlotter& plotter;
   std::function<std::string(const std::string& solver)> color;  // "#rrggbb", one per solver
   const Significance* significance = nullptr;  // the Friedman / Nemenyi / Holm results of `comparison`
+  // (instance hash, problem) of the groups whose details are drawn (report --family-figures: the
+  // bundled instances and the first N of each generated family); null: every group.
+  const std::set<std::pair<std::string, std::string>>* drawn = nullptr;
+  bool is_drawn(const std::string& instance_hash, const std::string& problem) const {
+    return !drawn || drawn->count({instance_hash, problem}) > 0;
+  }
 };
 using ReportSectionMaker = std::function<std::vector<ReportSection>(ReportContext&)>;
 // The extra sections, one line each in bench/runner/src/report_sections.cpp.
