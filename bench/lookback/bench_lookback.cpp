@@ -302,6 +302,24 @@ void BM_ExhaustiveSmall(benchmark::State& state) {
 }
 BENCHMARK(BM_ExhaustiveSmall)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
+// How far past its wall-time budget a look-back stops (the clock is polled between windows):
+// lookback:n=4 on mb06-b5 would run for minutes; budget state.range(0) ms. Counter overshoot_s =
+// wall - budget (the conformance suite asserts only that it stops; the size of the overshoot is a
+// speed figure and lives here).
+void BM_LookbackClockStop(benchmark::State& state) {
+  static const Instance inst = load("mb06-b5");
+  auto p = make_problem("svp_path", inst);
+  auto solver = make_solver("lookback:n=4,max_windows=1e9");
+  SolveOptions so;
+  so.budget.time_limit_s = static_cast<double>(state.range(0)) / 1000;
+  SolveSummary s;
+  for (auto _ : state) s = solver->solve(*p, so);
+  if (s.status != SolveStatus::Timeout) state.SkipWithError(("expected a timeout: " + s.message).c_str());
+  state.counters["budget_s"] = so.budget.time_limit_s;
+  state.counters["overshoot_s"] = s.wall_s - so.budget.time_limit_s;
+}
+BENCHMARK(BM_LookbackClockStop)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
 }  // namespace
 }  // namespace areabench
 

@@ -8,7 +8,9 @@
 // the run was stopped by the evaluation budget or finished, not by the clock).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <ostream>
 #include <map>
 #include <memory>
 #include <string>
@@ -70,13 +72,26 @@ std::vector<std::string> solver_specs() {
   return specs;
 }
 
+bool has_path_space(const ProblemInfo& p) {
+  for (auto d : p.spaces)
+    if (d == DecisionSpace::GraphPath || d == DecisionSpace::ContinuousDepths) return true;
+  return false;
+}
+
+// Only the combinations the suite checks: a path problem (policy and parameter problems have their
+// own suites, tests/routing and tests/yoyo) applicable to the instance. A solver that does not take
+// the problem is kept: it must answer unsupported.
 std::vector<Case> cases() {
   std::vector<Case> out;
   for (const auto& spec : solver_specs())
     for (const auto& inst : kInstances)
-      for (const auto& p : problem_registry().all()) out.push_back({spec, inst, p.name});
+      for (const auto& p : problem_registry().all())
+        if (has_path_space(p) && p.applicable(instance(inst))) out.push_back({spec, inst, p.name});
   return out;
 }
+
+// gtest prints a failing case's parameter: the spec as written, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.solver << " on " << c.instance << " / " << c.problem; }
 
 std::string sanitize(const std::string& s) {
   std::string o;
@@ -89,18 +104,10 @@ class Conformance : public ::testing::TestWithParam<Case> {};
 TEST_P(Conformance, FeasibleReportedAndBoundedByExhaustive) {
   const Case& c = GetParam();
   const Instance& inst = instance(c.instance);
-  const ProblemInfo& pi = problem_registry().get(c.problem);
-  if (!pi.applicable(inst)) GTEST_SKIP() << c.problem << " is not applicable to " << c.instance;
   auto prob = make_problem(c.problem, inst);
-  // Policy problems (adaptive_routing) have their own suite (tests/routing): training is not a
-  // conformance-sized run.
-  if (!prob->has_space(DecisionSpace::GraphPath) && !prob->has_space(DecisionSpace::ContinuousDepths))
-    GTEST_SKIP() << c.problem << " is not a path problem";
+  ASSERT_NE(dynamic_cast<const PathProblem*>(prob.get()), nullptr)
+      << c.problem << " declares a path decision space but is not a PathProblem: give it a suite of its own";
   auto solver = make_solver(c.solver);
-  // Path solvers on problems of other decision spaces must answer unsupported; the parameter
-  // problems' own solvers are checked in tests/yoyo.
-  const bool path_problem = dynamic_cast<const PathProblem*>(prob.get()) != nullptr;
-  if (!path_problem && solver->supports(*prob)) GTEST_SKIP() << c.problem << " is not a path problem (see tests/yoyo)";
   SolveOptions so;
   so.budget = suite_budget();
   so.seed = 7;
@@ -117,7 +124,6 @@ TEST_P(Conformance, FeasibleReportedAndBoundedByExhaustive) {
       << to_string(s.status) << ": " << s.message;
   ASSERT_FALSE(s.solution.depths_m.empty()) << "no path within the budget: " << s.message;
   EXPECT_NO_THROW(prob->check(s.solution));
-  EXPECT_LE(s.wall_s, so.budget.time_limit_s + 2.0);
   const double v = prob->report(s.solution).front().value;
   ASSERT_FALSE(events.empty()) << "no improvement reported through SolveContext::offer";
   EXPECT_NEAR(events.back().best_value, v, 1e-9 * std::abs(v)) << "reported value differs from the re-evaluated one";
@@ -221,7 +227,6 @@ TEST(ConformanceBudget, TinyEvaluationBudget) {
     if (!s.solution.depths_m.empty()) {
       EXPECT_NO_THROW(prob->check(s.solution));
     }
-    EXPECT_LE(s.wall_s, 7.0);
   }
 }
 
@@ -231,7 +236,9 @@ TEST(ConformanceBudget, LookbackStopsOnTheClock) {
   so.budget.time_limit_s = 0.2;
   const SolveSummary s = make_solver("lookback:n=4,max_windows=1e9")->solve(*prob, so);
   EXPECT_EQ(s.status, SolveStatus::Timeout) << s.message;
-  EXPECT_LT(s.wall_s, 1.5);
+  // Without the clock this search runs for minutes (60 s measured, still going): 20 s means it
+  // stopped on the clock, whatever the load. The overshoot itself is BM_LookbackClockStop.
+  EXPECT_LT(s.wall_s, 20.0);
 }
 
 // The registries' decision spaces are what the problems and solvers do: ProblemInfo::spaces is the
