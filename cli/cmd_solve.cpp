@@ -129,7 +129,7 @@ void add_solve(CLI::App& app) {
     const Instance inst = load_instance(o->file);
     StatusLine status("solve " + o->solver + " on " + inst.name);  // stderr, on a terminal only
     status.update("building the problem");
-    // The run protocol (core/include/areabench/protocol.hpp): validation (validate_instance, in
+    // The run protocol (protocol/include/areabench/protocol.hpp): validation (validate_instance, in
     // make_applicable_problem), applicability, problem, solver,
     // solve with exceptions caught, re-scoring by the shared objective.
     auto problem = make_applicable_problem(o->problem, inst);

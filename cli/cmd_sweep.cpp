@@ -65,7 +65,7 @@ void add_sweep(CLI::App& app) {
     for (const auto& [f, inst] : loaded) {
       const std::string where = fmt::format("instance {}/{} {}", ++done_instances, loaded.size(), inst.name);
       status.update(where);
-      // The run protocol (core/include/areabench/protocol.hpp), as `solve` and the runner.
+      // The run protocol (protocol/include/areabench/protocol.hpp), as `solve` and the runner.
       const std::string why = not_applicable(o->problem, inst);
       if (!why.empty()) {
         if (o->json)

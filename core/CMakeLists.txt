@@ -4,7 +4,7 @@ add_library(areabench_core STATIC
   src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp src/plugin.cpp src/status_line.cpp src/fileio.cpp
   src/distribute.cpp src/plugin_abi_guard.cpp)
 target_include_directories(areabench_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(areabench_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(areabench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 # Where the plugin loader looks (core/include/areabench/plugin.hpp): relative to the command
 # once installed, this build tree, the configured install prefix.
 set(_areabench_plugin_full ${CMAKE_INSTALL_PREFIX}/${AREABENCH_PLUGIN_INSTALL_DIR})
@@ -26,7 +26,3 @@ add_custom_target(areabench_build_info
   COMMENT "areabench: recording the commit being built" VERBATIM)
 target_sources(areabench_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_dependencies(areabench_core areabench_build_info)
-# The registry accessors call every component's registration function; link this last.
-add_library(areabench_registry STATIC src/registry_access.cpp src/protocol.cpp)
-target_link_libraries(areabench_registry PUBLIC areabench_core areabench_solvers areabench_problems areabench_objectives)
-areabench_warnings(areabench_registry)

@@ -53,11 +53,6 @@ target_link_libraries(areabench_solvers PUBLIC areabench_core areabench_problems
 areabench_warnings(areabench_solvers)
 include(${CMAKE_CURRENT_SOURCE_DIR}/deps.cmake)
 
-# Everything a front end needs: registries filled with every component, and the plugins built.
-add_library(areabench_all INTERFACE)
-target_link_libraries(areabench_all INTERFACE areabench_registry areabench_solvers areabench_problems
-                      areabench_objectives areabench_core)
-
 # One plugin per dependency (cmake/Plugins.cmake); it links areabench_solvers for the helpers
 # its algorithms use (baselines, continuous paths, look-back, the surrogate).
 foreach(_entry ${_areabench_plugins})
@@ -76,5 +71,6 @@ foreach(_entry ${_areabench_plugins})
   endforeach()
   areabench_add_plugin(${_plugin} SOURCES ${_sources}
                        LIBRARIES areabench_solvers ${_dependency} Boost::headers Threads::Threads)
-  add_dependencies(areabench_all areabench_plugin_${_plugin})
+  # protocol/CMakeLists.txt makes areabench_all (every front end) depend on these.
+  set_property(GLOBAL APPEND PROPERTY AREABENCH_SOLVER_PLUGIN_TARGETS areabench_plugin_${_plugin})
 endforeach()

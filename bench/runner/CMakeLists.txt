@@ -40,8 +40,7 @@ add_custom_command(
   DEPENDS ${_areabench_echarts} web/report.js web/report.css ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
   COMMENT "Embedding the report's front-end (ECharts, report.js, report.css)" VERBATIM)
 add_library(areabench_runner STATIC ${AREABENCH_RUNNER_SOURCES} ${_areabench_assets_cpp})
-target_include_directories(areabench_runner PUBLIC include
-                           PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # json_reader.hpp (path-tracking input errors)
+target_include_directories(areabench_runner PUBLIC include)
 target_link_libraries(areabench_runner PUBLIC areabench_all
                       PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads fmt::fmt)
 # MPI is optional (AREABENCH_WITH_MPI); only mpi.cpp knows (the other sources keep their flags).

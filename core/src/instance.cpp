@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "areabench/limits.hpp"
-#include "json_reader.hpp"
+#include "areabench/json_reader.hpp"
 #include "areabench/format.hpp"
 
 namespace areabench {

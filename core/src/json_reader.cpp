@@ -1,4 +1,4 @@
-#include "json_reader.hpp"
+#include "areabench/json_reader.hpp"
 
 #include "areabench/fileio.hpp"
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <limits>
+#include <stdexcept>
 
 #include "areabench/errors.hpp"
 #include "areabench/format.hpp"
@@ -25,6 +26,12 @@ std::pair<std::string, std::string> split_file_var(const std::string& spec, cons
 // The reader is in the NetCDF plugin (io/plugins/netcdf.cpp), loaded by the first call.
 GriddedField read_gridded(const std::string& file, const std::string& variable, bool need_depth, std::optional<int> member,
                           std::optional<LatBand> band) {
+#if !AREABENCH_WITH_NETCDF
+  (void)variable, (void)need_depth, (void)member, (void)band;
+  throw std::runtime_error("cannot read " + file +
+                           ": this areabench was built without its NetCDF reader (AREABENCH_WITH_NETCDF=OFF; rebuild "
+                           "with libnetcdf-dev installed and the option ON)");
+#endif
   static auto* const read = plugin_function<decltype(read_gridded)>("netcdf", "read_gridded", "NetCDF import");
   return read(file, variable, need_depth, member, band);
 }

@@ -72,6 +72,7 @@ target_compile_definitions(test_plugins PRIVATE
   AREABENCH_BAD_ABI_DIR="${_plugins_dir}/bad_abi"
   AREABENCH_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/scratch"
   AREABENCH_TEST_WITH_PAGMO=$<BOOL:${AREABENCH_WITH_PAGMO}>
+  AREABENCH_TEST_WITH_NETCDF=$<BOOL:${AREABENCH_WITH_NETCDF}>
   AREABENCH_TEST_PLUGIN_DIR="${AREABENCH_PLUGIN_BUILD_DIR}")
 add_dependencies(test_plugins areabench ${_variants} areabench_solver_random_path)
 areabench_warnings(test_plugins)

@@ -171,6 +171,7 @@ TEST(Plugins, AbiStampIsVersionAndLayout) {
 }
 
 TEST(Plugins, FunctionOfAnotherTypeIsRefused) {
+  if (!AREABENCH_TEST_WITH_NETCDF) GTEST_SKIP() << "built without the NetCDF plugin, the probe of this test";
   using Wrong = int(int);
   const std::string m = message_of([] { plugin_function<Wrong>("netcdf", "read_gridded", "NetCDF import"); });
   EXPECT_NE(m.find("NetCDF import is not available: the plugin "), std::string::npos) << m;

@@ -11,6 +11,7 @@ target_compile_definitions(test_robustness PRIVATE
   AREABENCH_INSTANCES="${PROJECT_SOURCE_DIR}/instances"
   AREABENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AREABENCH_PYTHON="/usr/bin/python3"
+  AREABENCH_TEST_WITH_NETCDF=$<BOOL:${AREABENCH_WITH_NETCDF}>
   AREABENCH_CLI="$<TARGET_FILE:areabench>")
 add_dependencies(test_robustness areabench)
 areabench_warnings(test_robustness)

@@ -18,6 +18,10 @@
 namespace areabench::robust {
 namespace {
 
+// import netcdf reads files only in a build with the NetCDF reader (AREABENCH_WITH_NETCDF).
+#define SKIP_WITHOUT_NETCDF() \
+  if (!AREABENCH_TEST_WITH_NETCDF) GTEST_SKIP() << "built without the NetCDF reader (AREABENCH_WITH_NETCDF=OFF)"
+
 using json = nlohmann::json;
 
 const std::string kFerret = "/usr/share/ferret-vis/data";
@@ -43,6 +47,7 @@ std::string ncgen(const std::string& dir, const std::string& name, const std::st
 // ---- class 1: import sizes from the options alone ----
 
 TEST(ImportSizes, FineStepsAreRefusedInMillisecondsNamingTheOption) {
+  SKIP_WITHOUT_NETCDF();
   const std::string dir = temp_dir("imp-size");
   const std::string out = dir + "/x.json";
   struct C {
@@ -70,6 +75,7 @@ TEST(ImportSizes, FineStepsAreRefusedInMillisecondsNamingTheOption) {
 // A section too long for the OA / TL set-up: refused before any T/S field is read, naming the
 // options that make it fit, not the output file.
 TEST(ImportSizes, LongSectionNamesTheOptionsThatMakeItFit) {
+  SKIP_WITHOUT_NETCDF();
   const std::string dir = temp_dir("imp-long");
   const std::string out = dir + "/x.json";
   std::vector<std::string> a = monterey(out, {"--oa-dr", "0.5", "--oa-dz", "0.05"});
@@ -83,6 +89,7 @@ TEST(ImportSizes, LongSectionNamesTheOptionsThatMakeItFit) {
 // ---- class 3 (import side): option values are never replaced by defaults ----
 
 TEST(ImportOptions, OutOfRangeOrMalformedValuesAreRefusedNamingTheOption) {
+  SKIP_WITHOUT_NETCDF();
   const std::string dir = temp_dir("imp-opt");
   const std::string out = dir + "/x.json";
   struct C {
@@ -151,6 +158,7 @@ std::string ts_cdl() {
 }
 
 TEST(ImportMessages, ShallowCellIsLocatedAndTheOfferedFixesWork) {
+  SKIP_WITHOUT_NETCDF();
   const std::string dir = temp_dir("imp-shoal");
   const std::string b = ncgen(dir, "shoal", shoal_cdl()), ts = ncgen(dir, "ts", ts_cdl());
   const std::string out = dir + "/x.json";
@@ -203,6 +211,7 @@ TEST(ImportMessages, ShallowCellIsLocatedAndTheOfferedFixesWork) {
 // ---- class 3: NetCDF axes must be monotonic ----
 
 TEST(NetcdfAxes, NonMonotonicCoordinatesAreRefusedNamingTheAxis) {
+  SKIP_WITHOUT_NETCDF();
   const std::string dir = temp_dir("nc-axes");
   const std::string ts = ncgen(dir, "ts", ts_cdl()), good = ncgen(dir, "shoal", shoal_cdl());
   auto relief = [&](const std::string& name, const std::string& xs, const std::string& ys) {

@@ -1,5 +1,5 @@
 // Issue 22, items 2, 4, 6 and 8 (the verdict half): one validation (validate_instance,
-// core/include/areabench/protocol.hpp) gives every command the verdict of `validate`; an instance
+// protocol/include/areabench/protocol.hpp) gives every command the verdict of `validate`; an instance
 // without a feasible path or with a PE / TL set-up the objectives would refuse is exit 2 from
 // every command, never a signal or an "optimal" empty path; problem and objective options are
 // refused before anything is allocated when their Monte-Carlo work or memory is beyond the limits;

@@ -312,13 +312,6 @@ long long Database::ensure_solver(const std::string& spec) {
   return id;
 }
 
-std::set<std::string> Database::finished_keys() {
-  std::set<std::string> k;
-  Stmt q(db_, "SELECT run_key FROM runs");
-  while (q.step()) k.insert(q.text(0));
-  return k;
-}
-
 std::map<std::string, std::pair<std::string, std::string>> Database::recorded_runs() {
   std::map<std::string, std::pair<std::string, std::string>> k;
   Stmt q(db_, "SELECT run_key, status, message FROM runs");

@@ -102,7 +102,7 @@ RunResult execute_run(const Instance& inst, const std::string& problem_spec, con
   RunResult r;
   r.started = now_utc_iso();
   try {
-    // The run protocol (core/include/areabench/protocol.hpp), as `solve` and `sweep`: an instance
+    // The run protocol (protocol/include/areabench/protocol.hpp), as `solve` and `sweep`: an instance
     // that validate refuses is recorded as bad input, never run.
     try {
       validate_instance(inst);

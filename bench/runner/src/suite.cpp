@@ -13,7 +13,7 @@
 #include "areabench/registry.hpp"
 #include "areabench/runner/ask_tell.hpp"
 #include "areabench/runner/generate.hpp"
-#include "json_reader.hpp"
+#include "areabench/json_reader.hpp"
 
 namespace areabench::runner {
 

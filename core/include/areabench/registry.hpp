@@ -31,7 +31,7 @@ struct ProblemInfo {
   std::function<bool(const Instance&)> applicable;
   std::function<std::unique_ptr<Problem>(const Instance&, const Params&)> make;
   // What `applicable` requires, completing "problem 'x' does not apply to instance 'y': it needs ..."
-  // (core/include/areabench/protocol.hpp).
+  // (protocol/include/areabench/protocol.hpp).
   std::string needs;
   // The decision spaces its problems take (Problem::spaces(), the native one first). A suite's
   // "*" runs only the solvers whose SolverInfo::spaces meet them (solver_takes_problem).
@@ -68,6 +68,8 @@ class Registry {
   std::vector<Info> items_;
 };
 
+// Defined above the components (protocol/src/registry_access.cpp, library areabench_registry): a
+// program that calls them links areabench_registry (or areabench_all); core itself never does.
 Registry<SolverInfo>& solver_registry();
 Registry<ProblemInfo>& problem_registry();
 Registry<ObjectiveInfo>& objective_registry();

@@ -23,18 +23,6 @@ namespace areabench::tl {
 const char* to_string(Field f) { return f == Field::Tlr ? "tlr" : "tl"; }
 const char* to_string(Method m) { return m == Method::Tangent ? "tangent" : "fd"; }
 
-Field parse_field(const std::string& s) {
-  if (s == "tlr") return Field::Tlr;
-  if (s == "tl") return Field::Tl;
-  throw std::invalid_argument("field '" + s + "': expected \"tlr\" (range-averaged, Eq. 5.22) or \"tl\"");
-}
-
-Method parse_method(const std::string& s) {
-  if (s == "tangent") return Method::Tangent;
-  if (s == "fd") return Method::CentralDifference;
-  throw std::invalid_argument("method '" + s + "': expected \"tangent\" (forward-mode PE) or \"fd\" (central differences)");
-}
-
 int resolve_threads(int threads) { return resolve_thread_count(threads); }
 
 namespace {

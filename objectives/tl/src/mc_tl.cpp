@@ -510,8 +510,6 @@ const ParamSet<McObjectiveOptions>& mc_objective_params() {
 }
 }  // namespace
 
-std::vector<ParamSpec> mc_param_specs() { return mc_objective_params().specs(); }
-McOptions mc_options(const Params& p) { return mc_params().read(p); }
 
 ObjectiveInfo mc_tl_info() {
   return {"mc_tl", "dB^2*m^2",

@@ -43,7 +43,6 @@ class Database {
   long long add_experiment(const ExperimentContext& c, const Suite& s, int jobs, int ranks);
   long long ensure_instance(const SuiteInstance& i);
   long long ensure_solver(const std::string& canonical_spec);
-  std::set<std::string> finished_keys();
   // Every recorded run: run_key -> (status, message).
   std::map<std::string, std::pair<std::string, std::string>> recorded_runs();
 

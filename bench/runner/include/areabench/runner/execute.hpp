@@ -51,7 +51,7 @@ std::string result_to_json(const RunResult& r);
 RunResult result_from_json(const std::string& text);  // throws std::runtime_error on malformed text
 
 // Runs solver `solver_spec` on problem `problem_spec` of `inst` by the run protocol
-// (core/include/areabench/protocol.hpp). Never throws: an exception becomes status error, a
+// (protocol/include/areabench/protocol.hpp). Never throws: an exception becomes status error, a
 // problem that does not apply or a pair the solver refuses becomes unsupported, a solution that
 // fails the problem's check becomes invalid. `live` (may be empty) sees every progress event.
 // thread_cpu: measure CPU time of the calling thread instead of the whole process.

@@ -173,7 +173,6 @@ class IncrementalOa {
   void clear();
   int depth() const { return static_cast<int>(blocks_.size()); }
   double value() const { return values_.empty() ? 0.0 : values_.back(); }
-  int data_size() const { return m_; }
 
  private:
   void reserve(int m);

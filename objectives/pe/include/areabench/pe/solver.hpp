@@ -119,10 +119,8 @@ class Solver {
 
   // Building blocks, for tangent-linear code. All 1-based arrays of size n+1.
   const std::vector<cplx>& envelope() const { return u_; }
-  std::vector<cplx>& envelope_mutable() { return u_; }
   const PointCoefficients& point_coefficients() const { return pc_; }
   const StageMatrices& stage_matrices() const { return mats_; }
-  const StageMatrices& starter_matrices() const { return starter_; }
   const std::vector<double>& water_speed() const { return cw_; }  // cw at each point, m/s
   int interface_index() const { return iz_; }
   // Hook called inside start()/step() after every Padé stage, with the stage index, the

@@ -103,7 +103,6 @@ class StageMatrices {
 
   const Row& row(int j, int i) const { return rows_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
   cplx rfact(int j, int i) const { return rfact_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
-  cplx pivot_inverse(int j) const { return pivot_inv_[j]; }
   const cplx& num(int j) const { return num_[j]; }
   const cplx& den(int j) const { return den_[j]; }
 

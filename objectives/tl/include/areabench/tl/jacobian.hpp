@@ -34,8 +34,6 @@ enum class Field { Tlr, Tl };
 enum class Method { Tangent, CentralDifference };
 const char* to_string(Field f);
 const char* to_string(Method m);
-Field parse_field(const std::string& s);    // "tlr" | "tl"; std::invalid_argument otherwise
-Method parse_method(const std::string& s);  // "tangent" | "fd"
 
 struct JacobianOptions {
   Field field = Field::Tlr;

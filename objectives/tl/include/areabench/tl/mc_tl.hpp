@@ -63,8 +63,6 @@ class PriorSampler {
   // Prior perturbation C1 = σ·X at SVP point i / at OA node `node`, m/s.
   double svp(const Eigen::MatrixXd& X, int i) const { return model_.sigma()[i] * X(svp_r_[i], svp_z_[i]); }
   double node(const Eigen::MatrixXd& X, int node) const;
-  int union_ranges() const { return static_cast<int>(Sr_.rows()); }
-  int union_depths() const { return static_cast<int>(Sz_.rows()); }
 
  private:
   const oa::OaModel& model_;
@@ -227,8 +225,6 @@ class McTlObjective : public Objective {
 
 // McOptions as parameters (truths, realizations, seed, threads, unresolved), declared once.
 const ParamSet<McOptions>& mc_params();
-std::vector<ParamSpec> mc_param_specs();  // mc_tl's: mc_params() and field
-McOptions mc_options(const Params& p);    // mc_params().read(p): p may hold more keys (field)
 ObjectiveInfo mc_tl_info();
 
 }  // namespace areabench::tl

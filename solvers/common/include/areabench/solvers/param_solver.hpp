@@ -39,7 +39,6 @@ class ParamEvaluator {
   // then asked again (it counts once per scoring).
   long long distinct() const { return distinct_; }
   long long memo_hits() const { return static_cast<long long>(memo_.stats().hits); }
-  LruCacheStats memo_stats() const { return memo_.stats(); }
   // Writes "f(p=..,gamma=..)" (objective unit) and "se(p=..,gamma=..)" (its standard error, when the
   // objective reports a ".std_error" figure) for every point in the memo: the grid the report
   // draws (every point scored unless the cap evicted some; then also "memo_evicted", their count).

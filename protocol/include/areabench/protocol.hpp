@@ -1,6 +1,6 @@
 #pragma once
 // The run protocol: the one way `solve`, `sweep` and the benchmark runner run a solver on a
-// problem and score its answer (core/src/protocol.cpp, in the areabench_registry library).
+// problem and score its answer (protocol/src/protocol.cpp, in the areabench_registry library).
 //
 //   0. validate_instance(instance): the one verdict on an instance, the same for `validate` and
 //      every command (load_valid_instance), the importer's output and the runner. An instance it

@@ -1,6 +1,7 @@
 #pragma once
 // Path-tracking JSON access for input files: every error names the file, the field and what was
-// expected (InputError). Private to the core library's parsers.
+// expected (InputError). Used by core's instance parser and bench/runner's suite parser; it brings
+// in nlohmann/json (a heavy header: include it only in the .cpp files that parse).
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
