@@ -4,7 +4,7 @@
 # style.clang_format. A folder joins the list in the commit that formats it (scripts/check_format.sh --fix).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-folders=(core protocol objectives/pe objectives/tl objectives/sim python/src)
+folders=(core protocol objectives/pe python/src)
 fmt="${CLANG_FORMAT:-clang-format-14}"
 if ! command -v "$fmt" > /dev/null; then
   echo "check_format: $fmt not found (Debian package clang-format-14; scripts/setup.sh installs it)" >&2

@@ -15,13 +15,11 @@ namespace {
 std::atomic<Backend*> g_backend{nullptr};
 thread_local bool t_lockstep = false;  // the thread that installed the back end
 thread_local bool t_inside = false;    // inside a split loop (nested loops run locally)
-std::atomic<double> g_synced{0};        // rank 0's clock at the last exchange, s (read by any thread)
+std::atomic<double> g_synced{0};       // rank 0's clock at the last exchange, s (read by any thread)
 thread_local long long g_seq = 0;      // exchanges so far on the lockstep thread (divergence check)
 std::atomic<long long> g_loops{0}, g_jobs{0}, g_local{0};
 
-double steady_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double steady_now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // Failure kinds carried to the other ranks (the CLI maps the first two to exit code 2).
 enum Kind : int { kNone = 0, kInput, kInfeasible, kInvalidArgument, kBadAlloc, kNumerical, kNotPd, kOther };
@@ -59,17 +57,23 @@ Failure describe(std::exception_ptr p) {
 [[noreturn]] void throw_remote(const Failure& f, int from) {
   const std::string where = " (on MPI rank " + std::to_string(from) + ")";
   switch (f.kind) {
-    case kInput: throw InputError(f.file, f.field, f.expected + where);
-    case kInfeasible: throw InfeasibleSolution(f.what + where);
-    case kInvalidArgument: throw std::invalid_argument(f.what + where);
-    case kBadAlloc: throw std::bad_alloc();
-    case kNotPd: throw NotPositiveDefinite(f.what + where);
+    case kInput:
+      throw InputError(f.file, f.field, f.expected + where);
+    case kInfeasible:
+      throw InfeasibleSolution(f.what + where);
+    case kInvalidArgument:
+      throw std::invalid_argument(f.what + where);
+    case kBadAlloc:
+      throw std::bad_alloc();
+    case kNotPd:
+      throw NotPositiveDefinite(f.what + where);
     case kNumerical: {
       // NumericalError prefixes its own text: pass the part after the prefix.
       const std::string prefix = NumericalError("").what();
       throw NumericalError(f.what.substr(f.what.rfind(prefix, 0) == 0 ? prefix.size() : 0) + where);
     }
-    default: throw std::runtime_error(f.what + where);
+    default:
+      throw std::runtime_error(f.what + where);
   }
 }
 
@@ -243,14 +247,17 @@ std::vector<double> Split::exchange(const std::vector<double>& rows, std::except
     }
     std::size_t i = 0;
     for (int job = r; job < jobs_; job += size_, ++i) {
-      if ((i + 1) * width_ > got.size()) throw std::logic_error("MPI split loop '" + what_ + "': rank " + std::to_string(r) + " sent too few rows");
+      if ((i + 1) * width_ > got.size())
+        throw std::logic_error("MPI split loop '" + what_ + "': rank " + std::to_string(r) + " sent too few rows");
       std::memcpy(table.data() + static_cast<std::size_t>(job) * width_, got.data() + i * width_, width_ * sizeof(double));
     }
     for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += tot[k];
   }
   if (!diverged.empty())
-    throw std::logic_error("MPI ranks diverged (a decision of the solve differed between ranks, e.g. one read the "
-                           "clock): " + diverged);
+    throw std::logic_error(
+        "MPI ranks diverged (a decision of the solve differed between ranks, e.g. one read the "
+        "clock): " +
+        diverged);
   if (failed >= 0) {
     if (failed == rank_) std::rethrow_exception(failure);
     throw_remote(first, failed);

@@ -101,8 +101,8 @@ bool segment_feasible(const Instance& inst, double r0, double z0, double r1, dou
   };
   if (std::abs(z1 - z0) > (r1 - r0) * std::tan(A.max_pitch_deg * M_PI / 180.0) + kTol) {
     std::ostringstream s;
-    s << "pitch limit: |dz| = " << std::abs(z1 - z0) << " m over dr = " << (r1 - r0) << " m exceeds dr*tan("
-      << A.max_pitch_deg << " deg) = " << (r1 - r0) * std::tan(A.max_pitch_deg * M_PI / 180.0) << " m";
+    s << "pitch limit: |dz| = " << std::abs(z1 - z0) << " m over dr = " << (r1 - r0) << " m exceeds dr*tan(" << A.max_pitch_deg
+      << " deg) = " << (r1 - r0) * std::tan(A.max_pitch_deg * M_PI / 180.0) << " m";
     return fail(s.str());
   }
   for (double z : {z0, z1}) {
@@ -136,8 +136,7 @@ std::vector<int> PathGraph::nodes_of(const std::vector<double>& depths_m) const 
     const int j = level_of(depths_m[k]);
     if (j < 0) {
       std::ostringstream s;
-      s << "waypoint " << k << " (range " << k * dr_ << " m): depth " << depths_m[k]
-        << " m is not a graph level (UB + j*VR)";
+      s << "waypoint " << k << " (range " << k * dr_ << " m): depth " << depths_m[k] << " m is not a graph level (UB + j*VR)";
       throw InfeasibleSolution(s.str());
     }
     const int id = node_at(k, j);
@@ -157,21 +156,19 @@ std::vector<double> PathGraph::depths_of(const std::vector<int>& ids) const {
 void check_path(const Instance& inst, const std::vector<double>& depths_m) {
   const int N = inst.stages();
   if (static_cast<int>(depths_m.size()) != N + 1)
-    throw InfeasibleSolution("path: expected " + std::to_string(N + 1) + " depths z0..z" + std::to_string(N) +
-                             " (one per " + num(inst.graph.stage_spacing_m) + " m stage), got " +
-                             std::to_string(depths_m.size()));
+    throw InfeasibleSolution("path: expected " + std::to_string(N + 1) + " depths z0..z" + std::to_string(N) + " (one per " +
+                             num(inst.graph.stage_spacing_m) + " m stage), got " + std::to_string(depths_m.size()));
   for (size_t k = 0; k < depths_m.size(); ++k)
     if (!std::isfinite(depths_m[k])) throw InfeasibleSolution("waypoint " + std::to_string(k) + ": depth is not finite");
   if (std::abs(depths_m[0] - inst.auv.start_depth_m) > kTol)
-    throw InfeasibleSolution("waypoint 0: start depth must be start_depth_m = " + fmt_m(inst.auv.start_depth_m) +
-                             ", got " + fmt_m(depths_m[0]));
+    throw InfeasibleSolution("waypoint 0: start depth must be start_depth_m = " + fmt_m(inst.auv.start_depth_m) + ", got " +
+                             fmt_m(depths_m[0]));
   const double dr = inst.graph.stage_spacing_m;
   for (int k = 0; k < N; ++k) {
     std::string why;
     if (!segment_feasible(inst, k * dr, depths_m[k], (k + 1) * dr, depths_m[k + 1], &why))
-      throw InfeasibleSolution("segment " + std::to_string(k + 1) + " (waypoint " + std::to_string(k) + " -> " +
-                               num(k + 1) + ", range " + num(k * dr) + "-" +
-                               num((k + 1) * dr) + " m): " + why);
+      throw InfeasibleSolution("segment " + std::to_string(k + 1) + " (waypoint " + std::to_string(k) + " -> " + num(k + 1) +
+                               ", range " + num(k * dr) + "-" + num((k + 1) * dr) + " m): " + why);
   }
 }
 

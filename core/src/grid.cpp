@@ -41,8 +41,8 @@ double Curve::at(double xv) const {
   if (pts.empty()) return 0.0;
   if (xv <= pts.front().first) return pts.front().second;
   if (xv >= pts.back().first) return pts.back().second;
-  auto it = std::upper_bound(pts.begin(), pts.end(), xv,
-                             [](double a, const std::pair<double, double>& p) { return a < p.first; });
+  auto it =
+      std::upper_bound(pts.begin(), pts.end(), xv, [](double a, const std::pair<double, double>& p) { return a < p.first; });
   const auto& b = *it;
   const auto& a = *(it - 1);
   const double t = (xv - a.first) / (b.first - a.first);

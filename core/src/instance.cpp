@@ -15,9 +15,7 @@ namespace areabench {
 using detail::JNode;
 using detail::json;
 
-int Instance::stages() const {
-  return static_cast<int>(std::lround(section.max_range_m / graph.stage_spacing_m));
-}
+int Instance::stages() const { return static_cast<int>(std::lround(section.max_range_m / graph.stage_spacing_m)); }
 
 const BestKnown* Instance::best_for(const std::string& objective) const {
   for (const auto& b : best_known)
@@ -29,9 +27,9 @@ namespace {
 
 // Physical ranges (instances/README.md, "Ranges and limits"). Anything outside is a typo or a
 // unit error, and would overflow later arithmetic.
-constexpr double kMaxDepth = 11000;     // m: the deepest ocean
-constexpr double kMaxRange = 1e6;       // m: section length and every range coordinate
-constexpr double kMaxCoord = 1e7;       // m: |x| of any curve or axis coordinate
+constexpr double kMaxDepth = 11000;  // m: the deepest ocean
+constexpr double kMaxRange = 1e6;    // m: section length and every range coordinate
+constexpr double kMaxCoord = 1e7;    // m: |x| of any curve or axis coordinate
 
 // Axis: [x0, x1, ...] strictly increasing, or {"start", "stop", "step"} / {"start", "stop", "count"}.
 Axis read_axis(const JNode& n) {
@@ -113,8 +111,7 @@ Curve read_bathymetry(const JNode& n, double rmax) {
   // zb(r) = z1 + (z2 - z1) (1 + tanh((r - rb) / (w/2))) / 2, tabulated every min(w/20, rmax/200).
   Curve c;
   const double h = std::max(1.0, std::min(w / 20, rmax / 200));
-  for (double r = 0; r <= rmax + h; r += h)
-    c.pts.emplace_back(r, z1 + (z2 - z1) * 0.5 * (1 + std::tanh((r - rb) / (0.5 * w))));
+  for (double r = 0; r <= rmax + h; r += h) c.pts.emplace_back(r, z1 + (z2 - z1) * 0.5 * (1 + std::tanh((r - rb) / (0.5 * w))));
   return c;
 }
 
@@ -124,9 +121,7 @@ struct ThermoclineModel {
   double iw_amp = 0, iw_len = 5000, iw_phase_deg = 0;
   double xi_rms = 0.8, sigma0 = 0.1;
 
-  double centre(double r) const {
-    return z_t.at(r) + iw_amp * std::sin(2 * M_PI * r / iw_len + iw_phase_deg * M_PI / 180);
-  }
+  double centre(double r) const { return z_t.at(r) + iw_amp * std::sin(2 * M_PI * r / iw_len + iw_phase_deg * M_PI / 180); }
   // c̄ = c_s + g_m z − (Δc/2)(1 + tanh ζ) + g_d (h/2) softplus(ζ), ζ = (z − z_t(r)) / (h/2).
   double mean(double r, double z) const {
     const double zeta = (z - centre(r)) / (0.5 * thickness);
@@ -143,9 +138,8 @@ struct ThermoclineModel {
 };
 
 ThermoclineModel read_model(const JNode& n) {
-  n.only({"type", "surface_speed_m_s", "mixed_layer_gradient_per_s", "thermocline_depth_m",
-          "thermocline_thickness_m", "speed_drop_m_s", "deep_gradient_per_s", "internal_wave",
-          "displacement_rms_m", "background_sigma_m_s"});
+  n.only({"type", "surface_speed_m_s", "mixed_layer_gradient_per_s", "thermocline_depth_m", "thermocline_thickness_m",
+          "speed_drop_m_s", "deep_gradient_per_s", "internal_wave", "displacement_rms_m", "background_sigma_m_s"});
   const std::string type = n.at("type").string();
   if (type != "thermocline") n.at("type").fail("expected \"thermocline\" (the only parametric model)");
   ThermoclineModel m;
@@ -154,8 +148,10 @@ ThermoclineModel read_model(const JNode& n) {
   m.drop = n.number_or("speed_drop_m_s", m.drop);
   m.thickness = n.positive_or("thermocline_thickness_m", m.thickness);
   m.g_deep = n.number_or("deep_gradient_per_s", m.g_deep);
-  if (auto t = n.opt("thermocline_depth_m")) m.z_t = read_curve_or_const(*t, "depth_m", YRange{0, kMaxDepth, false, "m"});
-  else m.z_t.pts.emplace_back(0.0, 25.0);
+  if (auto t = n.opt("thermocline_depth_m"))
+    m.z_t = read_curve_or_const(*t, "depth_m", YRange{0, kMaxDepth, false, "m"});
+  else
+    m.z_t.pts.emplace_back(0.0, 25.0);
   if (auto w = n.opt("internal_wave")) {
     w->only({"amplitude_m", "wavelength_m", "phase_deg"});
     m.iw_amp = w->nonnegative_or("amplitude_m", 0);
@@ -183,7 +179,8 @@ Eigen::MatrixXd read_values(const JNode& n, int nr, int nz, const std::string& d
     while (std::getline(in, line)) {
       ++lineno;
       if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      if (row >= nr) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nr) + " rows (one per SVP range)");
+      if (row >= nr)
+        throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nr) + " rows (one per SVP range)");
       std::istringstream ls(line);
       std::string cell;
       int col = 0;
@@ -191,17 +188,23 @@ Eigen::MatrixXd read_values(const JNode& n, int nr, int nz, const std::string& d
         char* end = nullptr;
         const double x = std::strtod(cell.c_str(), &end);
         if (end == cell.c_str() || !std::isfinite(x))
-          throw InputError(path, "line " + std::to_string(lineno) + " column " + std::to_string(col + 1), "expected a finite number, got '" + cell + "'");
-        if (col >= nz) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nz) + " values (one per SVP depth)");
+          throw InputError(path, "line " + std::to_string(lineno) + " column " + std::to_string(col + 1),
+                           "expected a finite number, got '" + cell + "'");
+        if (col >= nz)
+          throw InputError(path, "line " + std::to_string(lineno),
+                           "expected " + std::to_string(nz) + " values (one per SVP depth)");
         v(row, col++) = x;
       }
-      if (col != nz) throw InputError(path, "line " + std::to_string(lineno), "expected " + std::to_string(nz) + " values (one per SVP depth), got " + std::to_string(col));
+      if (col != nz)
+        throw InputError(path, "line " + std::to_string(lineno),
+                         "expected " + std::to_string(nz) + " values (one per SVP depth), got " + std::to_string(col));
       ++row;
     }
     if (row != nr) throw InputError(path, "(rows)", "expected " + std::to_string(nr) + " rows, got " + std::to_string(row));
     return v;
   }
-  if (n.size() != static_cast<size_t>(nr)) n.fail("expected " + std::to_string(nr) + " rows (one per SVP range), got " + std::to_string(n.size()));
+  if (n.size() != static_cast<size_t>(nr))
+    n.fail("expected " + std::to_string(nr) + " rows (one per SVP range), got " + std::to_string(n.size()));
   for (int i = 0; i < nr; ++i) {
     JNode row = n[i];
     if (row.size() != static_cast<size_t>(nz)) row.fail("expected " + std::to_string(nz) + " values (one per SVP depth)");
@@ -221,7 +224,8 @@ YoyoSpec read_yoyo(const JNode& n) {
   };
   auto int_in = [](const JNode& m, long long lo, long long hi) {
     const long long v = m.integer();
-    if (v < lo || v > hi) m.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + m.raw().dump());
+    if (v < lo || v > hi)
+      m.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + m.raw().dump());
     return v;
   };
   auto pair = [](const JNode& m) {
@@ -266,8 +270,8 @@ YoyoSpec read_yoyo(const JNode& n) {
     for (size_t i = 0; i < ax.x.size(); ++i) {
       const double v = ax.x[i];
       if (std::floor(v) != v || v < Y.p_min || v > Y.p_max)
-        a->fail("expected integers in p_bounds [" + std::to_string(Y.p_min) + ", " + std::to_string(Y.p_max) +
-                "], got " + std::to_string(v) + " at index " + std::to_string(i));
+        a->fail("expected integers in p_bounds [" + std::to_string(Y.p_min) + ", " + std::to_string(Y.p_max) + "], got " +
+                std::to_string(v) + " at index " + std::to_string(i));
       Y.grid_p.push_back(static_cast<int>(v));
     }
   } else {
@@ -279,8 +283,7 @@ YoyoSpec read_yoyo(const JNode& n) {
     for (size_t i = 0; i < ax.x.size(); ++i)
       if (ax.x[i] < Y.gamma_min_per_s || ax.x[i] > Y.gamma_max_per_s)
         a->fail("expected thresholds in gamma_bounds_per_s [" + std::to_string(Y.gamma_min_per_s) + ", " +
-                std::to_string(Y.gamma_max_per_s) + "] s^-1, got " + std::to_string(ax.x[i]) + " at index " +
-                std::to_string(i));
+                std::to_string(Y.gamma_max_per_s) + "] s^-1, got " + std::to_string(ax.x[i]) + " at index " + std::to_string(i));
     Y.grid_gamma_per_s = ax.x;
   } else {
     clip(Y.grid_gamma_per_s, Y.gamma_min_per_s, Y.gamma_max_per_s);
@@ -307,9 +310,11 @@ GeoReference read_geo(const JNode& g) {
   r.origin_lat_deg = g.at("origin_lat_deg").number();
   if (std::abs(r.origin_lat_deg) > 90) g.at("origin_lat_deg").fail("expected a latitude in [-90, 90] degrees");
   r.origin_lon_deg = g.at("origin_lon_deg").number();
-  if (r.origin_lon_deg < -180 || r.origin_lon_deg > 360) g.at("origin_lon_deg").fail("expected a longitude in [-180, 360] degrees");
+  if (r.origin_lon_deg < -180 || r.origin_lon_deg > 360)
+    g.at("origin_lon_deg").fail("expected a longitude in [-180, 360] degrees");
   r.bearing_deg = g.at("bearing_deg").number();
-  if (r.bearing_deg < 0 || r.bearing_deg >= 360) g.at("bearing_deg").fail("expected a bearing in [0, 360) degrees clockwise from north");
+  if (r.bearing_deg < 0 || r.bearing_deg >= 360)
+    g.at("bearing_deg").fail("expected a bearing in [0, 360) degrees clockwise from north");
   return r;
 }
 
@@ -371,7 +376,8 @@ int read_int(const JNode& n, long long lo, long long hi) {
 
 void no_nulls(const JNode& n) {
   for (auto it = n.raw().begin(); it != n.raw().end(); ++it)
-    if (it->is_null()) throw InputError(n.file(), n.path() + "." + it.key(), "expected a value, got null (omit the field for its default)");
+    if (it->is_null())
+      throw InputError(n.file(), n.path() + "." + it.key(), "expected a value, got null (omit the field for its default)");
 }
 
 RoutingSpec read_routing(const JNode& n, const Instance& I) {
@@ -456,8 +462,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   const json doc = detail::parse_json_text(text, file);
   JNode root(doc, "", file);
   if (!root.is_object()) root.fail("expected a JSON object at the top level");
-  root.only({"$schema", "name", "description", "section", "svp", "auv", "graph", "oa_grid", "weights",
-             "acoustics", "best_known", "yoyo", "routing", "geo", "provenance"});
+  root.only({"$schema", "name", "description", "section", "svp", "auv", "graph", "oa_grid", "weights", "acoustics", "best_known",
+             "yoyo", "routing", "geo", "provenance"});
   if (auto sc = root.opt("$schema")) (void)sc->string();  // for editors; must be a string (as the schema says)
   Instance I;
   I.file = file;
@@ -485,7 +491,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     auto sed = s.opt("sediment");
     if (sed) sed->only({"sound_speed_m_s", "density_g_cm3", "attenuation_db_per_lambda"});
     auto prof = [&](const char* key, double def, const YRange& yr) {
-      if (sed) if (auto p = sed->opt(key)) return read_curve_or_const(*p, key, yr);
+      if (sed)
+        if (auto p = sed->opt(key)) return read_curve_or_const(*p, key, yr);
       Curve c;
       c.pts.emplace_back(0.0, def);
       return c;
@@ -499,8 +506,7 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   // auv
   {
     JNode a = root.at("auv");
-    a.only({"speed_m_s", "ctd_rate_hz", "max_pitch_deg", "depth_min_m", "depth_max_m", "seabed_clearance_m",
-            "start_depth_m"});
+    a.only({"speed_m_s", "ctd_rate_hz", "max_pitch_deg", "depth_min_m", "depth_max_m", "seabed_clearance_m", "start_depth_m"});
     auto& A = I.auv;
     A.speed_m_s = a.range_or("speed_m_s", A.speed_m_s, 0, 100, "m/s", true);
     A.ctd_rate_hz = a.range_or("ctd_rate_hz", A.ctd_rate_hz, 0, 1e4, "Hz", true);
@@ -533,8 +539,9 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     // levels; a node has at most 2·floor(Δr·tan θ / VR) + 1 successors.
     const Limits lim = limits();
     const double N_st = std::round(N), L = std::floor(levels + 1e-9) + 1;
-    const double fan = std::min(L, 2 * std::floor(I.graph.stage_spacing_m * std::tan(I.auv.max_pitch_deg * M_PI / 180) /
-                                                  I.graph.level_spacing_m + 1e-9) + 1);
+    const double fan = std::min(
+        L, 2 * std::floor(I.graph.stage_spacing_m * std::tan(I.auv.max_pitch_deg * M_PI / 180) / I.graph.level_spacing_m + 1e-9) +
+               1);
     const double arcs = N_st * L * fan + L;
     check_limit(file, "graph.level_spacing_m", "the number of graph arcs (stages x levels x reachable levels)", arcs,
                 lim.max_arcs, "AREABENCH_MAX_ARCS");
@@ -570,8 +577,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     const double samples = N * (std::ceil(seg / I.auv.sample_spacing_m()) + 1) + 1;
     // Blame the one further from its default (1 Hz, 1.54 m/s).
     const std::string field = I.auv.ctd_rate_hz / 1.0 > 1.54 / I.auv.speed_m_s ? "auv.ctd_rate_hz" : "auv.speed_m_s";
-    check_limit(file, field, "the CTD samples along one path (length / (speed_m_s / ctd_rate_hz))", samples,
-                lim.max_samples, "AREABENCH_MAX_SAMPLES");
+    check_limit(file, field, "the CTD samples along one path (length / (speed_m_s / ctd_rate_hz))", samples, lim.max_samples,
+                "AREABENCH_MAX_SAMPLES");
     const double cells = N * (dr / I.oa.range_step_m + dz / I.oa.depth_step_m + 2) + 1;
     max_data = std::min(samples, cells);
   }
@@ -580,8 +587,7 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   std::string csv_text;
   {
     JNode p = root.at("svp");
-    p.only({"grid", "model", "mean_m_s", "sigma_m_s", "Lr_m", "Lz_m", "noise_variance_m2_s2",
-            "unresolved_variance_m2_s2"});
+    p.only({"grid", "model", "mean_m_s", "sigma_m_s", "Lr_m", "Lz_m", "noise_variance_m2_s2", "unresolved_variance_m2_s2"});
     JNode g = p.at("grid");
     g.only({"ranges_m", "depths_m"});
     Axis ar = read_axis(g.at("ranges_m")), az = read_axis(g.at("depths_m"));
@@ -615,8 +621,10 @@ Instance parse_instance(const std::string& text, const std::string& file) {
       for (int j = 0; j < nz; ++j) {
         const double c = I.svp.mean_m_s.v(i, j), s = I.svp.sigma_m_s.v(i, j);
         const std::string at = "[" + std::to_string(i) + "][" + std::to_string(j) + "]";
-        if (!(c >= 1300 && c <= 1800)) throw InputError(file, "svp.mean_m_s" + at, "expected a sea-water sound speed in [1300, 1800] m/s, got " + num(c));
-        if (!(s >= 0 && s <= 100)) throw InputError(file, "svp.sigma_m_s" + at, "expected a standard deviation in [0, 100] m/s, got " + num(s));
+        if (!(c >= 1300 && c <= 1800))
+          throw InputError(file, "svp.mean_m_s" + at, "expected a sea-water sound speed in [1300, 1800] m/s, got " + num(c));
+        if (!(s >= 0 && s <= 100))
+          throw InputError(file, "svp.sigma_m_s" + at, "expected a standard deviation in [0, 100] m/s, got " + num(s));
       }
     I.svp.Lr_m = p.at("Lr_m").in_range(0, kMaxCoord, "m", true);
     I.svp.Lz_m = p.at("Lz_m").in_range(0, kMaxDepth, "m", true);
@@ -645,9 +653,10 @@ Instance parse_instance(const std::string& text, const std::string& file) {
       const double chunk_rows = std::min(max_data, per_m * 4 * r_cut + 128);
       oa_bytes += 8.0 * (max_data * W + (W + 256) * (W + 256) + 64 * chunk_rows + 2 * n_svp) + 4.0 * 8 * max_data;
     }
-    check_memory(file, "oa_grid", std::string("objective analysis of one path (") + (dense_oa ? "dense, " : "banded, ") +
-                 std::to_string(static_cast<long long>(max_data)) + " OA data, " +
-                 std::to_string(static_cast<long long>(n_svp)) + " SVP points)",
+    check_memory(file, "oa_grid",
+                 std::string("objective analysis of one path (") + (dense_oa ? "dense, " : "banded, ") +
+                     std::to_string(static_cast<long long>(max_data)) + " OA data, " +
+                     std::to_string(static_cast<long long>(n_svp)) + " SVP points)",
                  oa_bytes);
   }
 
@@ -664,7 +673,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     auto& X = I.acoustics;
     X.frequency_hz = a->at("frequency_hz").in_range(0, 1e5, "Hz", true);
     X.hydrophone_depth_m = a->at("hydrophone_depth_m").in_range(0, kMaxDepth, "m", true);
-    if (X.hydrophone_depth_m >= I.section.seabed_depth(0)) a->at("hydrophone_depth_m").fail("expected a hydrophone above the seabed at r = 0");
+    if (X.hydrophone_depth_m >= I.section.seabed_depth(0))
+      a->at("hydrophone_depth_m").fail("expected a hydrophone above the seabed at r = 0");
     if (auto t = a->opt("tl_grid")) {
       t->only({"range_step_m", "depth_step_m", "min_range_m", "max_depth_m"});
       X.tl_range_step_m = t->range_or("range_step_m", X.tl_range_step_m, 0, kMaxRange, "m", true);
@@ -674,7 +684,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     }
     X.alpha = a->range_or("alpha", X.alpha, 0, 1, "");
     X.tl_weights = a->string_or("tl_weights", X.tl_weights);
-    if (X.tl_weights != "cell_area" && X.tl_weights != "uniform") a->at("tl_weights").fail("expected \"cell_area\" or \"uniform\"");
+    if (X.tl_weights != "cell_area" && X.tl_weights != "uniform")
+      a->at("tl_weights").fail("expected \"cell_area\" or \"uniform\"");
     if (auto pe = a->opt("pe")) {
       pe->only({"dr_m", "dz_m", "pade_terms", "stability_constraints", "stability_range_m", "c0_m_s", "max_depth_m",
                 "absorbing_layer_m"});
@@ -703,8 +714,10 @@ Instance parse_instance(const std::string& text, const std::string& file) {
     const double tl_nz = tl_point_bound(I) / tl_nr;
     const double n_svp = static_cast<double>(I.svp.sigma_m_s.v.size());
     check_limit(file, "acoustics.tl_grid.depth_step_m", "TL grid points (ranges x depths)", tl_nr * tl_nz, 1e6, "");
-    check_memory(file, "acoustics.pe.dz_m", "the PE depth grid (" + std::to_string(static_cast<long long>(nz)) + " points, " +
-                 std::to_string(P.pade_terms) + " Pade terms)", 16.0 * nz * (4.0 * P.pade_terms + 16));
+    check_memory(file, "acoustics.pe.dz_m",
+                 "the PE depth grid (" + std::to_string(static_cast<long long>(nz)) + " points, " + std::to_string(P.pade_terms) +
+                     " Pade terms)",
+                 16.0 * nz * (4.0 * P.pade_terms + 16));
     check_work(file, "acoustics.pe.dr_m", "one PE march (range steps x depth points x Pade terms)", nr * nz * P.pade_terms);
     check_memory(file, "acoustics.tl_grid", "the TL Jacobians A = dTL/dc and dTLr/dc (TL points x SVP points)",
                  8.0 * 4 * tl_nr * tl_nz * n_svp);
@@ -738,7 +751,8 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   if (auto g = root.opt("geo")) I.geo = read_geo(*g);
   if (auto p = root.opt("provenance")) I.provenance = read_provenance(*p);
   if (root.has("routing")) {
-    if (root.raw().at("routing").is_null()) root.at("routing").fail("expected an object (omit the block for the defaults), got null");
+    if (root.raw().at("routing").is_null())
+      root.at("routing").fail("expected an object (omit the block for the defaults), got null");
     I.routing = read_routing(root.at("routing"), I);
   }
 
@@ -761,8 +775,6 @@ bool looks_like_instance(const std::string& path) {
   return j.contains("section") || j.contains("svp") || j.contains("auv");
 }
 
-Instance load_instance(const std::string& path) {
-  return parse_instance(detail::read_text_file(path, path), path);
-}
+Instance load_instance(const std::string& path) { return parse_instance(detail::read_text_file(path, path), path); }
 
 }  // namespace areabench

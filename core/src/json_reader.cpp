@@ -12,12 +12,18 @@ namespace areabench::detail {
 
 std::string type_name(const json& j) {
   switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "a boolean";
-    case json::value_t::string: return "a string";
-    case json::value_t::array: return "an array";
-    case json::value_t::object: return "an object";
-    default: return j.is_number() ? "a number" : "a value";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return "a boolean";
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::array:
+      return "an array";
+    case json::value_t::object:
+      return "an object";
+    default:
+      return j.is_number() ? "a number" : "a value";
   }
 }
 
@@ -37,9 +43,7 @@ std::optional<JNode> JNode::opt(const std::string& key) const {
   return JNode(*it, child(key), *file_);
 }
 
-JNode JNode::operator[](size_t i) const {
-  return JNode((*j_)[i], path_ + "[" + std::to_string(i) + "]", *file_);
-}
+JNode JNode::operator[](size_t i) const { return JNode((*j_)[i], path_ + "[" + std::to_string(i) + "]", *file_); }
 
 size_t JNode::size() const {
   if (!j_->is_array()) fail("expected an array, got " + type_name(*j_));
@@ -138,7 +142,7 @@ struct PathTracker {
   struct Frame {
     bool object = true;
     std::set<std::string> keys;
-    std::string key;   // current member (objects)
+    std::string key;       // current member (objects)
     long long index = -1;  // current element (arrays)
   };
   std::vector<Frame> st;

@@ -33,8 +33,9 @@ void read_env(const char* name, double& v) {
 
 // Integer limits of solver/objective parameters (ParamSpec::limit_env), read where the parameter
 // is parsed and checked here for every command.
-constexpr const char* kIntegerLimitVars[] = {"AREABENCH_MAX_THREADS",    "AREABENCH_GA_MAX_POP",   "AREABENCH_IPOPT_MAX_GROUPS",
-                                             "AREABENCH_OMPL_MAX_SAMPLES", "AREABENCH_MC_MAX_TRUTHS", "AREABENCH_MC_MAX_REALIZATIONS"};
+constexpr const char* kIntegerLimitVars[] = {"AREABENCH_MAX_THREADS",      "AREABENCH_GA_MAX_POP",
+                                             "AREABENCH_IPOPT_MAX_GROUPS", "AREABENCH_OMPL_MAX_SAMPLES",
+                                             "AREABENCH_MC_MAX_TRUTHS",    "AREABENCH_MC_MAX_REALIZATIONS"};
 }  // namespace
 
 std::optional<double> env_limit(const char* name, bool integer) {
@@ -58,7 +59,8 @@ void check_environment() {
   if (const char* e = std::getenv("AREABENCH_OA"); e && *e && std::strcmp(e, "banded") != 0 && std::strcmp(e, "dense") != 0)
     throw InputError("environment", "AREABENCH_OA", std::string("expected banded or dense, got '") + e + "'");
   if (const auto t = env_limit("AREABENCH_OA_TOL", false); t && *t > 1e-3)
-    throw InputError("environment", "AREABENCH_OA_TOL", "expected a relative tolerance in (0, 1e-3], got '" + std::string(std::getenv("AREABENCH_OA_TOL")) + "'");
+    throw InputError("environment", "AREABENCH_OA_TOL",
+                     "expected a relative tolerance in (0, 1e-3], got '" + std::string(std::getenv("AREABENCH_OA_TOL")) + "'");
 }
 
 namespace {
@@ -108,9 +110,8 @@ void check_mc_options(const std::string& options, double pe_runs, double march_o
   const double ops = pe_runs * march_ops;
   if (!(std::isfinite(ops) && ops <= L.max_mc_work))
     throw std::invalid_argument(options + ": expected a Monte-Carlo evaluation within the limits: about " + g(pe_runs) +
-                                " PE runs of " + g(march_ops) + " operations = " + g(ops) +
-                                " operations, above the limit of " + g(L.max_mc_work) +
-                                " (lower these options, or set AREABENCH_MAX_MC_WORK to raise it)");
+                                " PE runs of " + g(march_ops) + " operations = " + g(ops) + " operations, above the limit of " +
+                                g(L.max_mc_work) + " (lower these options, or set AREABENCH_MAX_MC_WORK to raise it)");
   const std::string m = over_memory("the Monte-Carlo samples held (" + g(doubles) + " values)", 8.0 * doubles);
   if (!m.empty()) throw std::invalid_argument(options + ": expected " + m);
 }

@@ -13,10 +13,14 @@ namespace areabench {
 
 const char* to_string(ParamType t) {
   switch (t) {
-    case ParamType::Int: return "int";
-    case ParamType::Real: return "real";
-    case ParamType::Bool: return "bool";
-    case ParamType::String: return "string";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Real:
+      return "real";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::String:
+      return "string";
   }
   return "?";
 }
@@ -60,8 +64,8 @@ std::optional<double> ParamSpec::effective_max() const {
   try {
     v = env_limit(limit_env.c_str(), type == ParamType::Int);
   } catch (const InputError& e) {
-    throw std::invalid_argument("environment variable " + limit_env + " = '" + std::getenv(limit_env.c_str()) + "': " + e.expected() +
-                                " (the limit of parameter '" + name + "')");
+    throw std::invalid_argument("environment variable " + limit_env + " = '" + std::getenv(limit_env.c_str()) +
+                                "': " + e.expected() + " (the limit of parameter '" + name + "')");
   }
   return v ? v : max;
 }
@@ -115,10 +119,14 @@ Spec parse_spec(const std::string& text) {
 namespace {
 const char* expected_type(ParamType t) {
   switch (t) {
-    case ParamType::Int: return "an integer (decimal digits)";
-    case ParamType::Real: return "a finite number";
-    case ParamType::Bool: return "true, false, 1 or 0";
-    case ParamType::String: return "a string";
+    case ParamType::Int:
+      return "an integer (decimal digits)";
+    case ParamType::Real:
+      return "a finite number";
+    case ParamType::Bool:
+      return "true, false, 1 or 0";
+    case ParamType::String:
+      return "a string";
   }
   return "?";
 }
@@ -133,10 +141,9 @@ void check_range(const std::string& owner, const ParamSpec& p, const std::string
   const std::string what = owner + ":" + p.name + " = " + text;
   if (high && !p.limit_env.empty())
     throw std::invalid_argument(what + " is above the resource limit " + bound_text(*hi, p.type) + " (expected " +
-                                p.range_text() + "; set the environment variable " + p.limit_env +
-                                " to raise the limit)");
-  throw std::invalid_argument(what + " is out of range: expected " +
-                              (p.type == ParamType::Int ? "an integer" : "a number") + " in " + p.range_text());
+                                p.range_text() + "; set the environment variable " + p.limit_env + " to raise the limit)");
+  throw std::invalid_argument(what + " is out of range: expected " + (p.type == ParamType::Int ? "an integer" : "a number") +
+                              " in " + p.range_text());
 }
 }  // namespace
 
@@ -169,14 +176,13 @@ void check_param_value(const std::string& owner, const ParamSpec& spec, const st
   }
 }
 
-Params::Params(const std::string& owner, const std::vector<ParamSpec>& specs,
-               const std::map<std::string, std::string>& values)
+Params::Params(const std::string& owner, const std::vector<ParamSpec>& specs, const std::map<std::string, std::string>& values)
     : owner_(owner) {
   std::string known;
   for (const auto& p : specs) {
     const std::string r = p.range_text();
-    known += (known.empty() ? "" : ", ") + p.name + " (" + to_string(p.type) + (r.empty() ? "" : " " + r) +
-             ", default " + (p.default_value.empty() ? "none" : p.default_value) + ")";
+    known += (known.empty() ? "" : ", ") + p.name + " (" + to_string(p.type) + (r.empty() ? "" : " " + r) + ", default " +
+             (p.default_value.empty() ? "none" : p.default_value) + ")";
     types_[p.name] = p.type;
     values_[p.name] = p.default_value;
   }
@@ -185,8 +191,8 @@ Params::Params(const std::string& owner, const std::vector<ParamSpec>& specs,
     for (const auto& p : specs)
       if (p.name == k) spec = &p;
     if (!spec)
-      throw std::invalid_argument("unknown parameter '" + k + "' for '" + owner + "'; known: " +
-                                  (known.empty() ? "(none)" : known));
+      throw std::invalid_argument("unknown parameter '" + k + "' for '" + owner +
+                                  "'; known: " + (known.empty() ? "(none)" : known));
     check_param_value(owner, *spec, v);
     values_[k] = v;
     given_[k] = 1;

@@ -47,20 +47,19 @@ fs::path code_object() {
 std::string fix(const std::string& plugin) {
   return "put the folder that holds " + file_name(plugin) +
          " of this areabench build first in AREABENCH_PLUGIN_DIR (folders separated by ':'), or rebuild"
-         " (target areabench_plugin_" + plugin +
-         ") or reinstall areabench (cmake --install puts the plugins in lib/areabench/plugins)";
+         " (target areabench_plugin_" +
+         plugin + ") or reinstall areabench (cmake --install puts the plugins in lib/areabench/plugins)";
 }
 
-[[noreturn]] void fail(const std::string& user, const std::string& why) {
-  throw PluginError(user + " is not available: " + why);
-}
+[[noreturn]] void fail(const std::string& user, const std::string& why) { throw PluginError(user + " is not available: " + why); }
 
 // The stamp's verdict: "" when the plugin's ABI is this build's, else why not.
 std::string abi_mismatch(const PluginAbiStamp& theirs) {
   const std::string ours = plugin_abi_text(kPluginAbiMajor, kPluginAbiMinor);
   if (theirs.magic != kPluginMagic)
     return "it has no versioned plugin ABI stamp (a plugin of areabench 0.1 before ABI 2, or not an areabench "
-           "plugin); this areabench " + std::string(kVersion) + " has plugin ABI " + ours;
+           "plugin); this areabench " +
+           std::string(kVersion) + " has plugin ABI " + ours;
   if (theirs.major != kPluginAbiMajor)
     return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + ", this areabench " + kVersion +
            " has plugin ABI " + ours + " (another major version: the types it shares with areabench changed)";
@@ -69,14 +68,14 @@ std::string abi_mismatch(const PluginAbiStamp& theirs) {
            kVersion + "'s plugin ABI " + ours + " (upgrade areabench, or rebuild the plugin against this one)";
   if (theirs.n_layout != kPluginLayoutFields)
     return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + " with " +
-           std::to_string(theirs.n_layout) + " layout figures, this areabench " + kVersion + " (plugin ABI " + ours +
-           ") has " + std::to_string(kPluginLayoutFields);
+           std::to_string(theirs.n_layout) + " layout figures, this areabench " + kVersion + " (plugin ABI " + ours + ") has " +
+           std::to_string(kPluginLayoutFields);
   for (std::size_t i = 0; i < kPluginLayoutFields; ++i)
     if (theirs.layout[i] != kPluginAbi.layout[i])
-      return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) + " but with another layout: " +
-             kPluginLayoutNames[i] + " is " + std::to_string(theirs.layout[i]) + " in the plugin and " +
-             std::to_string(kPluginAbi.layout[i]) + " in this areabench " + kVersion + " (plugin ABI " + ours +
-             "; another compiler or standard library, or headers changed without a version bump)";
+      return "it was built for plugin ABI " + plugin_abi_text(theirs.major, theirs.minor) +
+             " but with another layout: " + kPluginLayoutNames[i] + " is " + std::to_string(theirs.layout[i]) +
+             " in the plugin and " + std::to_string(kPluginAbi.layout[i]) + " in this areabench " + kVersion + " (plugin ABI " +
+             ours + "; another compiler or standard library, or headers changed without a version bump)";
   return {};
 }
 
@@ -156,9 +155,9 @@ const SolverPluginEntry& find_solver(const Loaded& l, const std::string& plugin,
     const SolverPluginEntry& e = p.solvers[i];
     if (solver == e.solver) {
       if (e.options_size != options_size)
-        fail(user, "the plugin " + l.path + " (areabench " + p.version + ") was built with another definition of the '" +
-                       solver + "' options (" + std::to_string(e.options_size) + " bytes, this areabench " + kVersion +
-                       ": " + std::to_string(options_size) + "); " + fix(plugin));
+        fail(user, "the plugin " + l.path + " (areabench " + p.version + ") was built with another definition of the '" + solver +
+                       "' options (" + std::to_string(e.options_size) + " bytes, this areabench " + kVersion + ": " +
+                       std::to_string(options_size) + "); " + fix(plugin));
       return e;
     }
     known += (known.empty() ? "" : ", ") + std::string(e.solver);
@@ -267,37 +266,33 @@ std::vector<std::string> plugin_search_path() {
   return dirs;
 }
 
-const Plugin& load_plugin(const std::string& plugin, const std::string& user) {
-  return *load_cached(plugin, user).plugin;
-}
+const Plugin& load_plugin(const std::string& plugin, const std::string& user) { return *load_cached(plugin, user).plugin; }
 
 const Plugin& load_plugin(const std::string& plugin, const std::string& user, const std::vector<std::string>& folders) {
   std::string path;
   return open_plugin(plugin, user, folders, path);
 }
 
-const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
-                                             std::size_t options_size, const std::vector<std::string>& folders) {
+const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver, std::size_t options_size,
+                                             const std::vector<std::string>& folders) {
   Loaded l;
   l.plugin = &open_plugin(plugin, "solver '" + solver + "'", folders, l.path);
   return find_solver(l, plugin, solver, options_size);
 }
 
-const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
-                                             std::size_t options_size) {
+const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver, std::size_t options_size) {
   return find_solver(load_cached(plugin, "solver '" + solver + "'"), plugin, solver, options_size);
 }
 
-void (*plugin_function_address(const std::string& plugin, const std::string& name, const char* type,
-                               const std::string& user))() {
+void (*plugin_function_address(const std::string& plugin, const std::string& name, const char* type, const std::string& user))() {
   const Loaded& l = load_cached(plugin, user);
   const Plugin& p = *l.plugin;
   for (std::size_t i = 0; i < p.n_functions; ++i) {
     const PluginFunction& f = p.functions[i];
     if (name != f.name) continue;
     if (std::strcmp(f.type, type) != 0)
-      fail(user, "the plugin " + l.path + " (areabench " + p.version + ") was built with another type of " + name +
-                     "; " + fix(plugin));
+      fail(user,
+           "the plugin " + l.path + " (areabench " + p.version + ") was built with another type of " + name + "; " + fix(plugin));
     return f.address;
   }
   fail(user, "the plugin " + l.path + " (" + p.dependency + ") has no function " + name + "; " + fix(plugin));
@@ -323,8 +318,10 @@ void load_solver_plugin(const std::string& file, Registry<SolverInfo>& registry)
   std::lock_guard<std::mutex> lock(g_mutex);
   const Plugin& p = open_file(path, user, fix_text);
   if (!p.register_solvers)
-    fail(user, path + " registers no solver (it is an internal areabench plugin, loaded by name when needed, or "
-                     "a plugin without register_solvers); " + fix_text);
+    fail(user, path +
+                   " registers no solver (it is an internal areabench plugin, loaded by name when needed, or "
+                   "a plugin without register_solvers); " +
+                   fix_text);
   std::vector<SolverInfo> infos;
   p.register_solvers(infos);
   if (infos.empty()) fail(user, path + " registered no solver; " + fix_text);

@@ -43,13 +43,15 @@ static_assert(std::is_same_v<decltype(&Problem::report), std::vector<ObjectiveVa
 static_assert(std::is_same_v<decltype(&PathProblem::graph), const PathGraph& (PathProblem::*)() const>);
 static_assert(std::is_same_v<decltype(&ParamProblem::variables), const std::vector<ParamVariable>& (ParamProblem::*)() const>);
 static_assert(std::is_same_v<decltype(&ParamProblem::default_point), std::vector<double> (ParamProblem::*)() const>);
-static_assert(std::is_same_v<decltype(&ParamProblem::samples), std::vector<double> (ParamProblem::*)(const std::vector<double>&) const>);
+static_assert(
+    std::is_same_v<decltype(&ParamProblem::samples), std::vector<double> (ParamProblem::*)(const std::vector<double>&) const>);
 static_assert(std::is_same_v<decltype(&Objective::name), std::string (Objective::*)() const>);
 static_assert(std::is_same_v<decltype(&Objective::unit), std::string (Objective::*)() const>);
 static_assert(std::is_same_v<decltype(&Objective::sense), Sense (Objective::*)() const>);
 static_assert(std::is_same_v<decltype(&Objective::details), std::vector<ObjectiveValue> (Objective::*)(const Solution&) const>);
 static_assert(std::is_same_v<decltype(&Objective::incremental), std::unique_ptr<IncrementalPathEvaluator> (Objective::*)()>);
-static_assert(std::is_same_v<decltype(&IncrementalPathEvaluator::push), double (IncrementalPathEvaluator::*)(double, double, double, double)>);
+static_assert(std::is_same_v<decltype(&IncrementalPathEvaluator::push),
+                             double (IncrementalPathEvaluator::*)(double, double, double, double)>);
 static_assert(std::is_same_v<decltype(Plugin::register_solvers), void (*)(std::vector<SolverInfo>&)>);
 static_assert(std::is_same_v<decltype(SolverPluginEntry::make), std::unique_ptr<Solver> (*)(const void*)>);
 struct KnownSolver final : Solver {

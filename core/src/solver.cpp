@@ -11,22 +11,32 @@ namespace areabench {
 
 const char* to_string(DecisionSpace s) {
   switch (s) {
-    case DecisionSpace::GraphPath: return "graph_path";
-    case DecisionSpace::ContinuousDepths: return "continuous_depths";
-    case DecisionSpace::IntegerReal: return "integer_real";
-    case DecisionSpace::Policy: return "policy";
+    case DecisionSpace::GraphPath:
+      return "graph_path";
+    case DecisionSpace::ContinuousDepths:
+      return "continuous_depths";
+    case DecisionSpace::IntegerReal:
+      return "integer_real";
+    case DecisionSpace::Policy:
+      return "policy";
   }
   return "?";
 }
 
 const char* to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::Optimal: return "optimal";
-    case SolveStatus::Feasible: return "feasible";
-    case SolveStatus::Timeout: return "timeout";
-    case SolveStatus::Unsupported: return "unsupported";
-    case SolveStatus::Invalid: return "invalid";
-    case SolveStatus::Error: return "error";
+    case SolveStatus::Optimal:
+      return "optimal";
+    case SolveStatus::Feasible:
+      return "feasible";
+    case SolveStatus::Timeout:
+      return "timeout";
+    case SolveStatus::Unsupported:
+      return "unsupported";
+    case SolveStatus::Invalid:
+      return "invalid";
+    case SolveStatus::Error:
+      return "error";
   }
   return "?";
 }
@@ -57,8 +67,8 @@ namespace {
 // as of the last exchange, the same on every rank, so that every rank stops at the same point.
 std::chrono::steady_clock::time_point context_now() {
   if (dist::size() <= 1) return std::chrono::steady_clock::now();
-  return std::chrono::steady_clock::time_point(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(dist::lockstep_seconds())));
+  return std::chrono::steady_clock::time_point(
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dist::lockstep_seconds())));
 }
 }  // namespace
 
@@ -68,9 +78,7 @@ SolveContext::SolveContext(Problem& p, const SolveOptions& o)
   segs0_ = p.objective().segment_evaluations();
 }
 
-double SolveContext::elapsed_s() const {
-  return std::chrono::duration<double>(context_now() - t0_).count();
-}
+double SolveContext::elapsed_s() const { return std::chrono::duration<double>(context_now() - t0_).count(); }
 
 long long SolveContext::evaluations() const { return problem_.objective().evaluations() - evals0_; }
 
@@ -84,9 +92,7 @@ bool SolveContext::out_of_budget() const {
   return elapsed_s() >= b.time_limit_s;
 }
 
-bool SolveContext::better(double a, double b) const {
-  return problem_.objective().sense() == Sense::Maximize ? a > b : a < b;
-}
+bool SolveContext::better(double a, double b) const { return problem_.objective().sense() == Sense::Maximize ? a > b : a < b; }
 
 bool SolveContext::offer(const Solution& s, double value) {
   if (has_best_ && !better(value, best_value_)) return false;

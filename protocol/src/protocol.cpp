@@ -35,12 +35,13 @@ std::string no_path_reason(const Instance& inst, const PathGraph& g) {
   std::string why = "at least one feasible path: no node of stage " + std::to_string(k) + " (range " + num(r) +
                     " m) is reachable under the pitch limit and the seabed clearance";
   if (A.depth_min_m > zb - A.seabed_clearance_m)
-    why += " (the seabed there, " + num(zb) + " m, rises above the shallowest level depth_min_m = " +
-           num(A.depth_min_m) + " m plus seabed_clearance_m = " + num(A.seabed_clearance_m) +
+    why += " (the seabed there, " + num(zb) + " m, rises above the shallowest level depth_min_m = " + num(A.depth_min_m) +
+           " m plus seabed_clearance_m = " + num(A.seabed_clearance_m) +
            " m; end the section before it, or lower depth_min_m or seabed_clearance_m)";
   else
     why += " (a level above the seabed there exists, but none can be reached from stage " + std::to_string(k - 1) +
-           " within max_pitch_deg = " + num(A.max_pitch_deg) + " deg and the clearance along the segment; change "
+           " within max_pitch_deg = " + num(A.max_pitch_deg) +
+           " deg and the clearance along the segment; change "
            "graph.level_spacing_m, graph.stage_spacing_m or auv.max_pitch_deg)";
   return why;
 }
@@ -67,8 +68,9 @@ std::vector<std::string> instance_warnings(const Instance& inst) {
   const std::string file = label(inst);
   const PathGraph g(inst);
   if (g.path_count() == BigCount(1))
-    w.push_back(file + ": field 'graph': the graph has a single start-end path, so every path solver returns it "
-                       "(nothing to optimise); a smaller graph.level_spacing_m or a larger auv.max_pitch_deg gives choices");
+    w.push_back(file +
+                ": field 'graph': the graph has a single start-end path, so every path solver returns it "
+                "(nothing to optimise); a smaller graph.level_spacing_m or a larger auv.max_pitch_deg gives choices");
   // The prior below the SVP grid's last depth is extrapolated (the last row repeated): say so
   // when the grid stops more than max(10 m, its last depth step) above the deepest seabed.
   const auto& zs = inst.svp.sigma_m_s.z.x;
@@ -77,7 +79,8 @@ std::vector<std::string> instance_warnings(const Instance& inst) {
   const double gap = zb - zlast;
   if (gap > std::max(10.0, step))
     w.push_back(file + ": field 'svp.grid.depths_m': the SVP grid stops at " + num(zlast) + " m, " + num(gap) +
-                " m above the deepest seabed (" + num(zb) + " m); below it the prior is extrapolated from the last "
+                " m above the deepest seabed (" + num(zb) +
+                " m); below it the prior is extrapolated from the last "
                 "depth (the TL objectives and the sediment interface see it)");
   return w;
 }

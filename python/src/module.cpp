@@ -179,9 +179,9 @@ void raise_translated(std::exception_ptr p) {
   } catch (const std::invalid_argument& e) {  // bad specs, refused plugins (PluginError)
     PyErr_SetString(g_input, e.what());
   } catch (const NotPositiveDefinite& e) {
-    PyErr_SetString(g_numerical,
-                    (std::string("numerical failure (not caused by the input as validated; please report it): ") + e.what())
-                        .c_str());
+    PyErr_SetString(
+        g_numerical,
+        (std::string("numerical failure (not caused by the input as validated; please report it): ") + e.what()).c_str());
   } catch (const NumericalError& e) {
     PyErr_SetString(g_numerical, e.what());
   } catch (const std::exception& e) {
@@ -191,13 +191,11 @@ void raise_translated(std::exception_ptr p) {
 
 std::vector<double> vector_arg(const py::handle& x, const char* what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
-  if (!a || a.ndim() != 1)
-    throw py::value_error(std::string(what) + ": expected a one-dimensional sequence of numbers");
+  if (!a || a.ndim() != 1) throw py::value_error(std::string(what) + ": expected a one-dimensional sequence of numbers");
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
-PyProblem::PyProblem(std::shared_ptr<const Instance> instance, const std::string& spec)
-    : inst(std::move(instance)), spec(spec) {
+PyProblem::PyProblem(std::shared_ptr<const Instance> instance, const std::string& spec) : inst(std::move(instance)), spec(spec) {
   problem = make_applicable_problem(spec, *inst);
 }
 
@@ -268,8 +266,9 @@ void bind_core(py::module_& m) {
       .def_property_readonly("has_acoustics", [](const Instance& i) { return i.has_acoustics; })
       .def_property_readonly("has_routing", [](const Instance& i) { return i.routing.has_value(); })
       .def_property_readonly("max_range_m", [](const Instance& i) { return i.section.max_range_m; })
-      .def_property_readonly("bathymetry", [](const Instance& i) { return curve_array(i.section.bathymetry_m); },
-                             "(n, 2) array of (range_m, seabed depth_m) points, piecewise linear")
+      .def_property_readonly(
+          "bathymetry", [](const Instance& i) { return curve_array(i.section.bathymetry_m); },
+          "(n, 2) array of (range_m, seabed depth_m) points, piecewise linear")
       .def_property_readonly(
           "svp",
           [](const Instance& i) {
@@ -288,27 +287,29 @@ void bind_core(py::module_& m) {
           },
           "SVP prior: mean_m_s and sigma_m_s as (depths, ranges) arrays on their axes, Lr_m, Lz_m, "
           "noise_variance and unresolved_variance in (m/s)^2")
+      .def_property_readonly("auv",
+                             [](const Instance& i) {
+                               py::dict d;
+                               d["speed_m_s"] = i.auv.speed_m_s;
+                               d["ctd_rate_hz"] = i.auv.ctd_rate_hz;
+                               d["max_pitch_deg"] = i.auv.max_pitch_deg;
+                               d["depth_min_m"] = i.auv.depth_min_m;
+                               d["depth_max_m"] = i.auv.depth_max_m;
+                               d["seabed_clearance_m"] = i.auv.seabed_clearance_m;
+                               d["start_depth_m"] = i.auv.start_depth_m;
+                               return d;
+                             })
       .def_property_readonly(
-          "auv",
+          "graph",
           [](const Instance& i) {
-            py::dict d;
-            d["speed_m_s"] = i.auv.speed_m_s;
-            d["ctd_rate_hz"] = i.auv.ctd_rate_hz;
-            d["max_pitch_deg"] = i.auv.max_pitch_deg;
-            d["depth_min_m"] = i.auv.depth_min_m;
-            d["depth_max_m"] = i.auv.depth_max_m;
-            d["seabed_clearance_m"] = i.auv.seabed_clearance_m;
-            d["start_depth_m"] = i.auv.start_depth_m;
-            return d;
-          })
-      .def_property_readonly("graph", [](const Instance& i) {
-        std::unique_ptr<PathGraph> g;
-        {
-          py::gil_scoped_release release;
-          g = std::make_unique<PathGraph>(i);
-        }
-        return graph_dict(*g);
-      }, "the path graph: nodes, arcs ((n, 2) node ids), paths (exact int), stages, levels_m, stage_levels_m, ...")
+            std::unique_ptr<PathGraph> g;
+            {
+              py::gil_scoped_release release;
+              g = std::make_unique<PathGraph>(i);
+            }
+            return graph_dict(*g);
+          },
+          "the path graph: nodes, arcs ((n, 2) node ids), paths (exact int), stages, levels_m, stage_levels_m, ...")
       .def("__repr__", [](const Instance& i) { return "<areabench.Instance '" + i.name + "' (" + i.file + ")>"; });
 
   m.def(
@@ -321,7 +322,8 @@ void bind_core(py::module_& m) {
         }
         return i;
       },
-      py::arg("path"), "Parse and validate an instance file, with the verdict of `areabench validate` (InputError naming the file and field)");
+      py::arg("path"),
+      "Parse and validate an instance file, with the verdict of `areabench validate` (InputError naming the file and field)");
 
   py::class_<PyProblem, std::shared_ptr<PyProblem>> problem(m, "_Problem");
   describe(problem, [](PyProblem& p) -> Problem& { return *p.problem; });
@@ -402,7 +404,8 @@ void bind_core(py::module_& m) {
         return dt;
       },
       py::arg("problem"), py::arg("x"), py::arg("repeats"));
-  m.def("version", [] { return std::string(kVersion); }, "areabench's version (project() in CMakeLists.txt)");
+  m.def(
+      "version", [] { return std::string(kVersion); }, "areabench's version (project() in CMakeLists.txt)");
   m.def("build_commit", [] { return std::string(build_commit()); });
   m.def(
       "_list",

@@ -44,7 +44,7 @@ struct PyRoutingEnv {
   std::vector<routing::CtdSample> track;  // the samples of a live candidate (prefix shared)
   size_t seen = 0;                        // samples observed so far
   bool done = true;
-  double cost = std::nan("");             // the terminal cost once done
+  double cost = std::nan("");  // the terminal cost once done
 
   // The terminal cost of the (only) live candidate on this truth.
   void conclude() {
@@ -164,10 +164,14 @@ void bind_routing(py::module_& m) {
           [](PyRoutingEnv& e, int truth, const std::string& stream) {
             if (truth < 0) throw InputError("(RoutingEnv)", "truth", "a truth index >= 0");
             TruthStream st;
-            if (stream == "test") st = TruthStream::Test;
-            else if (stream == "train") st = TruthStream::Train;
-            else if (stream == "validation") st = TruthStream::Validation;
-            else throw InputError("(RoutingEnv)", "stream", "test, train or validation, got '" + stream + "'");
+            if (stream == "test")
+              st = TruthStream::Test;
+            else if (stream == "train")
+              st = TruthStream::Train;
+            else if (stream == "validation")
+              st = TruthStream::Validation;
+            else
+              throw InputError("(RoutingEnv)", "stream", "test, train or validation, got '" + stream + "'");
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(e.mutex);
@@ -201,8 +205,8 @@ void bind_routing(py::module_& m) {
                 list += (list.empty() ? "" : ", ") + std::to_string(c);
               }
               if (!allowed)
-                throw InputError("(RoutingEnv)", "step", "one of the next waypoints of the tree (" + list + " m), got " +
-                                                             std::to_string(z));
+                throw InputError("(RoutingEnv)", "step",
+                                 "one of the next waypoints of the tree (" + list + " m), got " + std::to_string(z));
               e.fly(z);
               // The samples so far belong to every live candidate (a segment's samples depend on its
               // two waypoints only): re-measure along one of them.

@@ -53,8 +53,10 @@ py::dict budget_dict(const Budget& b) {
 py::dict evaluation_dict(const Evaluation& e) {
   py::dict d;
   d["status"] = to_string(e.status);
-  if (e.status == EvalStatus::Ok) d["value"] = e.value;
-  else d["value"] = py::none();
+  if (e.status == EvalStatus::Ok)
+    d["value"] = e.value;
+  else
+    d["value"] = py::none();
   d["message"] = e.message;
   d["improved"] = e.improved;
   d["evaluations"] = e.evaluations;
@@ -142,8 +144,7 @@ void bind_tasks(py::module_& m) {
              return t;
            }),
            py::arg("spec"), py::arg("solver"), py::arg("version"), py::arg("recorder"))
-      .def_property_readonly("instance",
-                             [](PyTask& t) { return std::const_pointer_cast<Instance>(t.task->spec().instance); })
+      .def_property_readonly("instance", [](PyTask& t) { return std::const_pointer_cast<Instance>(t.task->spec().instance); })
       .def_property_readonly("problem", [](PyTask& t) { return t.task->spec().problem; })
       .def_property_readonly("budget", [](PyTask& t) { return budget_dict(t.task->spec().budget); })
       .def_property_readonly("seed", [](PyTask& t) { return t.task->spec().seed; })

@@ -23,7 +23,7 @@ class PathGraph {
  public:
   explicit PathGraph(const Instance& inst);
 
-  int stages() const { return stages_; }                    // N (number of segments)
+  int stages() const { return stages_; }  // N (number of segments)
   const std::vector<double>& levels_m() const { return levels_; }
   double stage_range(int k) const { return k * dr_; }
   double stage_spacing() const { return dr_; }
@@ -40,7 +40,7 @@ class PathGraph {
   const std::vector<int>& stage_nodes(int k) const { return stage_nodes_[k]; }
 
   int node_count() const { return static_cast<int>(nodes_.size()); }
-  int arc_count() const;  // including the arcs into the end node
+  int arc_count() const;        // including the arcs into the end node
   BigCount path_count() const;  // exact number of start-to-end paths
 
   // Level index of a depth, or -1 if it is not within 1e-6 m of a level.

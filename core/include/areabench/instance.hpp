@@ -22,23 +22,23 @@ struct Section {
 
 // SVP prior (thesis Ch. 5.3.1): c = c̄ + C1 (+ C2 in the noise), C1 ~ N(0, (σσᵀ)∘ρ), Eq. 5.16.
 struct SvpPrior {
-  Field2D mean_m_s;         // principal estimate c̄ on the SVP grid
-  Field2D sigma_m_s;        // error standard deviation of C1 on the same grid
-  double Lr_m = 1000;       // horizontal correlation length of C1
-  double Lz_m = 5;          // vertical correlation length of C1
-  double noise_variance = 0.04;       // Rω, (m/s)²: CTD noise + C2 per raw sample (Eq. 5.5, 5.15)
-  double unresolved_variance = 0.0;   // Λc2, (m/s)², added back to the posterior (Eq. 5.9)
-  std::string model;        // "thermocline" (parametric), "arrays" or "csv": provenance only
+  Field2D mean_m_s;                  // principal estimate c̄ on the SVP grid
+  Field2D sigma_m_s;                 // error standard deviation of C1 on the same grid
+  double Lr_m = 1000;                // horizontal correlation length of C1
+  double Lz_m = 5;                   // vertical correlation length of C1
+  double noise_variance = 0.04;      // Rω, (m/s)²: CTD noise + C2 per raw sample (Eq. 5.5, 5.15)
+  double unresolved_variance = 0.0;  // Λc2, (m/s)², added back to the posterior (Eq. 5.9)
+  std::string model;                 // "thermocline" (parametric), "arrays" or "csv": provenance only
 };
 
 struct Auv {
   double speed_m_s = 1.54;
   double ctd_rate_hz = 1.0;
   double max_pitch_deg = 15.0;
-  double depth_min_m = 5;        // UB
-  double depth_max_m = 80;       // LB
-  double seabed_clearance_m = 5; // the path keeps at least this far above the seabed
-  double start_depth_m = 5;      // z0
+  double depth_min_m = 5;                                              // UB
+  double depth_max_m = 80;                                             // LB
+  double seabed_clearance_m = 5;                                       // the path keeps at least this far above the seabed
+  double start_depth_m = 5;                                            // z0
   double sample_spacing_m() const { return speed_m_s / ctd_rate_hz; }  // v·dt along the path
 };
 
@@ -57,17 +57,17 @@ struct PeSettings {  // RAM's knobs; see objectives/pe
   int pade_terms = 6, stability_constraints = 1;
   double stability_range_m = 0;
   double c0_m_s = 1500;
-  double max_depth_m = 0;         // computational depth incl. sediment; 0: 2 x deepest seabed
-  double absorbing_layer_m = 0;   // 0: RAM's default (about a third of the grid below the seabed)
+  double max_depth_m = 0;        // computational depth incl. sediment; 0: 2 x deepest seabed
+  double absorbing_layer_m = 0;  // 0: RAM's default (about a third of the grid below the seabed)
 };
 
 struct Acoustics {
   double frequency_hz = 100;
   double hydrophone_depth_m = 50;  // source by reciprocity (Ch. 5.3.2), at r = 0
   double tl_range_step_m = 192, tl_depth_step_m = 15;
-  double tl_min_range_m = 0;       // 0: one step
-  double tl_max_depth_m = 0;       // 0: deepest seabed
-  double alpha = 0.1;              // fractional range-average window of TLr, Eq. 5.22
+  double tl_min_range_m = 0;             // 0: one step
+  double tl_max_depth_m = 0;             // 0: deepest seabed
+  double alpha = 0.1;                    // fractional range-average window of TLr, Eq. 5.22
   std::string tl_weights = "cell_area";  // "cell_area" (m²) or "uniform"
   PeSettings pe;
 };
@@ -75,23 +75,23 @@ struct Acoustics {
 // Search space and Monte-Carlo defaults of the yoyo_params problem (thesis Ch. 6.3, 7.2, 9.4): the
 // optional "yoyo" block of the instance file; the defaults below work on every bundled instance.
 struct YoyoSpec {
-  bool given = false;                // the file has a "yoyo" block
-  int p_min = 2, p_max = 100;        // p: samples in the least-squares |dc/dz| window (integer >= 2)
+  bool given = false;                               // the file has a "yoyo" block
+  int p_min = 2, p_max = 100;                       // p: samples in the least-squares |dc/dz| window (integer >= 2)
   double gamma_min_per_s = 0, gamma_max_per_s = 3;  // threshold gamma on |dc/dz|, s^-1
   // Exhaustive grid (thesis: about 4 promising p x 4 promising gamma), increasing, inside the bounds.
   std::vector<int> grid_p = {10, 20, 30, 40};
   std::vector<double> grid_gamma_per_s = {0.1, 0.5, 0.9, 1.3};
-  int empirical_p = 20;              // the thesis's empirically chosen pair (Fig. 9-18/9-19)
+  int empirical_p = 20;  // the thesis's empirically chosen pair (Fig. 9-18/9-19)
   double empirical_gamma_per_s = 0.5;
-  int truths = 20;                   // truths T of the expectation in f(p, gamma) (Eq. 6.10)
-  int realizations = 20;             // posterior realizations R per truth (Monte-Carlo evaluator)
-  unsigned long long seed = 1;       // truths and noise (common random numbers across (p, gamma))
+  int truths = 20;              // truths T of the expectation in f(p, gamma) (Eq. 6.10)
+  int realizations = 20;        // posterior realizations R per truth (Monte-Carlo evaluator)
+  unsigned long long seed = 1;  // truths and noise (common random numbers across (p, gamma))
 };
 
 struct BestKnown {
-  std::string objective;        // objective name, e.g. "svp_variance"
-  double value = 0;             // in that objective's unit
-  std::vector<double> path_m;   // the path that reached it, if known
+  std::string objective;       // objective name, e.g. "svp_variance"
+  double value = 0;            // in that objective's unit
+  std::vector<double> path_m;  // the path that reached it, if known
   std::string solver;
 };
 
@@ -101,12 +101,12 @@ struct BestKnown {
 struct GeoReference {
   bool present = false;
   double origin_lat_deg = 0, origin_lon_deg = 0;  // r = 0; latitude in [-90, 90], longitude in [-180, 360]
-  double bearing_deg = 90;                         // in [0, 360)
+  double bearing_deg = 90;                        // in [0, 360)
 };
 
 // Optional "provenance" block: how an imported instance was made (areabench import netcdf).
 struct ProvenanceSource {
-  std::string role;      // "temperature", "salinity", "sound_speed", "bathymetry", "spread_temperature", ...
+  std::string role;  // "temperature", "salinity", "sound_speed", "bathymetry", "spread_temperature", ...
   std::string file, variable;
   int member_index = -1;  // selected time/ensemble index, -1 when every member was used (or none)
 };
@@ -124,11 +124,11 @@ struct RoutingBranch {
   std::vector<double> depths_m;  // z_{stage+1}, ... of the branch; then it rejoins the base path
 };
 struct RoutingSpec {
-  std::vector<double> base_path_m;     // z0..zN; empty: the solver's look-back path
-  std::vector<RoutingBranch> branches; // explicit branches; empty: generated from the fields below
-  std::vector<int> decision_stages;    // generated branches leave the base at these waypoints (empty: solver default)
-  std::vector<int> offset_levels;      // ... this many graph levels off the base (empty: solver default)
-  int length_stages = 0;               // ... for this many segments before rejoining (0: solver default)
+  std::vector<double> base_path_m;      // z0..zN; empty: the solver's look-back path
+  std::vector<RoutingBranch> branches;  // explicit branches; empty: generated from the fields below
+  std::vector<int> decision_stages;     // generated branches leave the base at these waypoints (empty: solver default)
+  std::vector<int> offset_levels;       // ... this many graph levels off the base (empty: solver default)
+  int length_stages = 0;                // ... for this many segments before rejoining (0: solver default)
   // Truths whose principal estimate is displaced vertically by one of these shifts (m, positive
   // down), each with equal probability: c_true(r, z) = c̄(r, z - shift) + c1(r, z). Empty: c̄ + c1.
   std::vector<double> regime_shift_m;

@@ -29,16 +29,16 @@ class JNode {
   bool is_string() const { return j_->is_string(); }
   bool is_number() const { return j_->is_number(); }
   bool has(const std::string& key) const { return j_->is_object() && j_->contains(key); }
-  JNode at(const std::string& key) const;                 // required member
+  JNode at(const std::string& key) const;                  // required member
   std::optional<JNode> opt(const std::string& key) const;  // optional member
   JNode operator[](size_t i) const;
   size_t size() const;
   // Rejects members not in `known` (a typo must not silently become a default).
   void only(const std::set<std::string>& known) const;
 
-  double number() const;         // finite number
-  double positive() const;       // > 0
-  double nonnegative() const;    // >= 0
+  double number() const;       // finite number
+  double positive() const;     // > 0
+  double nonnegative() const;  // >= 0
   // A finite number in [lo, hi] (lo_open: in (lo, hi]); `unit` goes into the message.
   double in_range(double lo, double hi, const std::string& unit, bool lo_open = false) const;
   double range_or(const std::string& key, double def, double lo, double hi, const std::string& unit, bool lo_open = false) const;

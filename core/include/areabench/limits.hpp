@@ -10,10 +10,10 @@
 namespace areabench {
 
 struct Limits {
-  double max_memory_mb = 2048;   // AREABENCH_MAX_MEMORY_MB: estimated peak memory of one set-up
-  double max_work = 2e10;        // AREABENCH_MAX_WORK: elementary operations of one set-up (e.g. PE grid cells x marches)
-  double max_samples = 2e6;      // AREABENCH_MAX_SAMPLES: CTD samples along one path
-  double max_arcs = 5e6;         // AREABENCH_MAX_ARCS: arcs of the path graph
+  double max_memory_mb = 2048;  // AREABENCH_MAX_MEMORY_MB: estimated peak memory of one set-up
+  double max_work = 2e10;       // AREABENCH_MAX_WORK: elementary operations of one set-up (e.g. PE grid cells x marches)
+  double max_samples = 2e6;     // AREABENCH_MAX_SAMPLES: CTD samples along one path
+  double max_arcs = 5e6;        // AREABENCH_MAX_ARCS: arcs of the path graph
   // AREABENCH_MEMO_MB: default cap of a memo table that grows with the number of points scored
   // (the yoyo objective's score and per-truth tables, the parameter solvers' point memo;
   // lru_cache.hpp). Exceeding it evicts, never refuses: results are unchanged, only recomputed.
@@ -44,8 +44,8 @@ void check_environment();
 // Throws InputError(file, field, ...) when `count` (a double, never overflowing) exceeds
 // `limit`. `what` says what is counted ("CTD samples along the longest path"); `env` names the
 // variable that raises the limit.
-void check_limit(const std::string& file, const std::string& field, const std::string& what, double count,
-                 double limit, const char* env);
+void check_limit(const std::string& file, const std::string& field, const std::string& what, double count, double limit,
+                 const char* env);
 // The same for an estimated memory need in bytes against Limits::max_memory_mb.
 void check_memory(const std::string& file, const std::string& field, const std::string& what, double bytes);
 // The same for an estimated number of elementary operations against Limits::max_work.

@@ -21,7 +21,7 @@ namespace areabench {
 
 struct LruCacheStats {
   std::size_t entries = 0;
-  std::size_t bytes = 0;           // charged, see the header comment
+  std::size_t bytes = 0;  // charged, see the header comment
   std::size_t capacity_bytes = 0;
   long long hits = 0, misses = 0, evictions = 0;
 };

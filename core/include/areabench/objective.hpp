@@ -13,13 +13,13 @@
 namespace areabench {
 
 enum class Sense { Maximize, Minimize };
-const char* to_string(Sense s);                  // "max" | "min" (database and JSON text)
-Sense sense_from_string(const std::string& s);   // throws std::invalid_argument
+const char* to_string(Sense s);                 // "max" | "min" (database and JSON text)
+Sense sense_from_string(const std::string& s);  // throws std::invalid_argument
 
 struct ObjectiveValue {
-  std::string name;   // e.g. "svp_variance.reduction"
+  std::string name;  // e.g. "svp_variance.reduction"
   double value = 0;
-  std::string unit;   // e.g. "(m/s)^2*m^2"
+  std::string unit;  // e.g. "(m/s)^2*m^2"
 };
 
 // Incremental evaluation of an additive-by-blocks path objective: push segments in path order;
@@ -31,9 +31,9 @@ class IncrementalPathEvaluator {
   virtual ~IncrementalPathEvaluator() = default;
   // Segment from (r0, z0) to (r1, z1), metres. Returns the increment of the objective.
   virtual double push(double r0, double z0, double r1, double z1) = 0;
-  virtual void pop() = 0;               // undo the last push
-  virtual int depth() const = 0;        // segments currently pushed
-  virtual double value() const = 0;     // objective of the pushed segments
+  virtual void pop() = 0;            // undo the last push
+  virtual int depth() const = 0;     // segments currently pushed
+  virtual double value() const = 0;  // objective of the pushed segments
   virtual void clear() = 0;
 };
 
@@ -59,7 +59,10 @@ class Objective {
 
   long long evaluations() const { return evaluations_.load(); }
   long long segment_evaluations() const { return segment_evaluations_.load(); }
-  void reset_counters() { evaluations_ = 0; segment_evaluations_ = 0; }
+  void reset_counters() {
+    evaluations_ = 0;
+    segment_evaluations_ = 0;
+  }
   void count_segment(long long n = 1) { segment_evaluations_.fetch_add(n, std::memory_order_relaxed); }
   void count_evaluation(long long n = 1) { evaluations_.fetch_add(n, std::memory_order_relaxed); }
 

@@ -63,7 +63,7 @@ struct ParamSpec {
 struct Spec {
   std::string name;
   std::map<std::string, std::string> values;  // as written
-  std::string str() const;  // canonical "name:k=v,..." (keys sorted)
+  std::string str() const;                    // canonical "name:k=v,..." (keys sorted)
 };
 // Parses "name" or "name:k=v,k2=v2". Throws std::invalid_argument on a malformed spec, an empty
 // key or a key given twice.
@@ -87,8 +87,7 @@ void check_param_value(const std::string& owner, const ParamSpec& p, const std::
 class Params {
  public:
   Params() = default;
-  Params(const std::string& owner, const std::vector<ParamSpec>& specs,
-         const std::map<std::string, std::string>& values);
+  Params(const std::string& owner, const std::vector<ParamSpec>& specs, const std::map<std::string, std::string>& values);
   long long get_int(const std::string& key) const;
   double get_real(const std::string& key) const;
   bool get_bool(const std::string& key) const;
@@ -107,9 +106,12 @@ class Params {
 namespace params_detail {
 template <class F>
 constexpr ParamType type_of() {
-  if constexpr (std::is_same_v<F, bool>) return ParamType::Bool;
-  else if constexpr (std::is_integral_v<F>) return ParamType::Int;
-  else if constexpr (std::is_floating_point_v<F>) return ParamType::Real;
+  if constexpr (std::is_same_v<F, bool>)
+    return ParamType::Bool;
+  else if constexpr (std::is_integral_v<F>)
+    return ParamType::Int;
+  else if constexpr (std::is_floating_point_v<F>)
+    return ParamType::Real;
   else {
     static_assert(std::is_same_v<F, std::string>, "parameters are bool, integers, floating point or std::string");
     return ParamType::String;
@@ -117,17 +119,25 @@ constexpr ParamType type_of() {
 }
 template <class F>
 std::string default_text(const F& v) {
-  if constexpr (std::is_same_v<F, bool>) return v ? "true" : "false";
-  else if constexpr (std::is_integral_v<F>) return std::to_string(v);
-  else if constexpr (std::is_floating_point_v<F>) return format_number(static_cast<double>(v));
-  else return v;
+  if constexpr (std::is_same_v<F, bool>)
+    return v ? "true" : "false";
+  else if constexpr (std::is_integral_v<F>)
+    return std::to_string(v);
+  else if constexpr (std::is_floating_point_v<F>)
+    return format_number(static_cast<double>(v));
+  else
+    return v;
 }
 template <class F>
 F value_of(const Params& p, const std::string& key) {
-  if constexpr (std::is_same_v<F, bool>) return p.get_bool(key);
-  else if constexpr (std::is_integral_v<F>) return static_cast<F>(p.get_int(key));  // range checked by Params
-  else if constexpr (std::is_floating_point_v<F>) return static_cast<F>(p.get_real(key));
-  else return p.get_string(key);
+  if constexpr (std::is_same_v<F, bool>)
+    return p.get_bool(key);
+  else if constexpr (std::is_integral_v<F>)
+    return static_cast<F>(p.get_int(key));  // range checked by Params
+  else if constexpr (std::is_floating_point_v<F>)
+    return static_cast<F>(p.get_real(key));
+  else
+    return p.get_string(key);
 }
 }  // namespace params_detail
 
@@ -142,12 +152,34 @@ class ParamSet {
    public:
     Decl(ParamSet* s, size_t i) : s_(s), i_(i) {}
     Decl& range(double lo, double hi) { return min(lo).max(hi); }
-    Decl& min(double lo) { spec().min = lo; spec().min_exclusive = false; return *this; }
-    Decl& max(double hi) { spec().max = hi; spec().max_exclusive = false; return *this; }
-    Decl& above(double lo) { spec().min = lo; spec().min_exclusive = true; return *this; }   // > lo
-    Decl& below(double hi) { spec().max = hi; spec().max_exclusive = true; return *this; }   // < hi
-    Decl& choices(std::vector<std::string> c) { spec().choices = std::move(c); return *this; }
-    Decl& limit_env(std::string var) { spec().limit_env = std::move(var); return *this; }
+    Decl& min(double lo) {
+      spec().min = lo;
+      spec().min_exclusive = false;
+      return *this;
+    }
+    Decl& max(double hi) {
+      spec().max = hi;
+      spec().max_exclusive = false;
+      return *this;
+    }
+    Decl& above(double lo) {
+      spec().min = lo;
+      spec().min_exclusive = true;
+      return *this;
+    }  // > lo
+    Decl& below(double hi) {
+      spec().max = hi;
+      spec().max_exclusive = true;
+      return *this;
+    }  // < hi
+    Decl& choices(std::vector<std::string> c) {
+      spec().choices = std::move(c);
+      return *this;
+    }
+    Decl& limit_env(std::string var) {
+      spec().limit_env = std::move(var);
+      return *this;
+    }
 
    private:
     ParamSpec& spec() { return s_->specs_[i_]; }
@@ -159,7 +191,8 @@ class ParamSet {
   template <class F, class C>
   Decl add(std::string name, F C::*member, std::string help) {
     static_assert(std::is_base_of_v<C, T>, "member of T or of a base of T");
-    return add_via(std::move(name), [member](T& t) -> F& { return static_cast<C&>(t).*member; }, std::move(help));
+    return add_via(
+        std::move(name), [member](T& t) -> F& { return static_cast<C&>(t).*member; }, std::move(help));
   }
   // A string parameter with fixed choices bound to an enum (or any comparable) member.
   template <class F, class C>

@@ -106,8 +106,8 @@ struct PluginAbiStamp {
 };
 
 struct SolverPluginEntry {
-  const char* solver;         // registry name, "ga"
-  std::size_t options_size;   // sizeof the Options struct make() takes
+  const char* solver;        // registry name, "ga"
+  std::size_t options_size;  // sizeof the Options struct make() takes
   std::unique_ptr<Solver> (*make)(const void* options);
 };
 
@@ -119,9 +119,9 @@ struct PluginFunction {
 };
 
 struct Plugin {
-  PluginAbiStamp abi;         // first member, never moves
-  const char* version;        // areabench version the plugin was built against (kVersion)
-  const char* dependency;     // "pagmo2"; a solver plugin's own description
+  PluginAbiStamp abi;                // first member, never moves
+  const char* version;               // areabench version the plugin was built against (kVersion)
+  const char* dependency;            // "pagmo2"; a solver plugin's own description
   const SolverPluginEntry* solvers;  // internal plugins: code for light registry entries
   std::size_t n_solvers;
   const PluginFunction* functions;
@@ -138,20 +138,54 @@ constexpr std::uint64_t fnv1a(std::uint64_t h, std::uint64_t v) {
 }  // namespace plugin_abi_detail
 
 // What each layout figure is, for messages.
-inline constexpr std::array<const char*, kPluginLayoutFields> kPluginLayoutNames = {
-    "sizeof(void*)", "sizeof(long)", "sizeof(long double)", "standard library (1 libstdc++, 2 libc++)",
-    "sizeof(std::string)", "sizeof(std::vector<double>)", "sizeof(std::map<std::string, double>)",
-    "sizeof(std::function<void()>)", "sizeof(std::unique_ptr<Solver>)", "sizeof(std::optional<double>)",
-    "sizeof(PluginAbiStamp)", "sizeof(Plugin)", "offsetof(Plugin, version)", "offsetof(Plugin, solvers)",
-    "offsetof(Plugin, functions)", "offsetof(Plugin, register_solvers)", "sizeof(SolverPluginEntry)",
-    "offsetof(SolverPluginEntry, make)", "sizeof(PluginFunction)", "offsetof(PluginFunction, address)",
-    "sizeof(Solution)", "sizeof(Budget)", "sizeof(ProgressEvent)", "sizeof(SolveOptions)", "alignof(SolveOptions)",
-    "sizeof(SolveSummary)", "alignof(SolveSummary)", "sizeof(SolverInfo)", "sizeof(ParamSpec)",
-    "sizeof(ObjectiveValue)", "sizeof(Solver)", "sizeof(Problem)", "sizeof(PathProblem)", "sizeof(ParamProblem)",
-    "sizeof(ParamVariable)", "sizeof(Objective)", "sizeof(IncrementalPathEvaluator)", "sizeof(PathGraph)",
-    "sizeof(GraphNode)", "sizeof(Instance)", "sizeof(Section)", "sizeof(SvpPrior)", "sizeof(Auv)",
-    "sizeof(Acoustics)", "sizeof(YoyoSpec)", "sizeof(RoutingSpec)", "sizeof(SolveStatus)",
-    "sizeof(DecisionSpace)"};
+inline constexpr std::array<const char*, kPluginLayoutFields> kPluginLayoutNames = {"sizeof(void*)",
+                                                                                    "sizeof(long)",
+                                                                                    "sizeof(long double)",
+                                                                                    "standard library (1 libstdc++, 2 libc++)",
+                                                                                    "sizeof(std::string)",
+                                                                                    "sizeof(std::vector<double>)",
+                                                                                    "sizeof(std::map<std::string, double>)",
+                                                                                    "sizeof(std::function<void()>)",
+                                                                                    "sizeof(std::unique_ptr<Solver>)",
+                                                                                    "sizeof(std::optional<double>)",
+                                                                                    "sizeof(PluginAbiStamp)",
+                                                                                    "sizeof(Plugin)",
+                                                                                    "offsetof(Plugin, version)",
+                                                                                    "offsetof(Plugin, solvers)",
+                                                                                    "offsetof(Plugin, functions)",
+                                                                                    "offsetof(Plugin, register_solvers)",
+                                                                                    "sizeof(SolverPluginEntry)",
+                                                                                    "offsetof(SolverPluginEntry, make)",
+                                                                                    "sizeof(PluginFunction)",
+                                                                                    "offsetof(PluginFunction, address)",
+                                                                                    "sizeof(Solution)",
+                                                                                    "sizeof(Budget)",
+                                                                                    "sizeof(ProgressEvent)",
+                                                                                    "sizeof(SolveOptions)",
+                                                                                    "alignof(SolveOptions)",
+                                                                                    "sizeof(SolveSummary)",
+                                                                                    "alignof(SolveSummary)",
+                                                                                    "sizeof(SolverInfo)",
+                                                                                    "sizeof(ParamSpec)",
+                                                                                    "sizeof(ObjectiveValue)",
+                                                                                    "sizeof(Solver)",
+                                                                                    "sizeof(Problem)",
+                                                                                    "sizeof(PathProblem)",
+                                                                                    "sizeof(ParamProblem)",
+                                                                                    "sizeof(ParamVariable)",
+                                                                                    "sizeof(Objective)",
+                                                                                    "sizeof(IncrementalPathEvaluator)",
+                                                                                    "sizeof(PathGraph)",
+                                                                                    "sizeof(GraphNode)",
+                                                                                    "sizeof(Instance)",
+                                                                                    "sizeof(Section)",
+                                                                                    "sizeof(SvpPrior)",
+                                                                                    "sizeof(Auv)",
+                                                                                    "sizeof(Acoustics)",
+                                                                                    "sizeof(YoyoSpec)",
+                                                                                    "sizeof(RoutingSpec)",
+                                                                                    "sizeof(SolveStatus)",
+                                                                                    "sizeof(DecisionSpace)"};
 
 constexpr PluginLayout plugin_layout() {
 #if defined(_LIBCPP_VERSION)
@@ -159,17 +193,54 @@ constexpr PluginLayout plugin_layout() {
 #else
   constexpr std::uint64_t stdlib = 1;
 #endif
-  return {sizeof(void*), sizeof(long), sizeof(long double), stdlib, sizeof(std::string), sizeof(std::vector<double>),
-          sizeof(std::map<std::string, double>), sizeof(std::function<void()>), sizeof(std::unique_ptr<Solver>),
-          sizeof(std::optional<double>), sizeof(PluginAbiStamp), sizeof(Plugin), offsetof(Plugin, version),
-          offsetof(Plugin, solvers), offsetof(Plugin, functions), offsetof(Plugin, register_solvers),
-          sizeof(SolverPluginEntry), offsetof(SolverPluginEntry, make), sizeof(PluginFunction),
-          offsetof(PluginFunction, address), sizeof(Solution), sizeof(Budget), sizeof(ProgressEvent),
-          sizeof(SolveOptions), alignof(SolveOptions), sizeof(SolveSummary), alignof(SolveSummary), sizeof(SolverInfo),
-          sizeof(ParamSpec), sizeof(ObjectiveValue), sizeof(Solver), sizeof(Problem), sizeof(PathProblem),
-          sizeof(ParamProblem), sizeof(ParamVariable), sizeof(Objective), sizeof(IncrementalPathEvaluator),
-          sizeof(PathGraph), sizeof(GraphNode), sizeof(Instance), sizeof(Section), sizeof(SvpPrior), sizeof(Auv),
-          sizeof(Acoustics), sizeof(YoyoSpec), sizeof(RoutingSpec), sizeof(SolveStatus), sizeof(DecisionSpace)};
+  return {sizeof(void*),
+          sizeof(long),
+          sizeof(long double),
+          stdlib,
+          sizeof(std::string),
+          sizeof(std::vector<double>),
+          sizeof(std::map<std::string, double>),
+          sizeof(std::function<void()>),
+          sizeof(std::unique_ptr<Solver>),
+          sizeof(std::optional<double>),
+          sizeof(PluginAbiStamp),
+          sizeof(Plugin),
+          offsetof(Plugin, version),
+          offsetof(Plugin, solvers),
+          offsetof(Plugin, functions),
+          offsetof(Plugin, register_solvers),
+          sizeof(SolverPluginEntry),
+          offsetof(SolverPluginEntry, make),
+          sizeof(PluginFunction),
+          offsetof(PluginFunction, address),
+          sizeof(Solution),
+          sizeof(Budget),
+          sizeof(ProgressEvent),
+          sizeof(SolveOptions),
+          alignof(SolveOptions),
+          sizeof(SolveSummary),
+          alignof(SolveSummary),
+          sizeof(SolverInfo),
+          sizeof(ParamSpec),
+          sizeof(ObjectiveValue),
+          sizeof(Solver),
+          sizeof(Problem),
+          sizeof(PathProblem),
+          sizeof(ParamProblem),
+          sizeof(ParamVariable),
+          sizeof(Objective),
+          sizeof(IncrementalPathEvaluator),
+          sizeof(PathGraph),
+          sizeof(GraphNode),
+          sizeof(Instance),
+          sizeof(Section),
+          sizeof(SvpPrior),
+          sizeof(Auv),
+          sizeof(Acoustics),
+          sizeof(YoyoSpec),
+          sizeof(RoutingSpec),
+          sizeof(SolveStatus),
+          sizeof(DecisionSpace)};
 }
 
 // FNV-1a over the layout record: one number to record beside the version.
@@ -225,14 +296,12 @@ bool is_solver_plugin_file_name(const std::string& name);
 
 // The plugin's entry for `solver`; PluginError also when the plugin does not provide it or was
 // built with another Options layout.
-const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
-                                             std::size_t options_size);
-const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver,
-                                             std::size_t options_size, const std::vector<std::string>& folders);
+const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver, std::size_t options_size);
+const SolverPluginEntry& solver_plugin_entry(const std::string& plugin, const std::string& solver, std::size_t options_size,
+                                             const std::vector<std::string>& folders);
 
 // The plugin's function `name` of type F; PluginError when it is missing or has another type.
-void (*plugin_function_address(const std::string& plugin, const std::string& name, const char* type,
-                               const std::string& user))();
+void (*plugin_function_address(const std::string& plugin, const std::string& name, const char* type, const std::string& user))();
 template <class F>
 F* plugin_function(const std::string& plugin, const std::string& name, const std::string& user) {
   return reinterpret_cast<F*>(plugin_function_address(plugin, name, typeid(F).name(), user));
@@ -268,9 +337,9 @@ PluginFunction plugin_function_entry(const char* name, F* f) {
 // In a solver plugin: the whole entry point, given a description and a function
 // void f(std::vector<areabench::SolverInfo>& out) that appends the solvers (solvers/README.md):
 //   AREABENCH_SOLVER_PLUGIN("random paths, example", register_my_solvers)
-#define AREABENCH_SOLVER_PLUGIN(description, register_function)                                             \
-  AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {                                    \
-    static const areabench::Plugin plugin{areabench::kPluginAbi, areabench::kVersion, description,           \
-                                          nullptr, 0, nullptr, 0, &register_function};                   \
-    return &plugin;                                                                                         \
+#define AREABENCH_SOLVER_PLUGIN(description, register_function)                                                            \
+  AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {                                                    \
+    static const areabench::Plugin plugin{areabench::kPluginAbi, areabench::kVersion, description, nullptr, 0, nullptr, 0, \
+                                          &register_function};                                                             \
+    return &plugin;                                                                                                        \
   }

@@ -32,16 +32,14 @@ class Problem {
 // SVP-variance and linearised-TL path problems: a path z0..zN at ranges k·Δr on the graph.
 class PathProblem : public Problem {
  public:
-  std::vector<DecisionSpace> spaces() const override {
-    return {DecisionSpace::GraphPath, DecisionSpace::ContinuousDepths};
-  }
+  std::vector<DecisionSpace> spaces() const override { return {DecisionSpace::GraphPath, DecisionSpace::ContinuousDepths}; }
   virtual const PathGraph& graph() const = 0;
 };
 
 // One variable of an IntegerReal decision (e.g. the yoyo controller's p or gamma).
 struct ParamVariable {
-  std::string name;             // "p", "gamma": the keys of --params and of the JSON "params" object
-  std::string unit;             // "" (count) or "1/s"
+  std::string name;  // "p", "gamma": the keys of --params and of the JSON "params" object
+  std::string unit;  // "" (count) or "1/s"
   bool integer = false;
   double lower = 0, upper = 0;  // search bounds, inclusive
   std::vector<double> grid;     // the exhaustive-search values, increasing, inside the bounds

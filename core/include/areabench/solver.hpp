@@ -41,8 +41,8 @@ using ProgressHook = std::function<void(const ProgressEvent&)>;
 struct SolveOptions {
   Budget budget;
   std::uint64_t seed = 1;
-  ProgressHook progress;   // may be empty
-  Solution initial;        // optional warm start (--init)
+  ProgressHook progress;  // may be empty
+  Solution initial;       // optional warm start (--init)
 };
 
 struct SolveSummary {
@@ -50,8 +50,8 @@ struct SolveSummary {
   std::string message;
   Solution solution;
   double wall_s = 0;
-  long long evaluations = 0;          // Objective::evaluations() during the solve
-  long long segment_evaluations = 0;  // incremental pushes during the solve
+  long long evaluations = 0;            // Objective::evaluations() during the solve
+  long long segment_evaluations = 0;    // incremental pushes during the solve
   std::map<std::string, double> stats;  // solver-specific figures, units in the key ("arc_cost_s")
 };
 
@@ -77,7 +77,7 @@ class SolveContext {
  private:
   Problem& problem_;
   const SolveOptions& options_;
-  std::chrono::steady_clock::time_point t0_;  // the budget's clock (under MPI distribution: lockstep)
+  std::chrono::steady_clock::time_point t0_;       // the budget's clock (under MPI distribution: lockstep)
   std::chrono::steady_clock::time_point wall_t0_;  // this process's clock (SolveSummary::wall_s)
   long long evals0_ = 0, segs0_ = 0;
   bool has_best_ = false;

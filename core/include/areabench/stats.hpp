@@ -45,7 +45,7 @@ inline double spearman_rank_correlation(const std::vector<double>& a, const std:
 
 // A correlation estimate with its standard error and a 95 % interval.
 struct CorrelationEstimate {
-  double rho = 0;       // the estimate from the full sample
+  double rho = 0;  // the estimate from the full sample
   double std_error = 0;
   double lo = 0, hi = 0;  // 95 % interval
 };
@@ -145,7 +145,8 @@ struct PairedDifference {
   double mean = 0, std_error = 0;
 };
 inline PairedDifference paired_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size() || a.size() < 2) throw std::invalid_argument("paired_difference: needs two samples of equal size >= 2");
+  if (a.size() != b.size() || a.size() < 2)
+    throw std::invalid_argument("paired_difference: needs two samples of equal size >= 2");
   const double n = static_cast<double>(a.size());
   PairedDifference d;
   for (size_t i = 0; i < a.size(); ++i) d.mean += (a[i] - b[i]) / n;

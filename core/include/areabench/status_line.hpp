@@ -18,7 +18,7 @@
 namespace areabench {
 
 enum class ProgressMode { Off, Lines, Bar };
-ProgressMode progress_mode();               // for std::cerr, as above
+ProgressMode progress_mode();                 // for std::cerr, as above
 std::string format_duration(double seconds);  // "1m05s", "2h03m", "--" for NaN / negative
 
 class StatusLine {

@@ -45,11 +45,9 @@ PadeCoefficients pade_coefficients(int np, int ns, PadeKind kind, double k0, dou
   if (np < 1 || np > kMaxPadeTerms)
     throw std::invalid_argument("pade_coefficients: np = " + std::to_string(np) + ", expected 1.." +
                                 std::to_string(kMaxPadeTerms));
-  if (ns < 0 || ns > 2)
-    throw std::invalid_argument("pade_coefficients: ns = " + std::to_string(ns) + ", expected 0, 1 or 2");
+  if (ns < 0 || ns > 2) throw std::invalid_argument("pade_coefficients: ns = " + std::to_string(ns) + ", expected 0, 1 or 2");
   const double sig = k0 * dr;
-  if (!(sig > 0.0) || !std::isfinite(sig))
-    throw std::invalid_argument("pade_coefficients: k0*dr must be finite and > 0");
+  if (!(sig > 0.0) || !std::isfinite(sig)) throw std::invalid_argument("pade_coefficients: k0*dr must be finite and > 0");
   const int n = 2 * np;
   const double nu = kind == PadeKind::kSelfStarter ? 1.0 : 0.0;
   const double alp = kind == PadeKind::kSelfStarter ? -0.25 : 0.0;
@@ -83,8 +81,7 @@ PadeCoefficients pade_coefficients(int np, int ns, PadeKind kind, double k0, dou
   for (int i = 1; i <= n; ++i) {
     b(i - 1) = dg[i];
     if (i <= np) a(i - 1, 2 * (i - 1)) = fact[i];
-    for (int j = 1; j <= std::min(i, np); ++j)
-      a(i - 1, 2 * (j - 1) + 1) = -binom[i][j] * fact[j] * dg[i - j];
+    for (int j = 1; j <= std::min(i, np); ++j) a(i - 1, 2 * (j - 1) + 1) = -binom[i][j] * fact[j] * dg[i - j];
   }
   // Stability constraints: P(z1) = 0 replaces the highest-order accuracy conditions.
   const double zeros[2] = {-3.0, -1.5};

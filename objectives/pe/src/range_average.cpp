@@ -10,14 +10,12 @@
 namespace areabench::pe {
 
 RangeWindow interpolation_window(double r0, double dr, int n_steps) {
-  if (!(dr > 0.0) || n_steps < 1)
-    throw std::invalid_argument("interpolation_window: dr must be > 0 and n_steps >= 1");
+  if (!(dr > 0.0) || n_steps < 1) throw std::invalid_argument("interpolation_window: dr must be > 0 and n_steps >= 1");
   const double r_last = n_steps * dr;
   const double tol = 1e-9 * r_last;
   if (!(r0 >= dr - tol && r0 <= r_last + tol))
-    throw std::invalid_argument("receiver range " + detail::num(r0) +
-                                " m is outside the march ranges [" + detail::num(dr) + ", " +
-                                detail::num(r_last) + "] m");
+    throw std::invalid_argument("receiver range " + detail::num(r0) + " m is outside the march ranges [" + detail::num(dr) +
+                                ", " + detail::num(r_last) + "] m");
   RangeWindow w;
   const double x = std::clamp(r0 / dr, 1.0, static_cast<double>(n_steps));
   int k = static_cast<int>(std::floor(x));

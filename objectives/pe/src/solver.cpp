@@ -79,8 +79,7 @@ Solver::Solver(Problem problem) : problem_(std::move(problem)) {
   v_.assign(n + 1, 0.0);
   u_prev_.assign(n + 1, 0.0);
   bathy_ = problem_.environment.bathymetry;
-  bathy_.push_back({std::max(2.0 * c.max_range_m, bathy_.back().range_m + c.dr_m),
-                    bathy_.back().depth_m});
+  bathy_.push_back({std::max(2.0 * c.max_range_m, bathy_.back().range_m + c.dr_m), bathy_.back().depth_m});
   set_water_field(problem_.environment.water_field);
   pade_division_ = PadeCoefficients{{cplx(0.0)}, {cplx(-1.0)}};
   pade_self_ = pade_coefficients(c.pade_terms, c.stability_constraints, PadeKind::kSelfStarter, grid_.k0, c.dr_m);
@@ -113,15 +112,14 @@ void Solver::set_water_field(WaterField field) {
 
 void Solver::set_water_grid_values(std::span<const double> c_mps) {
   auto* g = std::get_if<SoundSpeedGrid>(&problem_.environment.water_field);
-  if (g == nullptr)
-    throw std::invalid_argument("set_water_grid_values: the water field is not a SoundSpeedGrid");
+  if (g == nullptr) throw std::invalid_argument("set_water_grid_values: the water field is not a SoundSpeedGrid");
   if (c_mps.size() != g->c_mps.size())
-    throw std::invalid_argument("set_water_grid_values: c_mps has " + std::to_string(c_mps.size()) +
-                                " values, expected " + std::to_string(g->c_mps.size()));
+    throw std::invalid_argument("set_water_grid_values: c_mps has " + std::to_string(c_mps.size()) + " values, expected " +
+                                std::to_string(g->c_mps.size()));
   for (std::size_t k = 0; k < c_mps.size(); ++k)
     if (!std::isfinite(c_mps[k]) || !(c_mps[k] > 0.0))
-      throw std::invalid_argument("set_water_grid_values: c_mps[" + std::to_string(k) +
-                                  "] = " + detail::num(c_mps[k]) + ", expected > 0 m/s");
+      throw std::invalid_argument("set_water_grid_values: c_mps[" + std::to_string(k) + "] = " + detail::num(c_mps[k]) +
+                                  ", expected > 0 m/s");
   std::copy(c_mps.begin(), c_mps.end(), g->c_mps.begin());
 }
 
@@ -157,9 +155,8 @@ void Solver::eval_water(double r) {
     for (int i = 1; i <= top; ++i) {
       const double c = f(r, grid_.depth(i));
       if (!std::isfinite(c) || !(c > 0.0))
-        throw std::domain_error("SoundSpeedFunction returned " + detail::num(c) + " m/s at r = " +
-                                detail::num(r) + " m, z = " + detail::num(grid_.depth(i)) +
-                                " m; expected a finite speed > 0");
+        throw std::domain_error("SoundSpeedFunction returned " + detail::num(c) + " m/s at r = " + detail::num(r) +
+                                " m, z = " + detail::num(grid_.depth(i)) + " m; expected a finite speed > 0");
       cw_[i] = c;
     }
   }
@@ -260,8 +257,7 @@ void Solver::step() {
   while (ib_ + 2 < bathy_.size() && r >= bathy_[ib_ + 1].range_m) ++ib_;
   const BathymetryPoint& b0 = bathy_[ib_];
   const BathymetryPoint& b1 = bathy_[ib_ + 1];
-  const double zb =
-      b0.depth_m + (r + 0.5 * dr - b0.range_m) * (b1.depth_m - b0.depth_m) / (b1.range_m - b0.range_m);
+  const double zb = b0.depth_m + (r + 0.5 * dr - b0.range_m) * (b1.depth_m - b0.depth_m) / (b1.range_m - b0.range_m);
   iz_ = std::clamp(static_cast<int>(1.0 + zb / dz), 2, grid_.nz);
   if (iz_ != jz) {
     a = std::min(iz_, jz) + 1;
@@ -298,8 +294,8 @@ void Solver::step() {
 DepthSampler Solver::sampler(double z) const {
   const double zbot = (grid_.n - 1) * grid_.dz_m;
   if (!std::isfinite(z) || z < 0.0 || !(z < zbot))
-    throw std::invalid_argument("receiver depth " + detail::num(z) + " m: expected a depth in [0, " +
-                                detail::num(zbot) + ") m (inside the grid)");
+    throw std::invalid_argument("receiver depth " + detail::num(z) + " m: expected a depth in [0, " + detail::num(zbot) +
+                                ") m (inside the grid)");
   const double ri = 1.0 + z / grid_.dz_m;
   DepthSampler s;
   s.i = std::min(static_cast<int>(ri), grid_.n - 1);
@@ -307,9 +303,7 @@ DepthSampler Solver::sampler(double z) const {
   return s;
 }
 
-double Solver::intensity(const DepthSampler& s) const {
-  return std::norm(psi(s)) / range();
-}
+double Solver::intensity(const DepthSampler& s) const { return std::norm(psi(s)) / range(); }
 
 Result Solver::run(const OutputRequest& request) {
   Result out;
@@ -328,8 +322,7 @@ void Solver::run(const OutputRequest& req, Result& out) {
   std::vector<DepthSampler>& rd = run_rd_;
   rd.clear();
   for (double z : req.receiver_depths_m) rd.push_back(sampler(z));
-  if (req.receiver_ranges_m != win_ranges_ || req.range_average_alpha != win_alpha_ ||
-      req.range_average_nsigma != win_nsigma_) {
+  if (req.receiver_ranges_m != win_ranges_ || req.range_average_alpha != win_alpha_ || req.range_average_nsigma != win_nsigma_) {
     win_ranges_.clear();  // invalid until the windows are complete (a bad range throws)
     win_tl_.clear();
     win_tlr_.clear();
@@ -347,8 +340,7 @@ void Solver::run(const OutputRequest& req, Result& out) {
   const DepthSampler line = sampler(c.receiver_depth_m);
   std::vector<int>& snap_k = run_snap_k_;
   snap_k.clear();
-  for (double r : req.field_ranges_m)
-    snap_k.push_back(std::clamp(static_cast<int>(std::lround(r / dr)), 1, ns));
+  for (double r : req.field_ranges_m) snap_k.push_back(std::clamp(static_cast<int>(std::lround(r / dr)), 1, ns));
 
   out.line_range_m.clear();
   out.line_tl_db.clear();
@@ -407,8 +399,7 @@ void Solver::run(const OutputRequest& req, Result& out) {
     for (std::size_t q = 0; q < ws.size(); ++q)
       for (std::size_t d = 0; d < nd; ++d) {
         double s = 0.0;
-        for (std::size_t t = 0; t < ws[q].weights.size(); ++t)
-          s += ws[q].weights[t] * ihist[(ws[q].k_first - 1 + t) * nd + d];
+        for (std::size_t t = 0; t < ws[q].weights.size(); ++t) s += ws[q].weights[t] * ihist[(ws[q].k_first - 1 + t) * nd + d];
         m(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(q)) = -10.0 * std::log10(std::max(s, 1e-300));
       }
   };

@@ -63,8 +63,7 @@ class Team {
 class TangentMarch final : public Solver::StageObserver {
  public:
   TangentMarch(Solver& solver, const SoundSpeedGrid& g, const OutputRequest& req, int threads)
-      : s_(solver), g_(g), n_(solver.grid().n), nd_(static_cast<int>(req.receiver_depths_m.size())),
-        team_(threads) {
+      : s_(solver), g_(g), n_(solver.grid().n), nd_(static_cast<int>(req.receiver_depths_m.size())), team_(threads) {
     const int n = n_;
     const int nrz = static_cast<int>(g.depths_m.size());
     const int ncol = static_cast<int>(g.c_mps.size());
@@ -149,8 +148,10 @@ class TangentMarch final : public Solver::StageObserver {
       col.wa = range_weight(col.a, ir, wr);
       col.plo = sup_lo_[col.b];
       col.phi = std::min(sup_hi_[col.b], iz);
-      if (col.wa != 0.0 && col.plo <= col.phi) activate(col);
-      else col.wa = 0.0;
+      if (col.wa != 0.0 && col.plo <= col.phi)
+        activate(col);
+      else
+        col.wa = 0.0;
       if (col.active) todo_.push_back(static_cast<int>(c));
     }
     const std::function<void(int)> job = [&](int t) {
@@ -236,7 +237,7 @@ class TangentMarch final : public Solver::StageObserver {
   struct Column {
     int a = 0, b = 0;
     bool active = false;
-    double wa = 0.0;   // range weight of the node at the current step
+    double wa = 0.0;        // range weight of the node at the current step
     int plo = 0, phi = -1;  // perturbed water points at the current step
     std::vector<cplx> du;
   };
@@ -276,8 +277,7 @@ class TangentMarch final : public Solver::StageObserver {
   }
 
   // dA rows for δc_i = wa·W_b(z_i) at water points plo..phi (see tridiag.hpp for A).
-  void fill_row_derivatives(const Column& col, Scratch& sc, std::vector<OperatorRow>& drow, int& rlo,
-                            int& rhi) const {
+  void fill_row_derivatives(const Column& col, Scratch& sc, std::vector<OperatorRow>& drow, int& rlo, int& rhi) const {
     const auto& pc = s_.point_coefficients();
     const auto& cw = s_.water_speed();
     const double w2 = s_.grid().omega * s_.grid().omega;
@@ -335,8 +335,7 @@ TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request, con
   if (options.threads < 1)
     throw std::invalid_argument("TangentOptions.threads = " + std::to_string(options.threads) + ": expected >= 1");
   const auto* g = std::get_if<SoundSpeedGrid>(&problem.environment.water_field);
-  if (g == nullptr)
-    throw std::invalid_argument("tl_jacobian: Environment.water_field must hold a SoundSpeedGrid (the SVP grid)");
+  if (g == nullptr) throw std::invalid_argument("tl_jacobian: Environment.water_field must hold a SoundSpeedGrid (the SVP grid)");
   Solver solver(problem);
   const auto& grid = std::get<SoundSpeedGrid>(solver.problem().environment.water_field);
   TangentMarch tm(solver, grid, request, options.threads);

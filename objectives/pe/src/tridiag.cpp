@@ -43,13 +43,13 @@ bool pe_simd_default() {
 // the packed forms below do exactly these roundings (sums commute exactly; adding -0.0 to the
 // imaginary lane is the IEEE identity).
 __attribute__((target("avx2"))) inline __m256d cmul(__m256d a, __m256d b) {
-  const __m256d c = _mm256_movedup_pd(b);        // (c, c)
-  const __m256d d = _mm256_permute_pd(b, 0xF);   // (d, d)
-  const __m256d sw = _mm256_permute_pd(a, 0x5);  // (b, a)
+  const __m256d c = _mm256_movedup_pd(b);                              // (c, c)
+  const __m256d d = _mm256_permute_pd(b, 0xF);                         // (d, d)
+  const __m256d sw = _mm256_permute_pd(a, 0x5);                        // (b, a)
   return _mm256_addsub_pd(_mm256_mul_pd(a, c), _mm256_mul_pd(sw, d));  // (ac - bd, bc + ad)
 }
 __attribute__((target("avx2"))) inline __m256d crecip(__m256d z) {
-  const __m256d sq = _mm256_mul_pd(z, z);                              // (x², y²)
+  const __m256d sq = _mm256_mul_pd(z, z);                             // (x², y²)
   const __m256d den = _mm256_add_pd(sq, _mm256_permute_pd(sq, 0x5));  // x² + y² in both lanes
   return _mm256_div_pd(_mm256_xor_pd(z, _mm256_set_pd(-0.0, 0.0, -0.0, 0.0)), den);
 }
@@ -97,8 +97,8 @@ void StageMatrices::resize(int np, int n) {
 
 void StageMatrices::set_portable(bool portable) { simd_ = !portable && pe_simd_default(); }
 
-void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients& pade, double k0,
-                             double dz, int iz, int i1, int i2) {
+void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients& pade, double k0, double dz, int iz, int i1,
+                             int i2) {
   assert(2 <= iz && iz <= n_ - 2 && 2 <= i1 && i1 <= iz + 1 && iz + 1 <= i2 && i2 <= n_ - 1);
   assert(static_cast<int>(pade.num.size()) == np_ && static_cast<int>(pade.den.size()) == np_);
   iz_ = iz;
@@ -117,8 +117,8 @@ void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients
   backward_and_pivot(pc, dz, a1, a2, a3, i2, iz);
 }
 
-void StageMatrices::forward_portable(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1,
-                                     int iz, int j0) {
+void StageMatrices::forward_portable(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz,
+                                     int j0) {
   const std::size_t stride = static_cast<std::size_t>(n_) + 1;
   for (int i = i1; i <= iz; ++i) {
     const OperatorRow d = operator_row(pc, i, dz);
@@ -137,8 +137,7 @@ void StageMatrices::forward_portable(const PointCoefficients& pc, double dz, dou
   }
 }
 
-void StageMatrices::forward_avx2(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1,
-                                 int iz) {
+void StageMatrices::forward_avx2(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz) {
 #ifdef AREABENCH_PE_AVX2
   forward_avx2_kernel(pc, dz, a1, a2, a3, i1, iz);
 #else
@@ -177,8 +176,7 @@ __attribute__((target("avx2"))) void StageMatrices::forward_avx2_kernel(const Po
 }
 #endif
 
-void StageMatrices::backward_and_pivot(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i2,
-                                       int iz) {
+void StageMatrices::backward_and_pivot(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i2, int iz) {
   const std::size_t stride = static_cast<std::size_t>(n_) + 1;
   // Backward sweep rows i2..iz+2: pivot_I = r2_I - r3_I·r1'_{I+1}.
   for (int i = i2; i >= iz + 2; --i) {
@@ -210,8 +208,7 @@ void StageMatrices::backward_and_pivot(const PointCoefficients& pc, double dz, d
       row.s2 = a2 + p1 * d.d2;
       row.s3 = a3 + p1 * d.d3;
       rfact_[j * stride + i] = 1.0;
-      pivot_inv_[j] =
-          1.0 / (r2 - row.r1 * rows_[j * stride + iz].r3 - row.r3 * rows_[j * stride + iz + 2].r1);
+      pivot_inv_[j] = 1.0 / (r2 - row.r1 * rows_[j * stride + iz].r3 - row.r3 * rows_[j * stride + iz + 2].r1);
     }
   }
 }
@@ -267,8 +264,8 @@ void StageMatrices::eliminate(int j, cplx* u, cplx* v) const {
   for (int i = iz + 2; i <= n - 1; ++i) u[i] = v[i] - rw[i].r1 * u[i - 1];
 }
 
-void StageMatrices::tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v,
-                                const OperatorRow* dA, int row_lo, int row_hi) const {
+void StageMatrices::tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v, const OperatorRow* dA,
+                                int row_lo, int row_hi) const {
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const cplx* rf = rfact_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int n = n_;
@@ -287,9 +284,8 @@ void StageMatrices::tangent_rhs(int j, const cplx* u_in, const cplx* u_out, cons
   }
 }
 
-void StageMatrices::apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du,
-                                        cplx* v, const OperatorRow* dA, int row_lo,
-                                        int row_hi) const {
+void StageMatrices::apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du, cplx* v, const OperatorRow* dA,
+                                        int row_lo, int row_hi) const {
   tangent_rhs(j, u_in, u_out, du, v, dA, row_lo, row_hi);
   eliminate(j, du, v);
 }
@@ -308,8 +304,7 @@ void StageMatrices::eliminate_block(int j, cplx* const* u, cplx* const* v) const
     for (int b = 0; b < K; ++b) v[b][i] -= r3 * v[b][i + 1];
   }
   const int ip = iz + 1;
-  for (int b = 0; b < K; ++b)
-    u[b][ip] = (v[b][ip] - rw[ip].r1 * v[b][iz] - rw[ip].r3 * v[b][iz + 2]) * pivot_inv_[j];
+  for (int b = 0; b < K; ++b) u[b][ip] = (v[b][ip] - rw[ip].r1 * v[b][iz] - rw[ip].r3 * v[b][iz + 2]) * pivot_inv_[j];
   for (int i = iz; i >= 2; --i) {
     const cplx r3 = rw[i].r3;
     for (int b = 0; b < K; ++b) u[b][i] = v[b][i] - r3 * u[b][i + 1];
@@ -320,21 +315,36 @@ void StageMatrices::eliminate_block(int j, cplx* const* u, cplx* const* v) const
   }
 }
 
-void StageMatrices::apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k,
-                                              cplx* const* du, cplx* const* work,
-                                              const OperatorRow* const* dA, const int* row_lo,
+void StageMatrices::apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k, cplx* const* du,
+                                              cplx* const* work, const OperatorRow* const* dA, const int* row_lo,
                                               const int* row_hi) const {
   assert(k >= 1 && k <= kMaxTangentBlock);
   for (int b = 0; b < k; ++b) tangent_rhs(j, u_in, u_out, du[b], work[b], dA[b], row_lo[b], row_hi[b]);
   switch (k) {
-    case 1: eliminate_block<1>(j, du, work); break;
-    case 2: eliminate_block<2>(j, du, work); break;
-    case 3: eliminate_block<3>(j, du, work); break;
-    case 4: eliminate_block<4>(j, du, work); break;
-    case 5: eliminate_block<5>(j, du, work); break;
-    case 6: eliminate_block<6>(j, du, work); break;
-    case 7: eliminate_block<7>(j, du, work); break;
-    default: eliminate_block<8>(j, du, work); break;
+    case 1:
+      eliminate_block<1>(j, du, work);
+      break;
+    case 2:
+      eliminate_block<2>(j, du, work);
+      break;
+    case 3:
+      eliminate_block<3>(j, du, work);
+      break;
+    case 4:
+      eliminate_block<4>(j, du, work);
+      break;
+    case 5:
+      eliminate_block<5>(j, du, work);
+      break;
+    case 6:
+      eliminate_block<6>(j, du, work);
+      break;
+    case 7:
+      eliminate_block<7>(j, du, work);
+      break;
+    default:
+      eliminate_block<8>(j, du, work);
+      break;
   }
 }
 

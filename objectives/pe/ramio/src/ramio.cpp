@@ -57,14 +57,12 @@ class RecordReader {
   }
 
   int integer(double v, const std::string& what) const {
-    if (!(std::abs(v) < 2e9) || v != std::floor(v))
-      fail("an integer for " + what, num(v));
+    if (!(std::abs(v) < 2e9) || v != std::floor(v)) fail("an integer for " + what, num(v));
     return static_cast<int>(v);
   }
 
   [[noreturn]] void fail(const std::string& expected, const std::string& found) const {
-    throw RamFormatError(name_ + ":" + std::to_string(line_no_) + ": expected " + expected + ", found '" +
-                         found + "'");
+    throw RamFormatError(name_ + ":" + std::to_string(line_no_) + ": expected " + expected + ", found '" + found + "'");
   }
   [[noreturn]] void fail_value(const std::string& message) const {
     throw RamFormatError(name_ + ":" + std::to_string(last_line_) + ": " + message);
@@ -122,8 +120,8 @@ DepthProfile read_profile(RecordReader& rr, const std::string& what, const Bound
     rr.read(2, "z, " + what + " (terminate with -1 -1)", v);
     if (v[0] < 0.0) break;
     if (!p.empty() && !(v[0] > p.back().z_m))
-      rr.fail_value(what + " profile depth " + num(v[0]) +
-                    " m: expected depths strictly increasing (previous " + num(p.back().z_m) + " m)");
+      rr.fail_value(what + " profile depth " + num(v[0]) + " m: expected depths strictly increasing (previous " +
+                    num(p.back().z_m) + " m)");
     check(rr, what + " profile depth z", v[0], kGridDepth);
     check(rr, what, v[1], value_range);
     p.push_back({v[0], v[1]});
@@ -276,8 +274,7 @@ void write_tl_grid(const std::string& path, const Result& r, const std::string& 
     for (std::size_t k = 0; k < nr; ++k) {
       if (std::fprintf(f, "%.6f", r.grid_range_m[k]) < 0) return false;
       for (std::size_t d = 0; d < nd; ++d)
-        if (std::fprintf(f, " %.4f", r.grid_tl_db(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))) < 0)
-          return false;
+        if (std::fprintf(f, " %.4f", r.grid_tl_db(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))) < 0) return false;
       std::fputc('\n', f);
     }
     return true;

@@ -29,11 +29,11 @@ using DepthProfile = std::vector<ProfilePoint>;
 // One RAM profile set. It governs every range step whose start range r satisfies
 // r >= range_m, until the next set's range (RAM's "rp" update).
 struct RangeProfiles {
-  double range_m = 0.0;       // m; the first set must have range_m == 0
-  DepthProfile water_c;       // water sound speed cw, m/s (> 0)
-  DepthProfile seabed_c;      // seabed compressional speed cb, m/s (> 0)
-  DepthProfile seabed_rho;    // seabed density, g/cm^3 (> 0); water density is 1
-  DepthProfile seabed_attn;   // seabed attenuation, dB/wavelength (>= 0); water is lossless
+  double range_m = 0.0;      // m; the first set must have range_m == 0
+  DepthProfile water_c;      // water sound speed cw, m/s (> 0)
+  DepthProfile seabed_c;     // seabed compressional speed cb, m/s (> 0)
+  DepthProfile seabed_rho;   // seabed density, g/cm^3 (> 0); water density is 1
+  DepthProfile seabed_attn;  // seabed attenuation, dB/wavelength (>= 0); water is lossless
 };
 
 // A point of the bathymetry polyline (linear interpolation; constant beyond the last point).
@@ -99,7 +99,6 @@ void validate(const Problem& problem);
 
 // RAM-style absorbing layer: attenuation seabed_attn_db down to z_start_m, rising linearly to
 // max_attn_db at z_full_m, constant below (RAM's test: 0.5, 500 m, 10 dB/λ, 700 m).
-DepthProfile ram_absorbing_layer(double seabed_attn_db, double z_start_m, double z_full_m,
-                                 double max_attn_db = 10.0);
+DepthProfile ram_absorbing_layer(double seabed_attn_db, double z_start_m, double z_full_m, double max_attn_db = 10.0);
 
 }  // namespace areabench::pe

@@ -23,7 +23,6 @@ struct RangeWindow {
 RangeWindow interpolation_window(double r0_m, double dr_m, int n_steps);
 
 // Eq. 5.22 window (see above). alpha >= 0, n_sigma > 0; r0 as for interpolation_window.
-RangeWindow range_average_window(double r0_m, double alpha, double n_sigma, double dr_m,
-                                 int n_steps);
+RangeWindow range_average_window(double r0_m, double alpha, double n_sigma, double dr_m, int n_steps);
 
 }  // namespace areabench::pe

@@ -33,14 +33,14 @@ namespace areabench::pe {
 
 // Derived grid quantities (RAM names).
 struct GridInfo {
-  int nz = 0;            // RAM nz: grid points 1..nz+2
-  int n = 0;             // nz + 2
+  int nz = 0;  // RAM nz: grid points 1..nz+2
+  int n = 0;   // nz + 2
   double dz_m = 0.0;
   double dr_m = 0.0;
-  double omega = 0.0;    // rad/s
-  double k0 = 0.0;       // omega / c0, 1/m
-  int n_steps = 0;       // number of march ranges r_k = k·dr, k = 1..n_steps
-  int nzplt = 0;         // RAM tl.grid: points I = ndz, 2·ndz, ..., <= nzplt
+  double omega = 0.0;                                   // rad/s
+  double k0 = 0.0;                                      // omega / c0, 1/m
+  int n_steps = 0;                                      // number of march ranges r_k = k·dr, k = 1..n_steps
+  int nzplt = 0;                                        // RAM tl.grid: points I = ndz, 2·ndz, ..., <= nzplt
   double depth(int i) const { return (i - 1) * dz_m; }  // depth of 1-based point i, m
 };
 
@@ -51,9 +51,9 @@ struct DepthSampler {
 };
 
 struct OutputRequest {
-  bool ram_line = true;    // TL at Config::receiver_depth_m at every march range (tl.line)
+  bool ram_line = true;         // TL at Config::receiver_depth_m at every march range (tl.line)
   bool line_every_ndr = false;  // tl.line only at every ndr-th march range (RAM 1.5 writes all)
-  bool ram_grid = false;   // RAM tl.grid: every ndr-th range, points I = ndz, 2ndz, .. <= nzplt
+  bool ram_grid = false;        // RAM tl.grid: every ndr-th range, points I = ndz, 2ndz, .. <= nzplt
   // Receiver grid for tl_db / tlr_db. Ranges in [dr, n_steps·dr]; depths inside the grid.
   std::vector<double> receiver_ranges_m;
   std::vector<double> receiver_depths_m;
@@ -105,9 +105,7 @@ class Solver {
 
   // Sampler for depth z (0 <= z < (n-1)·dz; throws std::invalid_argument otherwise).
   DepthSampler sampler(double z_m) const;
-  cplx psi(const DepthSampler& s) const {
-    return (1.0 - s.w) * pc_.f3[s.i] * u_[s.i] + s.w * pc_.f3[s.i + 1] * u_[s.i + 1];
-  }
+  cplx psi(const DepthSampler& s) const { return (1.0 - s.w) * pc_.f3[s.i] * u_[s.i] + s.w * pc_.f3[s.i + 1] * u_[s.i + 1]; }
   // psi at grid point i (1-based).
   cplx psi(int i) const { return pc_.f3[i] * u_[i]; }
   // |p|² at the current range.
@@ -129,8 +127,7 @@ class Solver {
   struct StageObserver {
     virtual ~StageObserver() = default;
     virtual void on_source(const std::vector<cplx>& u0) = 0;
-    virtual void on_stage(int phase, int j, const StageMatrices& m, const cplx* u_in,
-                          const cplx* u_out) = 0;
+    virtual void on_stage(int phase, int j, const StageMatrices& m, const cplx* u_in, const cplx* u_out) = 0;
   };
   void set_observer(StageObserver* obs) { observer_ = obs; }
   // Portable factorisation kernels instead of the AVX2 ones (tridiag.hpp: bit-identical; for
@@ -152,7 +149,7 @@ class Solver {
   double eta_ = 0.0;
   std::vector<double> cw_, cb_, rhob_, attn_, alpw_, ksqw_, alpb_;
   std::vector<cplx> ksqb_;
-  std::vector<int> wz_idx_;      // SoundSpeedGrid depth bracket per point
+  std::vector<int> wz_idx_;  // SoundSpeedGrid depth bracket per point
   std::vector<double> wz_w_;
   PointCoefficients pc_;
   PadeCoefficients pade_;

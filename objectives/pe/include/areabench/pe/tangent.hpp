@@ -33,7 +33,6 @@ struct TangentOptions {
 // problem.environment.water_field must hold a SoundSpeedGrid; request supplies the receiver
 // grid (receiver_ranges_m, receiver_depths_m) and α; its other fields are ignored.
 // Throws std::invalid_argument on a bad problem or request.
-TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request,
-                       const TangentOptions& options = {});
+TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request, const TangentOptions& options = {});
 
 }  // namespace areabench::pe

@@ -68,8 +68,7 @@ class StageMatrices {
   // their previous (factored) values, which stay valid iff the point coefficients they depend
   // on did not change. Requires 2 <= iz <= n-2, 2 <= i1 <= iz+1 <= i2 <= n-1, pade.num/den of
   // size terms(). Allocation-free.
-  void assemble(const PointCoefficients& pc, const PadeCoefficients& pade, double k0, double dz,
-                int iz, int i1, int i2);
+  void assemble(const PointCoefficients& pc, const PadeCoefficients& pade, double k0, double dz, int iz, int i1, int i2);
 
   // u <- R_j^{-1} S_j u for stage j (0-based). u, work: 1-based arrays of size n+1 with
   // u[1] = u[n] = 0. Allocation-free.
@@ -84,16 +83,15 @@ class StageMatrices {
   //   dw = R_j^{-1} ( S_j du + dA·(num_j·u - den_j·w) ),
   // computed in place in du. u_in, u_out: primal input and output of the stage. dA may be
   // null (no perturbation of this step). Allocation-free.
-  void apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du, cplx* work,
-                           const OperatorRow* dA, int row_lo, int row_hi) const;
+  void apply_stage_tangent(int j, const cplx* u_in, const cplx* u_out, cplx* du, cplx* work, const OperatorRow* dA, int row_lo,
+                           int row_hi) const;
 
   // The same for k <= kMaxTangentBlock perturbations at once (du[b], work[b], dA[b],
   // row_lo[b], row_hi[b] for b < k); the k elimination sweeps run interleaved, which hides the
   // latency of the recurrences. Results are identical to k calls of apply_stage_tangent.
   static constexpr int kMaxTangentBlock = 8;
-  void apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k, cplx* const* du,
-                                 cplx* const* work, const OperatorRow* const* dA, const int* row_lo,
-                                 const int* row_hi) const;
+  void apply_stage_tangent_block(int j, const cplx* u_in, const cplx* u_out, int k, cplx* const* du, cplx* const* work,
+                                 const OperatorRow* const* dA, const int* row_lo, const int* row_hi) const;
 
   // Portable (scalar) code instead of the AVX2 kernels; both give bit-identical results (the
   // SIMD path packs the same roundings), so this is for tests and A/B timings. Default: AVX2 when
@@ -108,13 +106,12 @@ class StageMatrices {
 
  private:
   void eliminate(int j, cplx* u, cplx* v) const;  // forward + pivot + back, rhs already in v
-  void tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v,
-                   const OperatorRow* dA, int row_lo, int row_hi) const;
+  void tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v, const OperatorRow* dA, int row_lo,
+                   int row_hi) const;
   template <int K>
   void eliminate_block(int j, cplx* const* u, cplx* const* v) const;
 
-  void forward_portable(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz,
-                        int j0);
+  void forward_portable(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz, int j0);
   void forward_avx2(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz);
   void forward_avx2_kernel(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i1, int iz);
   void backward_and_pivot(const PointCoefficients& pc, double dz, double a1, double a2, double a3, int i2, int iz);
