@@ -12,6 +12,7 @@ packages=(build-essential cmake ninja-build ccache pkg-config git
   libnetcdf-dev netcdf-bin ferret-datasets
   chromium-headless-shell  # the report is checked in headless Chromium (tests/report)
   time  # /usr/bin/time: per-rank CPU in bench/mpi/mpi_study.sh
+  clang-format-14 clang-tidy-14  # the C++ style checks (scripts/check_format.sh, check_tidy.sh; ctest style.*)
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest)  # python/
 # gnuplot without its X11/Qt recommendations: reports render SVG/PNG offline.
 packages_norec=(gnuplot-nox help2man)  # help2man: the man page (cmake/Install.cmake)

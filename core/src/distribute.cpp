@@ -29,7 +29,7 @@ struct Failure {
   std::string what, file, field, expected;
 };
 
-Failure describe(std::exception_ptr p) {
+Failure describe(const std::exception_ptr& p) {
   Failure f;
   if (!p) return f;
   try {
@@ -187,7 +187,7 @@ void Split::enter() {
   entered_ = true;
 }
 
-std::vector<double> Split::exchange(const std::vector<double>& rows, std::exception_ptr failure) {
+std::vector<double> Split::exchange(const std::vector<double>& rows, const std::exception_ptr& failure) {
   t_inside = false;
   entered_ = false;
   const long long seq = ++g_seq;

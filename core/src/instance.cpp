@@ -458,6 +458,270 @@ double tl_point_bound(const Instance& I) {
   return tl_nr * ((X.tl_max_depth_m > 0 ? X.tl_max_depth_m : deepest_seabed_m(I)) / X.tl_depth_step_m + 1);
 }
 
+namespace {
+
+// Names and descriptions reach reports, plots and terminals: one printable line each.
+void check_printable(const std::string& file, const std::string& v, const std::string& key, size_t max_len) {
+  for (unsigned char c : v)
+    if (c < 0x20 || c == 0x7f)
+      throw InputError(file, key, "expected printable text without control characters (newline, tab, escape, ...)");
+  if (v.size() > max_len) throw InputError(file, key, "expected at most " + std::to_string(max_len) + " bytes");
+}
+
+void read_section(const JNode& s, Instance& I) {
+  s.only({"max_range_m", "bathymetry_m", "sediment"});
+  I.section.max_range_m = s.at("max_range_m").in_range(0, kMaxRange, "m", true);
+  I.section.bathymetry_m = read_bathymetry(s.at("bathymetry_m"), I.section.max_range_m);
+  auto sed = s.opt("sediment");
+  if (sed) sed->only({"sound_speed_m_s", "density_g_cm3", "attenuation_db_per_lambda"});
+  auto prof = [&](const char* key, double def, const YRange& yr) {
+    if (sed)
+      if (auto p = sed->opt(key)) return read_curve_or_const(*p, key, yr);
+    Curve c;
+    c.pts.emplace_back(0.0, def);
+    return c;
+  };
+  // Fluid seabeds: soft mud to rock.
+  I.section.sediment_sound_speed_m_s = prof("sound_speed_m_s", 1700.0, YRange{1000, 6000, false, "m/s"});
+  I.section.sediment_density_g_cm3 = prof("density_g_cm3", 1.5, YRange{1, 5, false, "g/cm^3"});
+  I.section.sediment_attenuation_db_per_lambda = prof("attenuation_db_per_lambda", 0.5, YRange{0, 50, false, "dB/lambda"});
+}
+
+void read_auv(const JNode& a, Instance& I) {
+  a.only({"speed_m_s", "ctd_rate_hz", "max_pitch_deg", "depth_min_m", "depth_max_m", "seabed_clearance_m", "start_depth_m"});
+  auto& A = I.auv;
+  A.speed_m_s = a.range_or("speed_m_s", A.speed_m_s, 0, 100, "m/s", true);
+  A.ctd_rate_hz = a.range_or("ctd_rate_hz", A.ctd_rate_hz, 0, 1e4, "Hz", true);
+  A.max_pitch_deg = a.at("max_pitch_deg").positive();
+  if (A.max_pitch_deg >= 90) a.at("max_pitch_deg").fail("expected a pitch in (0, 90) degrees");
+  A.depth_min_m = a.at("depth_min_m").in_range(0, kMaxDepth, "m");
+  A.depth_max_m = a.at("depth_max_m").in_range(0, kMaxDepth, "m", true);
+  if (!(A.depth_max_m > A.depth_min_m))
+    a.at("depth_max_m").fail("expected depth_max_m (LB) > depth_min_m (UB) = " + num(A.depth_min_m));
+  A.seabed_clearance_m = a.range_or("seabed_clearance_m", A.seabed_clearance_m, 0, kMaxDepth, "m");
+  A.start_depth_m = a.range_or("start_depth_m", A.depth_min_m, 0, kMaxDepth, "m");
+  if (A.start_depth_m > A.depth_max_m) a.at("start_depth_m").fail("expected start depth <= depth_max_m");
+  if (A.start_depth_m + A.seabed_clearance_m > I.section.seabed_depth(0))
+    a.at("start_depth_m").fail("expected the start to keep the seabed clearance at r = 0");
+}
+
+// The graph's spacing, and its size checked before it is built.
+void read_graph(const JNode& g, Instance& I, const std::string& file) {
+  g.only({"stage_spacing_m", "level_spacing_m"});
+  I.graph.stage_spacing_m = g.at("stage_spacing_m").positive();
+  I.graph.level_spacing_m = g.at("level_spacing_m").positive();
+  const double N = I.section.max_range_m / I.graph.stage_spacing_m;
+  if (std::abs(N - std::round(N)) > 1e-6 * std::max(1.0, N) || std::round(N) < 1)
+    g.at("stage_spacing_m").fail("expected a divisor of section.max_range_m (an integer number >= 1 of stages)");
+  if (std::round(N) > 10000) g.at("stage_spacing_m").fail("expected at most 10000 stages (a fixed limit)");
+  const double levels = (I.auv.depth_max_m - I.auv.depth_min_m) / I.graph.level_spacing_m;
+  if (!(levels <= 10000)) g.at("level_spacing_m").fail("expected at most 10000 depth levels (a fixed limit)");
+  // Graph size before it is built (doubles: no overflow). Every stage tests every pair of
+  // levels; a node has at most 2·floor(Δr·tan θ / VR) + 1 successors.
+  const Limits lim = limits();
+  const double N_st = std::round(N), L = std::floor(levels + 1e-9) + 1;
+  const double fan = std::min(
+      L,
+      2 * std::floor(I.graph.stage_spacing_m * std::tan(I.auv.max_pitch_deg * M_PI / 180) / I.graph.level_spacing_m + 1e-9) + 1);
+  const double arcs = N_st * L * fan + L;
+  check_limit(file, "graph.level_spacing_m", "the number of graph arcs (stages x levels x reachable levels)", arcs, lim.max_arcs,
+              "AREABENCH_MAX_ARCS");
+  check_limit(file, "graph.level_spacing_m", "the level pairs tested while building the graph (stages x levels^2)", N_st * L * L,
+              10 * lim.max_arcs, "AREABENCH_MAX_ARCS (x10)");
+  // Exact path counts: one big-number addition per arc, of about N·log2(fan) bits.
+  check_work(file, "graph", "exact path counting (arcs x 64-bit words of the path count)",
+             arcs * (N_st * std::log2(fan + 1) / 64 + 1));
+}
+
+void read_oa_grid(const JNode& o, Instance& I) {
+  o.only({"range_step_m", "depth_step_m"});
+  I.oa.range_step_m = o.at("range_step_m").positive();
+  I.oa.depth_step_m = o.at("depth_step_m").positive();
+  const double nodes = (I.section.max_range_m / I.oa.range_step_m + 1) * (I.auv.depth_max_m / I.oa.depth_step_m + 2);
+  if (!(nodes <= 2e6)) {
+    const bool depth = I.auv.depth_max_m / I.oa.depth_step_m > I.section.max_range_m / I.oa.range_step_m;
+    o.at(depth ? "depth_step_m" : "range_step_m")
+        .fail("expected an OA grid of at most 2e6 nodes (a fixed limit), got about " + num(nodes));
+  }
+}
+
+// CTD samples and OA data of one path, before any is taken (doubles: no overflow). A segment
+// is at most Δr / cos θ long and crosses at most Δr/dr_oa + Δz/dz_oa + 1 OA cells.
+double max_path_data(const Instance& I, const std::string& file) {
+  const Limits lim = limits();
+  const double N = I.stages(), dr = I.graph.stage_spacing_m;
+  const double dz = std::min(dr * std::tan(I.auv.max_pitch_deg * M_PI / 180), I.auv.depth_max_m - I.auv.depth_min_m);
+  const double seg = std::hypot(dr, dz);
+  const double samples = N * (std::ceil(seg / I.auv.sample_spacing_m()) + 1) + 1;
+  // Blame the one further from its default (1 Hz, 1.54 m/s).
+  const std::string field = I.auv.ctd_rate_hz / 1.0 > 1.54 / I.auv.speed_m_s ? "auv.ctd_rate_hz" : "auv.speed_m_s";
+  check_limit(file, field, "the CTD samples along one path (length / (speed_m_s / ctd_rate_hz))", samples, lim.max_samples,
+              "AREABENCH_MAX_SAMPLES");
+  const double cells = N * (dr / I.oa.range_step_m + dz / I.oa.depth_step_m + 2) + 1;
+  return std::min(samples, cells);
+}
+
+// The SVP prior (grid, mean and σ from arrays, CSV files or the thermocline model, Lr, Lz, Rω,
+// Λc2); CSV text read goes to csv_text (it enters the content hash).
+void read_svp(JNode p, Instance& I, const std::string& file, std::string& csv_text) {
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  p.only({"grid", "model", "mean_m_s", "sigma_m_s", "Lr_m", "Lz_m", "noise_variance_m2_s2", "unresolved_variance_m2_s2"});
+  JNode g = p.at("grid");
+  g.only({"ranges_m", "depths_m"});
+  Axis ar = read_axis(g.at("ranges_m")), az = read_axis(g.at("depths_m"));
+  if (ar.x.front() > 0 || ar.x.back() < I.section.max_range_m)
+    g.at("ranges_m").fail("expected the SVP ranges to cover [0, section.max_range_m]");
+  if (az.x.front() > I.auv.depth_min_m || az.x.back() < I.auv.depth_max_m)
+    g.at("depths_m").fail("expected the SVP depths to cover the AUV depth range [depth_min_m, depth_max_m]");
+  if (static_cast<double>(ar.size()) * az.size() > 200000) g.fail("expected at most 200000 SVP grid points");
+  const int nr = ar.size(), nz = az.size();
+  std::optional<ThermoclineModel> model;
+  if (auto m = p.opt("model")) model = read_model(*m);
+  auto field = [&](const char* key, bool is_mean) {
+    Field2D f;
+    f.r = ar;
+    f.z = az;
+    if (auto v = p.opt(key)) {
+      f.v = read_values(*v, nr, nz, dir, &csv_text);
+    } else if (model) {
+      f.v.resize(nr, nz);
+      for (int i = 0; i < nr; ++i)
+        for (int j = 0; j < nz; ++j) f.v(i, j) = is_mean ? model->mean(ar.x[i], az.x[j]) : model->sigma(ar.x[i], az.x[j]);
+    } else {
+      p.fail(std::string("expected either 'model' or '") + key + "'");
+    }
+    return f;
+  };
+  I.svp.mean_m_s = field("mean_m_s", true);
+  I.svp.sigma_m_s = field("sigma_m_s", false);
+  I.svp.model = model ? "thermocline" : (p.opt("mean_m_s") && p.at("mean_m_s").is_object() ? "csv" : "arrays");
+  for (int i = 0; i < nr; ++i)
+    for (int j = 0; j < nz; ++j) {
+      const double c = I.svp.mean_m_s.v(i, j), s = I.svp.sigma_m_s.v(i, j);
+      const std::string at = "[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+      if (!(c >= 1300 && c <= 1800))
+        throw InputError(file, "svp.mean_m_s" + at, "expected a sea-water sound speed in [1300, 1800] m/s, got " + num(c));
+      if (!(s >= 0 && s <= 100))
+        throw InputError(file, "svp.sigma_m_s" + at, "expected a standard deviation in [0, 100] m/s, got " + num(s));
+    }
+  I.svp.Lr_m = p.at("Lr_m").in_range(0, kMaxCoord, "m", true);
+  I.svp.Lz_m = p.at("Lz_m").in_range(0, kMaxDepth, "m", true);
+  // (m/s)²: a standard deviation of at most 100 m/s, as sigma_m_s.
+  // At least 1e-8 (m/s)² (a 1e-4 m/s CTD): a smaller Rω makes Cov(d',d') numerically singular.
+  I.svp.noise_variance = p.at("noise_variance_m2_s2").in_range(1e-8, 1e4, "(m/s)^2");
+  I.svp.unresolved_variance = p.range_or("unresolved_variance_m2_s2", 0.0, 0, 1e4, "(m/s)^2");
+}
+
+void check_oa_memory(const Instance& I, const std::string& file, double max_data) {
+  // OA memory of one evaluation, M = OA data of the longest path, plus the range/depth
+  // correlation tables. Dense (AREABENCH_OA=dense): Cov(d',d') (M x M, and its Cholesky factor)
+  // and Cov(c1,d') (SVP points x M). Banded (the default, objectives/oa/src/banded_oa.cpp): the
+  // factor's panels M x W, its window (W + 256)², one column block's solve (64 x 4R of data)
+  // and the per-point sums, W = the data within the range cut R of one datum plus a 64-row
+  // block; R = 10.5 Lr (rho_cut = 1e-24, below what the default tolerance picks on sections
+  // of up to 10^6 data with σ/√Rω up to 10^4).
+  const int nr = I.svp.sigma_m_s.r.size(), nz = I.svp.sigma_m_s.z.size();
+  const double n_svp = static_cast<double>(nr) * nz;
+  const double oa_nr = I.section.max_range_m / I.oa.range_step_m + 2, oa_nz = I.auv.depth_max_m / I.oa.depth_step_m + 3;
+  const char* oa_env = std::getenv("AREABENCH_OA");
+  const bool dense_oa = oa_env && std::string(oa_env) == "dense";
+  double oa_bytes = 8.0 * (nr * oa_nr + nz * oa_nz + 4 * oa_nr * oa_nz);
+  if (dense_oa) {
+    oa_bytes += 8.0 * (2 * max_data * max_data + 2 * n_svp * max_data);
+  } else {
+    const double per_m = max_data / std::max(I.section.max_range_m, 1.0);  // data per metre of range
+    const double r_cut = 10.5 * I.svp.Lr_m;
+    const double W = std::min(max_data, per_m * (r_cut + I.graph.stage_spacing_m) + 64);
+    const double chunk_rows = std::min(max_data, per_m * 4 * r_cut + 128);
+    oa_bytes += 8.0 * (max_data * W + (W + 256) * (W + 256) + 64 * chunk_rows + 2 * n_svp) + 4.0 * 8 * max_data;
+  }
+  check_memory(file, "oa_grid",
+               std::string("objective analysis of one path (") + (dense_oa ? "dense, " : "banded, ") +
+                   std::to_string(static_cast<long long>(max_data)) + " OA data, " +
+                   std::to_string(static_cast<long long>(n_svp)) + " SVP points)",
+               oa_bytes);
+}
+
+void read_acoustics(const JNode& a, Instance& I) {
+  a.only({"frequency_hz", "hydrophone_depth_m", "tl_grid", "alpha", "tl_weights", "pe"});
+  auto& X = I.acoustics;
+  X.frequency_hz = a.at("frequency_hz").in_range(0, 1e5, "Hz", true);
+  X.hydrophone_depth_m = a.at("hydrophone_depth_m").in_range(0, kMaxDepth, "m", true);
+  if (X.hydrophone_depth_m >= I.section.seabed_depth(0))
+    a.at("hydrophone_depth_m").fail("expected a hydrophone above the seabed at r = 0");
+  if (auto t = a.opt("tl_grid")) {
+    t->only({"range_step_m", "depth_step_m", "min_range_m", "max_depth_m"});
+    X.tl_range_step_m = t->range_or("range_step_m", X.tl_range_step_m, 0, kMaxRange, "m", true);
+    X.tl_depth_step_m = t->range_or("depth_step_m", X.tl_depth_step_m, 0, kMaxDepth, "m", true);
+    X.tl_min_range_m = t->range_or("min_range_m", 0, 0, I.section.max_range_m, "m (0 to section.max_range_m)");
+    X.tl_max_depth_m = t->range_or("max_depth_m", 0, 0, kMaxDepth, "m");
+  }
+  X.alpha = a.range_or("alpha", X.alpha, 0, 1, "");
+  X.tl_weights = a.string_or("tl_weights", X.tl_weights);
+  if (X.tl_weights != "cell_area" && X.tl_weights != "uniform") a.at("tl_weights").fail("expected \"cell_area\" or \"uniform\"");
+  if (auto pe = a.opt("pe")) {
+    pe->only({"dr_m", "dz_m", "pade_terms", "stability_constraints", "stability_range_m", "c0_m_s", "max_depth_m",
+              "absorbing_layer_m"});
+    auto& P = X.pe;
+    P.dr_m = pe->range_or("dr_m", P.dr_m, 0, I.section.max_range_m, "m (at most section.max_range_m)", true);
+    P.dz_m = pe->range_or("dz_m", P.dz_m, 0, kMaxDepth, "m", true);
+    if (auto v = pe->opt("pade_terms")) {
+      P.pade_terms = static_cast<int>(v->integer());
+      if (P.pade_terms < 1 || P.pade_terms > 10) v->fail("expected an integer in [1, 10]");
+    }
+    if (auto v = pe->opt("stability_constraints")) {
+      P.stability_constraints = static_cast<int>(v->integer());
+      if (P.stability_constraints < 0 || P.stability_constraints > 2) v->fail("expected 0, 1 or 2 (RAM's ns)");
+    }
+    P.stability_range_m = pe->range_or("stability_range_m", 0, 0, kMaxRange, "m");
+    // The Padé coefficients are computed for k0 = 2πf/c0: a reference far from sea-water
+    // speeds makes their system singular.
+    P.c0_m_s = pe->range_or("c0_m_s", P.c0_m_s, 1000, 6000, "m/s");
+    P.max_depth_m = pe->range_or("max_depth_m", 0, 0, 2 * kMaxDepth, "m");
+    P.absorbing_layer_m = pe->range_or("absorbing_layer_m", 0, 0, 2 * kMaxDepth, "m");
+  }
+}
+
+// PE and TL-Jacobian size before any is allocated (doubles: no overflow).
+void check_acoustic_sizes(const Instance& I, const std::string& file) {
+  const auto& X = I.acoustics;
+  const auto& P = X.pe;
+  const double nz = pe_depth_points(I), nr = I.section.max_range_m / P.dr_m + 1;
+  const double tl_nr = I.section.max_range_m / X.tl_range_step_m + 1;
+  const double tl_nz = tl_point_bound(I) / tl_nr;
+  const double n_svp = static_cast<double>(I.svp.sigma_m_s.v.size());
+  check_limit(file, "acoustics.tl_grid.depth_step_m", "TL grid points (ranges x depths)", tl_nr * tl_nz, 1e6, "");
+  check_memory(file, "acoustics.pe.dz_m",
+               "the PE depth grid (" + std::to_string(static_cast<long long>(nz)) + " points, " + std::to_string(P.pade_terms) +
+                   " Pade terms)",
+               16.0 * nz * (4.0 * P.pade_terms + 16));
+  check_work(file, "acoustics.pe.dr_m", "one PE march (range steps x depth points x Pade terms)", nr * nz * P.pade_terms);
+  check_memory(file, "acoustics.tl_grid", "the TL Jacobians A = dTL/dc and dTLr/dc (TL points x SVP points)",
+               8.0 * 4 * tl_nr * tl_nz * n_svp);
+}
+
+void read_best_known(const JNode& b, Instance& I, const std::string& file) {
+  for (size_t i = 0; i < b.size(); ++i) {
+    JNode e = b[i];
+    e.only({"objective", "value", "path_m", "solver"});
+    BestKnown k;
+    k.objective = e.at("objective").string();
+    k.value = e.at("value").number();
+    if (auto p = e.opt("path_m")) {
+      if (p->size() > 100001) p->fail("expected at most 100001 depths");
+      k.path_m = p->numbers();
+      for (size_t j = 0; j < k.path_m.size(); ++j)
+        if (std::abs(k.path_m[j]) > kMaxDepth) (*p)[j].fail("expected a depth within [-11000, 11000] m");
+    }
+    k.solver = e.string_or("solver", "");
+    check_printable(file, k.objective, "best_known.objective", 200);
+    check_printable(file, k.solver, "best_known.solver", 200);
+    I.best_known.push_back(std::move(k));
+  }
+}
+
+}  // namespace
+
 Instance parse_instance(const std::string& text, const std::string& file) {
   const json doc = detail::parse_json_text(text, file);
   JNode root(doc, "", file);
@@ -469,196 +733,20 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   I.file = file;
   I.name = root.string_or("name", std::filesystem::path(file).stem().string());
   I.description = root.string_or("description", "");
-  // Names and descriptions reach reports, plots and terminals: one printable line each.
-  auto printable = [&](const std::string& v, const char* key, size_t max_len) {
-    for (unsigned char c : v)
-      if (c < 0x20 || c == 0x7f)
-        throw InputError(file, key, "expected printable text without control characters (newline, tab, escape, ...)");
-    if (v.size() > max_len) throw InputError(file, key, "expected at most " + std::to_string(max_len) + " bytes");
-  };
-  printable(I.name, "name", 200);
-  printable(I.description, "description", 10000);
+  check_printable(file, I.name, "name", 200);
+  check_printable(file, I.description, "description", 10000);
   if (I.name.empty() || I.name.find_first_not_of(' ') == std::string::npos)
     throw InputError(file, "name", "expected a non-empty name");
-  const std::string dir = std::filesystem::path(file).parent_path().string();
 
-  // section
-  {
-    JNode s = root.at("section");
-    s.only({"max_range_m", "bathymetry_m", "sediment"});
-    I.section.max_range_m = s.at("max_range_m").in_range(0, kMaxRange, "m", true);
-    I.section.bathymetry_m = read_bathymetry(s.at("bathymetry_m"), I.section.max_range_m);
-    auto sed = s.opt("sediment");
-    if (sed) sed->only({"sound_speed_m_s", "density_g_cm3", "attenuation_db_per_lambda"});
-    auto prof = [&](const char* key, double def, const YRange& yr) {
-      if (sed)
-        if (auto p = sed->opt(key)) return read_curve_or_const(*p, key, yr);
-      Curve c;
-      c.pts.emplace_back(0.0, def);
-      return c;
-    };
-    // Fluid seabeds: soft mud to rock.
-    I.section.sediment_sound_speed_m_s = prof("sound_speed_m_s", 1700.0, YRange{1000, 6000, false, "m/s"});
-    I.section.sediment_density_g_cm3 = prof("density_g_cm3", 1.5, YRange{1, 5, false, "g/cm^3"});
-    I.section.sediment_attenuation_db_per_lambda = prof("attenuation_db_per_lambda", 0.5, YRange{0, 50, false, "dB/lambda"});
-  }
-
-  // auv
-  {
-    JNode a = root.at("auv");
-    a.only({"speed_m_s", "ctd_rate_hz", "max_pitch_deg", "depth_min_m", "depth_max_m", "seabed_clearance_m", "start_depth_m"});
-    auto& A = I.auv;
-    A.speed_m_s = a.range_or("speed_m_s", A.speed_m_s, 0, 100, "m/s", true);
-    A.ctd_rate_hz = a.range_or("ctd_rate_hz", A.ctd_rate_hz, 0, 1e4, "Hz", true);
-    A.max_pitch_deg = a.at("max_pitch_deg").positive();
-    if (A.max_pitch_deg >= 90) a.at("max_pitch_deg").fail("expected a pitch in (0, 90) degrees");
-    A.depth_min_m = a.at("depth_min_m").in_range(0, kMaxDepth, "m");
-    A.depth_max_m = a.at("depth_max_m").in_range(0, kMaxDepth, "m", true);
-    if (!(A.depth_max_m > A.depth_min_m))
-      a.at("depth_max_m").fail("expected depth_max_m (LB) > depth_min_m (UB) = " + num(A.depth_min_m));
-    A.seabed_clearance_m = a.range_or("seabed_clearance_m", A.seabed_clearance_m, 0, kMaxDepth, "m");
-    A.start_depth_m = a.range_or("start_depth_m", A.depth_min_m, 0, kMaxDepth, "m");
-    if (A.start_depth_m > A.depth_max_m) a.at("start_depth_m").fail("expected start depth <= depth_max_m");
-    if (A.start_depth_m + A.seabed_clearance_m > I.section.seabed_depth(0))
-      a.at("start_depth_m").fail("expected the start to keep the seabed clearance at r = 0");
-  }
-
-  // graph
-  {
-    JNode g = root.at("graph");
-    g.only({"stage_spacing_m", "level_spacing_m"});
-    I.graph.stage_spacing_m = g.at("stage_spacing_m").positive();
-    I.graph.level_spacing_m = g.at("level_spacing_m").positive();
-    const double N = I.section.max_range_m / I.graph.stage_spacing_m;
-    if (std::abs(N - std::round(N)) > 1e-6 * std::max(1.0, N) || std::round(N) < 1)
-      g.at("stage_spacing_m").fail("expected a divisor of section.max_range_m (an integer number >= 1 of stages)");
-    if (std::round(N) > 10000) g.at("stage_spacing_m").fail("expected at most 10000 stages (a fixed limit)");
-    const double levels = (I.auv.depth_max_m - I.auv.depth_min_m) / I.graph.level_spacing_m;
-    if (!(levels <= 10000)) g.at("level_spacing_m").fail("expected at most 10000 depth levels (a fixed limit)");
-    // Graph size before it is built (doubles: no overflow). Every stage tests every pair of
-    // levels; a node has at most 2·floor(Δr·tan θ / VR) + 1 successors.
-    const Limits lim = limits();
-    const double N_st = std::round(N), L = std::floor(levels + 1e-9) + 1;
-    const double fan = std::min(
-        L, 2 * std::floor(I.graph.stage_spacing_m * std::tan(I.auv.max_pitch_deg * M_PI / 180) / I.graph.level_spacing_m + 1e-9) +
-               1);
-    const double arcs = N_st * L * fan + L;
-    check_limit(file, "graph.level_spacing_m", "the number of graph arcs (stages x levels x reachable levels)", arcs,
-                lim.max_arcs, "AREABENCH_MAX_ARCS");
-    check_limit(file, "graph.level_spacing_m", "the level pairs tested while building the graph (stages x levels^2)",
-                N_st * L * L, 10 * lim.max_arcs, "AREABENCH_MAX_ARCS (x10)");
-    // Exact path counts: one big-number addition per arc, of about N·log2(fan) bits.
-    check_work(file, "graph", "exact path counting (arcs x 64-bit words of the path count)",
-               arcs * (N_st * std::log2(fan + 1) / 64 + 1));
-  }
-
-  // oa grid
-  {
-    JNode o = root.at("oa_grid");
-    o.only({"range_step_m", "depth_step_m"});
-    I.oa.range_step_m = o.at("range_step_m").positive();
-    I.oa.depth_step_m = o.at("depth_step_m").positive();
-    const double nodes = (I.section.max_range_m / I.oa.range_step_m + 1) * (I.auv.depth_max_m / I.oa.depth_step_m + 2);
-    if (!(nodes <= 2e6)) {
-      const bool depth = I.auv.depth_max_m / I.oa.depth_step_m > I.section.max_range_m / I.oa.range_step_m;
-      o.at(depth ? "depth_step_m" : "range_step_m")
-          .fail("expected an OA grid of at most 2e6 nodes (a fixed limit), got about " + num(nodes));
-    }
-  }
-
-  // CTD samples and OA data of one path, before any is taken (doubles: no overflow). A segment
-  // is at most Δr / cos θ long and crosses at most Δr/dr_oa + Δz/dz_oa + 1 OA cells.
-  double max_data = 0;
-  {
-    const Limits lim = limits();
-    const double N = I.stages(), dr = I.graph.stage_spacing_m;
-    const double dz = std::min(dr * std::tan(I.auv.max_pitch_deg * M_PI / 180), I.auv.depth_max_m - I.auv.depth_min_m);
-    const double seg = std::hypot(dr, dz);
-    const double samples = N * (std::ceil(seg / I.auv.sample_spacing_m()) + 1) + 1;
-    // Blame the one further from its default (1 Hz, 1.54 m/s).
-    const std::string field = I.auv.ctd_rate_hz / 1.0 > 1.54 / I.auv.speed_m_s ? "auv.ctd_rate_hz" : "auv.speed_m_s";
-    check_limit(file, field, "the CTD samples along one path (length / (speed_m_s / ctd_rate_hz))", samples, lim.max_samples,
-                "AREABENCH_MAX_SAMPLES");
-    const double cells = N * (dr / I.oa.range_step_m + dz / I.oa.depth_step_m + 2) + 1;
-    max_data = std::min(samples, cells);
-  }
-
-  // svp prior
+  // In this order: each block's checks read the blocks before it.
+  read_section(root.at("section"), I);
+  read_auv(root.at("auv"), I);
+  read_graph(root.at("graph"), I, file);
+  read_oa_grid(root.at("oa_grid"), I);
+  const double max_data = max_path_data(I, file);
   std::string csv_text;
-  {
-    JNode p = root.at("svp");
-    p.only({"grid", "model", "mean_m_s", "sigma_m_s", "Lr_m", "Lz_m", "noise_variance_m2_s2", "unresolved_variance_m2_s2"});
-    JNode g = p.at("grid");
-    g.only({"ranges_m", "depths_m"});
-    Axis ar = read_axis(g.at("ranges_m")), az = read_axis(g.at("depths_m"));
-    if (ar.x.front() > 0 || ar.x.back() < I.section.max_range_m)
-      g.at("ranges_m").fail("expected the SVP ranges to cover [0, section.max_range_m]");
-    if (az.x.front() > I.auv.depth_min_m || az.x.back() < I.auv.depth_max_m)
-      g.at("depths_m").fail("expected the SVP depths to cover the AUV depth range [depth_min_m, depth_max_m]");
-    if (static_cast<double>(ar.size()) * az.size() > 200000) g.fail("expected at most 200000 SVP grid points");
-    const int nr = ar.size(), nz = az.size();
-    std::optional<ThermoclineModel> model;
-    if (auto m = p.opt("model")) model = read_model(*m);
-    auto field = [&](const char* key, bool is_mean) {
-      Field2D f;
-      f.r = ar;
-      f.z = az;
-      if (auto v = p.opt(key)) {
-        f.v = read_values(*v, nr, nz, dir, &csv_text);
-      } else if (model) {
-        f.v.resize(nr, nz);
-        for (int i = 0; i < nr; ++i)
-          for (int j = 0; j < nz; ++j) f.v(i, j) = is_mean ? model->mean(ar.x[i], az.x[j]) : model->sigma(ar.x[i], az.x[j]);
-      } else {
-        p.fail(std::string("expected either 'model' or '") + key + "'");
-      }
-      return f;
-    };
-    I.svp.mean_m_s = field("mean_m_s", true);
-    I.svp.sigma_m_s = field("sigma_m_s", false);
-    I.svp.model = model ? "thermocline" : (p.opt("mean_m_s") && p.at("mean_m_s").is_object() ? "csv" : "arrays");
-    for (int i = 0; i < nr; ++i)
-      for (int j = 0; j < nz; ++j) {
-        const double c = I.svp.mean_m_s.v(i, j), s = I.svp.sigma_m_s.v(i, j);
-        const std::string at = "[" + std::to_string(i) + "][" + std::to_string(j) + "]";
-        if (!(c >= 1300 && c <= 1800))
-          throw InputError(file, "svp.mean_m_s" + at, "expected a sea-water sound speed in [1300, 1800] m/s, got " + num(c));
-        if (!(s >= 0 && s <= 100))
-          throw InputError(file, "svp.sigma_m_s" + at, "expected a standard deviation in [0, 100] m/s, got " + num(s));
-      }
-    I.svp.Lr_m = p.at("Lr_m").in_range(0, kMaxCoord, "m", true);
-    I.svp.Lz_m = p.at("Lz_m").in_range(0, kMaxDepth, "m", true);
-    // (m/s)²: a standard deviation of at most 100 m/s, as sigma_m_s.
-    // At least 1e-8 (m/s)² (a 1e-4 m/s CTD): a smaller Rω makes Cov(d',d') numerically singular.
-    I.svp.noise_variance = p.at("noise_variance_m2_s2").in_range(1e-8, 1e4, "(m/s)^2");
-    I.svp.unresolved_variance = p.range_or("unresolved_variance_m2_s2", 0.0, 0, 1e4, "(m/s)^2");
-    // OA memory of one evaluation, M = OA data of the longest path, plus the range/depth
-    // correlation tables. Dense (AREABENCH_OA=dense): Cov(d',d') (M x M, and its Cholesky factor)
-    // and Cov(c1,d') (SVP points x M). Banded (the default, objectives/oa/src/banded_oa.cpp): the
-    // factor's panels M x W, its window (W + 256)², one column block's solve (64 x 4R of data)
-    // and the per-point sums, W = the data within the range cut R of one datum plus a 64-row
-    // block; R = 10.5 Lr (rho_cut = 1e-24, below what the default tolerance picks on sections
-    // of up to 10^6 data with σ/√Rω up to 10^4).
-    const double n_svp = static_cast<double>(nr) * nz;
-    const double oa_nr = I.section.max_range_m / I.oa.range_step_m + 2, oa_nz = I.auv.depth_max_m / I.oa.depth_step_m + 3;
-    const char* oa_env = std::getenv("AREABENCH_OA");
-    const bool dense_oa = oa_env && std::string(oa_env) == "dense";
-    double oa_bytes = 8.0 * (nr * oa_nr + nz * oa_nz + 4 * oa_nr * oa_nz);
-    if (dense_oa) {
-      oa_bytes += 8.0 * (2 * max_data * max_data + 2 * n_svp * max_data);
-    } else {
-      const double per_m = max_data / std::max(I.section.max_range_m, 1.0);  // data per metre of range
-      const double r_cut = 10.5 * I.svp.Lr_m;
-      const double W = std::min(max_data, per_m * (r_cut + I.graph.stage_spacing_m) + 64);
-      const double chunk_rows = std::min(max_data, per_m * 4 * r_cut + 128);
-      oa_bytes += 8.0 * (max_data * W + (W + 256) * (W + 256) + 64 * chunk_rows + 2 * n_svp) + 4.0 * 8 * max_data;
-    }
-    check_memory(file, "oa_grid",
-                 std::string("objective analysis of one path (") + (dense_oa ? "dense, " : "banded, ") +
-                     std::to_string(static_cast<long long>(max_data)) + " OA data, " +
-                     std::to_string(static_cast<long long>(n_svp)) + " SVP points)",
-                 oa_bytes);
-  }
+  read_svp(root.at("svp"), I, file, csv_text);
+  check_oa_memory(I, file, max_data);
 
   if (auto w = root.opt("weights")) {
     w->only({"svp"});
@@ -669,79 +757,11 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   I.has_acoustics = false;
   if (auto a = root.opt("acoustics")) {
     I.has_acoustics = true;
-    a->only({"frequency_hz", "hydrophone_depth_m", "tl_grid", "alpha", "tl_weights", "pe"});
-    auto& X = I.acoustics;
-    X.frequency_hz = a->at("frequency_hz").in_range(0, 1e5, "Hz", true);
-    X.hydrophone_depth_m = a->at("hydrophone_depth_m").in_range(0, kMaxDepth, "m", true);
-    if (X.hydrophone_depth_m >= I.section.seabed_depth(0))
-      a->at("hydrophone_depth_m").fail("expected a hydrophone above the seabed at r = 0");
-    if (auto t = a->opt("tl_grid")) {
-      t->only({"range_step_m", "depth_step_m", "min_range_m", "max_depth_m"});
-      X.tl_range_step_m = t->range_or("range_step_m", X.tl_range_step_m, 0, kMaxRange, "m", true);
-      X.tl_depth_step_m = t->range_or("depth_step_m", X.tl_depth_step_m, 0, kMaxDepth, "m", true);
-      X.tl_min_range_m = t->range_or("min_range_m", 0, 0, I.section.max_range_m, "m (0 to section.max_range_m)");
-      X.tl_max_depth_m = t->range_or("max_depth_m", 0, 0, kMaxDepth, "m");
-    }
-    X.alpha = a->range_or("alpha", X.alpha, 0, 1, "");
-    X.tl_weights = a->string_or("tl_weights", X.tl_weights);
-    if (X.tl_weights != "cell_area" && X.tl_weights != "uniform")
-      a->at("tl_weights").fail("expected \"cell_area\" or \"uniform\"");
-    if (auto pe = a->opt("pe")) {
-      pe->only({"dr_m", "dz_m", "pade_terms", "stability_constraints", "stability_range_m", "c0_m_s", "max_depth_m",
-                "absorbing_layer_m"});
-      auto& P = X.pe;
-      P.dr_m = pe->range_or("dr_m", P.dr_m, 0, I.section.max_range_m, "m (at most section.max_range_m)", true);
-      P.dz_m = pe->range_or("dz_m", P.dz_m, 0, kMaxDepth, "m", true);
-      if (auto v = pe->opt("pade_terms")) {
-        P.pade_terms = static_cast<int>(v->integer());
-        if (P.pade_terms < 1 || P.pade_terms > 10) v->fail("expected an integer in [1, 10]");
-      }
-      if (auto v = pe->opt("stability_constraints")) {
-        P.stability_constraints = static_cast<int>(v->integer());
-        if (P.stability_constraints < 0 || P.stability_constraints > 2) v->fail("expected 0, 1 or 2 (RAM's ns)");
-      }
-      P.stability_range_m = pe->range_or("stability_range_m", 0, 0, kMaxRange, "m");
-      // The Padé coefficients are computed for k0 = 2πf/c0: a reference far from sea-water
-      // speeds makes their system singular.
-      P.c0_m_s = pe->range_or("c0_m_s", P.c0_m_s, 1000, 6000, "m/s");
-      P.max_depth_m = pe->range_or("max_depth_m", 0, 0, 2 * kMaxDepth, "m");
-      P.absorbing_layer_m = pe->range_or("absorbing_layer_m", 0, 0, 2 * kMaxDepth, "m");
-    }
-    // PE and TL-Jacobian size before any is allocated (doubles: no overflow).
-    const auto& P = X.pe;
-    const double nz = pe_depth_points(I), nr = I.section.max_range_m / P.dr_m + 1;
-    const double tl_nr = I.section.max_range_m / X.tl_range_step_m + 1;
-    const double tl_nz = tl_point_bound(I) / tl_nr;
-    const double n_svp = static_cast<double>(I.svp.sigma_m_s.v.size());
-    check_limit(file, "acoustics.tl_grid.depth_step_m", "TL grid points (ranges x depths)", tl_nr * tl_nz, 1e6, "");
-    check_memory(file, "acoustics.pe.dz_m",
-                 "the PE depth grid (" + std::to_string(static_cast<long long>(nz)) + " points, " + std::to_string(P.pade_terms) +
-                     " Pade terms)",
-                 16.0 * nz * (4.0 * P.pade_terms + 16));
-    check_work(file, "acoustics.pe.dr_m", "one PE march (range steps x depth points x Pade terms)", nr * nz * P.pade_terms);
-    check_memory(file, "acoustics.tl_grid", "the TL Jacobians A = dTL/dc and dTLr/dc (TL points x SVP points)",
-                 8.0 * 4 * tl_nr * tl_nz * n_svp);
+    read_acoustics(*a, I);
+    check_acoustic_sizes(I, file);
   }
 
-  if (auto b = root.opt("best_known")) {
-    for (size_t i = 0; i < b->size(); ++i) {
-      JNode e = (*b)[i];
-      e.only({"objective", "value", "path_m", "solver"});
-      BestKnown k;
-      k.objective = e.at("objective").string();
-      k.value = e.at("value").number();
-      if (auto p = e.opt("path_m")) {
-        if (p->size() > 100001) p->fail("expected at most 100001 depths");
-        k.path_m = p->numbers();
-        for (size_t j = 0; j < k.path_m.size(); ++j)
-          if (std::abs(k.path_m[j]) > kMaxDepth) (*p)[j].fail("expected a depth within [-11000, 11000] m");
-      }
-      k.solver = e.string_or("solver", "");
-      printable(k.objective, "best_known.objective", 200);
-      printable(k.solver, "best_known.solver", 200);
-      I.best_known.push_back(std::move(k));
-    }
-  }
+  if (auto b = root.opt("best_known")) read_best_known(*b, I, file);
 
   if (root.has("yoyo")) {
     JNode y = root.at("yoyo");

@@ -375,6 +375,307 @@ std::string external_problem_message(AskTellTask& task, const ExternalSolver& ex
   return m.dump();
 }
 
+namespace {
+
+Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+
+// One conversation with a started solver process (docs/protocol/README.md): the problem line out,
+// then its lines in, each answered, until it answers, exits, breaks the protocol or runs past a
+// deadline. Never throws; every end becomes the task's result.
+class Conversation {
+ public:
+  Conversation(AskTellTask& task, const ExternalSolver& ext, Process& P, std::string problem_line)
+      : task_(task), ext_(ext), P_(P), budget_(task.spec().budget), outbuf_(std::move(problem_line)) {
+    // The task's clock (started before the process): the budget counts the start-up.
+    t_start_ = Clock::now() - seconds(task.elapsed_s());
+    timed_ = std::isfinite(budget_.time_limit_s);
+    // Deadlines: the time budget plus grace; grace after the budget ran out; idle without time budget.
+    deadline_ = timed_ ? t_start_ + seconds(budget_.time_limit_s + ext.grace_s) : Clock::time_point::max();
+    last_msg_ = Clock::now();
+  }
+
+  const RunResult& run() {
+    while (end_ == End::None) step();
+    const double t_end = std::chrono::duration<double>(Clock::now() - t_start_).count();
+    return end_ == End::Answer ? finish_with_answer() : finish_without_answer(t_end);
+  }
+
+ private:
+  enum class End { None, Answer, Exited, Protocol, Deadline, Idle, Evaluation };
+
+  bool fail(End e, std::string why) {
+    end_ = e;
+    why_ = std::move(why);
+    return false;
+  }
+  void reply(const json& j) { outbuf_ += j.dump() + "\n"; }
+  // The final answer is due within grace_s from now.
+  void grace_from_now() { deadline_ = std::min(deadline_, Clock::now() + seconds(ext_.grace_s)); }
+  void stop_now(const std::string& reason) {
+    if (!stopped_) grace_from_now();
+    stopped_ = true;
+    reply({{"type", "stop"}, {"reason", reason}, {"evaluations", task_.evaluations()}});
+  }
+
+  // One line from the process; false ends the conversation.
+  bool handle(const std::string& line) {
+    ++messages_;
+    json m;
+    try {
+      m = json::parse(line);
+    } catch (const json::exception& e) {
+      return fail(End::Protocol, fmt::format("line {} is not JSON ({}): '{}'", messages_, e.what(), excerpt(line)));
+    }
+    const int verbs = m.is_object() ? static_cast<int>(m.count("evaluate") + m.count("final") + m.count("done")) : 0;
+    if (verbs != 1)
+      return fail(End::Protocol,
+                  fmt::format("line {} is not a protocol message (expected an object with one of \"evaluate\", \"final\", "
+                              "\"done\"): '{}'",
+                              messages_, excerpt(line)));
+    for (const auto& [k, v] : m.items())
+      if (k != "evaluate" && k != "final" && k != "done" && k != "objectives")
+        return fail(End::Protocol, fmt::format("line {}: unknown key \"{}\" (protocol version {})", messages_, excerpt(k, 40),
+                                               kExternalProtocolVersion));
+    if (m.contains("done")) {
+      end_ = End::Answer;
+      return false;
+    }
+    std::vector<double> x;
+    if (m.contains("final")) {
+      if (!read_vector(m["final"], x))
+        return fail(End::Protocol,
+                    fmt::format("line {}: \"final\" must be an array of finite numbers: '{}'", messages_, excerpt(line)));
+      final_ = task_.to_solution(x);
+      end_ = End::Answer;
+      return false;
+    }
+    if (!read_vector(m["evaluate"], x))
+      return fail(End::Protocol,
+                  fmt::format("line {}: \"evaluate\" must be an array of finite numbers: '{}'", messages_, excerpt(line)));
+    return evaluate(m, x, line);
+  }
+
+  // {"evaluate": x}: scored by the task (budget, shared objective), answered with a value line.
+  bool evaluate(const json& m, const std::vector<double>& x, const std::string& line) {
+    if (stopped_ || task_.budget_exhausted()) {
+      stop_now(task_.evaluations_left() == 0 ? "evaluation budget exhausted" : "time budget exhausted");
+      return true;
+    }
+    if (m.contains("objectives") && !m["objectives"].is_boolean())
+      return fail(End::Protocol,
+                  fmt::format("line {}: \"objectives\" must be true or false: '{}'", messages_, excerpt(line)));
+    const bool with_obj = m.value("objectives", false);
+    const Evaluation e = task_.evaluate(task_.to_solution(x), with_obj);
+    if (e.status == EvalStatus::OverBudget) {
+      stop_now(e.message);
+      return true;
+    }
+    if (e.status == EvalStatus::Error) return fail(End::Evaluation, e.message);
+    json r = {{"type", "value"},
+              {"feasible", e.status == EvalStatus::Ok},
+              {"value", e.status == EvalStatus::Ok ? json(e.value) : json(nullptr)},
+              {"evaluations", e.evaluations},
+              {"evaluations_left", e.evaluations_left >= 0 ? json(e.evaluations_left) : json(nullptr)},
+              {"time_left_s", num_or_null(e.time_left_s)},
+              {"best", task_.has_best() ? json(task_.best_value()) : json(nullptr)},
+              {"improved", e.improved},
+              {"budget_exhausted", e.budget_exhausted}};
+    if (e.status == EvalStatus::Infeasible) r["message"] = e.message;
+    if (with_obj && e.status == EvalStatus::Ok) r["objectives"] = objectives_object(e.objectives);
+    reply(r);
+    if (e.budget_exhausted && !stopped_) {
+      stopped_ = true;  // the reply says so; the final answer is due within grace_s
+      grace_from_now();
+    }
+    return true;
+  }
+
+  // Write what is pending (non-blocking; a process that does not read cannot stall us).
+  void write_pending() {
+    while (!outbuf_.empty() && P_.in_ >= 0) {
+      const ssize_t n = ::send(P_.in_, outbuf_.data(), outbuf_.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) {
+        outbuf_.erase(0, static_cast<size_t>(n));
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EPIPE || errno == ECONNRESET)) {
+        outbuf_.clear();  // it closed its stdin; its exit or its next line decides
+        P_.close_stdin();
+      }
+      break;
+    }
+  }
+
+  // Wake at the deadline, and at least every 50 ms to notice an exit whose stdout stays open
+  // (a grandchild holding it); then read what stdout has.
+  void wait_and_read(Clock::time_point now) {
+    double wait_s = 0.05;
+    if (deadline_ != Clock::time_point::max()) wait_s = std::min(wait_s, std::chrono::duration<double>(deadline_ - now).count());
+    pollfd pfd[3] = {{P_.out_, POLLIN, 0}, {P_.err_, POLLIN, 0}, {P_.in_, static_cast<short>(outbuf_.empty() ? 0 : POLLOUT), 0}};
+    const int nfds = P_.in_ >= 0 && !outbuf_.empty() ? 3 : 2;
+    ::poll(pfd, static_cast<nfds_t>(nfds), std::max(0, static_cast<int>(std::ceil(wait_s * 1000))));
+    P_.drain_err();
+    char buf[65536];
+    for (;;) {
+      const ssize_t n = out_eof_ ? 0 : ::read(P_.out_, buf, sizeof buf);
+      if (n > 0) {
+        inbuf_.append(buf, static_cast<size_t>(n));
+        last_msg_ = Clock::now();
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n == 0) out_eof_ = true;
+      break;
+    }
+  }
+
+  // Every complete line of stdout is a message.
+  void take_lines() {
+    size_t pos = 0, nl;
+    while (end_ == End::None && (nl = inbuf_.find('\n', pos)) != std::string::npos) {
+      std::string line = inbuf_.substr(pos, nl - pos);
+      pos = nl + 1;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      if (!handle(line)) break;
+    }
+    inbuf_.erase(0, pos);
+  }
+
+  void step() {
+    write_pending();
+    const auto now = Clock::now();
+    if (now >= deadline_) {
+      end_ = End::Deadline;
+      return;
+    }
+    if (!timed_ && !stopped_ && std::chrono::duration<double>(now - last_msg_).count() > ext_.idle_timeout_s) {
+      end_ = End::Idle;
+      return;
+    }
+    wait_and_read(now);
+    take_lines();
+    if (end_ != End::None) return;
+    if (inbuf_.size() > kMaxLineBytes) {
+      fail(End::Protocol,
+           fmt::format("a line longer than {} MiB without a newline: '{}'", kMaxLineBytes >> 20, excerpt(inbuf_)));
+      return;
+    }
+    if (out_eof_ || P_.has_exited()) {
+      closed_only_ = !P_.has_exited();
+      // A last unterminated line still counts.
+      if (!inbuf_.empty() && inbuf_.find_first_not_of(" \t\r") != std::string::npos && handle(inbuf_) && end_ == End::None)
+        end_ = End::Exited;
+      if (end_ == End::None) end_ = End::Exited;
+      inbuf_.clear();
+    }
+  }
+
+  void record_process() {
+    task_.add_stat("process_exit_code", exit_code_stat(P_.wait_status));
+    task_.add_stat("process_cpu_s", P_.cpu_s);
+    task_.add_stat("protocol_messages", static_cast<double>(messages_));
+    task_.add_cpu_s(P_.cpu_s);
+  }
+
+  // The final result goes back to the process before it is let go (within grace_s).
+  const RunResult& finish_with_answer() {
+    task_.finish(final_);
+    const RunResult& r = task_.result();
+    json res = {{"type", "result"},
+                {"status", to_string(r.status)},
+                {"message", r.message},
+                {"value", r.has_value() ? json(r.value()) : json(nullptr)},
+                {"evaluations", r.evaluations},
+                {"objectives", objectives_object(r.objectives)}};
+    outbuf_ += res.dump() + "\n";
+    const auto t_bye = Clock::now();
+    while (!P_.has_exited() && std::chrono::duration<double>(Clock::now() - t_bye).count() < ext_.grace_s) {
+      if (!outbuf_.empty() && P_.in_ >= 0) {
+        const ssize_t n = ::send(P_.in_, outbuf_.data(), outbuf_.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        if (n > 0)
+          outbuf_.erase(0, static_cast<size_t>(n));
+        else if (n < 0 && errno != EAGAIN && errno != EINTR)
+          outbuf_.clear();
+        if (outbuf_.empty()) P_.close_stdin();
+      }
+      ::poll(nullptr, 0, 5);
+      P_.drain_err();
+      char buf[65536];
+      while (::read(P_.out_, buf, sizeof buf) > 0) {
+      }
+    }
+    P_.close_stdin();
+    const bool lingered = !P_.has_exited();
+    P_.kill_group();
+    P_.drain_err();
+    record_process();
+    if (lingered)
+      task_.add_note(fmt::format("the process did not exit within {:g} s of its answer and was killed", ext_.grace_s));
+    else if (!(WIFEXITED(P_.wait_status) && WEXITSTATUS(P_.wait_status) == 0))
+      task_.add_note("the process " + describe_exit(P_.wait_status) + " after its answer" + P_.stderr_tail());
+    return task_.result();
+  }
+
+  // No answer: stop the process first, then conclude with its exit status and stderr.
+  const RunResult& finish_without_answer(double t_end) {
+    // A process that closed its stdout is usually exiting (a crash, an early exit): give it up to
+    // 1 s so that the message reports its own exit status, not the kill.
+    if (end_ == End::Exited && closed_only_) {
+      const auto t_closed = Clock::now();
+      while (!P_.has_exited() && std::chrono::duration<double>(Clock::now() - t_closed).count() < std::min(1.0, ext_.grace_s)) {
+        P_.drain_err();
+        ::poll(nullptr, 0, 5);
+      }
+      closed_only_ = !P_.has_exited();
+    }
+    P_.close_stdin();
+    P_.kill_group();
+    P_.drain_err();
+    record_process();
+    const std::string tail = P_.stderr_tail();
+    switch (end_) {
+      case End::Deadline:
+        return task_.abort(SolveStatus::Timeout,
+                           stopped_ ? fmt::format("no final answer within the grace period of {:g} s after the budget ran out; "
+                                                  "the process was killed after {:.3g} s{}",
+                                                  ext_.grace_s, t_end, tail)
+                                    : fmt::format("no final answer by the time budget of {:g} s + grace {:g} s; the process was "
+                                                  "killed{}",
+                                                  budget_.time_limit_s, ext_.grace_s, tail));
+      case End::Idle:
+        return task_.abort(SolveStatus::Timeout, fmt::format("no message for {:g} s (idle timeout, no time budget); the "
+                                                             "process was killed{}",
+                                                             ext_.idle_timeout_s, tail));
+      case End::Protocol:
+        return task_.abort(SolveStatus::Error, "protocol error: " + why_ + tail);
+      case End::Evaluation:
+        return task_.abort(SolveStatus::Error, why_ + tail);
+      default:
+        return task_.abort(SolveStatus::Error,
+                           "the process " + (closed_only_ ? "closed its stdout (and was killed)" : describe_exit(P_.wait_status)) +
+                               " before its final answer ({\"final\": x} or {\"done\": true})" + tail);
+    }
+  }
+
+  AskTellTask& task_;
+  const ExternalSolver& ext_;
+  Process& P_;
+  const Budget& budget_;
+  Clock::time_point t_start_, deadline_, last_msg_;
+  bool timed_ = false;
+  bool stopped_ = false;  // the budget ran out: the next answer must be final/done
+  bool out_eof_ = false, closed_only_ = false;
+  std::string outbuf_, inbuf_;
+  long long messages_ = 0;
+  End end_ = End::None;
+  std::string why_;
+  std::optional<Solution> final_;
+};
+
+}  // namespace
+
 const RunResult& run_external(AskTellTask& task, const ExternalSolver& ext) {
   std::string problem_line;
   try {
@@ -388,263 +689,7 @@ const RunResult& run_external(AskTellTask& task, const ExternalSolver& ext) {
   } catch (const std::exception& e) {
     return task.abort(SolveStatus::Error, e.what());
   }
-  Process& P = *proc;
-  const Budget& budget = task.spec().budget;
-  // The task's clock (started before the process): the budget counts the start-up.
-  const auto t_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(task.elapsed_s()));
-  auto at = [&](double s) { return t_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
-  const bool timed = std::isfinite(budget.time_limit_s);
-  // Deadlines: the time budget plus grace; grace after the budget ran out; idle without time budget.
-  Clock::time_point deadline = timed ? at(budget.time_limit_s + ext.grace_s) : Clock::time_point::max();
-  Clock::time_point last_msg = Clock::now();
-  bool stopped = false;  // the budget ran out: the next answer must be final/done
-  std::string outbuf = problem_line, inbuf;
-  long long messages = 0;
-  enum class End { None, Answer, Exited, Protocol, Deadline, Idle, Evaluation } end = End::None;
-  std::string why;
-  std::optional<Solution> final;
-  bool answered = false;
-
-  auto reply = [&](const json& j) { outbuf += j.dump() + "\n"; };
-  auto stop_now = [&](const std::string& reason) {
-    if (!stopped) deadline = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                                 std::chrono::duration<double>(ext.grace_s)));
-    stopped = true;
-    reply({{"type", "stop"}, {"reason", reason}, {"evaluations", task.evaluations()}});
-  };
-  // One line from the process; false ends the conversation.
-  auto handle = [&](const std::string& line) -> bool {
-    ++messages;
-    json m;
-    try {
-      m = json::parse(line);
-    } catch (const json::exception& e) {
-      end = End::Protocol;
-      why = fmt::format("line {} is not JSON ({}): '{}'", messages, e.what(), excerpt(line));
-      return false;
-    }
-    const int verbs = m.is_object() ? static_cast<int>(m.count("evaluate") + m.count("final") + m.count("done")) : 0;
-    if (verbs != 1) {
-      end = End::Protocol;
-      why = fmt::format("line {} is not a protocol message (expected an object with one of \"evaluate\", \"final\", \"done\"): '{}'",
-                        messages, excerpt(line));
-      return false;
-    }
-    for (const auto& [k, v] : m.items())
-      if (k != "evaluate" && k != "final" && k != "done" && k != "objectives") {
-        end = End::Protocol;
-        why = fmt::format("line {}: unknown key \"{}\" (protocol version {})", messages, excerpt(k, 40), kExternalProtocolVersion);
-        return false;
-      }
-    if (m.contains("done")) {
-      answered = true;
-      end = End::Answer;
-      return false;
-    }
-    std::vector<double> x;
-    if (m.contains("final")) {
-      if (!read_vector(m["final"], x)) {
-        end = End::Protocol;
-        why = fmt::format("line {}: \"final\" must be an array of finite numbers: '{}'", messages, excerpt(line));
-        return false;
-      }
-      final = task.to_solution(x);
-      answered = true;
-      end = End::Answer;
-      return false;
-    }
-    if (!read_vector(m["evaluate"], x)) {
-      end = End::Protocol;
-      why = fmt::format("line {}: \"evaluate\" must be an array of finite numbers: '{}'", messages, excerpt(line));
-      return false;
-    }
-    if (stopped || task.budget_exhausted()) {
-      stop_now(task.evaluations_left() == 0 ? "evaluation budget exhausted" : "time budget exhausted");
-      return true;
-    }
-    if (m.contains("objectives") && !m["objectives"].is_boolean()) {
-      end = End::Protocol;
-      why = fmt::format("line {}: \"objectives\" must be true or false: '{}'", messages, excerpt(line));
-      return false;
-    }
-    const bool with_obj = m.value("objectives", false);
-    const Evaluation e = task.evaluate(task.to_solution(x), with_obj);
-    if (e.status == EvalStatus::OverBudget) {
-      stop_now(e.message);
-      return true;
-    }
-    if (e.status == EvalStatus::Error) {
-      end = End::Evaluation;
-      why = e.message;
-      return false;
-    }
-    json r = {{"type", "value"},
-              {"feasible", e.status == EvalStatus::Ok},
-              {"value", e.status == EvalStatus::Ok ? json(e.value) : json(nullptr)},
-              {"evaluations", e.evaluations},
-              {"evaluations_left", e.evaluations_left >= 0 ? json(e.evaluations_left) : json(nullptr)},
-              {"time_left_s", num_or_null(e.time_left_s)},
-              {"best", task.has_best() ? json(task.best_value()) : json(nullptr)},
-              {"improved", e.improved},
-              {"budget_exhausted", e.budget_exhausted}};
-    if (e.status == EvalStatus::Infeasible) r["message"] = e.message;
-    if (with_obj && e.status == EvalStatus::Ok) r["objectives"] = objectives_object(e.objectives);
-    reply(r);
-    if (e.budget_exhausted && !stopped) {
-      stopped = true;  // the reply says so; the final answer is due within grace_s
-      deadline = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                       std::chrono::duration<double>(ext.grace_s)));
-    }
-    return true;
-  };
-
-  bool out_eof = false, closed_only = false;
-  while (end == End::None) {
-    // Write what is pending (non-blocking; a process that does not read cannot stall us).
-    while (!outbuf.empty() && P.in_ >= 0) {
-      const ssize_t n = ::send(P.in_, outbuf.data(), outbuf.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-      if (n > 0) {
-        outbuf.erase(0, static_cast<size_t>(n));
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EPIPE || errno == ECONNRESET)) {
-        outbuf.clear();  // it closed its stdin; its exit or its next line decides
-        P.close_stdin();
-      }
-      break;
-    }
-    const auto now = Clock::now();
-    if (now >= deadline) {
-      end = End::Deadline;
-      break;
-    }
-    if (!timed && !stopped && std::chrono::duration<double>(now - last_msg).count() > ext.idle_timeout_s) {
-      end = End::Idle;
-      break;
-    }
-    // Wake at the deadline, and at least every 50 ms to notice an exit whose stdout stays open
-    // (a grandchild holding it).
-    double wait_s = 0.05;
-    if (deadline != Clock::time_point::max()) wait_s = std::min(wait_s, std::chrono::duration<double>(deadline - now).count());
-    pollfd pfd[3] = {{P.out_, POLLIN, 0}, {P.err_, POLLIN, 0}, {P.in_, static_cast<short>(outbuf.empty() ? 0 : POLLOUT), 0}};
-    const int nfds = P.in_ >= 0 && !outbuf.empty() ? 3 : 2;
-    ::poll(pfd, static_cast<nfds_t>(nfds), std::max(0, static_cast<int>(std::ceil(wait_s * 1000))));
-    P.drain_err();
-    // stdout: every complete line is a message.
-    char buf[65536];
-    for (;;) {
-      const ssize_t n = out_eof ? 0 : ::read(P.out_, buf, sizeof buf);
-      if (n > 0) {
-        inbuf.append(buf, static_cast<size_t>(n));
-        last_msg = Clock::now();
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      if (n == 0) out_eof = true;
-      break;
-    }
-    size_t pos = 0, nl;
-    while (end == End::None && (nl = inbuf.find('\n', pos)) != std::string::npos) {
-      std::string line = inbuf.substr(pos, nl - pos);
-      pos = nl + 1;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.find_first_not_of(" \t") == std::string::npos) continue;
-      if (!handle(line)) break;
-    }
-    inbuf.erase(0, pos);
-    if (end != End::None) break;
-    if (inbuf.size() > kMaxLineBytes) {
-      end = End::Protocol;
-      why = fmt::format("a line longer than {} MiB without a newline: '{}'", kMaxLineBytes >> 20, excerpt(inbuf));
-      break;
-    }
-    if (out_eof || P.has_exited()) {
-      closed_only = !P.has_exited();
-      // A last unterminated line still counts.
-      if (!inbuf.empty() && inbuf.find_first_not_of(" \t\r") != std::string::npos && handle(inbuf) && end == End::None)
-        end = End::Exited;
-      if (end == End::None) end = End::Exited;
-      inbuf.clear();
-    }
-  }
-
-  // The final result goes back to the process before it is let go.
-  const double t_end = std::chrono::duration<double>(Clock::now() - t_start).count();
-  if (end == End::Answer) {
-    task.finish(final);
-    const RunResult& r = task.result();
-    json res = {{"type", "result"}, {"status", to_string(r.status)}, {"message", r.message},
-                {"value", r.has_value() ? json(r.value()) : json(nullptr)}, {"evaluations", r.evaluations},
-                {"objectives", objectives_object(r.objectives)}};
-    outbuf += res.dump() + "\n";
-    const auto t_bye = Clock::now();
-    // Deliver the result and let the process exit on its own within grace_s.
-    while (!P.has_exited() && std::chrono::duration<double>(Clock::now() - t_bye).count() < ext.grace_s) {
-      if (!outbuf.empty() && P.in_ >= 0) {
-        const ssize_t n = ::send(P.in_, outbuf.data(), outbuf.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-        if (n > 0) outbuf.erase(0, static_cast<size_t>(n));
-        else if (n < 0 && errno != EAGAIN && errno != EINTR) outbuf.clear();
-        if (outbuf.empty()) P.close_stdin();
-      }
-      ::poll(nullptr, 0, 5);
-      P.drain_err();
-      char buf[65536];
-      while (::read(P.out_, buf, sizeof buf) > 0) {
-      }
-    }
-    P.close_stdin();
-    const bool lingered = !P.has_exited();
-    P.kill_group();
-    P.drain_err();
-    task.add_stat("process_exit_code", exit_code_stat(P.wait_status));
-    task.add_stat("process_cpu_s", P.cpu_s);
-    task.add_stat("protocol_messages", static_cast<double>(messages));
-    task.add_cpu_s(P.cpu_s);
-    if (lingered) task.add_note(fmt::format("the process did not exit within {:g} s of its answer and was killed", ext.grace_s));
-    else if (!(WIFEXITED(P.wait_status) && WEXITSTATUS(P.wait_status) == 0))
-      task.add_note("the process " + describe_exit(P.wait_status) + " after its answer" + P.stderr_tail());
-    return task.result();
-  }
-
-  // No answer. A process that closed its stdout is usually exiting (a crash, an early exit): give
-  // it up to 1 s so that the message reports its own exit status, not the kill.
-  if (end == End::Exited && closed_only) {
-    const auto t_closed = Clock::now();
-    while (!P.has_exited() && std::chrono::duration<double>(Clock::now() - t_closed).count() < std::min(1.0, ext.grace_s)) {
-      P.drain_err();
-      ::poll(nullptr, 0, 5);
-    }
-    closed_only = !P.has_exited();
-  }
-  // Stop the process first, then conclude with its exit status and stderr.
-  P.close_stdin();
-  P.kill_group();
-  P.drain_err();
-  task.add_stat("process_exit_code", exit_code_stat(P.wait_status));
-  task.add_stat("process_cpu_s", P.cpu_s);
-  task.add_stat("protocol_messages", static_cast<double>(messages));
-  task.add_cpu_s(P.cpu_s);
-  const std::string tail = P.stderr_tail();
-  switch (end) {
-    case End::Deadline:
-      return task.abort(SolveStatus::Timeout,
-                        stopped ? fmt::format("no final answer within the grace period of {:g} s after the budget ran out; "
-                                              "the process was killed after {:.3g} s{}", ext.grace_s, t_end, tail)
-                                : fmt::format("no final answer by the time budget of {:g} s + grace {:g} s; the process was "
-                                              "killed{}", budget.time_limit_s, ext.grace_s, tail));
-    case End::Idle:
-      return task.abort(SolveStatus::Timeout, fmt::format("no message for {:g} s (idle timeout, no time budget); the "
-                                                          "process was killed{}", ext.idle_timeout_s, tail));
-    case End::Protocol:
-      return task.abort(SolveStatus::Error, "protocol error: " + why + tail);
-    case End::Evaluation:
-      return task.abort(SolveStatus::Error, why + tail);
-    default:
-      return task.abort(SolveStatus::Error, "the process " +
-                                                (closed_only ? "closed its stdout (and was killed)" : describe_exit(P.wait_status)) +
-                                                " before its final answer ({\"final\": x} or {\"done\": true})" + tail);
-  }
+  return Conversation(task, ext, *proc, std::move(problem_line)).run();
 }
 
 RunResult execute_external_run(const SuiteInstance& inst, const RunSpec& run, const SuiteSolver& solver,

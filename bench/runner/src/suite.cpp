@@ -112,6 +112,190 @@ std::string run_key(const std::string& instance_hash, const std::string& problem
          "|rep=" + std::to_string(repetition);
 }
 
+namespace {
+
+// "plugins": solver plugin files (relative to the suite file), registered before the solvers
+// are read so that "solvers" may name theirs (core/include/areabench/plugin.hpp).
+void load_suite_plugins(const JNode& v, const fs::path& dir) {
+  if (!v.is_array()) v.fail("expected an array of solver plugin files (areabench_add_solver_plugin libraries)");
+  for (size_t i = 0; i < v.size(); ++i) {
+    JNode e = v[i];
+    if (!e.is_string()) e.fail("expected a solver plugin file name (relative to the suite file)");
+    const std::string name = e.string();
+    const std::string full = fs::path(name).is_absolute() ? name : (dir / name).lexically_normal().string();
+    try {
+      load_solver_plugin(full, solver_registry());
+    } catch (const PluginError& x) {
+      e.fail(std::string("a loadable solver plugin: ") + x.what());
+    }
+  }
+}
+
+// "instances": files, globs (JSON Schema files skipped) and generated families; the same
+// content listed twice runs once.
+void read_suite_instances(const JNode& list, const fs::path& dir, Suite& s) {
+  if (list.size() == 0) list.fail("expected at least one instance");
+  std::set<std::string> seen;
+  auto add = [&](Instance inst, std::string source) {
+    if (!seen.insert(inst.content_hash).second) return;  // same content listed twice
+    s.instances.push_back({std::move(inst), std::move(source)});
+  };
+  for (size_t i = 0; i < list.size(); ++i) {
+    JNode e = list[i];
+    if (e.is_string()) {
+      const std::string pat = e.string();
+      const std::string full = fs::path(pat).is_absolute() ? pat : (dir / pat).lexically_normal().string();
+      std::vector<std::string> files;
+      if (pat.find_first_of("*?[") != std::string::npos) {
+        // A glob skips JSON Schema files (instances/instance.schema.json sits beside the instances).
+        for (auto& f : glob_files(full))
+          if (f.size() < 12 || f.compare(f.size() - 12, 12, ".schema.json") != 0) files.push_back(f);
+        if (files.empty()) e.fail("expected a glob matching at least one instance file (relative to the suite file), '" + full + "' matches none");
+      } else {
+        if (!fs::is_regular_file(full)) e.fail("expected an instance file (relative to the suite file); '" + full + "' does not exist");
+        files.push_back(full);
+      }
+      for (const auto& f : files) add(load_valid_instance(f), f);
+    } else if (e.is_object()) {
+      e.only({"generate", "count", "seed"});
+      const std::string fam = e.at("generate").string();
+      bool known = false;
+      for (const auto& f : generator_families()) known |= f == fam;
+      if (!known) {
+        std::string names;
+        for (const auto& f : generator_families()) names += (names.empty() ? "" : ", ") + f;
+        e.at("generate").fail("expected a generator family (" + names + "), got '" + fam + "'");
+      }
+      const long long count = e.at("count").integer();
+      if (count < 1 || count > 10000) e.at("count").fail("expected an integer in [1, 10000]");
+      long long gseed = 1;
+      if (auto v = e.opt("seed")) {
+        gseed = v->integer();
+        if (gseed < 0) v->fail("expected a non-negative integer");
+      }
+      for (int k = 0; k < count; ++k) {
+        const std::string label = "generate:" + fam + "/" + std::to_string(gseed) + "/" + std::to_string(k);
+        Instance gen = parse_instance(generate_instance(fam, static_cast<std::uint64_t>(gseed), k), label);
+        validate_instance(gen);
+        add(std::move(gen), label);
+      }
+    } else {
+      e.fail("expected an instance file, a glob, or {\"generate\": FAMILY, \"count\": N, \"seed\": S}");
+    }
+  }
+}
+
+// "problems": specs or "*" (every registered problem); default svp_path.
+void read_suite_problems(std::optional<JNode> p, Suite& s) {
+  if (!p) {
+    s.problems.push_back("svp_path");
+    return;
+  }
+  if (p->size() == 0) p->fail("expected at least one problem spec");
+  for (size_t i = 0; i < p->size(); ++i) {
+    JNode e = (*p)[i];
+    const std::string spec = e.string();
+    if (spec == "*") {
+      for (const auto& info : problem_registry().all()) s.problems.push_back(info.name);
+      continue;
+    }
+    try {
+      s.problems.push_back(canonical_problem_spec(spec));
+    } catch (const std::invalid_argument& ex) {
+      e.fail(std::string("expected a registered problem spec: ") + ex.what());
+    }
+  }
+}
+
+// One entry of "solvers": "spec", "*" (every registered solver with default parameters), or
+// {"spec": ..., "repetitions": n, "budget": {...}, "exclude": [names] (only with "*")}, or
+// {"external": {...}, "repetitions": n, "budget": {...}} (a process over the ask-tell pipe).
+// Wildcard expansions go to wild, the others to expl.
+void read_suite_solver(JNode e, const fs::path& dir, int reps, const Budget& budget, double hard,
+                       std::vector<SuiteSolver>& wild, std::vector<SuiteSolver>& expl) {
+  SuiteSolver base;
+  base.repetitions = reps;
+  bool own_reps = false;  // the entry sets "repetitions": it applies even to a deterministic solver
+  base.budget = budget;
+  base.hard_limit_s = hard;
+  std::string spec;
+  std::set<std::string> exclude;
+  if (e.is_string()) {
+    spec = e.string();
+  } else if (e.is_object()) {
+    e.only({"spec", "external", "repetitions", "budget", "exclude"});
+    if (auto x = e.opt("external")) {
+      if (e.has("spec")) e.fail("expected either \"spec\" or \"external\", not both");
+      base.external = read_external(*x, dir);
+      try {
+        spec = external_solver_spec(base.external.name, base.external.version);
+      } catch (const std::invalid_argument& ex) {
+        x->at("name").fail(ex.what());
+      }
+    } else {
+      spec = e.at("spec").string();
+    }
+    if (auto r = e.opt("repetitions")) {
+      base.repetitions = read_repetitions(*r);
+      own_reps = true;
+    }
+    if (auto b = e.opt("budget")) {
+      double h = -1;
+      base.budget = read_budget(*b, budget, &h);
+      base.hard_limit_s = h >= 0 ? h : default_hard_limit(base.budget);
+    }
+    if (auto x = e.opt("exclude")) {
+      if (spec != "*") x->fail("expected 'exclude' only with \"spec\": \"*\"");
+      for (size_t k = 0; k < x->size(); ++k) {
+        const std::string name = (*x)[k].string();
+        if (!solver_registry().find(name)) (*x)[k].fail("expected a registered solver name, got '" + name + "'");
+        exclude.insert(name);
+      }
+    }
+  } else {
+    e.fail("expected a solver spec string (\"name:k=v\", or \"*\") or an object with \"spec\" or \"external\"");
+  }
+  if (spec == "*") {
+    for (const auto& info : solver_registry().all()) {
+      if (exclude.count(info.name)) continue;
+      SuiteSolver w = base;
+      w.spec = info.name;
+      w.wildcard = true;
+      if (!own_reps && !info.stochastic) w.repetitions = 1;
+      wild.push_back(w);
+    }
+    return;
+  }
+  if (base.is_external()) {
+    base.spec = spec;  // not registered: stochastic for the repetitions
+    expl.push_back(base);
+    return;
+  }
+  try {
+    base.spec = canonical_solver_spec(spec);
+  } catch (const std::invalid_argument& ex) {
+    (e.is_object() ? e.at("spec") : e).fail(std::string("expected a registered solver spec: ") + ex.what());
+  }
+  if (!own_reps && deterministic_solver(base.spec)) base.repetitions = 1;
+  expl.push_back(base);
+}
+
+void read_suite_solvers(const JNode& list, const fs::path& dir, int reps, const Budget& budget, double hard, Suite& s) {
+  if (list.size() == 0) list.fail("expected at least one solver spec");
+  std::vector<SuiteSolver> wild, expl;
+  for (size_t i = 0; i < list.size(); ++i) read_suite_solver(list[i], dir, reps, budget, hard, wild, expl);
+  // Explicit entries override wildcard entries with the same canonical spec; order: file order.
+  std::set<std::string> explicit_specs;
+  for (const auto& x : expl) explicit_specs.insert(x.spec);
+  std::set<std::string> done;
+  for (const auto& w : wild)
+    if (!explicit_specs.count(w.spec) && done.insert(w.spec).second) s.solvers.push_back(w);
+  for (const auto& x : expl)
+    if (done.insert(x.spec).second) s.solvers.push_back(x);
+}
+
+}  // namespace
+
 Suite parse_suite(const std::string& text, const std::string& file) {
   const detail::json doc = detail::parse_json_text(text, file);
   JNode root(doc, "", file);
@@ -138,181 +322,10 @@ Suite parse_suite(const std::string& text, const std::string& file) {
   s.hard_limit_s = hard;
   const fs::path dir = fs::path(file).parent_path();
 
-  // "plugins": solver plugin files (relative to the suite file), registered before the solvers
-  // are read so that "solvers" may name theirs (core/include/areabench/plugin.hpp).
-  if (auto v = root.opt("plugins")) {
-    if (!v->is_array()) v->fail("expected an array of solver plugin files (areabench_add_solver_plugin libraries)");
-    for (size_t i = 0; i < v->size(); ++i) {
-      JNode e = (*v)[i];
-      if (!e.is_string()) e.fail("expected a solver plugin file name (relative to the suite file)");
-      const std::string name = e.string();
-      const std::string full = fs::path(name).is_absolute() ? name : (dir / name).lexically_normal().string();
-      try {
-        load_solver_plugin(full, solver_registry());
-      } catch (const PluginError& x) {
-        e.fail(std::string("a loadable solver plugin: ") + x.what());
-      }
-    }
-  }
-
-  // instances
-  {
-    JNode list = root.at("instances");
-    if (list.size() == 0) list.fail("expected at least one instance");
-    std::set<std::string> seen;
-    auto add = [&](Instance inst, std::string source) {
-      if (!seen.insert(inst.content_hash).second) return;  // same content listed twice
-      s.instances.push_back({std::move(inst), std::move(source)});
-    };
-    for (size_t i = 0; i < list.size(); ++i) {
-      JNode e = list[i];
-      if (e.is_string()) {
-        const std::string pat = e.string();
-        const std::string full = fs::path(pat).is_absolute() ? pat : (dir / pat).lexically_normal().string();
-        std::vector<std::string> files;
-        if (pat.find_first_of("*?[") != std::string::npos) {
-          // A glob skips JSON Schema files (instances/instance.schema.json sits beside the instances).
-          for (auto& f : glob_files(full))
-            if (f.size() < 12 || f.compare(f.size() - 12, 12, ".schema.json") != 0) files.push_back(f);
-          if (files.empty()) e.fail("expected a glob matching at least one instance file (relative to the suite file), '" + full + "' matches none");
-        } else {
-          if (!fs::is_regular_file(full)) e.fail("expected an instance file (relative to the suite file); '" + full + "' does not exist");
-          files.push_back(full);
-        }
-        for (const auto& f : files) add(load_valid_instance(f), f);
-      } else if (e.is_object()) {
-        e.only({"generate", "count", "seed"});
-        const std::string fam = e.at("generate").string();
-        bool known = false;
-        for (const auto& f : generator_families()) known |= f == fam;
-        if (!known) {
-          std::string names;
-          for (const auto& f : generator_families()) names += (names.empty() ? "" : ", ") + f;
-          e.at("generate").fail("expected a generator family (" + names + "), got '" + fam + "'");
-        }
-        const long long count = e.at("count").integer();
-        if (count < 1 || count > 10000) e.at("count").fail("expected an integer in [1, 10000]");
-        long long gseed = 1;
-        if (auto v = e.opt("seed")) {
-          gseed = v->integer();
-          if (gseed < 0) v->fail("expected a non-negative integer");
-        }
-        for (int k = 0; k < count; ++k) {
-          const std::string label = "generate:" + fam + "/" + std::to_string(gseed) + "/" + std::to_string(k);
-          Instance gen = parse_instance(generate_instance(fam, static_cast<std::uint64_t>(gseed), k), label);
-          validate_instance(gen);
-          add(std::move(gen), label);
-        }
-      } else {
-        e.fail("expected an instance file, a glob, or {\"generate\": FAMILY, \"count\": N, \"seed\": S}");
-      }
-    }
-  }
-
-  // problems
-  if (auto p = root.opt("problems")) {
-    if (p->size() == 0) p->fail("expected at least one problem spec");
-    for (size_t i = 0; i < p->size(); ++i) {
-      JNode e = (*p)[i];
-      const std::string spec = e.string();
-      if (spec == "*") {
-        for (const auto& info : problem_registry().all()) s.problems.push_back(info.name);
-        continue;
-      }
-      try {
-        s.problems.push_back(canonical_problem_spec(spec));
-      } catch (const std::invalid_argument& ex) {
-        e.fail(std::string("expected a registered problem spec: ") + ex.what());
-      }
-    }
-  } else {
-    s.problems.push_back("svp_path");
-  }
-
-  // solvers: "spec", "*" (every registered solver with default parameters), or
-  // {"spec": ..., "repetitions": n, "budget": {...}, "exclude": [names] (only with "*")}, or
-  // {"external": {...}, "repetitions": n, "budget": {...}} (a process over the ask-tell pipe).
-  {
-    JNode list = root.at("solvers");
-    if (list.size() == 0) list.fail("expected at least one solver spec");
-    std::vector<SuiteSolver> wild, expl;
-    for (size_t i = 0; i < list.size(); ++i) {
-      JNode e = list[i];
-      SuiteSolver base;
-      base.repetitions = reps;
-      bool own_reps = false;  // the entry sets "repetitions": it applies even to a deterministic solver
-      base.budget = budget;
-      base.hard_limit_s = hard;
-      std::string spec;
-      std::set<std::string> exclude;
-      if (e.is_string()) {
-        spec = e.string();
-      } else if (e.is_object()) {
-        e.only({"spec", "external", "repetitions", "budget", "exclude"});
-        if (auto x = e.opt("external")) {
-          if (e.has("spec")) e.fail("expected either \"spec\" or \"external\", not both");
-          base.external = read_external(*x, dir);
-          try {
-            spec = external_solver_spec(base.external.name, base.external.version);
-          } catch (const std::invalid_argument& ex) {
-            x->at("name").fail(ex.what());
-          }
-        } else {
-          spec = e.at("spec").string();
-        }
-        if (auto r = e.opt("repetitions")) {
-          base.repetitions = read_repetitions(*r);
-          own_reps = true;
-        }
-        if (auto b = e.opt("budget")) {
-          double h = -1;
-          base.budget = read_budget(*b, budget, &h);
-          base.hard_limit_s = h >= 0 ? h : default_hard_limit(base.budget);
-        }
-        if (auto x = e.opt("exclude")) {
-          if (spec != "*") x->fail("expected 'exclude' only with \"spec\": \"*\"");
-          for (size_t k = 0; k < x->size(); ++k) {
-            const std::string name = (*x)[k].string();
-            if (!solver_registry().find(name)) (*x)[k].fail("expected a registered solver name, got '" + name + "'");
-            exclude.insert(name);
-          }
-        }
-      } else {
-        e.fail("expected a solver spec string (\"name:k=v\", or \"*\") or an object with \"spec\" or \"external\"");
-      }
-      if (spec == "*") {
-        for (const auto& info : solver_registry().all()) {
-          if (exclude.count(info.name)) continue;
-          SuiteSolver w = base;
-          w.spec = info.name;
-          w.wildcard = true;
-          if (!own_reps && !info.stochastic) w.repetitions = 1;
-          wild.push_back(w);
-        }
-        continue;
-      }
-      if (base.is_external()) {
-        base.spec = spec;  // not registered: stochastic for the repetitions
-        expl.push_back(base);
-        continue;
-      }
-      try {
-        base.spec = canonical_solver_spec(spec);
-      } catch (const std::invalid_argument& ex) {
-        (e.is_object() ? e.at("spec") : e).fail(std::string("expected a registered solver spec: ") + ex.what());
-      }
-      if (!own_reps && deterministic_solver(base.spec)) base.repetitions = 1;
-      expl.push_back(base);
-    }
-    // Explicit entries override wildcard entries with the same canonical spec; order: file order.
-    std::set<std::string> explicit_specs;
-    for (const auto& x : expl) explicit_specs.insert(x.spec);
-    std::set<std::string> done;
-    for (const auto& w : wild)
-      if (!explicit_specs.count(w.spec) && done.insert(w.spec).second) s.solvers.push_back(w);
-    for (const auto& x : expl)
-      if (done.insert(x.spec).second) s.solvers.push_back(x);
-  }
+  if (auto v = root.opt("plugins")) load_suite_plugins(*v, dir);
+  read_suite_instances(root.at("instances"), dir, s);
+  read_suite_problems(root.opt("problems"), s);
+  read_suite_solvers(root.at("solvers"), dir, reps, budget, hard, s);
   return s;
 }
 

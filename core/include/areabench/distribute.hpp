@@ -100,7 +100,7 @@ class Split {
  private:
   void enter();
   // Leaves the loop, all-gathers, throws a failure of any rank; returns the jobs x width table.
-  std::vector<double> exchange(const std::vector<double>& rows, std::exception_ptr failure);
+  std::vector<double> exchange(const std::vector<double>& rows, const std::exception_ptr& failure);
   std::string what_;
   int jobs_, width_, rank_ = 0, size_ = 1;
   bool active_ = false, entered_ = false;
