@@ -39,7 +39,7 @@ fs::path code_object() {
   Dl_info info{};
   if (!dladdr(reinterpret_cast<const void*>(&code_object), &info) || !info.dli_fname) return {};
   std::error_code ec;
-  const fs::path self = fs::canonical(info.dli_fname, ec);
+  fs::path self = fs::canonical(info.dli_fname, ec);
   if (ec || self == fs::canonical("/proc/self/exe", ec)) return {};
   return self;
 }

@@ -172,12 +172,12 @@ class ParamSet {
       spec().max_exclusive = true;
       return *this;
     }  // < hi
-    Decl& choices(std::vector<std::string> c) {
-      spec().choices = std::move(c);
+    Decl& choices(const std::vector<std::string>& c) {
+      spec().choices = c;
       return *this;
     }
-    Decl& limit_env(std::string var) {
-      spec().limit_env = std::move(var);
+    Decl& limit_env(const std::string& var) {
+      spec().limit_env = var;
       return *this;
     }
 
@@ -196,7 +196,7 @@ class ParamSet {
   }
   // A string parameter with fixed choices bound to an enum (or any comparable) member.
   template <class F, class C>
-  Decl add_enum(std::string name, F C::*member, std::vector<std::pair<std::string, F>> names, std::string help) {
+  Decl add_enum(const std::string& name, F C::*member, std::vector<std::pair<std::string, F>> names, std::string help) {
     static_assert(std::is_base_of_v<C, T>, "member of T or of a base of T");
     auto get = [member](T& t) -> F& { return static_cast<C&>(t).*member; };
     for (const auto& s : specs_)

@@ -337,9 +337,9 @@ PluginFunction plugin_function_entry(const char* name, F* f) {
 // In a solver plugin: the whole entry point, given a description and a function
 // void f(std::vector<areabench::SolverInfo>& out) that appends the solvers (solvers/README.md):
 //   AREABENCH_SOLVER_PLUGIN("random paths, example", register_my_solvers)
-#define AREABENCH_SOLVER_PLUGIN(description, register_function)                                                            \
-  AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {                                                    \
-    static const areabench::Plugin plugin{areabench::kPluginAbi, areabench::kVersion, description, nullptr, 0, nullptr, 0, \
-                                          &register_function};                                                             \
-    return &plugin;                                                                                                        \
+#define AREABENCH_SOLVER_PLUGIN(description, register_function)                                                              \
+  AREABENCH_PLUGIN_EXPORT const areabench::Plugin* areabench_plugin() {                                                      \
+    static const areabench::Plugin plugin{areabench::kPluginAbi, areabench::kVersion, (description), nullptr, 0, nullptr, 0, \
+                                          &(register_function)};                                                             \
+    return &plugin;                                                                                                          \
   }
