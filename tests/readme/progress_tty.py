@@ -77,7 +77,9 @@ def main():
         sweep = [exe, "sweep", small, fig, "--time-limit", "0.4"]
         rc, out, err = run_tty(sweep, tmp, "xterm")
         check(rc == 0, f"sweep on a terminal exits 0 (got {rc})")
-        check(b"sweep: instance 1/2 small" in err,
+        # Nothing is drawn in the first second (StatusLine's delay): small.json alone may finish
+        # within it on a quiet machine, so the check reads the second instance's line.
+        check(b"sweep: instance 2/2 fig7-10" in err,
               "sweep on a terminal names each instance on stderr")
         check(b"\r" in err and b"\x1b[K" in err, "sweep on a terminal redraws one line (CR + ESC[K)")
         check(b"solver" in err and b"(0m0" in err, "the bar names the solver and the elapsed time")
@@ -86,7 +88,7 @@ def main():
 
         rc, out, err = run_tty(sweep, tmp, "dumb")
         check(rc == 0, f"sweep with TERM=dumb exits 0 (got {rc})")
-        check(b"sweep: instance 1/2 small" in err, "TERM=dumb: progress as plain lines")
+        check(b"sweep: instance " in err and b"\n" in err, "TERM=dumb: progress as plain lines")
         check(b"\x1b" not in err and b"\r" not in err, "TERM=dumb: no escape code, no carriage return")
 
         rc, out, err = run_pipe(sweep, tmp)
