@@ -442,11 +442,14 @@ std::vector<double> numbers(const json& v, const std::string& file, const std::s
   if (!v.is_array()) bad(file, path, "expected an array of numbers in " + r.text());
   std::vector<double> out;
   out.reserve(v.size());
+  // The element's path is spelled only for an error: building it per element was a tenth of
+  // the on-board load of a trained policy.
   for (size_t i = 0; i < v.size(); ++i) {
-    const std::string at = path + "[" + std::to_string(i) + "]";
-    if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) bad(file, at, "expected a finite number in " + r.text());
+    const auto at = [&] { return path + "[" + std::to_string(i) + "]"; };
+    if (!v[i].is_number()) bad(file, at(), "expected a finite number in " + r.text());
     const double x = v[i].get<double>();
-    if (!r.holds(x)) bad(file, at, "expected a number in " + r.text() + ", got " + num(x, 6));
+    if (!std::isfinite(x)) bad(file, at(), "expected a finite number in " + r.text());
+    if (!r.holds(x)) bad(file, at(), "expected a number in " + r.text() + ", got " + num(x, 6));
     out.push_back(x);
   }
   return out;
@@ -493,9 +496,11 @@ std::vector<double> flat_rows(const json& v, int nrows, int cols, const std::str
     bad(file, path, "expected " + std::to_string(nrows) + " rows");
   std::vector<double> out;
   out.reserve(static_cast<size_t>(nrows) * cols);
+  std::string row;
   for (int i = 0; i < nrows; ++i) {
-    const auto r = numbers(v[i], file, path + "[" + std::to_string(i) + "]", range);
-    if (static_cast<int>(r.size()) != cols) bad(file, path + "[" + std::to_string(i) + "]", "expected " + std::to_string(cols) + " values");
+    row.assign(path).append("[").append(std::to_string(i)).append("]");
+    const auto r = numbers(v[i], file, row, range);
+    if (static_cast<int>(r.size()) != cols) bad(file, row, "expected " + std::to_string(cols) + " values");
     out.insert(out.end(), r.begin(), r.end());
   }
   return out;
