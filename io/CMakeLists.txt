@@ -12,7 +12,7 @@ add_library(areabench_io STATIC
 target_include_directories(areabench_io PUBLIC include)
 target_link_libraries(areabench_io PUBLIC areabench_core nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE areabench_oa areabench_tl)
 areabench_warnings(areabench_io)
-# NetCDF is optional (AREABENCH_WITH_NETCDF): without it `import netcdf` exits 2 saying so; only
+# NetCDF is optional (AREABENCH_WITH_NETCDF): without it `import netcdf` exits 1 saying so; only
 # src/netcdf.cpp knows. The plugin compiles geo.cpp (longitude wrapping) itself: it links
 # areabench_core only, so that everything linking areabench_io can depend on it being built.
 if(AREABENCH_WITH_NETCDF)
