@@ -147,6 +147,28 @@ TEST(ParamStudy, YoyoGridInTheDatabaseEqualsTheSolversGrid) {
       drawn_old = true;
     }
   EXPECT_TRUE(drawn_old);
+
+  // A damaged study (not JSON; a number past the double range; the wrong type) is bad input:
+  // exit 2 naming the database, the column and the run, never a crash or a half-read grid.
+  for (const char* junk : {"{not json", R"({"variables":["p"],"points":[{"x":[1e999],"f":1,"se":1,"dse":1}],"tracks":[]})",
+                           R"({"variables":"p","points":[],"tracks":[]})"}) {
+    SCOPED_TRACE(junk);
+    const std::string bad = dir + "/bad.sqlite";
+    std::filesystem::remove(bad);
+    std::filesystem::copy_file(dir + "/db.sqlite", bad);
+    sqlite3* b = nullptr;
+    ASSERT_EQ(sqlite3_open(bad.c_str(), &b), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(b, "UPDATE runs SET study_json = ? WHERE id = (SELECT min(id) FROM runs)", -1, &st, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(st, 1, junk, -1, SQLITE_TRANSIENT);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+    sqlite3_close(b);
+    const auto r = test::cli("compare --db '" + bad + "'");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("runs.study_json (run id"), std::string::npos) << r.output;
+  }
 }
 
 // An external solver (the ask-tell pipe's (1+1)-ES) writes no result keys: its study comes from
