@@ -8,11 +8,11 @@ set_tests_properties(report.browser_check PROPERTIES TIMEOUT 300)
 
 # The adaptive-routing section (issue 10) in the browser: instances/suites/routing-smoke.json (the
 # two-regime instance, every routing rule; ~15 s CPU) run, reported and loaded; the section with
-# its bar chart, candidate tree and per-truth choices must be there and drawn.
+# its charts (bars, candidate tree, per-truth choices, where adaptivity pays) must be there and drawn.
 add_test(NAME report.browser_check_routing
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_check.sh $<TARGET_FILE:areabench>
                  ${PROJECT_SOURCE_DIR}/instances ${CMAKE_CURRENT_BINARY_DIR}/work-routing
-                 ${PROJECT_SOURCE_DIR}/instances/suites/routing-smoke.json routing-)
+                 ${PROJECT_SOURCE_DIR}/instances/suites/routing-smoke.json routing- 4)
 set_tests_properties(report.browser_check_routing PROPERTIES TIMEOUT 300)
 
 # The interactive report (issue 21) driven by puppeteer-core (bench/runner/web/package.json,

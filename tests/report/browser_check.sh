@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Usage: browser_check.sh AREABENCH INSTANCES_DIR WORK_DIR [SUITE [SECTION_ID_PREFIX]]
+# Usage: browser_check.sh AREABENCH INSTANCES_DIR WORK_DIR [SUITE [SECTION_ID_PREFIX [MIN_CHARTS]]]
 # Runs a small suite (both path problems, so the σ and var(TLr) maps are drawn; or SUITE), writes
 # the report, loads WORK_DIR/report/index.html in headless Chromium through check.html (an iframe
 # page that inspects the report's DOM) and saves WORK_DIR/report-screenshot.png. With
 # SECTION_ID_PREFIX the report must also have a section whose id starts with it and whose
-# figures all loaded (e.g. "routing-": the adaptive-routing section).
+# figures all loaded and whose charts all drew, at least MIN_CHARTS of them (e.g. "routing-" 4: the
+# adaptive-routing section's bars, candidate tree, per-truth choices and "where adaptivity pays").
 set -euo pipefail
-cli=$1 instances=$2 work=$3 suite=${4:-} section=${5:-}
+cli=$1 instances=$2 work=$3 suite=${4:-} section=${5:-} min_charts=${6:-0}
 browser=""
 for b in "${AREABENCH_CHROMIUM:-}" chromium-headless-shell chromium chromium-browser; do
   if [ -n "$b" ] && command -v "$b" > /dev/null; then browser=$(command -v "$b"); break; fi
@@ -38,9 +39,18 @@ cat > "$work/check.html" << 'HTML'
 <iframe id="f" src="report/index.html" style="width:1280px;height:900px;border:0"></iframe>
 <script>
 const frame = document.getElementById('f');
+// The report draws its charts after the page is ready (body[data-charts="1"] once all are drawn).
+function whenDrawn(d, fn, waited) {
+  if ((d.body && d.body.getAttribute('data-charts') === '1') || waited > 15000) fn();
+  else setTimeout(() => whenDrawn(d, fn, waited + 100), 100);
+}
 frame.addEventListener('load', () => {
-  const d = frame.contentDocument, problems = [];
-  if (!d || !d.body) { document.getElementById('result').textContent = 'FAIL cannot read the report DOM'; return; }
+  const d0 = frame.contentDocument;
+  if (!d0 || !d0.body) { document.getElementById('result').textContent = 'FAIL cannot read the report DOM'; return; }
+  whenDrawn(d0, () => inspect(d0), 0);
+});
+function inspect(d) {
+  const problems = [];
   let images = 0, links = 0, anchors = 0, tables = 0;
   for (const img of d.images) {
     ++images;
@@ -82,16 +92,23 @@ frame.addEventListener('load', () => {
   if (want) {
     const secs = [...d.querySelectorAll('[id^="' + want + '"]')].filter(e => /^H[1-4]$/.test(e.tagName));
     if (secs.length === 0) problems.push('no section with an id starting ' + want);
+    // A charted section (data.sections[].charts) shows charts, each drawn into a canvas; a
+    // section without charts shows its SVG figures.
+    const charts = [...d.querySelectorAll('.section-charts[data-section^="' + want + '"] .section-chart')];
     const figs = [...d.querySelectorAll('figure[id^="fig-' + want + '"] img')];
-    if (secs.length && figs.length === 0) problems.push('section ' + want + '* has no figure');
+    if (secs.length && figs.length === 0 && charts.length === 0) problems.push('section ' + want + '* has no figure or chart');
     for (const img of figs) if (!img.complete || img.naturalWidth === 0) problems.push('section figure not drawn ' + img.getAttribute('src'));
+    for (const c of charts) if (!c.querySelector('canvas')) problems.push('section chart not drawn: ' + c.getAttribute('data-kind'));
+    if (charts.length < MIN_CHARTS) problems.push('section ' + want + '* has ' + charts.length + ' charts, fewer than MIN_CHARTS');
+    window.sectionCharts = charts.length;
   }
-  const head = 'images ' + images + ', links ' + links + ', anchors ' + anchors + ', tables ' + tables;
+  const head = 'images ' + images + ', links ' + links + ', anchors ' + anchors + ', tables ' + tables +
+               (want ? ', section charts ' + window.sectionCharts : '');
   document.getElementById('result').textContent = (problems.length ? 'FAIL ' : 'OK ') + head + '\n' + problems.join('\n');
-});
+}
 </script></body></html>
 HTML
-sed -i "s#SECTION_PREFIX#$section#" "$work/check.html"
+sed -i "s#SECTION_PREFIX#$section#; s#MIN_CHARTS#$min_charts#g" "$work/check.html"
 
 flags=(--no-sandbox --disable-gpu --allow-file-access-from-files --enable-logging=stderr --v=0 --virtual-time-budget=20000)
 timeout 120 "$browser" "${flags[@]}" --window-size=1300,1000 --dump-dom "file://$work/check.html" > "$work/dom.html" 2> "$work/browser.log" || true

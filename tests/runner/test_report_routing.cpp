@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "report_routing.hpp"
@@ -85,6 +86,19 @@ TEST(ReportRouting, WhereAdaptivityPaysPerFamilyPoint) {
       << s.markdown;
   EXPECT_NE(s.html.find("<td>-8.00</td><td>yes, pays</td>"), std::string::npos) << s.html;
   EXPECT_EQ(P.files.at("data/routing-where-adaptivity-pays.dat"), "1 -10 19.6 -100\n2 -320 78.4 0\n");
+  // The page's chart (issue 21): the same points with their 95 % half-widths, the oracle's room
+  // where a point has one, and the zero line across the points.
+  ASSERT_EQ(s.charts.size(), 1u);
+  const auto& chart = s.charts[0];
+  EXPECT_EQ(chart["kind"], "plane");
+  const auto& gain = chart["series"][0];
+  EXPECT_EQ(gain["points"], nlohmann::json::parse("[[1.0, -10.0], [2.0, -320.0]]"));
+  ASSERT_EQ(gain["errors"].size(), 2u);
+  EXPECT_NEAR(gain["errors"][0].get<double>(), 19.6, 1e-12);
+  EXPECT_NEAR(gain["errors"][1].get<double>(), 78.4, 1e-12);
+  EXPECT_EQ(gain["labels"][1], "knn (of 2), z -8.00");
+  EXPECT_EQ(chart["series"][1]["points"], nlohmann::json::parse("[[1.0, -100.0]]"));
+  EXPECT_EQ(chart["series"][2]["points"], nlohmann::json::parse("[[0.0, 0.0], [3.0, 0.0]]"));
   // No adaptive rule: no table.
   const std::vector<StoredRun> only_static = {runs[0], runs[3]};
   EXPECT_TRUE(adaptivity_points(only_static).empty());

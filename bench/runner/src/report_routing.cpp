@@ -18,6 +18,7 @@
 
 #include "areabench/instance.hpp"
 #include "gnuplot_run.hpp"
+#include "report_data.hpp"
 #include "report_text.hpp"
 
 namespace areabench::runner {
@@ -25,6 +26,8 @@ namespace areabench::runner {
 namespace {
 
 using json = nlohmann::json;
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 double objective(const StoredRun& r, const std::string& name, bool* found = nullptr) {
   for (const auto& o : r.objectives)
@@ -201,6 +204,7 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
       "static side), paired per truth: mean ± SE, 95 % CI (± 1.96 SE), z. Negative: adaptivity pays. \"significant\": |z| > 3. "
       "The oracle row is the room no flyable policy can exceed.";
   std::ostringstream h, md, dat;
+  json gain_pts = json::array(), gain_err = json::array(), gain_labels = json::array(), oracle_pts = json::array();
   h << "<p>" << html_escape(intro) << "</p>\n<table><tr><th>point</th><th>instance, problem</th><th>best adaptive rule (of n)</th>"
        "<th>best static (cand.)</th><th>gain ± SE [95 % CI]</th><th>z</th><th>significant</th><th>oracle − best static</th>"
        "<th>stream (test truths)</th></tr>\n";
@@ -225,6 +229,10 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
     md << "| " << i + 1 << " | " << p.instance << ", `" << p.problem << "` | `" << rule << "` | " << bs << " | " << gain << " | "
        << num(z, "%.2f") << " | " << sig << " | " << orc << " | " << stream << " |\n";
     dat << i + 1 << " " << p.gain << " " << 1.96 * p.gain_se << " " << (std::isfinite(p.oracle_gain) ? p.oracle_gain : 0.0) << "\n";
+    gain_pts.push_back({static_cast<double>(i + 1), p.gain});
+    gain_err.push_back(finite_or_null(1.96 * p.gain_se));
+    gain_labels.push_back(rule + ", z " + num(z, "%.2f"));
+    if (std::isfinite(p.oracle_gain)) oracle_pts.push_back({static_cast<double>(i + 1), p.oracle_gain});
   }
   h << "</table>\n";
   sec.html = h.str();
@@ -237,9 +245,24 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
     << "plot '" << f << "' u 1:2:3 w yerrorbars pt 7 lc rgb '#4686fb' title 'best adaptive − best static', '' u 1:4 w points pt 6 "
     << "lc rgb '#7a0403' title 'oracle − best static', 0 w lines lc rgb '#000000' notitle\n";
   ctx.plotter.render(sec.id, 900, 420, b.str());
-  sec.figures.push_back({sec.id, "Where adaptivity pays",
-                         "Per family point, the paired gain of the best adaptive policy over the best static path in hindsight on "
-                         "the test truths, with its 95 % confidence interval; circles: the oracle's room."});
+  const std::string cap =
+      "Per family point, the paired gain of the best adaptive policy over the best static path in hindsight on the test truths, "
+      "with its 95 % confidence interval; circles: the oracle's room.";
+  sec.figures.push_back({sec.id, "Where adaptivity pays", cap});
+  const double n = static_cast<double>(pts.size());
+  json series = json::array();
+  series.push_back({{"name", "best adaptive − best static"}, {"color", "#4686fb"}, {"type", "points"}, {"size", 10},
+                    {"points", gain_pts}, {"labels", gain_labels}, {"errors", gain_err}, {"error_name", "95 % CI"}});
+  if (!oracle_pts.empty())
+    series.push_back({{"name", "oracle − best static"}, {"color", "#7a0403"}, {"type", "points"}, {"symbol", "emptyCircle"},
+                      {"size", 11}, {"points", oracle_pts}});
+  series.push_back({{"name", "0 (no gain)"}, {"color", "#000000"}, {"type", "line"}, {"width", 1},
+                    {"points", json::array({{0.0, 0.0}, {n + 1, 0.0}})}});
+  sec.charts.push_back({{"kind", "plane"}, {"title", "Where adaptivity pays: best adaptive − best static, test stream (below 0: pays)"},
+                        {"caption", cap}, {"height", 420},
+                        {"x", {{"name", "family point (table row)"}, {"min", 0}, {"max", n + 1}, {"interval", 1}}},
+                        {"y", {{"name", "best adaptive − best static (" + typeset_unit(pts.front().unit) + ")"}}},
+                        {"series", series}});
   return sec;
 }
 
@@ -270,6 +293,7 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
     for (const auto& [s, r] : first) order.push_back(s);
     std::stable_sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
     std::ostringstream d;
+    json bars = json::array();
     int n = 0;
     const StoredRun* trained = nullptr;
     for (const auto& s : order) {
@@ -277,6 +301,8 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
       if (it == first.end()) continue;
       const StoredRun& r = *it->second;
       d << '"' << gnuplot_plain_quote(label(s)) << "\" " << r.value << " " << objective(r, "routing_mc_tl.policy_se") << "\n";
+      bars.push_back({{"name", label(s)}, {"solver", s}, {"value", finite_or_null(r.value)},
+                      {"error", finite_or_null(objective(r, "routing_mc_tl.policy_se"))}});
       ++n;
       if (!trained && (s.rfind("kernel_q", 0) == 0 || s.rfind("knn", 0) == 0)) trained = &r;
     }
@@ -331,12 +357,18 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
         << " terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
       b << "plot '" << f << "' u 0:2:(0.7) w boxes lc rgb '#4686fb' notitle, '' u 0:2:3:xtic(1) w yerrorbars lc rgb '#000000' pt 0 lw 1.5 title '± 1 SE'\n";
       render(base + "-bars", 900, 520, b.str());
-      sec.figures.push_back({base + "-bars", "Fig. 9-15 / 9-17 style comparison",
-                             std::string(relin ? "Mean posterior TLr variance re-linearised at each truth's posterior mean (relin_tl)"
-                                               : "Mean Monte-Carlo posterior TLr variance (Eq. 6.4)") +
-                                 " over the held-out test truths, ± 1 standard error, all "
-                             "on the same truths, noise and realization streams (common random numbers). predetermined / yoyo / base path: "
-                             "the static rule with that path; the routing policies; the oracle (best candidate in hindsight per truth)."});
+      const std::string cap = std::string(relin ? "Mean posterior TLr variance re-linearised at each truth's posterior mean (relin_tl)"
+                                                : "Mean Monte-Carlo posterior TLr variance (Eq. 6.4)") +
+                              " over the held-out test truths, ± 1 standard error, all "
+                              "on the same truths, noise and realization streams (common random numbers). predetermined / yoyo / base "
+                              "path: the static rule with that path; the routing policies; the oracle (best candidate in hindsight per "
+                              "truth).";
+      sec.figures.push_back({base + "-bars", "Fig. 9-15 / 9-17 style comparison", cap});
+      sec.charts.push_back({{"kind", "bars"},
+                            {"title", inst_name + (relin ? ": re-linearised TL" : ": MC") + " terminal cost on the test truths (lower is better)"},
+                            {"caption", cap}, {"height", 460},
+                            {"y", {{"name", "mean posterior tr{var(TLr) W}"}, {"unit", unit}}}, {"error_name", "± 1 SE"},
+                            {"bars", bars}});
     }
     // Tree over the σ map and per-truth choices, from the trained run's stored policy.
     json pol = trained ? policy_of(*trained) : json(nullptr);
@@ -351,10 +383,15 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
       if (inst) {
         const Field2D& S = inst->svp.sigma_m_s;
         std::ostringstream sg;
+        json cells = json::array(), tree = json::array();
         for (int ir = 0; ir < S.r.size(); ++ir)
           for (int iz = 0; iz < S.z.size(); ++iz) {
             if (S.z.x[iz] > inst->section.seabed_depth(S.r.x[ir])) continue;
             sg << S.r.x[ir] << " " << S.z.x[iz] << " " << S.v(ir, iz) << "\n";
+            const auto i = static_cast<size_t>(ir), k = static_cast<size_t>(iz);
+            const double hr0 = S.r.x.size() > 1 ? half_width(S.r.x, i, true) : 50.0, hr1 = S.r.x.size() > 1 ? half_width(S.r.x, i, false) : 50.0;
+            const double hz0 = S.z.x.size() > 1 ? half_width(S.z.x, k, true) : 1.0, hz1 = S.z.x.size() > 1 ? half_width(S.z.x, k, false) : 1.0;
+            cells.push_back({S.r.x[i] - hr0, S.r.x[i] + hr1, S.z.x[k] - hz0, S.z.x[k] + hz1, S.v(ir, iz)});
           }
         const std::string sf = data(base + "-sigma.dat", sg.str());
         std::ostringstream b;
@@ -368,14 +405,25 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
           std::ostringstream pd;
           for (size_t k = 0; k < cands[c].size(); ++k) pd << k * dr << " " << cands[c][k] << "\n";
           const std::string pf = data(base + "-cand" + std::to_string(c) + ".dat", pd.str());
+          json line = json::array();
+          for (size_t k = 0; k < cands[c].size(); ++k) line.push_back({static_cast<double>(k) * dr, cands[c][k]});
+          const double share = static_cast<double>(use[c]) / static_cast<double>(std::max<size_t>(1, ev.is_null() ? 1 : ev["chosen"].size()));
+          tree.push_back({{"name", "candidate " + std::to_string(c) + (c == 0 ? " (base)" : "") + ", flown " + std::to_string(use[c]) + "x"},
+                          {"type", "line"}, {"color", c == 0 ? "#000000" : "#e4460a"}, {"width", 1.5 + 6.0 * share},
+                          {"symbols", true}, {"size", 5}, {"points", line}});
           b << ", '" << pf << "' u 1:2 w linespoints lw " << (1.5 + 6.0 * use[c] / std::max<size_t>(1, ev.is_null() ? 1 : ev["chosen"].size()))
             << " pt 7 ps 0.6 lc rgb '" << (c == 0 ? "#000000" : "#e4460a") << "' title 'candidate " << c << " (" << use[c] << "x)'";
         }
         b << "\n";
         render(base + "-tree", 1100, 480, b.str());
-        sec.figures.push_back({base + "-tree", "Candidate tree over the prior σ",
-                               "Base path (black) and branches (Fig. 7-15) over the prior σ of the SVP; the line width grows with the "
-                               "number of test truths on which " + trained->solver + " flew that candidate."});
+        const std::string cap = "Base path (black) and branches (Fig. 7-15) over the prior σ of the SVP; the line width grows with the "
+                                "number of test truths on which " + trained->solver + " flew that candidate.";
+        sec.figures.push_back({base + "-tree", "Candidate tree over the prior σ", cap});
+        const double zlo = std::min(S.z.x.back(), inst->auv.depth_max_m + 20);
+        sec.charts.push_back({{"kind", "plane"}, {"title", inst_name + ": candidate tree over the prior σ"}, {"caption", cap}, {"height", 440},
+                              {"x", {{"name", "range r (m)"}, {"min", 0}, {"max", inst->section.max_range_m}}},
+                              {"y", {{"name", "depth z (m)"}, {"inverse", true}, {"min", 0}, {"max", zlo}}},
+                              {"value", {{"name", "prior σ"}, {"unit", "m/s"}}}, {"cells", cells}, {"series", tree}});
       }
       if (!ev.is_null()) {
         std::ostringstream cd;
@@ -383,6 +431,11 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
         const auto oracle = ev["oracle_chosen"].get<std::vector<int>>();
         const auto regime = ev["regime"].get<std::vector<int>>();
         for (size_t t = 0; t < chosen.size(); ++t) cd << t << " " << chosen[t] << " " << oracle[t] << " " << regime[t] << "\n";
+        json opts = json::array();
+        for (size_t t = 0; t < oracle.size(); ++t) opts.push_back({static_cast<double>(t), static_cast<double>(oracle[t])});
+        json choice_series = json::array();
+        choice_series.push_back({{"name", "oracle (best in hindsight)"}, {"color", "#7a0403"}, {"type", "points"}, {"symbol", "emptyCircle"},
+                                 {"size", 12}, {"points", opts}});
         const std::string cf = data(base + "-choices.dat", cd.str());
         std::ostringstream b;
         b << "set xlabel 'test truth'\nset ylabel 'candidate'\nset ytics 1\nset yrange [-0.5:" << cands.size() - 0.5 << "]\nset grid\n";
@@ -393,18 +446,34 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx) {
         // One series per truth regime (routing.truth_regimes), so the key says which is which.
         const std::vector<double> shifts = inst && inst->routing ? inst->routing->regime_shift_m : std::vector<double>{};
         const char* colours[] = {"#4686fb", "#e4460a", "#1be5b5", "#7a0403", "#fbb938"};
+        auto policy_points = [&](int g) {  // g < 0: every truth
+          json p = json::array();
+          for (size_t t = 0; t < chosen.size(); ++t)
+            if (g < 0 || (t < regime.size() && regime[t] == g)) p.push_back({static_cast<double>(t), static_cast<double>(chosen[t])});
+          return p;
+        };
         if (shifts.empty()) {
           b << ", '' u 1:2 w points pt 7 ps 0.8 lc rgb '#4686fb' title 'policy'";
+          choice_series.push_back({{"name", trained->solver}, {"color", "#4686fb"}, {"type", "points"}, {"size", 7}, {"points", policy_points(-1)}});
         } else {
-          for (size_t g = 0; g < shifts.size(); ++g)
+          for (size_t g = 0; g < shifts.size(); ++g) {
             b << ", '' u 1:($4 == " << g << " ? $2 : 1/0) w points pt 7 ps 0.8 lc rgb '" << colours[g % 5]
               << "' title 'policy, thermocline shift " << num(shifts[g], "%+g") << " m'";
+            choice_series.push_back({{"name", trained->solver + ", thermocline shift " + num(shifts[g], "%+g") + " m"},
+                                     {"color", colours[g % 5]}, {"type", "points"}, {"size", 7},
+                                     {"points", policy_points(static_cast<int>(g))}});
+          }
         }
         b << "\n";
         render(base + "-choices", 1100, 380, b.str());
-        sec.figures.push_back({base + "-choices", "Per-truth choices",
-                               "Candidate flown by the policy on each test truth (dots, one colour per truth regime when the instance "
-                               "has routing.truth_regimes) and the best candidate in hindsight (circles)."});
+        const std::string cap = "Candidate flown by the policy on each test truth (dots, one colour per truth regime when the instance "
+                                "has routing.truth_regimes) and the best candidate in hindsight (circles).";
+        sec.figures.push_back({base + "-choices", "Per-truth choices", cap});
+        sec.charts.push_back({{"kind", "plane"}, {"title", inst_name + ": per-truth choice of " + trained->solver + " and the best candidate in hindsight"},
+                              {"caption", cap}, {"height", 360},
+                              {"x", {{"name", "test truth"}, {"min", -0.5}, {"max", static_cast<double>(chosen.size()) - 0.5}}},
+                              {"y", {{"name", "candidate"}, {"min", -0.5}, {"max", static_cast<double>(cands.size()) - 0.5}}},
+                              {"series", choice_series}});
       }
     }
     if (!sec.figures.empty()) out.push_back(std::move(sec));

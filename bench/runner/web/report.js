@@ -410,7 +410,45 @@
     if (a && a.min !== undefined && a.min !== null) o.min = a.min;
     if (a && a.max !== undefined && a.max !== null) o.max = a.max;
     if (a && a.inverse) o.inverse = true;
+    if (a && a.interval) o.interval = a.interval;
     return o;
+  }
+  // Vertical error bars: rows [x, y, e] drawn from y - e to y + e (x a category index when
+  // `category`), hover "name: y ± e".
+  function errorBars(name, color, rows, digits, xn, yn, ename) {
+    return { type: 'custom', name: name, z: 5, clip: true, data: rows.filter((r) => r[2] !== null && isFinite(r[2])).map((r) => [r[0], r[1] - r[2], r[1] + r[2], r[1], r[2]]),
+      encode: { x: 0, y: [1, 2] },
+      tooltip: { formatter: (p) => name + '<br>' + (xn ? xn + ': ' + (typeof p.value[0] === 'number' ? num(p.value[0], 5) : p.value[0]) + '<br>' : '') +
+                 (yn || 'value') + ': ' + num(p.value[3], 5) + ' ± ' + num(p.value[4], 4) + (ename ? ' (' + ename + ')' : '') },
+      renderItem: (params, api) => {
+        const lo = api.coord([api.value(0), api.value(1)]), hi = api.coord([api.value(0), api.value(2)]);
+        const w = 5, st = { stroke: color, lineWidth: 1.5 };
+        return { type: 'group', children: [
+          { type: 'line', shape: { x1: lo[0], y1: lo[1], x2: hi[0], y2: hi[1] }, style: st },
+          { type: 'line', shape: { x1: lo[0] - w, y1: lo[1], x2: lo[0] + w, y2: lo[1] }, style: st },
+          { type: 'line', shape: { x1: hi[0] - w, y1: hi[1], x2: hi[0] + w, y2: hi[1] }, style: st }] };
+      } };
+  }
+  // "bars": one bar per entry {name, solver or color, value, error}, ± error whiskers; hover shows
+  // value ± error with the unit.
+  function barsOption(C) {
+    const names = C.bars.map((b) => b.name), u = unit((C.y && C.y.unit) || '');
+    const ename = C.error_name || '± 1 SE';
+    const data = C.bars.map((b) => ({ value: b.value, itemStyle: { color: b.solver ? seriesStyle(b.solver).color : (b.color || '#4686fb') } }));
+    const err = errorBars(ename, '#000', C.bars.map((b, i) => [i, b.value, b.error]), 5, null, (C.y && C.y.name) || '', null);
+    err.encode = { x: 0, y: [1, 2] };
+    err.tooltip = { formatter: (p) => names[p.value[0]] + '<br>' + num(p.value[3], 5) + ' ± ' + num(p.value[4], 4) + ' ' + u + ' (' + ename + ')' };
+    return {
+      title: { text: C.title, left: 'center', textStyle: { fontSize: 13 } },
+      tooltip: { trigger: 'item' },
+      grid: { left: 80, right: 20, top: 34, bottom: C.label_space || 110 },
+      xAxis: { type: 'category', data: names, axisLabel: { rotate: 25, fontSize: 10, interval: 0 } },
+      yAxis: Object.assign(axisOf(C.y, true), { min: 0 }),
+      series: [{ name: (C.y && C.y.name) || 'value', type: 'bar', data: data, barWidth: '60%',
+                 tooltip: { formatter: (p) => p.name + '<br>' + num(p.value, 5) + ' ' + u +
+                   (C.bars[p.dataIndex].error !== null && isFinite(C.bars[p.dataIndex].error) ? ' ± ' + num(C.bars[p.dataIndex].error, 4) + ' (' + ename + ')' : '') } },
+               err],
+    };
   }
   // "plane": boxes coloured by a value (a heat map on value axes) under points and lines.
   function planeOption(C) {
@@ -418,7 +456,7 @@
     const xn = (C.x && C.x.name) || 'x', yn = (C.y && C.y.name) || 'y';
     const fields = C.cell_fields || [];
     if (C.cells && C.cells.length) {
-      series.push({ type: 'custom', name: (C.value && C.value.name) || 'value', data: C.cells.map((c, i) => c.concat([i])),
+      series.push({ type: 'custom', name: (C.value && C.value.name) || 'value', clip: true, data: C.cells.map((c, i) => c.concat([i])),
         encode: { x: [0, 1], y: [2, 3], tooltip: 4 },
         tooltip: { formatter: (p) => {
           const info = C.cell_info ? C.cell_info[p.value[5]] : null;
@@ -434,6 +472,7 @@
     for (const S of C.series || []) {
       const st = S.solver ? seriesStyle(S.solver) : { color: S.color || '#000', lineStyle: { color: S.color || '#000', width: S.width || 2 }, itemStyle: { color: S.color || '#000' } };
       const line = S.type === 'line';
+      if (S.errors) series.push(errorBars(S.name, st.color, S.points.map((q, i) => [q[0], q[1], S.errors[i]]), 0, xn, yn, S.error_name));
       series.push(Object.assign({ name: S.name, type: line ? 'line' : 'scatter', data: S.points.map((q, i) => S.labels ? q.concat([S.labels[i]]) : q),
         symbolSize: S.size || (line ? 3 : 10), showSymbol: !line || !!S.symbols, z: 4 }, st,
         S.symbol ? { symbol: S.symbol } : {}, line && S.width ? { lineStyle: Object.assign({}, st.lineStyle, { width: S.width }) } : {}));
@@ -500,7 +539,7 @@
       series: series,
     };
   }
-  const sectionCharts = { plane: planeOption, cd: cdOption };
+  const sectionCharts = { plane: planeOption, cd: cdOption, bars: barsOption };
   for (const S of D.sections || []) {
     const box = document.querySelector('.section-charts[data-section="' + CSS.escape(S.id) + '"]');
     if (!box) continue;
