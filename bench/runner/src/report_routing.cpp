@@ -266,219 +266,248 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
   return sec;
 }
 
+// One (instance, adaptive_routing spec) group: its runs, one per solver in the thesis order.
+struct RoutingGroup {
+  std::vector<const StoredRun*> runs;
+  std::string inst_name, qname, base, unit;  // qname: inside gnuplot's "..." noenhanced
+  bool relin = false;                        // terminal cost relin_tl (else mc_tl)
+  std::map<std::string, const StoredRun*> first;  // solver -> its first run
+  std::vector<std::string> order;                 // solvers: predetermined, yoyo, base, policies, oracle
+  const StoredRun* trained = nullptr;             // the first kernel_q / knn run: its policy draws the tree
+
+  RoutingGroup(const std::string& key, std::vector<const StoredRun*> M) : runs(std::move(M)) {
+    inst_name = runs.front()->instance;
+    qname = gnuplot_plain_quote(inst_name);
+    base = "routing-" + slug(inst_name) + "-" + key.substr(0, 8) + "-" + slug(runs.front()->problem);
+    unit = runs.front()->unit;
+    relin = terminal_cost_of(runs) == "relin_tl";
+    for (const auto* r : runs)
+      if (!first.count(r->solver)) first[r->solver] = r;
+    for (const auto& [s, r] : first) order.push_back(s);
+    std::stable_sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
+    for (const auto& s : order)
+      if (!trained && (s.rfind("kernel_q", 0) == 0 || s.rfind("knn", 0) == 0)) trained = first.at(s);
+  }
+};
+
+// Paired mean ± SE of per-truth differences, or {"-", "-"} with fewer than two pairs.
+std::pair<std::string, std::string> paired_difference(const std::map<int, double>& mine, const std::map<int, double>& ref) {
+  std::vector<double> dv;
+  for (const auto& [t, c] : mine)
+    if (ref.count(t)) dv.push_back(c - ref.at(t));
+  if (dv.size() < 2) return {"-", "-"};
+  double m = 0, ss = 0;
+  for (double x : dv) m += x;
+  m /= static_cast<double>(dv.size());
+  for (double x : dv) ss += (x - m) * (x - m);
+  const double se = std::sqrt(ss / static_cast<double>(dv.size() - 1) / static_cast<double>(dv.size()));
+  return {num(m) + " ± " + num(se), se > 0 ? num(m / se, "%.2f") : "-"};
+}
+
+// Table: every rule against the base path, paired by test truth (the runs share truths, noise and
+// realization streams, so per-truth differences are common-random-number pairs).
+std::string rules_table(RoutingGroup& G) {
+  std::map<int, double> ref;
+  if (G.trained) ref = per_truth(*G.trained, "base_cost");
+  for (const auto& sname : G.order)
+    if (ref.empty() && rank(sname) == 2) ref = per_truth(*G.first.at(sname));
+  std::ostringstream h;
+  h << "<p>Mean terminal cost over the test truths (" << html_escape(typeset_unit(G.unit))
+    << "), ± 1 SE; the paired difference to the base path (the static rule with the default base) over the same "
+       "test truths, ± its SE, and z = difference / SE (negative: better than the base path).</p>\n"
+    << streams_paragraph(G.runs) << adaptivity_paragraph(G.order, G.first)
+    << "<table><tr><th>rule</th><th>mean ± SE</th><th>paired − base path ± SE</th><th>z</th><th>left the base path</th>"
+       "<th>oracle gap closed</th></tr>\n";
+  for (const auto& sname : G.order) {
+    const StoredRun& r = *G.first.at(sname);
+    const auto [diff, z] = paired_difference(per_truth(r), ref);
+    const bool policy = sname.rfind("kernel_q", 0) == 0 || sname.rfind("knn", 0) == 0;
+    h << "<tr><td>" << html_escape(label(sname)) << "</td><td>" << num(r.value) << " ± "
+      << num(objective(r, "routing_mc_tl.policy_se")) << "</td><td>" << diff << "</td><td>" << z << "</td><td>"
+      << (policy ? num(100 * objective(r, "routing_mc_tl.left_base_fraction"), "%.0f") + " %" : std::string("-"))
+      << "</td><td>" << (policy ? num(100 * objective(r, "routing_mc_tl.oracle_gap_closed"), "%.0f") + " %" : std::string("-"))
+      << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  return h.str();
+}
+
+// Fig. 9-15 / 9-17: one bar per rule (its first run), mean terminal cost ± 1 SE.
+void bars_chart_and_figure(const RoutingGroup& G, ReportContext& ctx, ReportSection& sec) {
+  std::ostringstream d;
+  json bars = json::array();
+  for (const auto& s : G.order) {
+    const StoredRun& r = *G.first.at(s);
+    const double se = objective(r, "routing_mc_tl.policy_se");
+    d << '"' << gnuplot_plain_quote(label(s)) << "\" " << r.value << " " << se << "\n";
+    bars.push_back({{"name", label(s)}, {"solver", s}, {"value", finite_or_null(r.value)}, {"error", finite_or_null(se)}});
+  }
+  if (G.order.empty()) return;
+  const std::string f = ctx.plotter.data(G.base + "-bars.dat", d.str());
+  std::ostringstream b;
+  b << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nset xtics rotate by -25 left noenhanced\n";
+  b << "set ylabel 'mean posterior tr{var(TLr) W} (" << G.unit << ")'\nset grid ytics\nset yrange [0:*]\nset offsets 0.5,0.5,0,0\n";
+  b << "set title \"" << G.qname << (G.relin ? ": re-linearised TL" : ": MC")
+    << " terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
+  b << "plot '" << f << "' u 0:2:(0.7) w boxes lc rgb '#4686fb' notitle, '' u 0:2:3:xtic(1) w yerrorbars lc rgb '#000000' pt 0 lw 1.5 title '± 1 SE'\n";
+  ctx.plotter.render(G.base + "-bars", 900, 520, b.str());
+  const std::string cap = std::string(G.relin ? "Mean posterior TLr variance re-linearised at each truth's posterior mean (relin_tl)"
+                                              : "Mean Monte-Carlo posterior TLr variance (Eq. 6.4)") +
+                          " over the held-out test truths, ± 1 standard error, all "
+                          "on the same truths, noise and realization streams (common random numbers). predetermined / yoyo / base "
+                          "path: the static rule with that path; the routing policies; the oracle (best candidate in hindsight per "
+                          "truth).";
+  sec.figures.push_back({G.base + "-bars", "Fig. 9-15 / 9-17 style comparison", cap});
+  sec.charts.push_back({{"kind", "bars"},
+                        {"title", G.inst_name + (G.relin ? ": re-linearised TL" : ": MC") + " terminal cost on the test truths (lower is better)"},
+                        {"caption", cap}, {"height", 460},
+                        {"y", {{"name", "mean posterior tr{var(TLr) W}"}, {"unit", G.unit}}}, {"error_name", "± 1 SE"},
+                        {"bars", bars}});
+}
+
+// The candidate tree over the prior σ map; line width = how often the trained rule flew each
+// candidate on the test truths (use[c] of `flights`).
+void tree_chart_and_figure(const RoutingGroup& G, const Instance& inst, const std::vector<std::vector<double>>& cands, double dr,
+                           const std::vector<int>& use, size_t flights, ReportContext& ctx, ReportSection& sec) {
+  const Field2D& S = inst.svp.sigma_m_s;
+  std::ostringstream sg;
+  json cells = json::array(), tree = json::array();
+  auto halves = [](const std::vector<double>& x, size_t i, double one) {
+    return x.size() > 1 ? std::pair{half_width(x, i, true), half_width(x, i, false)} : std::pair{one, one};
+  };
+  for (int ir = 0; ir < S.r.size(); ++ir)
+    for (int iz = 0; iz < S.z.size(); ++iz) {
+      if (S.z.x[iz] > inst.section.seabed_depth(S.r.x[ir])) continue;
+      sg << S.r.x[ir] << " " << S.z.x[iz] << " " << S.v(ir, iz) << "\n";
+      const auto i = static_cast<size_t>(ir), k = static_cast<size_t>(iz);
+      const auto [r0, r1] = halves(S.r.x, i, 50.0);
+      const auto [z0, z1] = halves(S.z.x, k, 1.0);
+      cells.push_back({S.r.x[i] - r0, S.r.x[i] + r1, S.z.x[k] - z0, S.z.x[k] + z1, S.v(ir, iz)});
+    }
+  const double zlo = std::min(S.z.x.back(), inst.auv.depth_max_m + 20);
+  const std::string sf = ctx.plotter.data(G.base + "-sigma.dat", sg.str());
+  std::ostringstream b;
+  b << "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b5', 3 '#a4fc3c', 4 '#fbb938', 5 '#e4460a', 6 '#7a0403')\n";
+  b << "set xrange [0:" << inst.section.max_range_m << "]\nset yrange [" << zlo
+    << ":0]\nset xlabel 'range r (m)'\nset ylabel 'depth z (m)'\nset cblabel 'prior σ (m/s)'\n";
+  b << "set title \"" << G.qname << ": candidate tree (black: base path; width: how often the policy flew it)\" noenhanced\n";
+  b << "set key outside right top noenhanced\n";
+  b << "plot '" << sf << "' u 1:2:3 w points pt 5 ps 2.2 lc palette notitle";
+  for (size_t c = 0; c < cands.size(); ++c) {
+    std::ostringstream pd;
+    json line = json::array();
+    for (size_t k = 0; k < cands[c].size(); ++k) {
+      pd << k * dr << " " << cands[c][k] << "\n";
+      line.push_back({static_cast<double>(k) * dr, cands[c][k]});
+    }
+    const std::string pf = ctx.plotter.data(G.base + "-cand" + std::to_string(c) + ".dat", pd.str());
+    const double width = 1.5 + 6.0 * use[c] / static_cast<double>(std::max<size_t>(1, flights));
+    const char* colour = c == 0 ? "#000000" : "#e4460a";
+    tree.push_back({{"name", "candidate " + std::to_string(c) + (c == 0 ? " (base)" : "") + ", flown " + std::to_string(use[c]) + "x"},
+                    {"type", "line"}, {"color", colour}, {"width", width}, {"symbols", true}, {"size", 5}, {"points", line}});
+    b << ", '" << pf << "' u 1:2 w linespoints lw " << width << " pt 7 ps 0.6 lc rgb '" << colour << "' title 'candidate " << c
+      << " (" << use[c] << "x)'";
+  }
+  b << "\n";
+  ctx.plotter.render(G.base + "-tree", 1100, 480, b.str());
+  const std::string cap = "Base path (black) and branches (Fig. 7-15) over the prior σ of the SVP; the line width grows with the "
+                          "number of test truths on which " + G.trained->solver + " flew that candidate.";
+  sec.figures.push_back({G.base + "-tree", "Candidate tree over the prior σ", cap});
+  sec.charts.push_back({{"kind", "plane"}, {"title", G.inst_name + ": candidate tree over the prior σ"}, {"caption", cap}, {"height", 440},
+                        {"x", {{"name", "range r (m)"}, {"min", 0}, {"max", inst.section.max_range_m}}},
+                        {"y", {{"name", "depth z (m)"}, {"inverse", true}, {"min", 0}, {"max", zlo}}},
+                        {"value", {{"name", "prior σ"}, {"unit", "m/s"}}}, {"cells", cells}, {"series", tree}});
+}
+
+// The candidate the trained rule flew on each test truth (one series per truth regime when the
+// instance has routing.truth_regimes) against the best candidate in hindsight.
+void choices_chart_and_figure(const RoutingGroup& G, const Instance* inst, const json& ev, size_t candidates, ReportContext& ctx,
+                              ReportSection& sec) {
+  const auto chosen = ev["chosen"].get<std::vector<int>>();
+  const auto oracle = ev["oracle_chosen"].get<std::vector<int>>();
+  const auto regime = ev["regime"].get<std::vector<int>>();
+  std::ostringstream cd;
+  for (size_t t = 0; t < chosen.size(); ++t) cd << t << " " << chosen[t] << " " << oracle[t] << " " << regime[t] << "\n";
+  json opts = json::array();
+  for (size_t t = 0; t < oracle.size(); ++t) opts.push_back({static_cast<double>(t), static_cast<double>(oracle[t])});
+  json series = json::array();
+  series.push_back({{"name", "oracle (best in hindsight)"}, {"color", "#7a0403"}, {"type", "points"}, {"symbol", "emptyCircle"},
+                    {"size", 12}, {"points", opts}});
+  const std::string cf = ctx.plotter.data(G.base + "-choices.dat", cd.str());
+  std::ostringstream b;
+  b << "set xlabel 'test truth'\nset ylabel 'candidate'\nset ytics 1\nset yrange [-0.5:" << candidates - 0.5 << "]\nset grid\n";
+  b << "set xrange [-0.5:" << chosen.size() - 0.5 << "]\n";
+  b << "set title \"" << G.qname << ": per-truth choice of " << gnuplot_plain_quote(G.trained->solver)
+    << " and the best candidate in hindsight\" noenhanced\n";
+  b << "set key outside right top noenhanced\n";
+  b << "plot '" << cf << "' u 1:3 w points pt 6 ps 1.6 lc rgb '#7a0403' title 'oracle'";
+  const std::vector<double> shifts = inst && inst->routing ? inst->routing->regime_shift_m : std::vector<double>{};
+  const char* colours[] = {"#4686fb", "#e4460a", "#1be5b5", "#7a0403", "#fbb938"};
+  auto policy_points = [&](int g) {  // g < 0: every truth
+    json p = json::array();
+    for (size_t t = 0; t < chosen.size(); ++t)
+      if (g < 0 || (t < regime.size() && regime[t] == g)) p.push_back({static_cast<double>(t), static_cast<double>(chosen[t])});
+    return p;
+  };
+  if (shifts.empty()) {
+    b << ", '' u 1:2 w points pt 7 ps 0.8 lc rgb '#4686fb' title 'policy'";
+    series.push_back({{"name", G.trained->solver}, {"color", "#4686fb"}, {"type", "points"}, {"size", 7}, {"points", policy_points(-1)}});
+  } else {
+    for (size_t g = 0; g < shifts.size(); ++g) {
+      b << ", '' u 1:($4 == " << g << " ? $2 : 1/0) w points pt 7 ps 0.8 lc rgb '" << colours[g % 5]
+        << "' title 'policy, thermocline shift " << num(shifts[g], "%+g") << " m'";
+      series.push_back({{"name", G.trained->solver + ", thermocline shift " + num(shifts[g], "%+g") + " m"},
+                        {"color", colours[g % 5]}, {"type", "points"}, {"size", 7}, {"points", policy_points(static_cast<int>(g))}});
+    }
+  }
+  b << "\n";
+  ctx.plotter.render(G.base + "-choices", 1100, 380, b.str());
+  const std::string cap = "Candidate flown by the policy on each test truth (dots, one colour per truth regime when the instance "
+                          "has routing.truth_regimes) and the best candidate in hindsight (circles).";
+  sec.figures.push_back({G.base + "-choices", "Per-truth choices", cap});
+  sec.charts.push_back({{"kind", "plane"}, {"title", G.inst_name + ": per-truth choice of " + G.trained->solver + " and the best candidate in hindsight"},
+                        {"caption", cap}, {"height", 360},
+                        {"x", {{"name", "test truth"}, {"min", -0.5}, {"max", static_cast<double>(chosen.size()) - 0.5}}},
+                        {"y", {{"name", "candidate"}, {"min", -0.5}, {"max", static_cast<double>(candidates) - 0.5}}},
+                        {"series", series}});
+}
+
+// The tree and the per-truth choices, from the trained run's stored policy (if any).
+void policy_charts_and_figures(const RoutingGroup& G, ReportContext& ctx, ReportSection& sec) {
+  const json pol = G.trained ? policy_of(*G.trained) : json(nullptr);
+  if (pol.is_null() || !pol.contains("candidates")) return;
+  const Instance* inst = G.trained->parsed.get();  // parsed once by load_runs()
+  const auto cands = pol["candidates"].get<std::vector<std::vector<double>>>();
+  const json ev = pol.contains("meta") && pol["meta"].contains("evaluation") ? pol["meta"]["evaluation"] : json(nullptr);
+  std::vector<int> use(cands.size(), 0);
+  size_t flights = 1;
+  if (!ev.is_null()) {
+    const auto chosen = ev["chosen"].get<std::vector<int>>();
+    for (int c : chosen) ++use[static_cast<size_t>(c)];
+    flights = chosen.size();
+  }
+  if (inst) tree_chart_and_figure(G, *inst, cands, pol.value("stage_spacing_m", 1000.0), use, flights, ctx, sec);
+  if (!ev.is_null()) choices_chart_and_figure(G, inst, ev, cands.size(), ctx, sec);
+}
+
 }  // namespace
 
 std::vector<ReportSection> routing_sections(ReportContext& ctx) {
-  const std::vector<StoredRun>& runs = ctx.runs;
-  auto data = [&](const std::string& name, const std::string& content) { return ctx.plotter.data(name, content); };
-  auto render = [&](const std::string& name, int w, int h, const std::string& body) { ctx.plotter.render(name, w, h, body); };
-  std::vector<ReportSection> out;
   std::map<std::string, std::vector<const StoredRun*>> by_instance;
-  for (const auto& r : runs)
+  for (const auto& r : ctx.runs)
     if (r.problem.rfind("adaptive_routing", 0) == 0 && r.has_value) by_instance[r.instance_hash + "|" + r.problem].push_back(&r);
+  std::vector<ReportSection> out;
   for (const auto& [key, M] : by_instance) {
+    RoutingGroup G(key, M);
     ReportSection sec;
-    const std::string inst_name = M.front()->instance;
-    const std::string qname = gnuplot_plain_quote(inst_name);  // inside "..." noenhanced
-    sec.title = inst_name + " / adaptive routing";
-    const std::string base = "routing-" + slug(inst_name) + "-" + key.substr(0, 8) + "-" + slug(M.front()->problem);
-    sec.id = base;
-    const std::string unit = M.front()->unit;
-    const bool relin = terminal_cost_of(M) == "relin_tl";
-    // Bars: one per solver (first run), in the thesis order, then the oracle bound.
-    std::map<std::string, const StoredRun*> first;
-    for (const auto* r : M)
-      if (!first.count(r->solver)) first[r->solver] = r;
-    std::vector<std::string> order;
-    for (const auto& [s, r] : first) order.push_back(s);
-    std::stable_sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
-    std::ostringstream d;
-    json bars = json::array();
-    int n = 0;
-    const StoredRun* trained = nullptr;
-    for (const auto& s : order) {
-      auto it = first.find(s);
-      if (it == first.end()) continue;
-      const StoredRun& r = *it->second;
-      d << '"' << gnuplot_plain_quote(label(s)) << "\" " << r.value << " " << objective(r, "routing_mc_tl.policy_se") << "\n";
-      bars.push_back({{"name", label(s)}, {"solver", s}, {"value", finite_or_null(r.value)},
-                      {"error", finite_or_null(objective(r, "routing_mc_tl.policy_se"))}});
-      ++n;
-      if (!trained && (s.rfind("kernel_q", 0) == 0 || s.rfind("knn", 0) == 0)) trained = &r;
-    }
-    // Table: every rule against the base path, paired by test truth (the runs share truths,
-    // noise and realization streams, so per-truth differences are common-random-number pairs).
-    {
-      std::map<int, double> ref;
-      if (trained) ref = per_truth(*trained, "base_cost");
-      for (const auto& sname : order)
-        if (ref.empty() && rank(sname) == 2) ref = per_truth(*first[sname]);
-      std::ostringstream h;
-      h << "<p>Mean terminal cost over the test truths (" << html_escape(typeset_unit(unit))
-        << "), ± 1 SE; the paired difference to the base path (the static rule with the default base) over the same "
-           "test truths, ± its SE, and z = difference / SE (negative: better than the base path).</p>\n"
-        << streams_paragraph(M) << adaptivity_paragraph(order, first)
-        << "<table><tr><th>rule</th><th>mean ± SE</th><th>paired − base path ± SE</th><th>z</th><th>left the base path</th>"
-           "<th>oracle gap closed</th></tr>\n";
-      for (const auto& sname : order) {
-        auto it = first.find(sname);
-        if (it == first.end()) continue;
-        const StoredRun& r = *it->second;
-        std::string diff = "-", z = "-";
-        const std::map<int, double> mine = per_truth(r);
-        std::vector<double> dv;
-        for (const auto& [t, c] : mine)
-          if (ref.count(t)) dv.push_back(c - ref.at(t));
-        if (dv.size() >= 2) {
-          double m = 0, ss = 0;
-          for (double x : dv) m += x;
-          m /= static_cast<double>(dv.size());
-          for (double x : dv) ss += (x - m) * (x - m);
-          const double se = std::sqrt(ss / static_cast<double>(dv.size() - 1) / static_cast<double>(dv.size()));
-          diff = num(m) + " ± " + num(se);
-          z = se > 0 ? num(m / se, "%.2f") : "-";
-        }
-        const bool policy = sname.rfind("kernel_q", 0) == 0 || sname.rfind("knn", 0) == 0;
-        h << "<tr><td>" << html_escape(label(sname)) << "</td><td>" << num(r.value) << " ± "
-          << num(objective(r, "routing_mc_tl.policy_se")) << "</td><td>" << diff << "</td><td>" << z << "</td><td>"
-          << (policy ? num(100 * objective(r, "routing_mc_tl.left_base_fraction"), "%.0f") + " %" : std::string("-"))
-          << "</td><td>" << (policy ? num(100 * objective(r, "routing_mc_tl.oracle_gap_closed"), "%.0f") + " %" : std::string("-"))
-          << "</td></tr>\n";
-      }
-      h << "</table>\n";
-      sec.html = h.str();
-    }
-    if (n > 0) {
-      const std::string f = data(base + "-bars.dat", d.str());
-      std::ostringstream b;
-      b << "set style fill solid 0.8 border -1\nset boxwidth 0.7\nset xtics rotate by -25 left noenhanced\n";
-      b << "set ylabel 'mean posterior tr{var(TLr) W} (" << unit << ")'\nset grid ytics\nset yrange [0:*]\nset offsets 0.5,0.5,0,0\n";
-      b << "set title \"" << qname << (relin ? ": re-linearised TL" : ": MC")
-        << " terminal cost on the test truths, mean ± 1 SE (lower is better)\" noenhanced\n";
-      b << "plot '" << f << "' u 0:2:(0.7) w boxes lc rgb '#4686fb' notitle, '' u 0:2:3:xtic(1) w yerrorbars lc rgb '#000000' pt 0 lw 1.5 title '± 1 SE'\n";
-      render(base + "-bars", 900, 520, b.str());
-      const std::string cap = std::string(relin ? "Mean posterior TLr variance re-linearised at each truth's posterior mean (relin_tl)"
-                                                : "Mean Monte-Carlo posterior TLr variance (Eq. 6.4)") +
-                              " over the held-out test truths, ± 1 standard error, all "
-                              "on the same truths, noise and realization streams (common random numbers). predetermined / yoyo / base "
-                              "path: the static rule with that path; the routing policies; the oracle (best candidate in hindsight per "
-                              "truth).";
-      sec.figures.push_back({base + "-bars", "Fig. 9-15 / 9-17 style comparison", cap});
-      sec.charts.push_back({{"kind", "bars"},
-                            {"title", inst_name + (relin ? ": re-linearised TL" : ": MC") + " terminal cost on the test truths (lower is better)"},
-                            {"caption", cap}, {"height", 460},
-                            {"y", {{"name", "mean posterior tr{var(TLr) W}"}, {"unit", unit}}}, {"error_name", "± 1 SE"},
-                            {"bars", bars}});
-    }
-    // Tree over the σ map and per-truth choices, from the trained run's stored policy.
-    json pol = trained ? policy_of(*trained) : json(nullptr);
-    if (!pol.is_null() && pol.contains("candidates")) {
-      const Instance* inst = trained->parsed.get();  // parsed once by load_runs()
-      const auto cands = pol["candidates"].get<std::vector<std::vector<double>>>();
-      const double dr = pol.value("stage_spacing_m", 1000.0);
-      std::vector<int> use(cands.size(), 0);
-      json ev = pol.contains("meta") && pol["meta"].contains("evaluation") ? pol["meta"]["evaluation"] : json(nullptr);
-      if (!ev.is_null())
-        for (int c : ev["chosen"].get<std::vector<int>>()) ++use[c];
-      if (inst) {
-        const Field2D& S = inst->svp.sigma_m_s;
-        std::ostringstream sg;
-        json cells = json::array(), tree = json::array();
-        for (int ir = 0; ir < S.r.size(); ++ir)
-          for (int iz = 0; iz < S.z.size(); ++iz) {
-            if (S.z.x[iz] > inst->section.seabed_depth(S.r.x[ir])) continue;
-            sg << S.r.x[ir] << " " << S.z.x[iz] << " " << S.v(ir, iz) << "\n";
-            const auto i = static_cast<size_t>(ir), k = static_cast<size_t>(iz);
-            const double hr0 = S.r.x.size() > 1 ? half_width(S.r.x, i, true) : 50.0, hr1 = S.r.x.size() > 1 ? half_width(S.r.x, i, false) : 50.0;
-            const double hz0 = S.z.x.size() > 1 ? half_width(S.z.x, k, true) : 1.0, hz1 = S.z.x.size() > 1 ? half_width(S.z.x, k, false) : 1.0;
-            cells.push_back({S.r.x[i] - hr0, S.r.x[i] + hr1, S.z.x[k] - hz0, S.z.x[k] + hz1, S.v(ir, iz)});
-          }
-        const std::string sf = data(base + "-sigma.dat", sg.str());
-        std::ostringstream b;
-        b << "set palette defined (0 '#30123b', 1 '#4686fb', 2 '#1be5b5', 3 '#a4fc3c', 4 '#fbb938', 5 '#e4460a', 6 '#7a0403')\n";
-        b << "set xrange [0:" << inst->section.max_range_m << "]\nset yrange [" << std::min(S.z.x.back(), inst->auv.depth_max_m + 20)
-          << ":0]\nset xlabel 'range r (m)'\nset ylabel 'depth z (m)'\nset cblabel 'prior σ (m/s)'\n";
-        b << "set title \"" << qname << ": candidate tree (black: base path; width: how often the policy flew it)\" noenhanced\n";
-        b << "set key outside right top noenhanced\n";
-        b << "plot '" << sf << "' u 1:2:3 w points pt 5 ps 2.2 lc palette notitle";
-        for (size_t c = 0; c < cands.size(); ++c) {
-          std::ostringstream pd;
-          for (size_t k = 0; k < cands[c].size(); ++k) pd << k * dr << " " << cands[c][k] << "\n";
-          const std::string pf = data(base + "-cand" + std::to_string(c) + ".dat", pd.str());
-          json line = json::array();
-          for (size_t k = 0; k < cands[c].size(); ++k) line.push_back({static_cast<double>(k) * dr, cands[c][k]});
-          const double share = static_cast<double>(use[c]) / static_cast<double>(std::max<size_t>(1, ev.is_null() ? 1 : ev["chosen"].size()));
-          tree.push_back({{"name", "candidate " + std::to_string(c) + (c == 0 ? " (base)" : "") + ", flown " + std::to_string(use[c]) + "x"},
-                          {"type", "line"}, {"color", c == 0 ? "#000000" : "#e4460a"}, {"width", 1.5 + 6.0 * share},
-                          {"symbols", true}, {"size", 5}, {"points", line}});
-          b << ", '" << pf << "' u 1:2 w linespoints lw " << (1.5 + 6.0 * use[c] / std::max<size_t>(1, ev.is_null() ? 1 : ev["chosen"].size()))
-            << " pt 7 ps 0.6 lc rgb '" << (c == 0 ? "#000000" : "#e4460a") << "' title 'candidate " << c << " (" << use[c] << "x)'";
-        }
-        b << "\n";
-        render(base + "-tree", 1100, 480, b.str());
-        const std::string cap = "Base path (black) and branches (Fig. 7-15) over the prior σ of the SVP; the line width grows with the "
-                                "number of test truths on which " + trained->solver + " flew that candidate.";
-        sec.figures.push_back({base + "-tree", "Candidate tree over the prior σ", cap});
-        const double zlo = std::min(S.z.x.back(), inst->auv.depth_max_m + 20);
-        sec.charts.push_back({{"kind", "plane"}, {"title", inst_name + ": candidate tree over the prior σ"}, {"caption", cap}, {"height", 440},
-                              {"x", {{"name", "range r (m)"}, {"min", 0}, {"max", inst->section.max_range_m}}},
-                              {"y", {{"name", "depth z (m)"}, {"inverse", true}, {"min", 0}, {"max", zlo}}},
-                              {"value", {{"name", "prior σ"}, {"unit", "m/s"}}}, {"cells", cells}, {"series", tree}});
-      }
-      if (!ev.is_null()) {
-        std::ostringstream cd;
-        const auto chosen = ev["chosen"].get<std::vector<int>>();
-        const auto oracle = ev["oracle_chosen"].get<std::vector<int>>();
-        const auto regime = ev["regime"].get<std::vector<int>>();
-        for (size_t t = 0; t < chosen.size(); ++t) cd << t << " " << chosen[t] << " " << oracle[t] << " " << regime[t] << "\n";
-        json opts = json::array();
-        for (size_t t = 0; t < oracle.size(); ++t) opts.push_back({static_cast<double>(t), static_cast<double>(oracle[t])});
-        json choice_series = json::array();
-        choice_series.push_back({{"name", "oracle (best in hindsight)"}, {"color", "#7a0403"}, {"type", "points"}, {"symbol", "emptyCircle"},
-                                 {"size", 12}, {"points", opts}});
-        const std::string cf = data(base + "-choices.dat", cd.str());
-        std::ostringstream b;
-        b << "set xlabel 'test truth'\nset ylabel 'candidate'\nset ytics 1\nset yrange [-0.5:" << cands.size() - 0.5 << "]\nset grid\n";
-        b << "set xrange [-0.5:" << chosen.size() - 0.5 << "]\n";
-        b << "set title \"" << qname << ": per-truth choice of " << gnuplot_plain_quote(trained->solver) << " and the best candidate in hindsight\" noenhanced\n";
-        b << "set key outside right top noenhanced\n";
-        b << "plot '" << cf << "' u 1:3 w points pt 6 ps 1.6 lc rgb '#7a0403' title 'oracle'";
-        // One series per truth regime (routing.truth_regimes), so the key says which is which.
-        const std::vector<double> shifts = inst && inst->routing ? inst->routing->regime_shift_m : std::vector<double>{};
-        const char* colours[] = {"#4686fb", "#e4460a", "#1be5b5", "#7a0403", "#fbb938"};
-        auto policy_points = [&](int g) {  // g < 0: every truth
-          json p = json::array();
-          for (size_t t = 0; t < chosen.size(); ++t)
-            if (g < 0 || (t < regime.size() && regime[t] == g)) p.push_back({static_cast<double>(t), static_cast<double>(chosen[t])});
-          return p;
-        };
-        if (shifts.empty()) {
-          b << ", '' u 1:2 w points pt 7 ps 0.8 lc rgb '#4686fb' title 'policy'";
-          choice_series.push_back({{"name", trained->solver}, {"color", "#4686fb"}, {"type", "points"}, {"size", 7}, {"points", policy_points(-1)}});
-        } else {
-          for (size_t g = 0; g < shifts.size(); ++g) {
-            b << ", '' u 1:($4 == " << g << " ? $2 : 1/0) w points pt 7 ps 0.8 lc rgb '" << colours[g % 5]
-              << "' title 'policy, thermocline shift " << num(shifts[g], "%+g") << " m'";
-            choice_series.push_back({{"name", trained->solver + ", thermocline shift " + num(shifts[g], "%+g") + " m"},
-                                     {"color", colours[g % 5]}, {"type", "points"}, {"size", 7},
-                                     {"points", policy_points(static_cast<int>(g))}});
-          }
-        }
-        b << "\n";
-        render(base + "-choices", 1100, 380, b.str());
-        const std::string cap = "Candidate flown by the policy on each test truth (dots, one colour per truth regime when the instance "
-                                "has routing.truth_regimes) and the best candidate in hindsight (circles).";
-        sec.figures.push_back({base + "-choices", "Per-truth choices", cap});
-        sec.charts.push_back({{"kind", "plane"}, {"title", inst_name + ": per-truth choice of " + trained->solver + " and the best candidate in hindsight"},
-                              {"caption", cap}, {"height", 360},
-                              {"x", {{"name", "test truth"}, {"min", -0.5}, {"max", static_cast<double>(chosen.size()) - 0.5}}},
-                              {"y", {{"name", "candidate"}, {"min", -0.5}, {"max", static_cast<double>(cands.size()) - 0.5}}},
-                              {"series", choice_series}});
-      }
-    }
+    sec.title = G.inst_name + " / adaptive routing";
+    sec.id = G.base;
+    sec.html = rules_table(G);
+    bars_chart_and_figure(G, ctx, sec);
+    policy_charts_and_figures(G, ctx, sec);
     if (!sec.figures.empty()) out.push_back(std::move(sec));
   }
-  const std::vector<AdaptivityPoint> pts = adaptivity_points(runs);
+  const std::vector<AdaptivityPoint> pts = adaptivity_points(ctx.runs);
   if (!pts.empty()) out.push_back(adaptivity_section(pts, ctx));
   return out;
 }
