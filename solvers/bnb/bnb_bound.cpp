@@ -77,140 +77,167 @@ class ConditionalOa {
   int m_ = 0;
 };
 
+// Samples of one live arc u -> v of stage k.
+struct Arc {
+  int u, v;
+  oa::DataSet d;
+};
+using StageArcs = std::vector<std::vector<Arc>>;  // per stage k: its arcs
+using NodeCounts = std::vector<std::pair<int, double>>;  // (OA grid node, count)
+
+// A node on some start-end path (the graph keeps only nodes reachable from the start).
+struct Live {
+  const PathGraph& g;
+  std::vector<char> reaches;
+  bool operator()(int v) const { return v != g.end() && reaches[v]; }
+};
+
+StageArcs live_arcs(const PathGraph& g, const oa::OaModel& M, const Live& live) {
+  const int N = g.stages();
+  const double h = M.instance().auv.sample_spacing_m();
+  StageArcs arcs(N);
+  for (int k = 0; k < N; ++k)
+    for (int u : g.stage_nodes(k))
+      if (live(u))
+        for (int v : g.successors(u))
+          if (live(v)) {
+            Arc a{u, v, {}};
+            oa::project_segment(M.grid(), g.stage_range(k), g.nodes()[u].depth_m, g.stage_range(k + 1), g.nodes()[v].depth_m, h,
+                                k == N - 1, a.d);
+            arcs[k].push_back(std::move(a));
+          }
+  return arcs;
+}
+
+// Window of a column with the stage kc nearest its range: segments kc-before .. kc+after-1,
+// clipped to the path of N segments, at least one segment.
+std::pair<int, int> window_of(int kc, int before, int after, int N) {
+  std::pair<int, int> w{std::max(0, kc - before), std::min(N, kc + after)};
+  if (w.first == w.second) (w.second < N ? w.second : w.first) += w.second < N ? 1 : -1;
+  return w;
+}
+
+// Per stage: the largest count any arc of the stage puts on each node (in first-hit order).
+std::vector<NodeCounts> stage_maxima(const StageArcs& arcs, int grid_size) {
+  std::vector<NodeCounts> smax(arcs.size());
+  std::vector<double> mx(grid_size, 0.0);
+  for (size_t k = 0; k < arcs.size(); ++k) {
+    std::vector<int> touched;
+    for (const Arc& a : arcs[k])
+      for (const oa::Datum& d : a.d) {
+        if (mx[d.node] == 0) touched.push_back(d.node);
+        mx[d.node] = std::max(mx[d.node], d.count);
+      }
+    for (int x : touched) smax[k].push_back({x, mx[x]}), mx[x] = 0;
+  }
+  return smax;
+}
+
+// Dominating data of the stages outside [lo, hi) (lo = hi: of every stage): the stage shares
+// summed per node in stage order, nodes in index order.
+oa::DataSet dominating(const std::vector<NodeCounts>& smax, int grid_size, int lo, int hi) {
+  std::vector<double> cnt(grid_size, 0.0);
+  std::vector<int> touched;
+  for (int k = 0; k < static_cast<int>(smax.size()); ++k) {
+    if (k >= lo && k < hi) continue;
+    for (const auto& [x, c] : smax[k]) {
+      if (cnt[x] == 0) touched.push_back(x);
+      cnt[x] += c;
+    }
+  }
+  std::sort(touched.begin(), touched.end());
+  oa::DataSet D;
+  D.reserve(touched.size());
+  for (int x : touched) D.push_back({x, cnt[x]});
+  return D;
+}
+
+// Nodes the arcs of segments lo..hi-1 can sample, in first-hit order; xi[node] = its index or -1.
+std::vector<int> window_nodes(const StageArcs& arcs, int lo, int hi, std::vector<int>& xi) {
+  std::vector<int> X;
+  for (int k = lo; k < hi; ++k)
+    for (const Arc& a : arcs[k])
+      for (const oa::Datum& d : a.d)
+        if (xi[d.node] < 0) xi[d.node] = static_cast<int>(X.size()), X.push_back(d.node);
+  return X;
+}
+
+// Conditioning cost of a column (flops, bytes): one Cholesky of its `no` dominating data, solves
+// for the window's `nx` nodes and `q` targets, the window's incremental factor.
+std::pair<double, double> conditioning_cost(int no, int nx, int q) {
+  const double dno = no, dnx = nx, dq = q;
+  return {dno * dno * dno / 3 + dno * dno * (dnx + dq) + dno * (dnx + dq) * (dnx + dq),
+          8.0 * (dno * dno + dno * (dnx + dq) + dnx * dnx + 4 * dnx * (dnx + dq))};
+}
+
+// One column's covariances given the dominating data O outside its window: S = Cov(window nodes),
+// H = √w-scaled Cov(window nodes, targets), both conditioned on O, and base = the reduction O
+// alone gives the targets (||Zt||²).
+struct Conditioned {
+  Eigen::MatrixXd S, H;
+  double base = 0;
+};
+Conditioned condition_column(const oa::OaModel& M, const Eigen::VectorXd& sw, const std::vector<int>& X,
+                             const std::vector<int>& tg, const oa::DataSet& O) {
+  const int nx = static_cast<int>(X.size()), no = static_cast<int>(O.size()), q = static_cast<int>(tg.size());
+  auto sig = [&](int a, int b) { return M.node_sigma(a) * M.node_sigma(b) * M.rho_nodes(a, b); };
+  auto tcov = [&](int t, int node) { return sw[t] * M.sigma()[t] * M.node_sigma(node) * M.rho_svp_node(t, node); };
+  Conditioned C{Eigen::MatrixXd(nx, nx), Eigen::MatrixXd(nx, q), 0.0};
+  for (int j = 0; j < nx; ++j)
+    for (int i = 0; i < nx; ++i) C.S(i, j) = sig(X[i], X[j]);
+  for (int t = 0; t < q; ++t)
+    for (int i = 0; i < nx; ++i) C.H(i, t) = tcov(tg[t], X[i]);
+  if (no == 0) return C;
+  // Condition the window's nodes and the targets on O: S -= ZXᵀZX, H -= ZXᵀZt, base = ||Zt||².
+  Eigen::MatrixXd K(no, no), Z(no, nx + q);
+  for (int j = 0; j < no; ++j)
+    for (int i = 0; i < no; ++i) K(i, j) = sig(O[i].node, O[j].node);
+  for (int i = 0; i < no; ++i) K(i, i) += M.noise_variance(O[i]);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(K);
+  if (llt.info() != Eigen::Success)
+    throw NotPositiveDefinite("window bound: Cov(d', d') (Eq. 5.15) of the dominating data is not positive definite");
+  for (int j = 0; j < nx; ++j)
+    for (int i = 0; i < no; ++i) Z(i, j) = sig(O[i].node, X[j]);
+  for (int t = 0; t < q; ++t)
+    for (int i = 0; i < no; ++i) Z(i, nx + t) = tcov(tg[t], O[i].node);
+  K.triangularView<Eigen::Lower>().solveInPlace(Z);
+  const auto ZX = Z.leftCols(nx);
+  const auto Zt = Z.rightCols(q);
+  C.base = Zt.squaredNorm();
+  C.S.noalias() -= ZX.transpose() * ZX;
+  C.H.noalias() -= ZX.transpose() * Zt;
+  return C;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 }  // namespace
 
 WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowBoundOptions& o) : g_(g) {
   if (o.before < 0 || o.after < 0 || o.before + o.after < 1)
     throw std::invalid_argument("window bound: before and after must be >= 0 with before + after >= 1");
   N_ = g.stages();
-  const int nn = g.node_count();
-  const double h = M.instance().auv.sample_spacing_m(), noise = M.instance().svp.noise_variance;
-
-  // Live nodes (on some start-end path; the graph keeps only nodes reachable from the start) and
-  // their index within the stage.
-  const std::vector<char> reaches = reaches_last_stage(g);
-  auto live = [&](int v) { return v != g.end() && reaches[v]; };
-  pos_.assign(nn, -1);
+  pos_.assign(g.node_count(), -1);
   width_.assign(N_ + 1, 0);
   for (int k = 0; k <= N_; ++k) {
     const auto& s = g.stage_nodes(k);
     width_[k] = static_cast<int>(s.size());
     for (int i = 0; i < width_[k]; ++i) pos_[s[i]] = i;
   }
-
-  // Samples of every live arc, per stage.
-  struct Arc {
-    int u, v;
-    oa::DataSet d;
-  };
-  std::vector<std::vector<Arc>> arcs(N_);
-  for (int k = 0; k < N_; ++k)
-    for (int u : g.stage_nodes(k))
-      if (live(u))
-        for (int v : g.successors(u))
-          if (live(v)) {
-            Arc a{u, v, {}};
-            oa::project_segment(M.grid(), g.stage_range(k), g.nodes()[u].depth_m, g.stage_range(k + 1),
-                                g.nodes()[v].depth_m, h, k == N_ - 1, a.d);
-            arcs[k].push_back(std::move(a));
-          }
-
-  // Columns: the SVP points of one range of the SVP grid; window around the nearest stage.
-  std::map<int, std::vector<int>> by_range;
-  const int nz_svp = M.instance().svp.sigma_m_s.z.size();
-  for (int i = 0; i < M.size(); ++i) by_range[M.svp_grid_index(i) / nz_svp].push_back(i);
-  // Window of a column with the stage kc nearest its range: segments kc-before .. kc+after-1,
-  // clipped to the path, at least one segment.
-  auto window = [&](int kc, int a, int b) {
-    std::pair<int, int> w{std::max(0, kc - a), std::min(N_, kc + b)};
-    if (w.first == w.second) (w.second < N_ ? w.second : w.first) += w.second < N_ ? 1 : -1;
-    return w;
-  };
-  std::vector<int> centre;
-  for (auto& [ir, pts] : by_range)
-    centre.push_back(std::clamp(static_cast<int>(std::lround(M.svp_range(pts[0]) / g.stage_spacing())), 0, N_));
-  // Narrow the windows (the longer side first) until the tables fit max_tuples.
-  before_ = o.before;
-  after_ = o.after;
-  auto tuples = [&] {
-    double t = 0;
-    for (int kc : centre) {
-      const auto [lo, hi] = window(kc, before_, after_);
-      double size = 1;
-      for (int j = lo; j <= hi; ++j) size *= width_[j];
-      t += size;
-    }
-    return t;
-  };
-  while (before_ + after_ > 1 && tuples() > static_cast<double>(o.max_tuples)) (before_ > after_ ? before_ : after_) -= 1;
-  std::vector<std::vector<int>> targets;
-  int ci0 = 0;
-  for (auto& [ir, pts] : by_range) {
-    Column c;
-    std::tie(c.lo, c.hi) = window(centre[ci0++], before_, after_);
-    c.stride.assign(c.hi - c.lo + 1, 0);
-    long long size = 1;
-    for (int j = c.hi; j >= c.lo; --j) {
-      c.stride[j - c.lo] = size;
-      size *= width_[j];
-    }
-    c.table.assign(size, kNegInf);
-    L_ = std::max(L_, c.hi - c.lo);
-    cols_.push_back(std::move(c));
-    targets.push_back(pts);
-  }
-
-  // Per stage: the largest count any arc of the stage puts on each node (in first-hit order).
-  std::vector<std::vector<std::pair<int, double>>> smax(N_);
-  {
-    std::vector<double> mx(M.grid().size(), 0.0);
-    for (int k = 0; k < N_; ++k) {
-      std::vector<int> touched;
-      for (const Arc& a : arcs[k])
-        for (const oa::Datum& d : a.d) {
-          if (mx[d.node] == 0) touched.push_back(d.node);
-          mx[d.node] = std::max(mx[d.node], d.count);
-        }
-      for (int x : touched) smax[k].push_back({x, mx[x]}), mx[x] = 0;
-    }
-  }
-  // Dominating data of the stages outside [lo, hi) (lo = hi: of every stage): the stage shares
-  // summed per node in stage order, nodes in index order.
-  auto dominating = [&](int lo, int hi) {
-    std::vector<double> cnt(M.grid().size(), 0.0);
-    std::vector<int> touched;
-    for (int k = 0; k < N_; ++k) {
-      if (k >= lo && k < hi) continue;
-      for (const auto& [x, c] : smax[k]) {
-        if (cnt[x] == 0) touched.push_back(x);
-        cnt[x] += c;
-      }
-    }
-    std::sort(touched.begin(), touched.end());
-    oa::DataSet D;
-    D.reserve(touched.size());
-    for (int x : touched) D.push_back({x, cnt[x]});
-    return D;
-  };
-
+  const Live live{g, reaches_last_stage(g)};
+  const StageArcs arcs = live_arcs(g, M, live);
+  const std::vector<std::vector<int>> targets = plan_columns(M, o);
+  const std::vector<NodeCounts> smax = stage_maxima(arcs, M.grid().size());
+  const int grid_size = M.grid().size();
   const Eigen::VectorXd sw = M.weights().cwiseSqrt();
+  const double noise = M.instance().svp.noise_variance;
   std::vector<long long> evaluated(cols_.size(), 0);
   std::vector<char> done(cols_.size(), 0), prior(cols_.size(), 0), monotone(cols_.size(), 0);
   std::vector<double> column_bytes(cols_.size(), 0.0);
   auto stopped = [&] { return o.stop && o.stop(); };
   const double mem_bytes = limits().max_memory_mb * 1024.0 * 1024.0;
-  auto prior_term = [&](int ci) {
-    double r = 0;
-    for (int t : targets[ci]) r += M.weights()[t] * M.sigma()[t] * M.sigma()[t];
-    return r;
-  };
-  // Conditioning cost of every column (flops, bytes): one Cholesky of its dominating data, solves
-  // for the window's nodes and targets, the window's incremental factor.
-  auto cost = [&](int no, int nx, int q) {
-    const double dno = no, dnx = nx, dq = q;
-    return std::pair<double, double>{dno * dno * dno / 3 + dno * dno * (dnx + dq) + dno * (dnx + dq) * (dnx + dq),
-                                     8.0 * (dno * dno + dno * (dnx + dq) + dnx * dnx + 4 * dnx * (dnx + dq))};
-  };
   // Which columns are tabled: each must fit the memory limit (with `threads` columns at once);
   // under a time limit, a column starts only while the tables' elapsed time plus its predicted
   // time fits table_time_fraction of the time left at the start, so on a long section the set-up
@@ -219,14 +246,10 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
   // tuple (30 µs before the first). The others are bounded by R_c(U) below.
   std::vector<double> flops_of(cols_.size(), 0.0);
   for (size_t ci = 0; ci < cols_.size(); ++ci) {
-    const Column& c = cols_[ci];
-    std::vector<char> seen(M.grid().size(), 0);
-    int nx = 0;
-    for (int k = c.lo; k < c.hi; ++k)
-      for (const Arc& a : arcs[k])
-        for (const oa::Datum& d : a.d)
-          if (!seen[d.node]) seen[d.node] = 1, ++nx;
-    const auto [flops, bytes] = cost(static_cast<int>(dominating(c.lo, c.hi).size()), nx, static_cast<int>(targets[ci].size()));
+    std::vector<int> xi(grid_size, -1);
+    const int nx = static_cast<int>(window_nodes(arcs, cols_[ci].lo, cols_[ci].hi, xi).size());
+    const auto [flops, bytes] = conditioning_cost(static_cast<int>(dominating(smax, grid_size, cols_[ci].lo, cols_[ci].hi).size()), nx,
+                                                  static_cast<int>(targets[ci].size()));
     flops_of[ci] = flops;
     column_bytes[ci] = bytes;
     if (!(bytes * std::max(1, o.threads) <= mem_bytes)) monotone[ci] = 1;
@@ -236,9 +259,6 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
       o.table_time_fraction * (o.seconds_left ? std::max(0.0, o.seconds_left()) : std::numeric_limits<double>::infinity());
   std::mutex rate_mu;
   double flops_rate = 1e10, tuple_s = 30e-6;
-  auto since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
   parallel_jobs(
       static_cast<int>(cols_.size()), std::max(1, o.threads), [] { return 0; },
       [&](int&, int ci) {
@@ -246,58 +266,24 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
         if (std::isfinite(table_s)) {
           std::lock_guard<std::mutex> lock(rate_mu);
           const double predicted = flops_of[ci] / flops_rate + static_cast<double>(cols_[ci].table.size()) * tuple_s;
-          if (since(t_tables) + predicted > table_s) {
+          if (seconds_since(t_tables) + predicted > table_s) {
             monotone[ci] = 1;
             return;
           }
         }
         const auto t_column = std::chrono::steady_clock::now();
         Column& c = cols_[ci];
-        const std::vector<int>& tg = targets[ci];
-        const int q = static_cast<int>(tg.size());
-        const oa::DataSet O = dominating(c.lo, c.hi);
-        // Nodes the window's arcs can sample.
-        std::vector<int> xi(M.grid().size(), -1), X;
-        for (int k = c.lo; k < c.hi; ++k)
-          for (const Arc& a : arcs[k])
-            for (const oa::Datum& d : a.d)
-              if (xi[d.node] < 0) xi[d.node] = static_cast<int>(X.size()), X.push_back(d.node);
-        const int nx = static_cast<int>(X.size()), no = static_cast<int>(O.size());
-        auto sig = [&](int a, int b) { return M.node_sigma(a) * M.node_sigma(b) * M.rho_nodes(a, b); };
-        auto tcov = [&](int t, int node) { return sw[t] * M.sigma()[t] * M.node_sigma(node) * M.rho_svp_node(t, node); };
-        Eigen::MatrixXd S(nx, nx), H(nx, q);
-        for (int j = 0; j < nx; ++j)
-          for (int i = 0; i < nx; ++i) S(i, j) = sig(X[i], X[j]);
-        for (int t = 0; t < q; ++t)
-          for (int i = 0; i < nx; ++i) H(i, t) = tcov(tg[t], X[i]);
-        double base = 0;
-        if (no > 0) {
-          // Condition the window's nodes and the targets on O: S -= ZXᵀZX, H -= ZXᵀZt, base = ||Zt||².
-          Eigen::MatrixXd K(no, no), Z(no, nx + q);
-          for (int j = 0; j < no; ++j)
-            for (int i = 0; i < no; ++i) K(i, j) = sig(O[i].node, O[j].node);
-          for (int i = 0; i < no; ++i) K(i, i) += M.noise_variance(O[i]);
-          Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(K);
-          if (llt.info() != Eigen::Success)
-            throw NotPositiveDefinite("window bound: Cov(d', d') (Eq. 5.15) of the dominating data is not positive definite");
-          for (int j = 0; j < nx; ++j)
-            for (int i = 0; i < no; ++i) Z(i, j) = sig(O[i].node, X[j]);
-          for (int t = 0; t < q; ++t)
-            for (int i = 0; i < no; ++i) Z(i, nx + t) = tcov(tg[t], O[i].node);
-          K.triangularView<Eigen::Lower>().solveInPlace(Z);
-          const auto ZX = Z.leftCols(nx);
-          const auto Zt = Z.rightCols(q);
-          base = Zt.squaredNorm();
-          S.noalias() -= ZX.transpose() * ZX;
-          H.noalias() -= ZX.transpose() * Zt;
-        }
-        if (no > 0) {
+        std::vector<int> xi(grid_size, -1);
+        const std::vector<int> X = window_nodes(arcs, c.lo, c.hi, xi);
+        const oa::DataSet O = dominating(smax, grid_size, c.lo, c.hi);
+        const Conditioned C = condition_column(M, sw, X, targets[ci], O);
+        if (!O.empty()) {
           std::lock_guard<std::mutex> lock(rate_mu);
-          flops_rate = flops_of[ci] / std::max(since(t_column), 1e-6);
+          flops_rate = flops_of[ci] / std::max(seconds_since(t_column), 1e-6);
         }
         const auto t_tuples = std::chrono::steady_clock::now();
         // Every window tuple, depth first, on one incremental factorization.
-        std::vector<std::vector<std::pair<int, Block>>> out(nn);  // arc blocks by tail node
+        std::vector<std::vector<std::pair<int, Block>>> out(g.node_count());  // arc blocks by tail node
         int cap = 0;
         for (int k = c.lo; k < c.hi; ++k) {
           int widest = 0;
@@ -309,14 +295,14 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
           }
           cap += widest;
         }
-        ConditionalOa ev(S, H, noise, std::max(cap, 1));
+        ConditionalOa ev(C.S, C.H, noise, std::max(cap, 1));
         long long idx = 0, n = 0;
         bool halted = false;
         auto dfs = [&](auto&& self, int u, int j, double acc) -> void {
           if (halted) return;
           idx += pos_[u] * c.stride[j - c.lo];
           if (j == c.hi) {
-            c.table[idx] = base + acc;
+            c.table[idx] = C.base + acc;
             if (++n % 256 == 0 && stopped()) halted = true;
           } else {
             for (const auto& [v, b] : out[u]) {
@@ -333,7 +319,7 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
         done[ci] = !halted;
         if (n > 0) {
           std::lock_guard<std::mutex> lock(rate_mu);
-          tuple_s = since(t_tuples) / static_cast<double>(n);
+          tuple_s = seconds_since(t_tuples) / static_cast<double>(n);
         }
       });
   for (long long n : evaluated) windows_ += n;
@@ -346,7 +332,7 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     // banded OA (objectives/oa/src/banded_oa.cpp, time and memory linear in the section) for the
     // targets of those columns only, plus its stated error bound, so it stays an upper bound. The
     // prior variance when the time is up or the banded OA fails.
-    const oa::DataSet U = dominating(0, 0);
+    const oa::DataSet U = dominating(smax, grid_size, 0, 0);
     Eigen::VectorXd b = Eigen::VectorXd::Zero(M.size());
     for (size_t ci = 0; ci < cols_.size(); ++ci)
       if (!done[ci])
@@ -366,19 +352,69 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     for (size_t ci = 0; ci < cols_.size(); ++ci) {
       if (done[ci]) continue;
       // The stated error is relative to the sum over these columns, and every path's bound
-      // holds each column once: raising each term by that fraction of itself covers it.
+      // holds each column once: raising each term by that fraction of itself covers it. The
+      // prior variance Σ w σ² when the banded OA could not run.
       double r = 0;
       if (exact) {
         for (int t : targets[ci]) r += M.weights()[t] * ur[t];
         r *= 1 + st.error_bound;
-      } else
-        r = prior_term(static_cast<int>(ci)), prior[ci] = 1;
+      } else {
+        for (int t : targets[ci]) r += M.weights()[t] * M.sigma()[t] * M.sigma()[t];
+        prior[ci] = 1;
+      }
       std::fill(cols_[ci].table.begin(), cols_[ci].table.end(), r);
     }
   }
   prior_ = static_cast<int>(std::count(prior.begin(), prior.end(), 1));
+  solve_dp(live.reaches);
+}
 
-  // Backward DP over states (the last L waypoints).
+// Columns: the SVP points of one range of the SVP grid, windowed around the nearest stage; the
+// windows narrowed (the longer side first) until the tables fit max_tuples. Returns each column's
+// SVP points (targets).
+std::vector<std::vector<int>> WindowBound::plan_columns(const oa::OaModel& M, const WindowBoundOptions& o) {
+  std::map<int, std::vector<int>> by_range;
+  const int nz_svp = M.instance().svp.sigma_m_s.z.size();
+  for (int i = 0; i < M.size(); ++i) by_range[M.svp_grid_index(i) / nz_svp].push_back(i);
+  std::vector<int> centre;
+  for (auto& [ir, pts] : by_range)
+    centre.push_back(std::clamp(static_cast<int>(std::lround(M.svp_range(pts[0]) / g_.stage_spacing())), 0, N_));
+  before_ = o.before;
+  after_ = o.after;
+  auto tuples = [&] {
+    double t = 0;
+    for (int kc : centre) {
+      const auto [lo, hi] = window_of(kc, before_, after_, N_);
+      double size = 1;
+      for (int j = lo; j <= hi; ++j) size *= width_[j];
+      t += size;
+    }
+    return t;
+  };
+  while (before_ + after_ > 1 && tuples() > static_cast<double>(o.max_tuples)) (before_ > after_ ? before_ : after_) -= 1;
+  std::vector<std::vector<int>> targets;
+  int ci0 = 0;
+  for (auto& [ir, pts] : by_range) {
+    Column c;
+    std::tie(c.lo, c.hi) = window_of(centre[ci0++], before_, after_, N_);
+    c.stride.assign(c.hi - c.lo + 1, 0);
+    long long size = 1;
+    for (int j = c.hi; j >= c.lo; --j) {
+      c.stride[j - c.lo] = size;
+      size *= width_[j];
+    }
+    c.table.assign(size, kNegInf);
+    L_ = std::max(L_, c.hi - c.lo);
+    cols_.push_back(std::move(c));
+    targets.push_back(pts);
+  }
+  return targets;
+}
+
+// Backward DP over states (the last L waypoints): V_[k][state] = the best sum of the terms still
+// open after the state's waypoints over every completion; `reaches` marks the live nodes.
+void WindowBound::solve_dp(const std::vector<char>& reaches) {
+  auto live = [&](int v) { return v != g_.end() && reaches[v]; };
   ending_.assign(N_ + 1, {});
   for (int ci = 0; ci < columns(); ++ci) ending_[cols_[ci].hi].push_back(ci);
   sstride_.assign(N_ + 1, {});
@@ -394,20 +430,20 @@ WindowBound::WindowBound(const PathGraph& g, const oa::OaModel& M, const WindowB
     V_[k].assign(size, kNegInf);
   }
   std::fill(V_[N_].begin(), V_[N_].end(), 0.0);
-  std::vector<int> nodes(N_ + 1, g.start());
+  std::vector<int> nodes(N_ + 1, g_.start());
   for (int k = N_ - 1; k >= 0; --k) {
     const int first = std::max(0, k - L_ + 1);
     for (long long s = 0; s < static_cast<long long>(V_[k].size()); ++s) {
       long long rest = s;
       for (int j = first; j <= k; ++j) {
         const long long st = sstride_[k][j - first];
-        nodes[j] = g.stage_nodes(j)[rest / st];
+        nodes[j] = g_.stage_nodes(j)[rest / st];
         rest %= st;
       }
       const int u = nodes[k];
       if (!live(u)) continue;
       double best = kNegInf;
-      for (int v : g.successors(u)) {
+      for (int v : g_.successors(u)) {
         if (!live(v)) continue;
         nodes[k + 1] = v;
         const double tail = V_[k + 1][state_index(k + 1, nodes)];

@@ -76,6 +76,8 @@ class WindowBound {
     std::vector<long long> stride;   // per waypoint lo..hi, into the table
     std::vector<double> table;       // term per window tuple, -infinity when infeasible
   };
+  std::vector<std::vector<int>> plan_columns(const oa::OaModel& model, const WindowBoundOptions& o);
+  void solve_dp(const std::vector<char>& reaches);
   long long tuple_index(const Column& c, const std::vector<int>& nodes) const;
   long long state_index(int k, const std::vector<int>& nodes) const;
   const PathGraph& g_;
