@@ -282,73 +282,32 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// One look-back pass on L with `prior` segments pushed below every window.
-PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const std::vector<Seg>& prior,
-                    const LookbackOptions& o) {
-  const auto t_arcs = std::chrono::steady_clock::now();
-  Objective& obj = p.objective();
-  const double sign = obj.sense() == Sense::Maximize ? 1.0 : -1.0;
-  const int n = o.n, N = L.N;
+// The segments a pass scores: the prior first, then every arc of L (arc_seg[u][i]: the segment of
+// u's i-th successor arc); ends_path[s]: segment s reaches the end of the section.
+struct SegmentTable {
+  std::vector<Seg> segs;
+  std::vector<std::vector<int>> arc_seg;
+  std::vector<char> ends_path;
+};
+SegmentTable segment_table(const Layers& L, const std::vector<Seg>& prior, double max_range_m) {
   const int nn = static_cast<int>(L.layer.size());
-
-  // Segment table: the prior first, then every arc of L.
-  std::vector<Seg> segs = prior;
-  std::vector<std::vector<int>> arc_seg(nn);
+  SegmentTable T{prior, std::vector<std::vector<int>>(nn), {}};
   for (int u = 0; u < nn; ++u) {
     if (L.layer[u] < 0) continue;
     for (int v : L.succ[u]) {
-      arc_seg[u].push_back(static_cast<int>(segs.size()));
-      segs.push_back({L.range_m[L.layer[u]], L.depth_m[u], L.range_m[L.layer[v]], L.depth_m[v]});
+      T.arc_seg[u].push_back(static_cast<int>(T.segs.size()));
+      T.segs.push_back({L.range_m[L.layer[u]], L.depth_m[u], L.range_m[L.layer[v]], L.depth_m[v]});
     }
   }
-  const double max_range = p.instance().section.max_range_m;
-  std::vector<char> ends_path(segs.size());
-  for (size_t s = 0; s < segs.size(); ++s) ends_path[s] = segs[s].r1 >= max_range - 1e-9;
+  T.ends_path.resize(T.segs.size());
+  for (size_t s = 0; s < T.segs.size(); ++s) T.ends_path[s] = T.segs[s].r1 >= max_range_m - 1e-9;
+  return T;
+}
 
-  int nthreads = resolve_thread_count(o.threads);
-  std::unique_ptr<oa::SegmentBlockSet> blocks;
-  auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&obj);
-  const auto t_blocks = std::chrono::steady_clock::now();
-  if (o.fast && svp) {
-    blocks = std::make_unique<oa::SegmentBlockSet>(svp->model(), svp->model().weights().cwiseSqrt());
-    // One block per segment, built on the pool (it was a serial 5-8 % of a one-thread n=2 run and
-    // so up to 15 % of the wall time on 2 cores); the blocks are the same as built one by one.
-    std::vector<oa::SegmentSpec> specs;
-    specs.reserve(segs.size());
-    for (size_t s = 0; s < segs.size(); ++s) specs.push_back({segs[s].r0, segs[s].z0, segs[s].r1, segs[s].z1, ends_path[s] != 0});
-    // The block precomputation can take most of a short budget: check it here too.
-    if (!blocks->add_all(specs, o.parallel_blocks ? nthreads : 1, [&] { return ctx.out_of_budget(); })) return PassResult{};
-  }
-  const double blocks_s = seconds_since(t_blocks);
-
-  // Work units: one per window end node v (layer k < N). The children (arcs out of v) are fixed
-  // first, then the history is pushed backwards (the arc into v, the one before, ...) down to
-  // layer max(0, k - n), so every window through the same middle segments shares their work;
-  // at the bottom the children's gains are the arc lengths out of that history's state.
-  struct Unit {
-    int k, v;
-  };
-  std::vector<Unit> units;
-  std::vector<std::vector<std::pair<int, int>>> preds(nn);  // (predecessor, segment id)
-  for (int u = 0; u < nn; ++u) {
-    if (L.layer[u] < 0) continue;
-    for (size_t i = 0; i < L.succ[u].size(); ++i) preds[L.succ[u][i]].push_back({u, arc_seg[u][i]});
-    if (L.layer[u] < N && !L.succ[u].empty()) units.push_back({L.layer[u], u});
-  }
-  // Column interval touched by the segments leaving each layer (fast kernel).
-  std::vector<int> layer_c0(N + 1, std::numeric_limits<int>::max()), layer_c1(N + 1, 0);
-  if (blocks)
-    for (int u = 0; u < nn; ++u)
-      if (L.layer[u] >= 0)
-        for (int sid : arc_seg[u]) {
-          if (blocks->block_rows(sid) == 0) continue;
-          layer_c0[L.layer[u]] = std::min(layer_c0[L.layer[u]], blocks->block_c0(sid));
-          layer_c1[L.layer[u]] = std::max(layer_c1[L.layer[u]], blocks->block_c1(sid));
-        }
-  std::vector<std::vector<Record>> records(units.size());
-
-  const bool wide = nn > 65535;
-  auto key = [&](const std::vector<int>& win, int lo, int hi) {  // nodes win[lo..hi]
+// A state's key: its nodes as 2-byte (4-byte when the graph has more than 65535 nodes) integers.
+struct StateKeys {
+  bool wide;
+  std::string key(const std::vector<int>& win, int lo, int hi) const {  // nodes win[lo..hi]
     std::string k;
     for (int i = lo; i <= hi; ++i) {
       if (wide) {
@@ -360,7 +319,159 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
       }
     }
     return k;
+  }
+  int last(const std::string& s) const {  // the state's last node
+    if (wide) {
+      std::uint32_t x;
+      std::memcpy(&x, s.data() + s.size() - 4, 4);
+      return static_cast<int>(x);
+    }
+    std::uint16_t x;
+    std::memcpy(&x, s.data() + s.size() - 2, 2);
+    return x;
+  }
+};
+
+// Work units: one per window end node v (layer k < N). The children (arcs out of v) are fixed
+// first, then the history is pushed backwards (the arc into v, the one before, ...) down to layer
+// max(0, k - n), so every window through the same middle segments shares their work; at the
+// bottom the children's gains are the arc lengths out of that history's state.
+struct Unit {
+  int k, v;
+};
+struct WorkUnits {
+  std::vector<Unit> units;
+  std::vector<std::vector<std::pair<int, int>>> preds;  // per node: (predecessor, segment id)
+};
+WorkUnits work_units(const Layers& L, const SegmentTable& T) {
+  const int nn = static_cast<int>(L.layer.size());
+  WorkUnits W{{}, std::vector<std::vector<std::pair<int, int>>>(nn)};
+  for (int u = 0; u < nn; ++u) {
+    if (L.layer[u] < 0) continue;
+    for (size_t i = 0; i < L.succ[u].size(); ++i) W.preds[L.succ[u][i]].push_back({u, T.arc_seg[u][i]});
+    if (L.layer[u] < L.N && !L.succ[u].empty()) W.units.push_back({L.layer[u], u});
+  }
+  return W;
+}
+
+// The augmented graph of the records (vertex 0 the source state, the last one an artificial sink
+// joined from every layer-N state whose last waypoint is an allowed end) and its shortest path
+// under the costs C - gain. Fills res (nodes, estimate, stats); the records are released.
+void shortest_path(const Layers& L, const StateKeys& keys, std::vector<std::vector<Record>>& records, long long arc_costs, double sign,
+                   const std::string& sp, PassResult& res) {
+  const int N = L.N;
+  const auto t_sp = std::chrono::steady_clock::now();
+  std::unordered_map<std::string, int> id;
+  std::vector<int> last_node, state_layer;
+  auto state = [&](const std::string& k, int last, int layer) {
+    auto [it, fresh] = id.try_emplace(k, static_cast<int>(last_node.size()));
+    if (fresh) {
+      last_node.push_back(last);
+      state_layer.push_back(layer);
+    }
+    return it->second;
   };
+  state(keys.key(std::vector<int>{L.source}, 0, 0), L.source, 0);
+  struct Edge {
+    int f, t;
+    double gain;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(arc_costs + 64);
+  double cmax = 0;
+  for (auto& unit_records : records) {
+    for (const Record& r : unit_records) {
+      const int lf = keys.last(r.from), lt = keys.last(r.to);
+      const int f = state(r.from, lf, L.layer[lf]), t = state(r.to, lt, L.layer[lt]);
+      edges.push_back({f, t, r.gain});
+      cmax = std::max(cmax, r.gain);
+    }
+    std::vector<Record>().swap(unit_records);
+  }
+  const int states = static_cast<int>(last_node.size());
+  const int sink = states;
+  for (int s = 0; s < states; ++s)
+    if (state_layer[s] == N && L.end_ok[last_node[s]]) edges.push_back({s, sink, 0.0});
+
+  // Costs C - gain with C = max(0, largest gain) >= every gain: non-negative, as Dijkstra needs.
+  // Every source-to-sink path has exactly N + 1 arcs, so the shift adds (N + 1)·C to every path
+  // alike and the shortest path under C - gain is the path of largest total gain.
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
+                                      boost::property<boost::edge_weight_t, double>>;
+  Graph gr(states + 1);
+  for (const Edge& e : edges) boost::add_edge(e.f, e.t, cmax - e.gain, gr);
+  std::vector<double> dist(states + 1, std::numeric_limits<double>::infinity());
+  std::vector<Graph::vertex_descriptor> pred(states + 1);
+  for (int v = 0; v <= states; ++v) pred[v] = v;
+  if (sp == "dag") {
+    boost::dag_shortest_paths(gr, 0, boost::distance_map(dist.data()).predecessor_map(pred.data()));
+  } else if (sp == "dijkstra") {
+    boost::dijkstra_shortest_paths(gr, 0, boost::distance_map(dist.data()).predecessor_map(pred.data()));
+  } else if (sp == "bellman-ford") {
+    dist[0] = 0;
+    boost::bellman_ford_shortest_paths(
+        gr, states + 1,
+        boost::weight_map(boost::get(boost::edge_weight, gr)).distance_map(dist.data()).predecessor_map(pred.data()));
+  } else {
+    throw std::invalid_argument("lookback: sp must be dag, dijkstra or bellman-ford, got '" + sp + "'");
+  }
+  if (!std::isfinite(dist[sink])) throw std::runtime_error("look-back: the augmented graph has no source-to-sink path");
+  std::vector<int> nodes;
+  for (int v = static_cast<int>(pred[sink]); v != 0; v = static_cast<int>(pred[v])) nodes.push_back(last_node[v]);
+  nodes.push_back(L.source);
+  std::reverse(nodes.begin(), nodes.end());
+  if (static_cast<int>(nodes.size()) != N + 1) throw std::logic_error("look-back: path of wrong length");
+  res.complete = true;
+  res.nodes = std::move(nodes);
+  res.estimate = sign * ((N + 1) * cmax - dist[sink]);
+  res.stats["shortest_path_s"] = seconds_since(t_sp);
+  res.stats["states"] = states + 1;
+  res.stats["arcs"] = static_cast<double>(edges.size());
+  res.stats["lookback_estimate"] = res.estimate;
+}
+
+// One look-back pass on L with `prior` segments pushed below every window.
+PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const std::vector<Seg>& prior,
+                    const LookbackOptions& o) {
+  const auto t_arcs = std::chrono::steady_clock::now();
+  Objective& obj = p.objective();
+  const double sign = obj.sense() == Sense::Maximize ? 1.0 : -1.0;
+  const int n = o.n, N = L.N;
+  const int nn = static_cast<int>(L.layer.size());
+  const SegmentTable T = segment_table(L, prior, p.instance().section.max_range_m);
+  const std::vector<std::vector<int>>& arc_seg = T.arc_seg;
+
+  int nthreads = resolve_thread_count(o.threads);
+  std::unique_ptr<oa::SegmentBlockSet> blocks;
+  auto* svp = dynamic_cast<oa::SvpVarianceObjective*>(&obj);
+  const auto t_blocks = std::chrono::steady_clock::now();
+  if (o.fast && svp) {
+    blocks = std::make_unique<oa::SegmentBlockSet>(svp->model(), svp->model().weights().cwiseSqrt());
+    // One block per segment, built on the pool (it was a serial 5-8 % of a one-thread n=2 run and
+    // so up to 15 % of the wall time on 2 cores); the blocks are the same as built one by one.
+    std::vector<oa::SegmentSpec> specs;
+    specs.reserve(T.segs.size());
+    for (size_t s = 0; s < T.segs.size(); ++s)
+      specs.push_back({T.segs[s].r0, T.segs[s].z0, T.segs[s].r1, T.segs[s].z1, T.ends_path[s] != 0});
+    // The block precomputation can take most of a short budget: check it here too.
+    if (!blocks->add_all(specs, o.parallel_blocks ? nthreads : 1, [&] { return ctx.out_of_budget(); })) return PassResult{};
+  }
+  const double blocks_s = seconds_since(t_blocks);
+
+  const WorkUnits W = work_units(L, T);
+  const std::vector<Unit>& units = W.units;
+  // Column interval touched by the segments leaving each layer (fast kernel).
+  std::vector<int> layer_c0(N + 1, std::numeric_limits<int>::max()), layer_c1(N + 1, 0);
+  if (blocks)
+    for (int u = 0; u < nn; ++u)
+      if (L.layer[u] >= 0)
+        for (int sid : arc_seg[u]) {
+          if (blocks->block_rows(sid) == 0) continue;
+          layer_c0[L.layer[u]] = std::min(layer_c0[L.layer[u]], blocks->block_c0(sid));
+          layer_c1[L.layer[u]] = std::max(layer_c1[L.layer[u]], blocks->block_c1(sid));
+        }
+  std::vector<std::vector<Record>> records(units.size());
+  const StateKeys keys{nn > 65535};
 
   std::atomic<bool> stop{false};
   // One evaluator per thread (with the prior pushed), on the shared pool of parallel.hpp; the
@@ -373,8 +484,8 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
   };
   auto make_state = [&]() {
     WorkerState w;
-    if (blocks) w.ev = std::make_unique<FastEval>(obj, *blocks, ends_path);
-    else w.ev = std::make_unique<GenericEval>(obj, segs);
+    if (blocks) w.ev = std::make_unique<FastEval>(obj, *blocks, T.ends_path);
+    else w.ev = std::make_unique<GenericEval>(obj, T.segs);
     for (size_t s = 0; s < prior.size(); ++s) w.ev->push(static_cast<int>(s));
     w.win.resize(n + 2);
     return w;
@@ -403,14 +514,14 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
         for (int i = 0; i <= h; ++i) fwd[i] = hist[h - i];
         // From-state: layers max(0,k-n)..k; to-state: layers max(0,k+1-n)..k+1.
         const int drop = k >= n ? 1 : 0;
-        const std::string from = key(fwd, 0, h);
+        const std::string from = keys.key(fwd, 0, h);
         for (int i = 0; i < cnt; ++i) {
           fwd[h + 1] = L.succ[un.v][i];
-          out.push_back({from, key(fwd, drop, h + 1), sign * leaf[i]});
+          out.push_back({from, keys.key(fwd, drop, h + 1), sign * leaf[i]});
         }
         return;
       }
-      for (const auto& [p, seg] : preds[hist[j]]) {
+      for (const auto& [p, seg] : W.preds[hist[j]]) {
         if (stop) return;
         hist[j + 1] = p;
         ev->push(seg);
@@ -436,93 +547,7 @@ PassResult run_pass(SolveContext& ctx, PathProblem& p, const Layers& L, const st
   res.stats["threads"] = nthreads;
   res.stats["fast_kernel"] = blocks ? 1.0 : 0.0;
   if (stop) return res;
-
-  // Augmented graph: vertex 0 is the source state, the last one an artificial sink joined from
-  // every layer-N state whose last waypoint is an allowed end.
-  const auto t_sp = std::chrono::steady_clock::now();
-  std::unordered_map<std::string, int> id;
-  std::vector<int> last_node, state_layer;
-  auto state = [&](const std::string& k, int last, int layer) {
-    auto [it, fresh] = id.try_emplace(k, static_cast<int>(last_node.size()));
-    if (fresh) {
-      last_node.push_back(last);
-      state_layer.push_back(layer);
-    }
-    return it->second;
-  };
-  {
-    std::vector<int> src{L.source};
-    state(key(src, 0, 0), L.source, 0);
-  }
-  struct Edge {
-    int f, t;
-    double gain;
-  };
-  std::vector<Edge> edges;
-  edges.reserve(arc_costs + 64);
-  double cmax = 0;
-  for (size_t k = 0; k < units.size(); ++k) {
-    for (const Record& r : records[k]) {
-      const auto last = [&](const std::string& s) {
-        int v;
-        if (wide) {
-          std::uint32_t x;
-          std::memcpy(&x, s.data() + s.size() - 4, 4);
-          v = static_cast<int>(x);
-        } else {
-          std::uint16_t x;
-          std::memcpy(&x, s.data() + s.size() - 2, 2);
-          v = x;
-        }
-        return v;
-      };
-      const int lf = last(r.from), lt = last(r.to);
-      const int f = state(r.from, lf, L.layer[lf]), t = state(r.to, lt, L.layer[lt]);
-      edges.push_back({f, t, r.gain});
-      cmax = std::max(cmax, r.gain);
-    }
-    std::vector<Record>().swap(records[k]);
-  }
-  const int states = static_cast<int>(last_node.size());
-  const int sink = states;
-  for (int s = 0; s < states; ++s)
-    if (state_layer[s] == N && L.end_ok[last_node[s]]) edges.push_back({s, sink, 0.0});
-
-  // Costs C - gain with C = max(0, largest gain) >= every gain: non-negative, as Dijkstra needs.
-  // Every source-to-sink path has exactly N + 1 arcs, so the shift adds (N + 1)·C to every path
-  // alike and the shortest path under C - gain is the path of largest total gain.
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
-                                      boost::property<boost::edge_weight_t, double>>;
-  Graph gr(states + 1);
-  for (const Edge& e : edges) boost::add_edge(e.f, e.t, cmax - e.gain, gr);
-  std::vector<double> dist(states + 1, std::numeric_limits<double>::infinity());
-  std::vector<Graph::vertex_descriptor> pred(states + 1);
-  for (int v = 0; v <= states; ++v) pred[v] = v;
-  if (o.sp == "dag") {
-    boost::dag_shortest_paths(gr, 0, boost::distance_map(dist.data()).predecessor_map(pred.data()));
-  } else if (o.sp == "dijkstra") {
-    boost::dijkstra_shortest_paths(gr, 0, boost::distance_map(dist.data()).predecessor_map(pred.data()));
-  } else if (o.sp == "bellman-ford") {
-    dist[0] = 0;
-    boost::bellman_ford_shortest_paths(
-        gr, states + 1,
-        boost::weight_map(boost::get(boost::edge_weight, gr)).distance_map(dist.data()).predecessor_map(pred.data()));
-  } else {
-    throw std::invalid_argument("lookback: sp must be dag, dijkstra or bellman-ford, got '" + o.sp + "'");
-  }
-  if (!std::isfinite(dist[sink])) throw std::runtime_error("look-back: the augmented graph has no source-to-sink path");
-  std::vector<int> nodes;
-  for (int v = static_cast<int>(pred[sink]); v != 0; v = static_cast<int>(pred[v])) nodes.push_back(last_node[v]);
-  nodes.push_back(L.source);
-  std::reverse(nodes.begin(), nodes.end());
-  if (static_cast<int>(nodes.size()) != N + 1) throw std::logic_error("look-back: path of wrong length");
-  res.complete = true;
-  res.nodes = std::move(nodes);
-  res.estimate = sign * ((N + 1) * cmax - dist[sink]);
-  res.stats["shortest_path_s"] = seconds_since(t_sp);
-  res.stats["states"] = states + 1;
-  res.stats["arcs"] = static_cast<double>(edges.size());
-  res.stats["lookback_estimate"] = res.estimate;
+  shortest_path(L, keys, records, arc_costs, sign, o.sp, res);
   return res;
 }
 
