@@ -283,268 +283,319 @@ std::string shallow_message(const ImportOptions& o, const ImportResult& R, const
   return m;
 }
 
-}  // namespace
+// One import (import_section), step by step in run()'s order; each step reads what the earlier
+// ones set. Options are checked before any file is read, the instance skeleton before the fields.
+class SectionImporter {
+ public:
+  explicit SectionImporter(const ImportOptions& o) : o_(o) {}
+  ImportResult run();
 
-ImportResult import_section(const ImportOptions& o) {
-  ImportResult R;
-  if (!o.bathymetry.given()) throw std::invalid_argument("--bathymetry: expected FILE[:VAR]");
-  const bool ts = o.temperature.given() || o.salinity.given();
-  if (ts == o.sound_speed.given())
+ private:
+  void check_sources();
+  void geometry();
+  void bathymetry();
+  void svp_axes();
+  void auv_depths();
+  ojson instance_json(const Grid& cbar, const Grid& sigma, const std::string& sigma_text) const;
+  void load_fields();
+  Grid speeds(const std::vector<Loaded>& set, int m, Grid* unfilled) const;
+  void mean_sound_speed();
+  void sigma_field();
+  LatLon at(double r) const { return destination(o_.from, R_.bearing_deg, r); }
+  double seabed(double r) const;  // m, linear between the bathymetry samples
+
+  const ImportOptions& o_;
+  ImportResult R_;
+  bool ts_ = false;  // (T, S) fields, else sound speed
+  int stages_ = 0;
+  double nr_d_ = 0;  // SVP ranges
+  // Bathymetry: (r, depth) samples, their positions, the loaded field, the ranges --min-seabed raised.
+  std::vector<std::pair<double, double>> zb_;
+  std::vector<LatLon> zb_at_;
+  std::optional<Loaded> B_;
+  std::vector<double> raised_at_;
+  ojson bathy_ = ojson::array();
+  double zb_min_ = 1e300, zb_max_ = 0;
+  size_t k_min_ = 0;
+  std::vector<double> ranges_, depths_;  // SVP grid, m
+  std::vector<LatLon> pts_;               // positions of ranges_
+  double UB_ = 0, LB_ = 0;                // AUV depth range, m
+  std::vector<Loaded> mean_, spread_;
+  bool has_spread_ = false;
+  Grid cbar_, unfilled_, sigma_;
+  std::vector<Grid> mean_members_;
+  std::string sigma_text_;
+};
+
+void SectionImporter::check_sources() {
+  if (!o_.bathymetry.given()) throw std::invalid_argument("--bathymetry: expected FILE[:VAR]");
+  ts_ = o_.temperature.given() || o_.salinity.given();
+  if (ts_ == o_.sound_speed.given())
     throw std::invalid_argument("expected either --temp and --salt, or --sound-speed (not both)");
-  if (ts && !(o.temperature.given() && o.salinity.given()))
-    throw std::invalid_argument(o.temperature.given() ? "--salt: expected FILE[:VAR] with --temp" : "--temp: expected FILE[:VAR] with --salt");
-  check_options(o);
+  if (ts_ && !(o_.temperature.given() && o_.salinity.given()))
+    throw std::invalid_argument(o_.temperature.given() ? "--salt: expected FILE[:VAR] with --temp" : "--temp: expected FILE[:VAR] with --salt");
+  check_options(o_);
+}
 
-  // Geometry.
-  R.distance_m = great_circle_distance_m(o.from, o.to);
-  R.bearing_deg = initial_bearing_deg(o.from, o.to);
-  const double stages_d = std::floor(R.distance_m / o.stage_spacing_m + 1e-9);
+// Distance, bearing and stages; the sizes that follow from the options alone, checked before any
+// file is read (a fine --dr or --bathymetry-step would otherwise allocate gigabytes).
+void SectionImporter::geometry() {
+  const ImportOptions& o = o_;
+  R_.distance_m = great_circle_distance_m(o.from, o.to);
+  R_.bearing_deg = initial_bearing_deg(o.from, o.to);
+  const double stages_d = std::floor(R_.distance_m / o.stage_spacing_m + 1e-9);
   if (stages_d < 1)
-    throw std::invalid_argument("--from/--to: the points are " + fmt(R.distance_m, 1) + " m apart: expected at least one stage (" +
+    throw std::invalid_argument("--from/--to: the points are " + fmt(R_.distance_m, 1) + " m apart: expected at least one stage (" +
                                 fmt(o.stage_spacing_m, 1) + " m)");
-  check_count(stages_d, kMaxStages, "--stage-spacing = " + num(o.stage_spacing_m, 6) + " m: the stages of the " + fmt(R.distance_m / 1000, 1) + " km section",
-              "expected --stage-spacing >= " + num(R.distance_m / kMaxStages, 4) + " m or a shorter section (--to)");
-  const int stages = static_cast<int>(stages_d);
-  R.section_m = stages * o.stage_spacing_m;
-  auto at = [&](double r) { return destination(o.from, R.bearing_deg, r); };
-  const std::string km = fmt(R.section_m / 1000, 1) + " km";
-  // Sizes from the options alone, before any file is read (a fine --dr or --bathymetry-step
-  // would otherwise allocate gigabytes).
-  check_count(std::ceil(R.section_m / o.bathymetry_step_m - 1e-9) + 1, kMaxCurvePoints,
+  check_count(stages_d, kMaxStages, "--stage-spacing = " + num(o.stage_spacing_m, 6) + " m: the stages of the " + fmt(R_.distance_m / 1000, 1) + " km section",
+              "expected --stage-spacing >= " + num(R_.distance_m / kMaxStages, 4) + " m or a shorter section (--to)");
+  stages_ = static_cast<int>(stages_d);
+  R_.section_m = stages_ * o.stage_spacing_m;
+  const std::string km = fmt(R_.section_m / 1000, 1) + " km";
+  check_count(std::ceil(R_.section_m / o.bathymetry_step_m - 1e-9) + 1, kMaxCurvePoints,
               "--bathymetry-step = " + num(o.bathymetry_step_m, 6) + " m: the bathymetry samples of the " + km + " section",
-              "expected --bathymetry-step >= " + num(R.section_m / (kMaxCurvePoints - 1), 4) + " m or a shorter section (--to)");
-  const double nr_d = std::ceil(R.section_m / o.svp_range_step_m - 1e-9) + 1;
-  check_count(nr_d, kMaxAxisPoints, "--dr = " + num(o.svp_range_step_m, 6) + " m: the SVP ranges of the " + km + " section",
-              "expected --dr >= " + num(R.section_m / (kMaxAxisPoints - 1), 4) + " m or a shorter section (--to)");
+              "expected --bathymetry-step >= " + num(R_.section_m / (kMaxCurvePoints - 1), 4) + " m or a shorter section (--to)");
+  nr_d_ = std::ceil(R_.section_m / o.svp_range_step_m - 1e-9) + 1;
+  check_count(nr_d_, kMaxAxisPoints, "--dr = " + num(o.svp_range_step_m, 6) + " m: the SVP ranges of the " + km + " section",
+              "expected --dr >= " + num(R_.section_m / (kMaxAxisPoints - 1), 4) + " m or a shorter section (--to)");
   if (!o.levels_m.empty())
-    check_count(nr_d * o.levels_m.size(), kMaxSvpPoints,
+    check_count(nr_d_ * o.levels_m.size(), kMaxSvpPoints,
                 "--dr = " + num(o.svp_range_step_m, 6) + " m and --levels (" + std::to_string(o.levels_m.size()) + " depths): the SVP grid points",
-                "expected a coarser --dr (>= " + num(R.section_m / std::max(1.0, kMaxSvpPoints / o.levels_m.size() - 1), 4) +
+                "expected a coarser --dr (>= " + num(R_.section_m / std::max(1.0, kMaxSvpPoints / o.levels_m.size() - 1), 4) +
                     " m), fewer --levels, or a shorter section (--to)");
+}
 
-  // Bathymetry (depth > 0 everywhere along the section).
-  std::vector<std::pair<double, double>> zb;
-  std::vector<LatLon> zb_at;
-  const int nb = static_cast<int>(std::ceil(R.section_m / o.bathymetry_step_m - 1e-9));
-  for (int k = 0; k <= nb; ++k) zb_at.push_back(at(std::min(R.section_m, k * o.bathymetry_step_m)));
-  const Loaded B = load(o.bathymetry, "bathymetry", false, std::nullopt, zb_at);
+// Bathymetry (depth > 0 everywhere along the section); --min-seabed lowers shallower samples to
+// it (a deliberate change of the data, recorded in the provenance).
+void SectionImporter::bathymetry() {
+  const ImportOptions& o = o_;
+  auto at = [this](double r) { return this->at(r); };
+  const int nb = static_cast<int>(std::ceil(R_.section_m / o.bathymetry_step_m - 1e-9));
+  for (int k = 0; k <= nb; ++k) zb_at_.push_back(at(std::min(R_.section_m, k * o.bathymetry_step_m)));
+  B_ = load(o.bathymetry, "bathymetry", false, std::nullopt, zb_at_);
   for (int k = 0; k <= nb; ++k) {
-    const double r = std::min(R.section_m, k * o.bathymetry_step_m);
-    const LatLon p = zb_at[k];
-    const double v = B.f.column(0, p)[0];
+    const double r = std::min(R_.section_m, k * o.bathymetry_step_m);
+    const LatLon p = zb_at_[k];
+    const double v = B_->f.column(0, p)[0];
     if (!std::isfinite(v))
       throw InputError(o.bathymetry.file, o.bathymetry.variable,
                        "a sea-floor value at every section point; masked at r = " + fmt(r, 0) + " m (" + fmt(p.lat_deg, 4) + ", " +
-                           fmt(p.lon_deg, 4) + ")" + cut_hint(o, R, r - o.bathymetry_step_m, at));
-    const double depth = B.f.height_positive_up ? -v : v;
+                           fmt(p.lon_deg, 4) + ")" + cut_hint(o, R_, r - o.bathymetry_step_m, at));
+    const double depth = B_->f.height_positive_up ? -v : v;
     if (!(depth > 0))
       throw InputError(o.bathymetry.file, o.bathymetry.variable,
                        "a sea-floor depth > 0 along the whole section (water); it reaches land at r = " + fmt(r, 0) + " m (" +
-                           fmt(p.lat_deg, 4) + ", " + fmt(p.lon_deg, 4) + "), height " + fmt(-depth, 1) + " m" + cut_hint(o, R, r - o.bathymetry_step_m, at));
-    zb.emplace_back(r, round_to(depth, 0.01));
+                           fmt(p.lat_deg, 4) + ", " + fmt(p.lon_deg, 4) + "), height " + fmt(-depth, 1) + " m" + cut_hint(o, R_, r - o.bathymetry_step_m, at));
+    zb_.emplace_back(r, round_to(depth, 0.01));
   }
-  // --min-seabed: samples shallower than it are lowered to it (a deliberate change of the data,
-  // recorded in the provenance).
-  std::vector<double> raised_at;
   if (o.min_seabed_m)
-    for (auto& [r, z] : zb)
-      if (z < *o.min_seabed_m) z = *o.min_seabed_m, raised_at.push_back(r);
-  ojson bathy = ojson::array();
-  for (const auto& [r, z] : zb) bathy.push_back(ojson::array({round_to(r, 0.01), z}));
-  double zb_min = 1e300, zb_max = 0;
-  size_t k_min = 0;
-  for (size_t k = 0; k < zb.size(); ++k) {
-    if (zb[k].second < zb_min) zb_min = zb[k].second, k_min = k;
-    zb_max = std::max(zb_max, zb[k].second);
+    for (auto& [r, z] : zb_)
+      if (z < *o.min_seabed_m) z = *o.min_seabed_m, raised_at_.push_back(r);
+  for (const auto& [r, z] : zb_) bathy_.push_back(ojson::array({round_to(r, 0.01), z}));
+  for (size_t k = 0; k < zb_.size(); ++k) {
+    if (zb_[k].second < zb_min_) zb_min_ = zb_[k].second, k_min_ = k;
+    zb_max_ = std::max(zb_max_, zb_[k].second);
   }
-  auto seabed = [&](double r) {
-    for (size_t k = 1; k < zb.size(); ++k)
-      if (r <= zb[k].first) return zb[k - 1].second + (zb[k].second - zb[k - 1].second) * (r - zb[k - 1].first) / (zb[k].first - zb[k - 1].first);
-    return zb.back().second;
-  };
+}
 
-  // SVP grid.
-  std::vector<double> ranges;
-  const int nr = static_cast<int>(nr_d) - 1;
-  for (int k = 0; k <= nr; ++k) ranges.push_back(std::min(R.section_m, k * o.svp_range_step_m));
-  std::vector<double> depths = o.levels_m;
-  if (depths.empty()) {
-    const double step = std::max(5.0, std::ceil(zb_max / 99 / 5) * 5);
-    for (double z = 0; z < zb_max + step - 1e-9; z += step) depths.push_back(z);
+double SectionImporter::seabed(double r) const {
+  for (size_t k = 1; k < zb_.size(); ++k)
+    if (r <= zb_[k].first) return zb_[k - 1].second + (zb_[k].second - zb_[k - 1].second) * (r - zb_[k - 1].first) / (zb_[k].first - zb_[k - 1].first);
+  return zb_.back().second;
+}
+
+// SVP grid: ranges every --dr, depths --levels or every 5 m multiple to below the deepest seabed.
+void SectionImporter::svp_axes() {
+  const ImportOptions& o = o_;
+  const int nr = static_cast<int>(nr_d_) - 1;
+  for (int k = 0; k <= nr; ++k) ranges_.push_back(std::min(R_.section_m, k * o.svp_range_step_m));
+  depths_ = o.levels_m;
+  if (depths_.empty()) {
+    const double step = std::max(5.0, std::ceil(zb_max_ / 99 / 5) * 5);
+    for (double z = 0; z < zb_max_ + step - 1e-9; z += step) depths_.push_back(z);
   }
-  check_count(static_cast<double>(ranges.size()) * depths.size(), kMaxSvpPoints,
-              "--dr = " + num(o.svp_range_step_m, 6) + " m: the SVP grid points (" + std::to_string(ranges.size()) + " ranges x " +
-                  std::to_string(depths.size()) + " depths)",
-              "expected a coarser --dr (>= " + num(R.section_m / std::max(1.0, std::floor(kMaxSvpPoints / depths.size()) - 1), 4) +
+  check_count(static_cast<double>(ranges_.size()) * depths_.size(), kMaxSvpPoints,
+              "--dr = " + num(o.svp_range_step_m, 6) + " m: the SVP grid points (" + std::to_string(ranges_.size()) + " ranges x " +
+                  std::to_string(depths_.size()) + " depths)",
+              "expected a coarser --dr (>= " + num(R_.section_m / std::max(1.0, std::floor(kMaxSvpPoints / depths_.size()) - 1), 4) +
                   " m), fewer --levels, or a shorter section (--to)");
-  std::vector<LatLon> pts;
-  for (double r : ranges) pts.push_back(at(r));
+  for (double r : ranges_) pts_.push_back(at(r));
+}
 
-  // AUV depth range.
-  const double UB = o.depth_min_m;
-  double LB = o.depth_max_m.value_or(0);
+// AUV depth range: --depth-min to --depth-max, or to the deepest level that clears the shallowest
+// seabed by --clearance.
+void SectionImporter::auv_depths() {
+  const ImportOptions& o = o_;
+  UB_ = o.depth_min_m;
+  LB_ = o.depth_max_m.value_or(0);
   if (!o.depth_max_m) {
-    const int j = static_cast<int>(std::floor((zb_min - o.seabed_clearance_m - UB) / o.level_spacing_m + 1e-9));
-    if (j < 1) throw std::invalid_argument("--depth-max: " + shallow_message(o, R, zb, zb_at, zb_min, k_min, at));
-    LB = UB + j * o.level_spacing_m;
+    const int j = static_cast<int>(std::floor((zb_min_ - o.seabed_clearance_m - UB_) / o.level_spacing_m + 1e-9));
+    if (j < 1)
+      throw std::invalid_argument("--depth-max: " + shallow_message(o, R_, zb_, zb_at_, zb_min_, k_min_, [this](double r) { return at(r); }));
+    LB_ = UB_ + j * o.level_spacing_m;
   }
-  if (depths.front() > UB || depths.back() < LB)
-    throw std::invalid_argument("--levels: expected SVP depths covering the AUV depths [" + fmt(UB, 1) + ", " + fmt(LB, 1) + "] m");
+  if (depths_.front() > UB_ || depths_.back() < LB_)
+    throw std::invalid_argument("--levels: expected SVP depths covering the AUV depths [" + fmt(UB_, 1) + ", " + fmt(LB_, 1) + "] m");
+}
 
-  // The instance without its fields, checked by the instance parser before any field is read:
-  // every size limit (OA grid and memory, TL grid, PE, Jacobians, graph) and every rule that
-  // involves several options, in milliseconds; errors name the options that set the field.
-  auto build = [&](const Grid& cbar, const Grid& sigma, const std::string& sigma_text, const std::vector<Loaded>& mean,
-                   const std::vector<Loaded>& spread) {
-    ojson J;
-    J["$schema"] = "instance.schema.json";
-    const LatLon end = at(R.section_m);
-    J["name"] = o.name.empty() ? "imported-section" : o.name;
-    J["description"] = o.description.empty()
-                           ? "Section imported from NetCDF: (" + fmt(o.from.lat_deg, 4) + ", " + fmt(o.from.lon_deg, 4) + ") to (" +
-                                 fmt(end.lat_deg, 4) + ", " + fmt(end.lon_deg, 4) + "), " + fmt(R.section_m / 1000, 1) + " km"
-                           : o.description;
-    J["geo"] = {{"origin_lat_deg", round_to(o.from.lat_deg, 1e-7)},
-                {"origin_lon_deg", round_to(o.from.lon_deg, 1e-7)},
-                {"bearing_deg", round_to(R.bearing_deg, 1e-6) >= 360 ? 0.0 : round_to(R.bearing_deg, 1e-6)}};
-    J["section"] = {{"max_range_m", R.section_m}, {"bathymetry_m", bathy}};
-    ojson mean_j = ojson::array(), sig_j = ojson::array();
-    for (size_t i = 0; i < cbar.size(); ++i) {
-      ojson a = ojson::array(), b = ojson::array();
-      for (size_t j = 0; j < cbar[i].size(); ++j) a.push_back(round_to(cbar[i][j], 1e-4)), b.push_back(round_to(sigma[i][j], 1e-4));
-      mean_j.push_back(a);
-      sig_j.push_back(b);
-    }
-    J["svp"] = {{"grid", {{"ranges_m", arr(ranges)}, {"depths_m", arr(depths)}}},
-                {"mean_m_s", mean_j},
-                {"sigma_m_s", sig_j},
-                {"Lr_m", o.Lr_m},
-                {"Lz_m", o.Lz_m},
-                {"noise_variance_m2_s2", o.noise_variance},
-                {"unresolved_variance_m2_s2", o.unresolved_variance}};
-    J["auv"] = {{"speed_m_s", o.speed_m_s}, {"ctd_rate_hz", 1},       {"max_pitch_deg", o.max_pitch_deg},
-                {"depth_min_m", UB},         {"depth_max_m", LB},      {"seabed_clearance_m", o.seabed_clearance_m}};
-    J["graph"] = {{"stage_spacing_m", o.stage_spacing_m}, {"level_spacing_m", o.level_spacing_m}};
-    J["oa_grid"] = {{"range_step_m", o.oa_range_step_m}, {"depth_step_m", o.oa_depth_step_m}};
-    if (o.acoustics) {
-      const double zs = o.hydrophone_depth_m.value_or(std::min(50.0, std::floor(zb.front().second / 2)));
-      J["acoustics"] = {{"frequency_hz", o.frequency_hz}, {"hydrophone_depth_m", zs}};
-    }
-    ojson prov;
-    prov["tool"] = "areabench import netcdf";
-    if (!o.command.empty()) prov["command"] = o.command;
-    if (o.with_date) prov["date"] = utc_now();
-    prov["formula"] = ts ? describe(o.formula, o.pressure) : "sound speed read from the file";
-    if (ts && o.formula == SoundSpeedFormula::Unesco)
-      prov["pressure"] = o.pressure == PressureFormula::LeroyParthiot ? "leroy-parthiot" : "saunders";
-    prov["sigma"] = sigma_text;
-    ojson srcs = ojson::array();
-    auto add_src = [&](const Loaded& L, bool selected) {
-      ojson s = {{"role", L.role}, {"file", L.src.file}, {"variable", L.src.variable}};
-      if (selected && o.time_index && !L.f.member_dim.empty()) s["member_index"] = *o.time_index;
-      srcs.push_back(s);
-    };
-    for (const auto& L : mean) add_src(L, true);
-    for (const auto& L : spread)
-      if (L.role.rfind("spread", 0) == 0) add_src(L, false);
-    add_src(B, false);
-    prov["sources"] = srcs;
-    prov["points"] = {{"svp_points", static_cast<long long>(ranges.size() * depths.size())},
-                      {"water_points", R.water_points},
-                      {"filled_water_points", R.filled_points},
-                      {"bathymetry_samples", static_cast<long long>(zb.size())},
-                      {"members", R.members}};
-    if (o.min_seabed_m) {
-      ojson ms = {{"min_seabed_m", *o.min_seabed_m}, {"raised_samples", static_cast<long long>(raised_at.size())}};
-      if (!raised_at.empty()) ms["raised_ranges_m"] = {round_to(raised_at.front(), 0.01), round_to(raised_at.back(), 0.01)};
-      prov["min_seabed"] = ms;
-    }
-    prov["notes"] = "great circle from (" + fmt(o.from.lat_deg, 5) + ", " + fmt(o.from.lon_deg, 5) + ") towards (" +
-                    fmt(o.to.lat_deg, 5) + ", " + fmt(o.to.lon_deg, 5) + "), " + fmt(R.distance_m, 1) + " m, cut to " +
-                    std::to_string(stages) + " stages = " + fmt(R.section_m, 1) + " m, ending at (" + fmt(end.lat_deg, 5) + ", " +
-                    fmt(end.lon_deg, 5) + "); bilinear in (lon, lat), masked cells left out; linear in depth";
-    J["provenance"] = prov;
-    return J;
+// The instance JSON for the given fields (the skeleton: placeholders, no loaded fields yet).
+ojson SectionImporter::instance_json(const Grid& cbar, const Grid& sigma, const std::string& sigma_text) const {
+  const ImportOptions& o = o_;
+  ojson J;
+  J["$schema"] = "instance.schema.json";
+  const LatLon end = at(R_.section_m);
+  J["name"] = o.name.empty() ? "imported-section" : o.name;
+  J["description"] = o.description.empty()
+                         ? "Section imported from NetCDF: (" + fmt(o.from.lat_deg, 4) + ", " + fmt(o.from.lon_deg, 4) + ") to (" +
+                               fmt(end.lat_deg, 4) + ", " + fmt(end.lon_deg, 4) + "), " + fmt(R_.section_m / 1000, 1) + " km"
+                         : o.description;
+  J["geo"] = {{"origin_lat_deg", round_to(o.from.lat_deg, 1e-7)},
+              {"origin_lon_deg", round_to(o.from.lon_deg, 1e-7)},
+              {"bearing_deg", round_to(R_.bearing_deg, 1e-6) >= 360 ? 0.0 : round_to(R_.bearing_deg, 1e-6)}};
+  J["section"] = {{"max_range_m", R_.section_m}, {"bathymetry_m", bathy_}};
+  ojson mean_j = ojson::array(), sig_j = ojson::array();
+  for (size_t i = 0; i < cbar.size(); ++i) {
+    ojson a = ojson::array(), b = ojson::array();
+    for (size_t j = 0; j < cbar[i].size(); ++j) a.push_back(round_to(cbar[i][j], 1e-4)), b.push_back(round_to(sigma[i][j], 1e-4));
+    mean_j.push_back(a);
+    sig_j.push_back(b);
+  }
+  J["svp"] = {{"grid", {{"ranges_m", arr(ranges_)}, {"depths_m", arr(depths_)}}},
+              {"mean_m_s", mean_j},
+              {"sigma_m_s", sig_j},
+              {"Lr_m", o.Lr_m},
+              {"Lz_m", o.Lz_m},
+              {"noise_variance_m2_s2", o.noise_variance},
+              {"unresolved_variance_m2_s2", o.unresolved_variance}};
+  J["auv"] = {{"speed_m_s", o.speed_m_s}, {"ctd_rate_hz", 1},       {"max_pitch_deg", o.max_pitch_deg},
+              {"depth_min_m", UB_},        {"depth_max_m", LB_},     {"seabed_clearance_m", o.seabed_clearance_m}};
+  J["graph"] = {{"stage_spacing_m", o.stage_spacing_m}, {"level_spacing_m", o.level_spacing_m}};
+  J["oa_grid"] = {{"range_step_m", o.oa_range_step_m}, {"depth_step_m", o.oa_depth_step_m}};
+  if (o.acoustics) {
+    const double zs = o.hydrophone_depth_m.value_or(std::min(50.0, std::floor(zb_.front().second / 2)));
+    J["acoustics"] = {{"frequency_hz", o.frequency_hz}, {"hydrophone_depth_m", zs}};
+  }
+  ojson prov;
+  prov["tool"] = "areabench import netcdf";
+  if (!o.command.empty()) prov["command"] = o.command;
+  if (o.with_date) prov["date"] = utc_now();
+  prov["formula"] = ts_ ? describe(o.formula, o.pressure) : "sound speed read from the file";
+  if (ts_ && o.formula == SoundSpeedFormula::Unesco)
+    prov["pressure"] = o.pressure == PressureFormula::LeroyParthiot ? "leroy-parthiot" : "saunders";
+  prov["sigma"] = sigma_text;
+  ojson srcs = ojson::array();
+  auto add_src = [&](const Loaded& L, bool selected) {
+    ojson src = {{"role", L.role}, {"file", L.src.file}, {"variable", L.src.variable}};
+    if (selected && o.time_index && !L.f.member_dim.empty()) src["member_index"] = *o.time_index;
+    srcs.push_back(src);
   };
-  {
-    const Grid c0(ranges.size(), std::vector<double>(depths.size(), 1500.0)), s0(ranges.size(), std::vector<double>(depths.size(), 1.0));
-    check_instance(build(c0, s0, "", {}, {}), o, R, ranges.size(), depths.size(), false);
+  for (const auto& L : mean_) add_src(L, true);
+  for (const auto& L : spread_)
+    if (L.role.rfind("spread", 0) == 0) add_src(L, false);
+  add_src(*B_, false);
+  prov["sources"] = srcs;
+  prov["points"] = {{"svp_points", static_cast<long long>(ranges_.size() * depths_.size())},
+                    {"water_points", R_.water_points},
+                    {"filled_water_points", R_.filled_points},
+                    {"bathymetry_samples", static_cast<long long>(zb_.size())},
+                    {"members", R_.members}};
+  if (o.min_seabed_m) {
+    ojson ms = {{"min_seabed_m", *o.min_seabed_m}, {"raised_samples", static_cast<long long>(raised_at_.size())}};
+    if (!raised_at_.empty()) ms["raised_ranges_m"] = {round_to(raised_at_.front(), 0.01), round_to(raised_at_.back(), 0.01)};
+    prov["min_seabed"] = ms;
   }
+  prov["notes"] = "great circle from (" + fmt(o.from.lat_deg, 5) + ", " + fmt(o.from.lon_deg, 5) + ") towards (" + fmt(o.to.lat_deg, 5) +
+                  ", " + fmt(o.to.lon_deg, 5) + "), " + fmt(R_.distance_m, 1) + " m, cut to " + std::to_string(stages_) +
+                  " stages = " + fmt(R_.section_m, 1) + " m, ending at (" + fmt(end.lat_deg, 5) + ", " + fmt(end.lon_deg, 5) +
+                  "); bilinear in (lon, lat), masked cells left out; linear in depth";
+  J["provenance"] = prov;
+  return J;
+}
 
-  // Mean fields and members.
-  std::vector<Loaded> mean;
-  if (ts) {
-    mean.push_back(load(o.temperature, "temperature", true, o.time_index, pts));
-    mean.push_back(load(o.salinity, "salinity", true, o.time_index, pts));
-    check_members(mean[0], mean[1]);
+// Mean fields (T and S, or C) and the optional spread fields and members.
+void SectionImporter::load_fields() {
+  const ImportOptions& o = o_;
+  if (ts_) {
+    mean_.push_back(load(o.temperature, "temperature", true, o.time_index, pts_));
+    mean_.push_back(load(o.salinity, "salinity", true, o.time_index, pts_));
+    check_members(mean_[0], mean_[1]);
   } else {
-    mean.push_back(load(o.sound_speed, "sound_speed", true, o.time_index, pts));
+    mean_.push_back(load(o.sound_speed, "sound_speed", true, o.time_index, pts_));
   }
-  std::vector<Loaded> spread;
-  const bool has_spread = o.spread_temperature.given() || o.spread_salinity.given() || o.spread_sound_speed.given();
-  if (has_spread) {
-    if (o.spread_sound_speed.given()) {
-      if (o.spread_temperature.given() || o.spread_salinity.given())
-        throw std::invalid_argument("expected either --spread-sound-speed or --spread-temp/--spread-salt");
-      spread.push_back(load(o.spread_sound_speed, "spread_sound_speed", true, std::nullopt, pts));
-    } else {
-      if (!ts) throw std::invalid_argument("--spread-temp/--spread-salt: expected --temp and --salt for the mean");
-      spread.push_back(o.spread_temperature.given() ? load(o.spread_temperature, "spread_temperature", true, std::nullopt, pts) : mean[0]);
-      spread.push_back(o.spread_salinity.given() ? load(o.spread_salinity, "spread_salinity", true, std::nullopt, pts) : mean[1]);
-      check_members(spread[0], spread[1]);
-    }
+  has_spread_ = o.spread_temperature.given() || o.spread_salinity.given() || o.spread_sound_speed.given();
+  if (!has_spread_) return;
+  if (o.spread_sound_speed.given()) {
+    if (o.spread_temperature.given() || o.spread_salinity.given())
+      throw std::invalid_argument("expected either --spread-sound-speed or --spread-temp/--spread-salt");
+    spread_.push_back(load(o.spread_sound_speed, "spread_sound_speed", true, std::nullopt, pts_));
+  } else {
+    if (!ts_) throw std::invalid_argument("--spread-temp/--spread-salt: expected --temp and --salt for the mean");
+    spread_.push_back(o.spread_temperature.given() ? load(o.spread_temperature, "spread_temperature", true, std::nullopt, pts_) : mean_[0]);
+    spread_.push_back(o.spread_salinity.given() ? load(o.spread_salinity, "spread_salinity", true, std::nullopt, pts_) : mean_[1]);
+    check_members(spread_[0], spread_[1]);
   }
+}
 
-  const size_t NR = ranges.size(), NZ = depths.size();
-  // Sound speed of member m from a set (T,S) or (C), filled.
-  auto speeds = [&](const std::vector<Loaded>& set, int m, Grid* unfilled) {
-    std::vector<Grid> v;
-    for (const auto& L : set) {
-      v.push_back(section_values(L.f, member_of(L, m), pts, depths));
-      if (unfilled && v.size() == 1) *unfilled = v.back();
-      fill(v.back(), L, o.from, at(R.section_m));
-    }
-    Grid c(NR, std::vector<double>(NZ));
-    for (size_t i = 0; i < NR; ++i)
-      for (size_t j = 0; j < NZ; ++j)
-        c[i][j] = set.size() == 1 ? v[0][i][j] : sound_speed(o.formula, o.pressure, v[1][i][j], v[0][i][j], depths[j], pts[i].lat_deg);
-    return c;
-  };
-  auto members = [](const std::vector<Loaded>& set) {
-    int m = 1;
-    for (const auto& L : set) m = std::max(m, L.f.members);
-    return m;
-  };
+int members_of(const std::vector<Loaded>& set) {
+  int m = 1;
+  for (const auto& L : set) m = std::max(m, L.f.members);
+  return m;
+}
 
-  const int MM = members(mean);
-  Grid cbar(NR, std::vector<double>(NZ, 0.0)), unfilled;
-  std::vector<Grid> mean_members;
+// Sound speed of member m from a set (T,S) or (C), filled (m/s); *unfilled: the first field before
+// filling.
+Grid SectionImporter::speeds(const std::vector<Loaded>& set, int m, Grid* unfilled) const {
+  std::vector<Grid> v;
+  for (const auto& L : set) {
+    v.push_back(section_values(L.f, member_of(L, m), pts_, depths_));
+    if (unfilled && v.size() == 1) *unfilled = v.back();
+    fill(v.back(), L, o_.from, at(R_.section_m));
+  }
+  const size_t NR = ranges_.size(), NZ = depths_.size();
+  Grid c(NR, std::vector<double>(NZ));
+  for (size_t i = 0; i < NR; ++i)
+    for (size_t j = 0; j < NZ; ++j)
+      c[i][j] = set.size() == 1 ? v[0][i][j] : sound_speed(o_.formula, o_.pressure, v[1][i][j], v[0][i][j], depths_[j], pts_[i].lat_deg);
+  return c;
+}
+
+// c̄: the mean over the mean fields' members; counts the water points and those filled.
+void SectionImporter::mean_sound_speed() {
+  const size_t NR = ranges_.size(), NZ = depths_.size();
+  const int MM = members_of(mean_);
+  cbar_.assign(NR, std::vector<double>(NZ, 0.0));
   for (int m = 0; m < MM; ++m) {
-    Grid c = speeds(mean, m, m == 0 ? &unfilled : nullptr);
+    Grid c = speeds(mean_, m, m == 0 ? &unfilled_ : nullptr);
     for (size_t i = 0; i < NR; ++i)
-      for (size_t j = 0; j < NZ; ++j) cbar[i][j] += c[i][j] / MM;
-    mean_members.push_back(std::move(c));
+      for (size_t j = 0; j < NZ; ++j) cbar_[i][j] += c[i][j] / MM;
+    mean_members_.push_back(std::move(c));
   }
   for (size_t i = 0; i < NR; ++i)
     for (size_t j = 0; j < NZ; ++j)
-      if (depths[j] <= seabed(ranges[i])) {
-        ++R.water_points;
-        if (!std::isfinite(unfilled[i][j])) ++R.filled_points;
+      if (depths_[j] <= seabed(ranges_[i])) {
+        ++R_.water_points;
+        if (!std::isfinite(unfilled_[i][j])) ++R_.filled_points;
       }
+}
 
-  Grid sigma(NR, std::vector<double>(NZ, 0.0));
-  std::string sigma_text;
+// σ: the sample standard deviation over the spread fields' members (or the mean fields' when
+// they have several), else the displacement model; at least --sigma-floor.
+void SectionImporter::sigma_field() {
+  const ImportOptions& o = o_;
+  const size_t NR = ranges_.size(), NZ = depths_.size();
+  const int MM = members_of(mean_);
+  sigma_.assign(NR, std::vector<double>(NZ, 0.0));
   std::vector<Grid> ens;
-  if (has_spread) {
-    for (int m = 0, M = members(spread); m < M; ++m) ens.push_back(speeds(spread, m, nullptr));
-    sigma_text = "sample standard deviation of c over the " + std::to_string(ens.size()) + " members of the spread fields";
+  if (has_spread_) {
+    for (int m = 0, M = members_of(spread_); m < M; ++m) ens.push_back(speeds(spread_, m, nullptr));
+    sigma_text_ = "sample standard deviation of c over the " + std::to_string(ens.size()) + " members of the spread fields";
   } else if (MM > 1) {
-    ens = mean_members;
-    sigma_text = "sample standard deviation of c over the " + std::to_string(MM) + " members of the mean fields";
+    ens = mean_members_;
+    sigma_text_ = "sample standard deviation of c over the " + std::to_string(MM) + " members of the mean fields";
   }
   if (!ens.empty() && ens.size() < 2)
-    throw InputError(spread.front().src.file, spread.front().src.variable, "at least 2 time/ensemble members for the spread");
-  R.members = ens.empty() ? 1 : static_cast<long long>(ens.size());
+    throw InputError(spread_.front().src.file, spread_.front().src.variable, "at least 2 time/ensemble members for the spread");
+  R_.members = ens.empty() ? 1 : static_cast<long long>(ens.size());
   for (size_t i = 0; i < NR; ++i)
     for (size_t j = 0; j < NZ; ++j) {
       double s;
@@ -556,21 +607,42 @@ ImportResult import_section(const ImportOptions& o) {
       } else {
         // σ = sqrt(σ0² + (ξ ∂c̄/∂z)²), central differences on the SVP depths.
         const size_t a = j == 0 ? 0 : j - 1, b = j + 1 < NZ ? j + 1 : NZ - 1;
-        const double g = b > a ? (cbar[i][b] - cbar[i][a]) / (depths[b] - depths[a]) : 0.0;
+        const double g = b > a ? (cbar_[i][b] - cbar_[i][a]) / (depths_[b] - depths_[a]) : 0.0;
         s = std::hypot(o.background_sigma_m_s, o.displacement_rms_m * g);
       }
-      sigma[i][j] = std::max(s, o.sigma_floor_m_s);
+      sigma_[i][j] = std::max(s, o.sigma_floor_m_s);
     }
-  if (sigma_text.empty())
-    sigma_text = "displacement model sqrt(sigma0^2 + (xi dc/dz)^2), sigma0 = " + fmt(o.background_sigma_m_s, 3) + " m/s, xi = " +
-                 fmt(o.displacement_rms_m, 3) + " m";
-  sigma_text += "; floor " + fmt(o.sigma_floor_m_s, 3) + " m/s";
-
-  // Instance, checked as the skeleton was, then with the data-derived fields.
-  R.instance = build(cbar, sigma, sigma_text, mean, spread);
-  check_instance(R.instance, o, R, NR, NZ, true);
-  return R;
+  if (sigma_text_.empty())
+    sigma_text_ = "displacement model sqrt(sigma0^2 + (xi dc/dz)^2), sigma0 = " + fmt(o.background_sigma_m_s, 3) + " m/s, xi = " +
+                  fmt(o.displacement_rms_m, 3) + " m";
+  sigma_text_ += "; floor " + fmt(o.sigma_floor_m_s, 3) + " m/s";
 }
+
+ImportResult SectionImporter::run() {
+  check_sources();
+  geometry();
+  bathymetry();
+  svp_axes();
+  auv_depths();
+  // The instance without its fields, checked by the instance parser before any field is read:
+  // every size limit (OA grid and memory, TL grid, PE, Jacobians, graph) and every rule that
+  // involves several options, in milliseconds; errors name the options that set the field.
+  {
+    const Grid c0(ranges_.size(), std::vector<double>(depths_.size(), 1500.0)), s0(ranges_.size(), std::vector<double>(depths_.size(), 1.0));
+    check_instance(instance_json(c0, s0, ""), o_, R_, ranges_.size(), depths_.size(), false);
+  }
+  load_fields();
+  mean_sound_speed();
+  sigma_field();
+  // Instance, checked as the skeleton was, then with the data-derived fields.
+  R_.instance = instance_json(cbar_, sigma_, sigma_text_);
+  check_instance(R_.instance, o_, R_, ranges_.size(), depths_.size(), true);
+  return R_;
+}
+
+}  // namespace
+
+ImportResult import_section(const ImportOptions& o) { return SectionImporter(o).run(); }
 
 namespace {
 
