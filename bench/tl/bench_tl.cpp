@@ -4,6 +4,10 @@
 //   BM_JacobianFD         A by central differences (Eq. 5.30, 2 PE runs per SVP point), 1 and 2 threads
 //   BM_McRealizations     Monte-Carlo TL throughput (realizations/s) on 2 threads
 //   BM_LinearTlEvaluate   one linear_tl evaluation of a path (A cached)
+//   BM_LinearTlStore      linear_tl with store=dense and store=gram on one instance
+//                         ($AREABENCH_BENCH_TL_INSTANCE, default mb06-b5; issue 25 item 2): set-up
+//                         CPU (the tangent march, 1 thread), peak-RSS growth, the estimates, one
+//                         evaluation of the yoyo path, the relative difference of the two values
 //   BM_PeRunTl            one solve_tl on a reused solver (the PE run of an MC realization):
 //                         CPU time, heap allocations and minor page faults per run
 //   BM_McRealization      MonteCarloTl::posterior_given_data, 1 thread, R realizations per call
@@ -31,6 +35,7 @@
 #include "areabench/bench/allocations.hpp"
 #include "areabench/stats.hpp"
 #include "areabench/graph.hpp"
+#include "areabench/solvers/baselines.hpp"
 #include "areabench/tl/linear_tl.hpp"
 #include "areabench/tl/mc_tl.hpp"
 
@@ -179,11 +184,67 @@ void BM_LinearTlEvaluate(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(obj.evaluate(s));
 }
 
+// Peak resident memory since the last reset (Linux VmHWM, reset by writing 5 to
+// /proc/self/clear_refs), MB; 0 where that is not available.
+void reset_peak_rss() {
+  if (FILE* f = std::fopen("/proc/self/clear_refs", "w")) std::fputs("5", f), std::fclose(f);
+}
+double rss_mb(const char* key) {
+  double kb = 0;
+  if (FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    const size_t n = std::strlen(key);
+    while (std::fgets(line, sizeof line, f))
+      if (std::strncmp(line, key, n) == 0) kb = std::atof(line + n + 1);
+    std::fclose(f);
+  }
+  return kb / 1024.0;
+}
+
+void BM_LinearTlStore(benchmark::State& st) {
+  const char* env = std::getenv("AREABENCH_BENCH_TL_INSTANCE");
+  const Instance inst = env && *env ? areabench::load_instance(env) : mb06();
+  const tl::PeSetup s = tl::make_pe_setup(inst);
+  const areabench::oa::OaModel M(inst);
+  const areabench::PathGraph g(inst);
+  areabench::Solution sol;
+  sol.depths_m = areabench::solvers::yoyo_path(g);
+  for (auto _ : st) {
+    double value[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const std::string name = k == 0 ? "dense" : "gram";
+      tl::JacobianOptions o;
+      o.use_cache = false;
+      o.threads = 1;
+      o.store = k == 0 ? tl::Store::Dense : tl::Store::Gram;
+      st.counters[name + "_estimate_MB"] =
+          (k == 0 ? tl::dense_memory_bytes(s, M) : tl::gram_memory_bytes(s, M, o.field)) / 1048576.0;
+      reset_peak_rss();
+      const double m0 = rss_mb("VmRSS:"), c0 = process_cpu_s();
+      tl::LinearTlObjective obj(inst, o);
+      st.counters[name + "_setup_cpu_s"] = process_cpu_s() - c0;
+      st.counters[name + "_setup_MB"] = rss_mb("VmHWM:") - m0;
+      (void)obj.evaluate(sol);  // warm-up: per-thread buffers
+      const int reps = 3;
+      const double e0 = process_cpu_s();
+      for (int r = 0; r < reps; ++r) value[k] = obj.evaluate(sol);
+      st.counters[name + "_eval_ms"] = 1e3 * (process_cpu_s() - e0) / reps;
+      st.counters[name + "_B_rows"] = static_cast<double>(obj.weight_factor().rows());
+    }
+    st.counters["rel_diff"] = std::abs(value[1] - value[0]) / value[0];
+    st.counters["value"] = value[0];
+  }
+  st.counters["tl_points"] = s.grid.size();
+  st.counters["svp_points"] = M.size();
+  st.counters["data"] = static_cast<double>(areabench::oa::project_path(inst, M.grid(), sol.depths_m).size());
+}
+
 BENCHMARK(BM_PeSolve)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Jacobian, tangent, tl::Method::Tangent)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_Jacobian, central_differences, tl::Method::CentralDifference)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_McRealizations)->Arg(40)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_LinearTlEvaluate)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LinearTlStore)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_PeRunTl)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_McRealization)->Args({2, 1})->Args({8, 1})->Args({8, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 

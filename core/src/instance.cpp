@@ -682,22 +682,22 @@ void read_acoustics(const JNode& a, Instance& I) {
   }
 }
 
-// PE and TL-Jacobian size before any is allocated (doubles: no overflow).
+// PE size before any is allocated (doubles: no overflow).
 void check_acoustic_sizes(const Instance& I, const std::string& file) {
   const auto& X = I.acoustics;
   const auto& P = X.pe;
   const double nz = pe_depth_points(I), nr = I.section.max_range_m / P.dr_m + 1;
   const double tl_nr = I.section.max_range_m / X.tl_range_step_m + 1;
   const double tl_nz = tl_point_bound(I) / tl_nr;
-  const double n_svp = static_cast<double>(I.svp.sigma_m_s.v.size());
   check_limit(file, "acoustics.tl_grid.depth_step_m", "TL grid points (ranges x depths)", tl_nr * tl_nz, 1e6, "");
   check_memory(file, "acoustics.pe.dz_m",
                "the PE depth grid (" + std::to_string(static_cast<long long>(nz)) + " points, " + std::to_string(P.pade_terms) +
                    " Pade terms)",
                16.0 * nz * (4.0 * P.pade_terms + 16));
   check_work(file, "acoustics.pe.dr_m", "one PE march (range steps x depth points x Pade terms)", nr * nz * P.pade_terms);
-  check_memory(file, "acoustics.tl_grid", "the TL Jacobians A = dTL/dc and dTLr/dc (TL points x SVP points)",
-               8.0 * 4 * tl_nr * tl_nz * n_svp);
+  // The TL Jacobian is linear_tl's, not the instance's: its memory (dense A, or AᵀWA streamed
+  // from the tangent march) is checked where it is built (objectives/tl/src/linear_tl.cpp), so
+  // an instance too long for it still serves the PE, mc_tl and the SVP problems.
 }
 
 void read_best_known(const JNode& b, Instance& I, const std::string& file) {

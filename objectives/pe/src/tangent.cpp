@@ -62,8 +62,13 @@ class Team {
 
 class TangentMarch final : public Solver::StageObserver {
  public:
-  TangentMarch(Solver& solver, const SoundSpeedGrid& g, const OutputRequest& req, int threads)
-      : s_(solver), g_(g), n_(solver.grid().n), nd_(static_cast<int>(req.receiver_depths_m.size())), team_(threads) {
+  TangentMarch(Solver& solver, const SoundSpeedGrid& g, const OutputRequest& req, int threads, TangentRowSink* sink)
+      : s_(solver),
+        g_(g),
+        n_(solver.grid().n),
+        nd_(static_cast<int>(req.receiver_depths_m.size())),
+        team_(threads),
+        sink_(sink) {
     const int n = n_;
     const int nrz = static_cast<int>(g.depths_m.size());
     const int ncol = static_cast<int>(g.c_mps.size());
@@ -105,16 +110,25 @@ class TangentMarch final : public Solver::StageObserver {
     const double dr = s_.grid().dr_m;
     const int nq = static_cast<int>(req.receiver_ranges_m.size());
     cover_.assign(ns + 1, {});
+    last_step_.assign(nq, -1);
     for (int q = 0; q < nq; ++q) {
       const double r0 = req.receiver_ranges_m[q];
       const RangeWindow w = req.range_average_alpha > 0.0
                                 ? range_average_window(r0, req.range_average_alpha, req.range_average_nsigma, dr, ns)
                                 : interpolation_window(r0, dr, ns);
       for (std::size_t t = 0; t < w.weights.size(); ++t)
-        if (w.weights[t] != 0.0) cover_[w.k_first + t].push_back({q, w.weights[t]});
+        if (w.weights[t] != 0.0) {
+          cover_[w.k_first + t].push_back({q, w.weights[t]});
+          last_step_[q] = static_cast<int>(w.k_first + t);
+        }
     }
     ir_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nd_) * nq);
-    dir_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nd_) * nq, ncol);
+    if (sink_ == nullptr) {
+      dir_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nd_) * nq, ncol);
+    } else {
+      slot_of_.assign(nq, -1);
+      ncol_ = ncol;
+    }
     di_.resize(nd_);
   }
 
@@ -196,6 +210,8 @@ class TangentMarch final : public Solver::StageObserver {
       const double I = std::norm(s_.psi(recv_[d])) / r;
       for (const auto& [q, w] : cover) ir_(d + nd_ * q) += w * I;
     }
+    if (sink_ != nullptr)
+      for (const auto& qw : cover) open_slot(qw.first);
     const int iz = s_.interface_index();
     for (std::size_t c = 0; c < cols_.size(); ++c) {
       Column& col = cols_[c];
@@ -214,16 +230,37 @@ class TangentMarch final : public Solver::StageObserver {
         }
         di_[d] = 2.0 * std::real(std::conj(s_.psi(sm)) * dpsi) / r;
       }
-      for (const auto& [q, w] : cover)
-        for (int d = 0; d < nd_; ++d) dir_(d + nd_ * q, static_cast<Eigen::Index>(c)) += w * di_[d];
+      if (sink_ == nullptr) {
+        for (const auto& [q, w] : cover)
+          for (int d = 0; d < nd_; ++d) dir_(d + nd_ * q, static_cast<Eigen::Index>(c)) += w * di_[d];
+      } else {
+        for (const auto& [q, w] : cover) {
+          Eigen::MatrixXd& D = slots_[slot_of_[q]];
+          for (int d = 0; d < nd_; ++d) D(d, static_cast<Eigen::Index>(c)) += w * di_[d];
+        }
+      }
     }
+    if (sink_ != nullptr)
+      for (const auto& qw : cover)
+        if (last_step_[qw.first] == k) emit(qw.first);
   }
 
-  TlJacobian finish(int nq) const {
+  TlJacobian finish(int nq) {
     TlJacobian out;
     out.value_db.resize(nd_, nq);
-    out.d_value_dc = dir_;
     const double f = -10.0 / std::log(10.0);
+    if (sink_ != nullptr) {
+      // Ranges no march step reaches (I = 0) arrive last, with zero derivatives.
+      for (int q = 0; q < nq; ++q)
+        if (last_step_[q] < 0) {
+          open_slot(q);
+          emit(q);
+        }
+      for (Eigen::Index row = 0; row < ir_.size(); ++row)
+        out.value_db(row % nd_, row / nd_) = -10.0 * std::log10(std::max(ir_(row), 1e-300));
+      return out;
+    }
+    out.d_value_dc = dir_;
     for (Eigen::Index row = 0; row < ir_.size(); ++row) {
       const double I = std::max(ir_(row), 1e-300);
       out.value_db(row % nd_, row / nd_) = -10.0 * std::log10(I);
@@ -246,6 +283,33 @@ class TangentMarch final : public Solver::StageObserver {
     std::vector<OperatorRow> drow[kBlock];
     std::vector<double> dalpw, dksq;
   };
+
+  // Streaming: a zeroed nd x ncol block for range q (reused from closed ranges).
+  void open_slot(int q) {
+    if (slot_of_[q] >= 0) return;
+    if (free_.empty()) {
+      free_.push_back(static_cast<int>(slots_.size()));
+      slots_.emplace_back();
+    }
+    const int s = free_.back();
+    free_.pop_back();
+    slots_[s].setZero(nd_, ncol_);
+    slot_of_[q] = s;
+  }
+  // Range q is complete: the value and the scaling of finish(), to the sink, then the block is free.
+  void emit(int q) {
+    Eigen::MatrixXd& D = slots_[slot_of_[q]];
+    const double f = -10.0 / std::log(10.0);
+    Eigen::VectorXd v(nd_);
+    for (int d = 0; d < nd_; ++d) {
+      const double I = std::max(ir_(d + nd_ * q), 1e-300);
+      v[d] = -10.0 * std::log10(I);
+      D.row(d) *= f / I;
+    }
+    sink_->on_range(q, v, D);
+    free_.push_back(slot_of_[q]);
+    slot_of_[q] = -2;  // closed
+  }
 
   void activate(Column& col) {
     if (col.active) return;
@@ -325,6 +389,11 @@ class TangentMarch final : public Solver::StageObserver {
   std::vector<std::vector<std::pair<int, double>>> cover_;
   Eigen::VectorXd ir_;
   Eigen::MatrixXd dir_;
+  TangentRowSink* sink_;
+  std::vector<int> last_step_;  // last march step of each receiver range's window (-1: none)
+  std::vector<int> slot_of_, free_;
+  std::vector<Eigen::MatrixXd> slots_;
+  int ncol_ = 0;
   double re_ = 0.0, last_wr_ = 0.0;
   std::size_t last_ir_ = 0;
 };
@@ -338,7 +407,7 @@ TlJacobian tl_jacobian(const Problem& problem, const OutputRequest& request, con
   if (g == nullptr) throw std::invalid_argument("tl_jacobian: Environment.water_field must hold a SoundSpeedGrid (the SVP grid)");
   Solver solver(problem);
   const auto& grid = std::get<SoundSpeedGrid>(solver.problem().environment.water_field);
-  TangentMarch tm(solver, grid, request, options.threads);
+  TangentMarch tm(solver, grid, request, options.threads, options.sink);
   solver.set_observer(&tm);
   solver.start();
   tm.on_output(1);

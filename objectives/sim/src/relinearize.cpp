@@ -4,6 +4,8 @@
 #include <string>
 #include <variant>
 
+#include "areabench/limits.hpp"
+
 namespace areabench::sim {
 
 Relinearized relinearize(const tl::LinearTlObjective& lin, const Eigen::VectorXd& c_svp, tl::JacobianOptions opt) {
@@ -16,6 +18,9 @@ Relinearized relinearize(const tl::LinearTlObjective& lin, const Eigen::VectorXd
   if (g == nullptr) throw std::logic_error("relinearize: the PE set-up has no SVP-grid water field");
   for (int i = 0; i < M.size(); ++i) g->c_mps[static_cast<std::size_t>(M.svp_grid_index(i))] = c_svp[i];
   opt.use_cache = false;
+  check_memory(lin.instance().file, "acoustics.tl_grid",
+               "the TL Jacobian of a relinearisation (dense A, with the tangent march's states)",
+               tl::dense_memory_bytes(setup, M));
   Relinearized r;
   r.jacobian = tl::compute_jacobian(lin.instance(), setup, M, opt);
   r.B = setup.grid.weights.cwiseSqrt().asDiagonal() * r.jacobian.A;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "areabench/limits.hpp"
 #include "areabench/registry.hpp"
 #include "areabench/oa/correlation.hpp"
 
@@ -31,8 +32,18 @@ LinearTlObjective::LinearTlObjective(const Instance& inst, const JacobianOptions
       model_(std::make_shared<const oa::OaModel>(*inst_)),
       setup_(make_pe_setup(*inst_)),
       unit_(tl_variance_unit(inst)) {
-  J_ = tl::jacobian(*inst_, setup_, *model_, opt);
-  B_ = setup_.grid.weights.cwiseSqrt().asDiagonal() * J_->A;
+  JacobianOptions o = opt;
+  o.store = resolve_store(setup_, *model_, opt);
+  // The store this objective builds must fit (the instance check took the smaller of the two).
+  const bool gram = o.store == Store::Gram;
+  check_memory(inst_->file, "acoustics.tl_grid",
+               std::string("the TL Jacobian of linear_tl (") + (gram ? "store=gram: AᵀWA, n x n" : "store=dense: A, q x n") +
+                   ", " + std::to_string(setup_.grid.size()) + " TL points x " + std::to_string(model_->size()) +
+                   " SVP points, with the tangent march's states)",
+               gram ? gram_memory_bytes(setup_, *model_, o.field) : dense_memory_bytes(setup_, *model_));
+  J_ = tl::jacobian(*inst_, setup_, *model_, o);
+  // Every use below needs only BᵀB = AᵀWA: F (n x n) serves as B where A is not kept.
+  B_ = J_->gram ? J_->F : Eigen::MatrixXd(setup_.grid.weights.cwiseSqrt().asDiagonal() * J_->A);
   prior_cov_ = prior_covariance(*model_);
   prior_total_ = (B_ * prior_cov_).cwiseProduct(B_).sum();
   unresolved_total_ = inst_->svp.unresolved_variance * B_.squaredNorm();
@@ -76,7 +87,14 @@ std::unique_ptr<IncrementalPathEvaluator> LinearTlObjective::incremental() {
   return std::make_unique<oa::OaPathEvaluator>(*this, *model_, Eigen::VectorXd(), B_);
 }
 
+void LinearTlObjective::require_rows(const char* what) const {
+  if (J_->gram)
+    throw std::invalid_argument(std::string("linear_tl: ") + what +
+                                " needs the rows of A, and this objective keeps only AᵀWA (store=gram); use store=dense");
+}
+
 Eigen::VectorXd LinearTlObjective::prior_variance_map() const {
+  require_rows("the prior variance map per TL point");
   return (J_->A * prior_cov_).cwiseProduct(J_->A).rowwise().sum();
 }
 
@@ -85,6 +103,7 @@ Eigen::VectorXd LinearTlObjective::posterior_variance_map(const std::vector<doub
 }
 
 Eigen::VectorXd LinearTlObjective::posterior_variance_map(const oa::DataSet& d) const {
+  require_rows("the posterior variance map per TL point");
   Eigen::MatrixXd post = prior_cov_ - model_->ur(d);
   post.diagonal().array() += inst_->svp.unresolved_variance;
   return (J_->A * post).cwiseProduct(J_->A).rowwise().sum();
@@ -96,6 +115,11 @@ RelinearisedTl::RelinearisedTl(const Instance& inst, JacobianOptions opt)
       setup_(make_pe_setup(*inst_)),
       opt_(opt) {
   opt_.use_cache = false;
+  // Dense A per call (uncached, the same expressions as linear_tl's dense store).
+  check_memory(inst_->file, "acoustics.tl_grid",
+               "the TL Jacobian of relin_tl (dense A, " + std::to_string(setup_.grid.size()) + " TL points x " +
+                   std::to_string(model_->size()) + " SVP points, with the tangent march's states)",
+               dense_memory_bytes(setup_, *model_));
   prior_cov_ = prior_covariance(*model_);
 }
 
@@ -138,6 +162,9 @@ const ParamSet<JacobianOptions>& jacobian_params() {
     s.add("step", &JacobianOptions::step_m_s, "finite-difference step h, m/s (method=fd)").above(0).max(100);
     s.add("sigma_step", &JacobianOptions::sigma_step, "finite differences with h_j = sigma_j as in the thesis (a secant)");
     s.add("cache", &JacobianOptions::use_cache, "reuse A from memory / disk ($AREABENCH_CACHE_DIR, $XDG_CACHE_HOME/areabench or ~/.cache/areabench)");
+    s.add_enum("store", &JacobianOptions::store, {{"auto", Store::Auto}, {"dense", Store::Dense}, {"gram", Store::Gram}},
+               "keep A (dense, q x n) or only its n x n Gram factor (gram: A^T W A streamed from the tangent march; same "
+               "objective values, no per-TL-point maps); auto = dense where it fits AREABENCH_MAX_MEMORY_MB");
     return s;
   }();
   return ps;

@@ -15,6 +15,7 @@ TlMaps prior_maps(const Instance& inst, int mc_realizations, std::uint64_t seed,
   TlMaps m;
   JacobianOptions o = jac;
   o.threads = threads;
+  o.store = Store::Dense;  // the maps are per TL point: they need A's rows
   o.field = Field::Tl;
   const LinearTlObjective lin_tl(inst, o);
   o.field = Field::Tlr;

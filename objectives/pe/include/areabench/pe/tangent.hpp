@@ -26,8 +26,24 @@ struct TlJacobian {
   Eigen::MatrixXd d_value_dc;
 };
 
+// Receives the Jacobian one receiver range at a time, as soon as the march has passed the last
+// range step that range's value depends on (its TLr window, or the two steps TL interpolates).
+// Ranges arrive in the order their windows close, not in index order; every range arrives once.
+class TangentRowSink {
+ public:
+  virtual ~TangentRowSink() = default;
+  // value_db: the nd receiver depths at range index q (dB); d_value_dc: nd x (SVP grid nodes),
+  // dB per m/s. Both are valid only during the call.
+  virtual void on_range(int q, const Eigen::Ref<const Eigen::VectorXd>& value_db,
+                        const Eigen::Ref<const Eigen::MatrixXd>& d_value_dc) = 0;
+};
+
 struct TangentOptions {
   int threads = 1;  // worker threads sharing the tangent columns (>= 1); results do not depend on it
+  // Streaming: with a sink, the rows of a range go to it when complete and are then dropped
+  // (memory: the ranges whose windows are open, not the whole matrix); the returned
+  // TlJacobian then has value_db filled and an empty d_value_dc. Same numbers either way.
+  TangentRowSink* sink = nullptr;
 };
 
 // problem.environment.water_field must hold a SoundSpeedGrid; request supplies the receiver

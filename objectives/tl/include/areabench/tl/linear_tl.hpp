@@ -44,11 +44,14 @@ class LinearTlObjective : public Objective {
   const oa::OaModel& model() const { return *model_; }
   const PeSetup& setup() const { return setup_; }
   const Jacobian& jacobian() const { return *J_; }
-  const Eigen::MatrixXd& weight_factor() const { return B_; }  // W^½ A
+  // W^½ A (store=dense), or F with FᵀF = AᵀWA (store=gram): either gives every figure below.
+  const Eigen::MatrixXd& weight_factor() const { return B_; }
+  bool gram() const { return J_->gram; }
   double reduction(const std::vector<double>& depths_m) const;
   double prior_total() const { return prior_total_; }
   double unresolved_total() const { return unresolved_total_; }
   // Per TL point: linear prior variance diag(A Λ(-) Aᵀ) and posterior diag(A Λ(+) Aᵀ), dB².
+  // They need A's rows: std::invalid_argument when store=gram.
   Eigen::VectorXd prior_variance_map() const;
   Eigen::VectorXd posterior_variance_map(const std::vector<double>& depths_m) const;
 
@@ -64,6 +67,7 @@ class LinearTlObjective : public Objective {
   double do_evaluate(const Solution& s) override { return reduction(s.depths_m); }
 
  private:
+  void require_rows(const char* what) const;
   std::shared_ptr<const Instance> inst_;
   std::shared_ptr<const oa::OaModel> model_;
   PeSetup setup_;
