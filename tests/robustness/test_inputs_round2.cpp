@@ -195,17 +195,20 @@ TEST(ImportMessages, ShallowCellIsLocatedAndTheOfferedFixesWork) {
   EXPECT_EQ(j["provenance"]["min_seabed"]["min_seabed_m"], 20.0);
   EXPECT_GT(j["provenance"]["min_seabed"]["raised_samples"].get<int>(), 0);
   for (const auto& p : j["section"]["bathymetry_m"]) EXPECT_GE(p[1].get<double>(), 20.0);
-  // With acoustics, the TL Jacobians of this 150 km section exceed the memory limit: refused
-  // before any T/S field is read, naming the options that make it fit (not the output file).
+  // With acoustics it imports too (issue 25: the TL Jacobian is linear_tl's, checked where it is
+  // built; 11306 TL points x 3417 SVP points). Under a 160-MB limit (the PE grid needs 138 MB) both of its stores (dense A
+  // about 620 MB, the Gram factor about 190 MB) are over: linear_tl_path is refused, exit 2
+  // naming the field, before any PE march.
   std::vector<std::string> ac = args({"--min-seabed", "20"});
   ac.erase(std::find(ac.begin(), ac.end(), "--no-acoustics"));
   std::filesystem::remove(out);
   r = cli(ac);
-  EXPECT_EQ(refused_cleanly(r, "", "--no-acoustics"), "");
-  EXPECT_NE(r.out.find("acoustics.tl_grid"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("--dr"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find(out), std::string::npos) << r.out;
-  EXPECT_FALSE(std::filesystem::exists(out));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(cli({"validate", out}).code, 0);
+  EXPECT_TRUE(json::parse(read_file(out)).contains("acoustics"));
+  r = cli({"solve", out, "--problem", "linear_tl_path", "--solver", "yoyo"}, 20, 4096, {"AREABENCH_MAX_MEMORY_MB=160"});
+  EXPECT_EQ(refused_cleanly(r, out, "acoustics.tl_grid"), "");
+  EXPECT_NE(r.out.find("store=gram"), std::string::npos) << r.out;
 }
 
 // ---- class 3: NetCDF axes must be monotonic ----

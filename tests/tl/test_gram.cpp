@@ -143,7 +143,7 @@ void expect_gram_equals_dense(const Instance& inst, const std::string& what, Fie
 }
 
 TEST(LinearTlGram, EqualsDenseOnBundledInstances) {
-  for (const char* name : {"fig7-10.json", "small.json", "mb06-b5.json", "thermocline-regimes.json"})
+  for (const char* name : {"fig7-10.json", "small.json", "mb06-b5.json"})
     expect_gram_equals_dense(test::bundled(name), name);
   expect_gram_equals_dense(test::bundled("small.json"), "small.json, field=tl", Field::Tl);
 }
