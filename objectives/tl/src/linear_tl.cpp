@@ -1,5 +1,6 @@
 #include "areabench/tl/linear_tl.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -173,11 +174,27 @@ const ParamSet<JacobianOptions>& jacobian_params() {
 std::vector<ParamSpec> jacobian_param_specs() { return jacobian_params().specs(); }
 JacobianOptions jacobian_options(const Params& p) { return jacobian_params().read(p); }
 
+namespace {
+// linear_tl applies where its Jacobian fits the memory limit in one of its stores (so `evaluate`
+// and the suites skip it on a section too long for it); a set-up that fails is left to the
+// constructor and check_pe_setup, which say why.
+bool jacobian_fits(const Instance& inst) {
+  try {
+    const PeSetup s = make_pe_setup(inst);
+    const oa::OaModel M(inst);
+    const double b = std::min(dense_memory_bytes(s, M), gram_memory_bytes(s, M, Field::Tlr));
+    return b <= limits().max_memory_mb * 1024.0 * 1024.0;
+  } catch (const std::exception&) {
+    return true;
+  }
+}
+}  // namespace
+
 ObjectiveInfo linear_tl_info() {
   return {"linear_tl", "dB^2*m^2",
           "linearised TLr variance reduction tr(W_TL A UR A^T) (Eq. 5.29, 5.44); A = dTLr/dc by tangent-linear PE",
           jacobian_param_specs(),
-          [](const Instance& inst) { return has_acoustics(inst); },
+          [](const Instance& inst) { return has_acoustics(inst) && jacobian_fits(inst); },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Objective> {
             return std::make_unique<LinearTlObjective>(inst, jacobian_options(p));
           },

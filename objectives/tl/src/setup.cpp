@@ -109,7 +109,10 @@ PeSetup make_pe_setup(const Instance& inst) {
   c.dr_m = S.dr_m;
   c.max_depth_m = out.zmax_m;
   c.dz_m = S.dz_m;
-  c.plot_max_depth_m = out.zmax_m - S.dz_m;
+  // No RAM tl.grid from an instance (the objectives read the TL-grid receivers; only `tl --ram-in`
+  // writes one, from its own Config): 0 keeps the validator from counting a full-field grid
+  // (3 GB on a 4300-m, 220-km section) that is never allocated.
+  c.plot_max_depth_m = 0.0;
   c.c0_mps = S.c0_m_s;
   c.pade_terms = S.pade_terms;
   c.stability_constraints = S.stability_constraints;
