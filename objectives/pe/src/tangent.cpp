@@ -63,12 +63,7 @@ class Team {
 class TangentMarch final : public Solver::StageObserver {
  public:
   TangentMarch(Solver& solver, const SoundSpeedGrid& g, const OutputRequest& req, int threads, TangentRowSink* sink)
-      : s_(solver),
-        g_(g),
-        n_(solver.grid().n),
-        nd_(static_cast<int>(req.receiver_depths_m.size())),
-        team_(threads),
-        sink_(sink) {
+      : s_(solver), g_(g), n_(solver.grid().n), nd_(static_cast<int>(req.receiver_depths_m.size())), team_(threads), sink_(sink) {
     const int n = n_;
     const int nrz = static_cast<int>(g.depths_m.size());
     const int ncol = static_cast<int>(g.c_mps.size());
