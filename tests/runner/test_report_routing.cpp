@@ -9,6 +9,7 @@
 #include <string>
 
 #include "report_routing.hpp"
+#include "test_helpers.hpp"
 
 namespace areabench::runner {
 namespace {
@@ -32,14 +33,7 @@ StoredRun run(const std::string& problem, const std::string& solver, double mean
   return r;
 }
 
-struct FakePlotter : ReportPlotter {
-  std::map<std::string, std::string> files, figures;
-  std::string data(const std::string& name, const std::string& content) override {
-    files["data/" + name] = content;
-    return "data/" + name;
-  }
-  void render(const std::string& name, int, int, const std::string& body) override { figures[name] = body; }
-};
+using test::RecordingPlotter;
 
 }  // namespace
 
@@ -69,7 +63,7 @@ TEST(ReportRouting, WhereAdaptivityPaysPerFamilyPoint) {
   EXPECT_EQ(pts[1].test_truths, 100);
 
   const Comparison c;
-  FakePlotter P;
+  RecordingPlotter P;
   ReportContext ctx{runs, c, P, [](const std::string&) { return std::string("#123456"); }};
   const auto secs = routing_sections(ctx);
   ASSERT_FALSE(secs.empty());

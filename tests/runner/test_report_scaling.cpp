@@ -6,6 +6,7 @@
 #include <map>
 
 #include "report_scaling.hpp"
+#include "test_helpers.hpp"
 
 namespace areabench::runner {
 namespace {
@@ -103,19 +104,12 @@ TEST(ReportScaling, NoFitWithTooFewSizesOrAFamilyThatDoesNotGradeTheGraph) {
   EXPECT_TRUE(scaling_fits(corr).empty());
 }
 
-struct FakePlotter : ReportPlotter {
-  std::map<std::string, std::string> files, figures;
-  std::string data(const std::string& name, const std::string& content) override {
-    files["data/" + name] = content;
-    return "data/" + name;
-  }
-  void render(const std::string& name, int, int, const std::string& body) override { figures[name] = body; }
-};
+using test::RecordingPlotter;
 
 TEST(ReportScaling, SectionTableAndLogLogFigure) {
   const std::vector<StoredRun> runs = power_law_runs();
   const Comparison c;
-  FakePlotter P;
+  RecordingPlotter P;
   ReportContext ctx{runs, c, P, [](const std::string&) { return std::string("#123456"); }};
   const auto secs = scaling_sections(ctx);
   ASSERT_EQ(secs.size(), 1u);

@@ -10,15 +10,12 @@
 #include "areabench/problems/yoyo_params.hpp"
 #include "areabench/registry.hpp"
 #include "helpers.hpp"
+#include "yoyo_test_helpers.hpp"
 
 namespace areabench {
 namespace {
 
-Solution params(double p, double g) {
-  Solution s;
-  s.params = {p, g};
-  return s;
-}
+using test::params;
 
 // The objective behind report() (the test stream under seeding=streams), whose memo the reports fill.
 const yoyo::YoyoObjective& yoyo_of(Problem& p) { return dynamic_cast<YoyoParamsProblem&>(p).report_objective(); }

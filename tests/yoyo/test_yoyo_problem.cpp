@@ -14,15 +14,12 @@
 #include "areabench/solvers/param_solver.hpp"
 #include "areabench/stats.hpp"
 #include "helpers.hpp"
+#include "yoyo_test_helpers.hpp"
 
 namespace areabench {
 namespace {
 
-Solution params(double p, double g) {
-  Solution s;
-  s.params = {p, g};
-  return s;
-}
+using test::params;
 
 std::unique_ptr<Problem> yoyo_problem(const Instance& inst, const std::string& extra) {
   return make_problem("yoyo_params:" + extra, inst);

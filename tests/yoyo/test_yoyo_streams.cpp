@@ -9,15 +9,12 @@
 #include "areabench/registry.hpp"
 #include "areabench/runner/solve_json.hpp"
 #include "helpers.hpp"
+#include "yoyo_test_helpers.hpp"
 
 namespace areabench {
 namespace {
 
-Solution params(double p, double g) {
-  Solution s;
-  s.params = {p, g};
-  return s;
-}
+using test::params;
 
 // The grid solver's choice, every figure it recorded (f, se, paired dse of all 16 points) and the
 // per-truth samples at the chosen point are identical whatever test_key; the reported figure
