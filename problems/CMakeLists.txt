@@ -1,6 +1,6 @@
 # Problems: instance + decision space + primary objective. Register new ones in src/registry.cpp.
 # areabench_route: the on-board routing policy (routing/): no PE, no OA, so it can fly on a vehicle.
-add_library(areabench_route STATIC routing/src/policy.cpp)
+add_library(areabench_route STATIC routing/src/policy.cpp routing/src/json_reader.cpp)
 target_include_directories(areabench_route PUBLIC routing/include)
 target_link_libraries(areabench_route PUBLIC areabench_core PRIVATE nlohmann_json::nlohmann_json)
 areabench_warnings(areabench_route)

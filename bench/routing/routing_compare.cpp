@@ -140,6 +140,32 @@ int main(int argc, char** argv) {
                       w.minus_best_static_mean, w.minus_best_static_sd, need_text(need_s).c_str(), n, mde_s, mde_b);
         power_line = buf;
       }
+      std::string regime_line;
+      if (meta.contains("evaluation") && meta["evaluation"].contains("regime_weights")) {
+        // prior=mixture: how often the regime weights of the last decision put most weight on the truth's regime.
+        const json& rw = meta["evaluation"]["regime_weights"];
+        const json& reg = meta["evaluation"]["regime"];
+        int hit = 0, n_w = 0;
+        double on_true = 0;
+        for (size_t t = 0; t < rw.size() && t < reg.size(); ++t) {
+          const int g = reg[t].get<int>();
+          if (g < 0 || rw[t].empty()) continue;
+          size_t arg = 0;
+          for (size_t m = 1; m < rw[t].size(); ++m)
+            if (rw[t][m].get<double>() > rw[t][arg].get<double>()) arg = m;
+          hit += static_cast<int>(arg) == g ? 1 : 0;
+          on_true += rw[t][static_cast<size_t>(g)].get<double>();
+          ++n_w;
+        }
+        r["regime_identified"] = n_w ? static_cast<double>(hit) / n_w : 0.0;
+        r["regime_weight_on_truth"] = n_w ? on_true / n_w : 0.0;
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "    mixture prior: the last decision's largest regime weight is the truth's regime on %d of %d test "
+                      "truths (mean weight on it %.3f)\n",
+                      hit, n_w, n_w ? on_true / n_w : 0.0);
+        regime_line = buf;
+      }
       out["rules"].push_back(r);
       if (!as_json) {
         std::printf("%-34s %10.2f ± %7.2f  −base %9.2f ± %6.2f  −best_static(c%d) %9.2f ± %6.2f (z %5.2f)  left %3.0f %%  "
@@ -153,6 +179,22 @@ int main(int argc, char** argv) {
                       sig_base ? (bm < 0 ? "better by more than 3 SE" : "WORSE by more than 3 SE") : "NOT significant at 3 SE",
                       bse > 0 ? bm / bse : 0.0);
           std::fputs(power_line.c_str(), stdout);
+          std::fputs(regime_line.c_str(), stdout);
+          // kernel_q / knn: per decision node, whether it adapts (the leave-one-out decisions
+          // differ between training truths) or averages uniformly (largest width, or >= 95 % of the
+          // neighbours), as in the JSON's `adaptivity` and the policy's meta.training.selection.
+          if (meta.contains("training") && meta["training"].contains("selection")) {
+            const json& ad = meta["training"].value("adaptivity", json::object());
+            std::printf("    nodes: %d of %d adaptive, %d uniform%s%s\n", ad.value("adaptive_nodes", 0), ad.value("nodes", 0),
+                        ad.value("uniform_nodes", 0), ad.contains("note") ? "; " : "",
+                        ad.contains("note") ? ad["note"].get<std::string>().c_str() : "");
+            int j = 0;
+            for (const json& nd : meta["training"]["selection"]) {
+              std::printf("      node %d (stage %d): %s, %s, L %g, k %d, effective neighbours %.1f\n", j++, nd.value("stage", -1),
+                          nd.value("adaptive", false) ? "adaptive" : "not adaptive", nd.value("uniform", false) ? "UNIFORM" : "not uniform",
+                          nd.value("L", 0.0), nd.value("k", 0), nd.value("effective_neighbours", 0.0));
+            }
+          }
         }
       }
       std::fflush(stdout);

@@ -97,6 +97,7 @@ struct AdaptiveRoutingProblem::Impl {
   std::map<std::string, std::shared_ptr<const RoutingSimulation>> test_cache;
   std::map<std::string, std::shared_ptr<const RoutingSimulation>> sim_cache;  // simulate_cached
   std::map<std::string, std::vector<int>> plan_cache;                         // replan / rollout choices
+  std::map<std::string, std::vector<std::vector<double>>> plan_weights;       // prior=mixture: regime weights per truth
   std::map<std::uint64_t, std::unique_ptr<sim::TruthSet>> stream_truths;      // seeding=streams, per seed
   long long plan_pe_runs = 0;
   double plan_seconds = 0;
@@ -481,6 +482,10 @@ PlanningOptions planning_of(const routing::Policy& p) {
     const auto& pl = meta["planning"];
     if (pl.contains("realizations") && pl["realizations"].is_number_integer()) o.realizations = pl["realizations"].get<int>();
     if (pl.contains("completions") && pl["completions"].is_number_integer()) o.completions = pl["completions"].get<int>();
+    if (pl.contains("prior")) {
+      if (pl["prior"] == "mixture") o.mixture = true;
+      else if (pl["prior"] != "oa") throw InfeasibleSolution("routing policy: meta.planning.prior must be \"oa\" or \"mixture\"");
+    }
   }
   if (o.realizations < 2) throw InfeasibleSolution("routing policy: meta.planning.realizations must be >= 2");
   if (o.completions < 1) throw InfeasibleSolution("routing policy: meta.planning.completions must be >= 1");
@@ -488,6 +493,40 @@ PlanningOptions planning_of(const routing::Policy& p) {
 }
 
 }  // namespace
+
+std::vector<double> regime_weights(const std::vector<double>& quad, const std::vector<double>& prior) {
+  if (quad.empty() || quad.size() != prior.size())
+    throw std::invalid_argument("regime_weights: expected one quadratic form per prior weight (at least one)");
+  double lmax = -std::numeric_limits<double>::infinity();
+  std::vector<double> l(quad.size());
+  for (size_t j = 0; j < quad.size(); ++j) {
+    if (!(prior[j] > 0) || !std::isfinite(prior[j])) throw std::invalid_argument("regime_weights: prior weights must be > 0");
+    l[j] = std::log(prior[j]) - 0.5 * quad[j];
+    lmax = std::max(lmax, l[j]);
+  }
+  if (!std::isfinite(lmax)) throw std::invalid_argument("regime_weights: no finite log-likelihood");
+  double sum = 0;
+  for (double& v : l) sum += (v = std::exp(v - lmax));
+  for (double& v : l) v /= sum;
+  return l;
+}
+
+std::vector<double> regime_weights(const std::vector<double>& cov, const std::vector<std::vector<double>>& innovations,
+                                   const std::vector<double>& prior) {
+  const size_t m = innovations.empty() ? 0 : innovations[0].size();
+  if (cov.size() != m * m) throw std::invalid_argument("regime_weights: the covariance must be m x m");
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> C(
+      cov.data(), static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  const Eigen::MatrixXd Cd = C;
+  const Eigen::LDLT<Eigen::MatrixXd> ck(Cd);
+  std::vector<double> quad;
+  for (const auto& e : innovations) {
+    if (e.size() != m) throw std::invalid_argument("regime_weights: every innovation must have m values");
+    const Eigen::Map<const Eigen::VectorXd> v(e.data(), static_cast<Eigen::Index>(m));
+    quad.push_back(v.dot(ck.solve(Eigen::VectorXd(v))));
+  }
+  return regime_weights(quad, prior);
+}
 
 // Receding-horizon decisions on the OA posterior (problems/routing/README.md, "replan" and
 // "rollout"). At a decision node at waypoint k the vehicle knows the samples of segments 1..k:
@@ -509,7 +548,8 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
   const bool rollout = p.rule == routing::Rule::Rollout;
   const std::string key = nlohmann::json(p.candidates).dump() + "|" + routing::to_string(p.rule) + "|" +
                           std::to_string(po.realizations) + "|" + std::to_string(po.completions) + "|" +
-                          to_string(ts.stream.stream) + "|" + std::to_string(ts.stream.seed) + "|" + std::to_string(ts.truths);
+                          to_string(ts.stream.stream) + "|" + std::to_string(ts.stream.seed) + "|" + std::to_string(ts.truths) +
+                          (po.mixture ? "|mixture" : "");
   {
     std::lock_guard<std::mutex> lk(impl_->cache_mu);
     auto it = impl_->plan_cache.find(key);
@@ -530,12 +570,43 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
   }
   const sim::TruthSet& truths = impl_->truth_set(ts.stream.seed, sim_.seed);
   const auto& shifts = I.routing ? I.routing->regime_shift_m : std::vector<double>{};
+  // prior=mixture: the distinct scaled shifts, each with its prior weight and the regimes it merges.
+  struct Regime {
+    double shift = 0, prior = 0;
+    std::vector<int> members;
+  };
+  std::vector<Regime> regimes;
+  const bool mixture = po.mixture && !shifts.empty();
+  if (mixture)
+    for (size_t j = 0; j < shifts.size(); ++j) {
+      const double s = shifts[j] * sim_.regime_scale;
+      auto it = std::find_if(regimes.begin(), regimes.end(), [&](const Regime& g) { return g.shift == s; });
+      if (it == regimes.end()) it = regimes.insert(regimes.end(), Regime{s, 0.0, {}});
+      it->prior += 1.0 / static_cast<double>(shifts.size());
+      it->members.push_back(static_cast<int>(j));
+    }
+  const int nreg = mixture ? static_cast<int>(regimes.size()) : 1;
+  std::vector<double> reg_prior(nreg, 1.0);
+  for (int j = 0; j < nreg && mixture; ++j) reg_prior[j] = regimes[j].prior;
+  // Mean of regime j minus the OA prior mean, averaged per datum like the data: c̄(r, max(0, z − s_j)) − c̄(r, z), m/s.
+  auto regime_offsets = [&](const sim::Track& tr, const oa::DataSet& d, double s) {
+    sim::Track o = tr;
+    for (auto& smp : o.samples)
+      smp.c_m_s = I.svp.mean_m_s.at(smp.r_m, std::max(0.0, smp.z_m - s)) - I.svp.mean_m_s.at(smp.r_m, smp.z_m);
+    return sim::datum_values(grid, o, d);
+  };
+  std::vector<std::vector<Eigen::VectorXd>> cand_offset(nreg);  // [regime][candidate]
+  for (int j = 0; j < nreg && mixture; ++j)
+    for (int c = 0; c < C; ++c) cand_offset[j].push_back(regime_offsets(tracks[c], data[c], regimes[j].shift));
   const std::uint64_t plan_seed =
       sim_.seeding == Seeding::Legacy ? splitmix64(sim_.seed ^ 0x706c616eull) : stream_seed("plan", sim_.seed);
   long long pe = 0;
   std::vector<int> chosen(ts.truths, 0);
-  // Under MPI each rank plans its share of the test truths (areabench/distribute.hpp).
-  dist::Split split("routing planning truths", ts.truths, 1);
+  std::vector<std::vector<double>> last_weights(mixture ? ts.truths : 0);
+  // Under MPI each rank plans its share of the test truths (areabench/distribute.hpp); a row is
+  // the choice and, with prior=mixture, the regime weights of the last decision.
+  const int nshift = static_cast<int>(shifts.size());
+  dist::Split split("routing planning truths", ts.truths, 1 + (mixture ? nshift : 0));
   double pe_total = 0;  // this rank's part, summed over the ranks
   split.add_total(&pe_total);
   split.run([&] {
@@ -567,7 +638,8 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
           pre.samples.back().c_m_s = measure(smp.r_m, smp.z_m);
         }
       const oa::DataSet dk = sim::project_track(grid, pre);
-      Eigen::VectorXd w;
+      std::vector<Eigen::VectorXd> w(nreg);  // Cov(d_k, d_k)⁻¹ (v_k − mean of regime j at d_k)
+      std::vector<double> quad(nreg, 0.0);
       Eigen::LDLT<Eigen::MatrixXd> ck;
       std::map<int, std::pair<int, double>> at;  // OA node -> (datum index in d_k, flown count)
       Eigen::VectorXd vk;
@@ -579,8 +651,26 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
           at[dk[a].node] = {static_cast<int>(a), dk[a].count};
         }
         ck.compute(M.data_cov(dk));
-        w = ck.solve(innov);
+        if (!mixture) {
+          w[0] = ck.solve(innov);
+        } else {
+          for (int j = 0; j < nreg; ++j) {
+            const Eigen::VectorXd e = innov - regime_offsets(pre, dk, regimes[j].shift);
+            w[j] = ck.solve(e);
+            quad[j] = e.dot(w[j]);
+          }
+        }
       }
+      const std::vector<double> weight = mixture ? regime_weights(quad, reg_prior) : std::vector<double>{1.0};
+      if (mixture) {
+        auto& lw = last_weights[i];
+        lw.assign(nshift, 0.0);
+        for (int j = 0; j < nreg; ++j)
+          for (int m : regimes[j].members) lw[m] = weight[j] / static_cast<double>(regimes[j].members.size());
+      }
+      double included = 0;
+      for (int j = 0; j < nreg; ++j)
+        if (weight[j] >= kMixtureMinWeight) included += weight[j];
       // Keyed by the node, not the truth: equal data give equal decisions (a deterministic planner).
       const std::uint64_t stream = splitmix64(plan_seed ^ splitmix64(static_cast<std::uint64_t>(ni) + 1));
       std::vector<double> score(nd.child_count(), std::numeric_limits<double>::infinity());
@@ -590,9 +680,10 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
         for (int c : through) {
           const oa::DataSet& dc = data[c];
           const Eigen::Index m = static_cast<Eigen::Index>(dc.size());
-          Eigen::VectorXd mean(m), flown(m), vals(m);
-          for (Eigen::Index a = 0; a < m; ++a) mean[a] = M.node_mean(dc[a].node);
-          if (!dk.empty()) mean.noalias() += M.data_cross(dc, dk) * w;
+          Eigen::VectorXd prior_mean(m), flown(m), vals(m);
+          for (Eigen::Index a = 0; a < m; ++a) prior_mean[a] = M.node_mean(dc[a].node);
+          Eigen::MatrixXd cross;
+          if (!dk.empty()) cross = M.data_cross(dc, dk);
           for (Eigen::Index a = 0; a < m; ++a) {
             auto it = at.find(dc[a].node);
             flown[a] = it == at.end() ? 0.0 : std::min(it->second.second, dc[a].count);
@@ -604,14 +695,11 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
               vals[a] = (flown[a] * seen + (dc[a].count - flown[a]) * future[a]) / dc[a].count;
             }
           };
-          double cost = 0;
-          if (!rollout) {
-            value_with(mean);
-            cost = impl_->mc->posterior_given_data(dc, vals, po.realizations, stream, tl::Field::Tlr).value;
-            pe += po.realizations;
-          } else {
-            // Future datums (nodes with unflown samples) and their joint predictive law.
-            std::vector<Eigen::Index> fut;
+          // Future datums (nodes with unflown samples) and their joint predictive law (rollout;
+          // the covariance is the same under every regime).
+          std::vector<Eigen::Index> fut;
+          Eigen::LLT<Eigen::MatrixXd> L;
+          if (rollout) {
             oa::DataSet df;
             for (Eigen::Index a = 0; a < m; ++a)
               if (dc[a].count - flown[a] > 0.5) {
@@ -626,22 +714,38 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
             const Eigen::Index nf = static_cast<Eigen::Index>(fut.size());
             const double jitter = 1e-10 * (nf ? S.trace() / static_cast<double>(nf) : 1.0);
             S.diagonal().array() += jitter;
-            const Eigen::LLT<Eigen::MatrixXd> L(S);
-            for (int j = 0; j < po.completions; ++j) {
-              std::mt19937_64 rng(splitmix64(stream + 0x9e37u * static_cast<std::uint64_t>(j + 1) + static_cast<std::uint64_t>(c)));
-              std::normal_distribution<double> nrm;
-              Eigen::VectorXd z(nf);
-              for (Eigen::Index a = 0; a < nf; ++a) z[a] = nrm(rng);
-              const Eigen::VectorXd draw = L.matrixL() * z;
-              Eigen::VectorXd future = mean;
-              for (Eigen::Index a = 0; a < nf; ++a) future[fut[a]] += draw[a];
-              value_with(future);
-              cost += impl_->mc->posterior_given_data(dc, vals, po.realizations, splitmix64(stream ^ static_cast<std::uint64_t>(j + 1)),
+            L.compute(S);
+          }
+          double cost = 0;
+          for (int j = 0; j < nreg; ++j) {
+            if (weight[j] < kMixtureMinWeight) continue;
+            Eigen::VectorXd mean = prior_mean;
+            if (mixture) mean += cand_offset[j][c];
+            if (!dk.empty()) mean.noalias() += cross * w[j];
+            double cj = 0;
+            if (!rollout) {
+              value_with(mean);
+              cj = impl_->mc->posterior_given_data(dc, vals, po.realizations, stream, tl::Field::Tlr).value;
+              pe += po.realizations;
+            } else {
+              const Eigen::Index nf = static_cast<Eigen::Index>(fut.size());
+              for (int q = 0; q < po.completions; ++q) {
+                std::mt19937_64 rng(splitmix64(stream + 0x9e37u * static_cast<std::uint64_t>(q + 1) + static_cast<std::uint64_t>(c)));
+                std::normal_distribution<double> nrm;
+                Eigen::VectorXd z(nf);
+                for (Eigen::Index a = 0; a < nf; ++a) z[a] = nrm(rng);
+                const Eigen::VectorXd draw = L.matrixL() * z;
+                Eigen::VectorXd future = mean;
+                for (Eigen::Index a = 0; a < nf; ++a) future[fut[a]] += draw[a];
+                value_with(future);
+                cj += impl_->mc->posterior_given_data(dc, vals, po.realizations, splitmix64(stream ^ static_cast<std::uint64_t>(q + 1)),
                                                       tl::Field::Tlr)
                           .value /
                       po.completions;
-              pe += po.realizations;
+                pe += po.realizations;
+              }
             }
+            cost += mixture ? weight[j] / included * cj : cj;
           }
           score[u] = std::min(score[u], cost);
         }
@@ -655,14 +759,35 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
   }
   pe_total = static_cast<double>(pe);
   },
-  [&](int i, double* row) { row[0] = chosen[i]; },
-  [&](int i, const double* row) { chosen[i] = static_cast<int>(row[0]); });
+  [&](int i, double* row) {
+    row[0] = chosen[i];
+    for (int m = 0; m < nshift && mixture; ++m) row[1 + m] = last_weights[i].empty() ? -1.0 : last_weights[i][m];
+  },
+  [&](int i, const double* row) {
+    chosen[i] = static_cast<int>(row[0]);
+    if (mixture && row[1] >= 0) last_weights[i].assign(row + 1, row + 1 + nshift);
+  });
   if (split.active()) pe = static_cast<long long>(pe_total);
   std::lock_guard<std::mutex> lk(impl_->cache_mu);
   impl_->plan_pe_runs += pe;
   impl_->plan_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   impl_->plan_cache[key] = chosen;
+  impl_->plan_weights[key] = last_weights;
   return chosen;
+}
+
+std::vector<std::vector<double>> AdaptiveRoutingProblem::plan_regime_weights(const routing::Policy& p) {
+  if (p.rule != routing::Rule::Replan && p.rule != routing::Rule::Rollout) return {};
+  const RoutingSimulation& ts = test_simulation(p);
+  plan_choices(p, ts);
+  const PlanningOptions po = planning_of(p);
+  const std::string key = nlohmann::json(p.candidates).dump() + "|" + routing::to_string(p.rule) + "|" +
+                          std::to_string(po.realizations) + "|" + std::to_string(po.completions) + "|" +
+                          to_string(ts.stream.stream) + "|" + std::to_string(ts.stream.seed) + "|" + std::to_string(ts.truths) +
+                          (po.mixture ? "|mixture" : "");
+  std::lock_guard<std::mutex> lk(impl_->cache_mu);
+  auto it = impl_->plan_weights.find(key);
+  return it == impl_->plan_weights.end() ? std::vector<std::vector<double>>{} : it->second;
 }
 
 RoutingEvaluation AdaptiveRoutingProblem::evaluate_policy(const routing::Policy& p) { return evaluate_on(p, test_simulation(p)); }
@@ -685,6 +810,7 @@ RoutingPower AdaptiveRoutingProblem::validation_power(const routing::Policy& p) 
   w.stream = vs->stream;
   w.truths = vs->truths;
   w.best_static = e.best_static;
+  w.policy_mean = e.policy_mean;
   auto mean_sd = [](const std::vector<double>& a, const std::vector<double>& b, double& m, double& sd) {
     const size_t n = a.size();
     m = 0;
@@ -789,6 +915,14 @@ std::vector<ObjectiveValue> RoutingObjective::details(const Solution& s) const {
           {"routing_mc_tl.realizations", static_cast<double>(p_.sim_options().realizations), ""},
           {"routing_mc_tl.candidates", static_cast<double>(sim.candidates), ""}};
   out.insert(out.end(), reduction.begin(), reduction.end());
+  // The validation score (power_truths validation truths, never the test stream): what a choice
+  // among rules may read, e.g. the report's best adaptive rule.
+  if (p_.sim_options().power_truths >= 2) {
+    const RoutingPower w = p_.validation_power(pol);
+    out.push_back({"routing_mc_tl.validation_policy", w.policy_mean, u});
+    out.push_back({"routing_mc_tl.validation_minus_best_static", w.minus_best_static_mean, u});
+    out.push_back({"routing_mc_tl.validation_truths", static_cast<double>(w.truths), ""});
+  }
   return out;
 }
 

@@ -70,6 +70,11 @@ ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
     s.add("R", &RoutingTrainOptions::plan_realizations,
           "MC posterior realizations per planning estimate (per candidate and decision; rollout: per completion)")
         .range(2, 100000);
+  if (rule == routing::Rule::Replan || rule == routing::Rule::Rollout)
+    s.add("prior", &RoutingTrainOptions::plan_prior,
+          "planning prior: oa (the OA prior, whose mean has no regimes) | mixture (the truths' generative prior: one OA "
+          "prior per routing.truth_regimes shift, weighted by the flown data's likelihood; = oa without regimes)")
+        .choices({"oa", "mixture"});
   if (rule == routing::Rule::Rollout)
     s.add("M", &RoutingTrainOptions::completions, "posterior-predictive completions of the future data per child").range(1, 100000);
   return s;
@@ -736,7 +741,8 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
                           {"planner", o.rule == routing::Rule::Replan
                                           ? "certainty-equivalent re-planning over the candidate tree at every decision node"
                                           : "rollout of the base continuation, posterior-predictive completions"},
-                          {"stream", "plan (key = seed)"}};
+                          {"stream", "plan (key = seed)"},
+                          {"prior", o.plan_prior}};
       if (o.rule == routing::Rule::Rollout) meta["planning"]["completions"] = o.completions;
     }
     pol.meta_json = meta.dump();
@@ -756,6 +762,7 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
                             {"base_cost", e.base_cost},
                             {"oracle_cost", e.oracle_cost},
                             {"unit", rp->unit()}};
+      if (o.plan_prior == "mixture") meta["evaluation"]["regime_weights"] = rp->plan_regime_weights(back);
       pol.meta_json = meta.dump();
       s.policy_json = routing::policy_to_json(pol);
     }

@@ -268,3 +268,67 @@ TEST(RoutingStreams, RegimeScaleZeroIsTheUnshiftedTruth) {
   }
   EXPECT_EQ(shifted, 4);
 }
+
+// The mixture planner's regime weights (replan / rollout prior=mixture) are the Gaussian
+// posterior over regimes: w_j ∝ prior_j exp(−e_jᵀ C⁻¹ e_j / 2), computed without underflow.
+TEST(RoutingPlanning, MixtureRegimeWeightsAreTheGaussianPosterior) {
+  // One datum, variance 2: q = 1/2 and 9/2, w_1 = 1 / (1 + e^-2).
+  auto w = regime_weights(std::vector<double>{2.0}, {{1.0}, {3.0}}, {0.5, 0.5});
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NEAR(w[0], 1.0 / (1.0 + std::exp(-2.0)), 1e-15);
+  EXPECT_NEAR(w[0] + w[1], 1.0, 1e-15);
+  // Unequal prior: w_1 = 0.25 e^-1/4 / (0.25 e^-1/4 + 0.75 e^-9/4).
+  w = regime_weights(std::vector<double>{2.0}, {{1.0}, {3.0}}, {0.25, 0.75});
+  EXPECT_NEAR(w[0], 0.25 * std::exp(-0.25) / (0.25 * std::exp(-0.25) + 0.75 * std::exp(-2.25)), 1e-15);
+  // Correlated pair C = [[2, 1], [1, 2]]: C⁻¹ = [[2, −1], [−1, 2]] / 3, q = 2/3 and 8/3, w_1 = 1 / (1 + e^-1).
+  w = regime_weights(std::vector<double>{2, 1, 1, 2}, {{1.0, 0.0}, {0.0, 2.0}}, {0.5, 0.5});
+  EXPECT_NEAR(w[0], 1.0 / (1.0 + std::exp(-1.0)), 1e-14);
+  // Thousands of data: quadratic forms far past exp's range still give the ratio e^-1.
+  w = regime_weights(std::vector<double>{1e4, 1e4 + 2}, {0.5, 0.5});
+  EXPECT_NEAR(w[0], 1.0 / (1.0 + std::exp(-1.0)), 1e-12);
+  EXPECT_THROW(regime_weights(std::vector<double>{1.0}, {0.5, 0.5}), std::invalid_argument);
+  EXPECT_THROW(regime_weights(std::vector<double>{1.0, 2.0}, {0.5, 0.0}), std::invalid_argument);
+  EXPECT_THROW(regime_weights(std::vector<double>{2.0, 0.0}, {{1.0}}, {1.0}), std::invalid_argument);
+}
+
+// On the two-regime instance the mixture planner identifies each test truth's regime from the
+// flown data (its last decision puts > 99 % on the truth's regime), and the planning choices do
+// not read the test key (the policy is the same file for two keys). With regime_scale = 0 both
+// regimes are the OA prior: the weights are 1/2 each and the choices are those of prior=oa.
+TEST(RoutingPlanning, MixturePriorIdentifiesTheRegimeAndReducesToOaWithoutShift) {
+  const Instance inst = regimes();
+  auto a = make_problem("adaptive_routing:test_truths=6,realizations=3,threads=1,test_key=1", inst);
+  auto b = make_problem("adaptive_routing:test_truths=6,realizations=3,threads=1,test_key=2", inst);
+  const Solved sa = solve(*a, "replan:R=2,prior=mixture"), sb = solve(*b, "replan:R=2,prior=mixture");
+  EXPECT_EQ(sa.meta["planning"]["prior"], "mixture");
+  EXPECT_EQ(trained_part(sa.policy), trained_part(sb.policy));
+  EXPECT_EQ(sa.meta["planning"], sb.meta["planning"]);
+  auto& ra = dynamic_cast<AdaptiveRoutingProblem&>(*a);
+  const auto wts = ra.plan_regime_weights(sa.policy);
+  ASSERT_EQ(wts.size(), 6u);
+  const RoutingSimulation& ts = ra.test_simulation(sa.policy);
+  std::set<int> seen;
+  for (int t = 0; t < 6; ++t) {
+    ASSERT_EQ(wts[t].size(), 2u);
+    ASSERT_GE(ts.regime[t], 0);
+    seen.insert(ts.regime[t]);
+    EXPECT_GT(wts[t][ts.regime[t]], 0.99) << "truth " << t;
+    EXPECT_NEAR(wts[t][0] + wts[t][1], 1.0, 1e-12);
+  }
+  EXPECT_EQ(sa.meta["evaluation"]["regime_weights"].size(), 6u);
+  EXPECT_EQ(seen.size(), 2u);  // both regimes among the test truths, so the check is not one-sided
+  // prior=oa (the default) carries no regime weights.
+  const Solved so = solve(*a, "replan:R=2");
+  EXPECT_EQ(so.meta["planning"]["prior"], "oa");
+  EXPECT_TRUE(ra.plan_regime_weights(so.policy).empty());
+  // No shift: the mixture is the OA prior.
+  auto z = make_problem("adaptive_routing:test_truths=6,realizations=3,threads=1,regime_scale=0", inst);
+  const Solved zm = solve(*z, "replan:R=2,prior=mixture"), zo = solve(*z, "replan:R=2");
+  EXPECT_EQ(zm.eval.chosen, zo.eval.chosen);
+  EXPECT_EQ(zm.eval.policy_cost, zo.eval.policy_cost);
+  for (const auto& wt : dynamic_cast<AdaptiveRoutingProblem&>(*z).plan_regime_weights(zm.policy)) {
+    ASSERT_EQ(wt.size(), 2u);
+    EXPECT_DOUBLE_EQ(wt[0], 0.5);
+    EXPECT_DOUBLE_EQ(wt[1], 0.5);
+  }
+}

@@ -98,4 +98,39 @@ TEST(ReportRouting, WhereAdaptivityPaysPerFamilyPoint) {
   EXPECT_TRUE(adaptivity_points(only_static).empty());
 }
 
+// With a validation score stored by every adaptive rule (routing_mc_tl.validation_policy), the
+// best adaptive rule is the validation's choice, even where the test figures would pick another;
+// the row says which stream chose. One rule without a score: the test's choice, said so.
+TEST(ReportRouting, BestAdaptiveRuleIsChosenOnValidation) {
+  const std::string p = "adaptive_routing:regime_scale=1";
+  std::vector<StoredRun> runs = {run(p, "static", 1500, 500, 60, 262), run(p, "kernel_q", 700, -300, 50, 262),
+                                 run(p, "knn", 680, -320, 40, 262)};
+  auto add_val = [](StoredRun& r, double v) {
+    r.objectives.push_back({"routing_mc_tl.validation_policy", v, r.unit});
+    r.objectives.push_back({"routing_mc_tl.validation_truths", 20, ""});
+  };
+  add_val(runs[1], 650);  // kernel_q: better on validation, worse on test
+  add_val(runs[2], 660);
+  auto pts = adaptivity_points(runs);
+  ASSERT_EQ(pts.size(), 1u);
+  EXPECT_EQ(pts[0].best_rule, "kernel_q");
+  EXPECT_DOUBLE_EQ(pts[0].gain, -300);  // judged on the test truths
+  EXPECT_DOUBLE_EQ(pts[0].gain_se, 50);
+  EXPECT_EQ(pts[0].chosen_on, "validation (20 truths)");
+  const Comparison c;
+  FakePlotter P;
+  ReportContext ctx{runs, c, P, [](const std::string&) { return std::string("#123456"); }};
+  const auto secs = routing_sections(ctx);
+  ASSERT_FALSE(secs.empty());
+  EXPECT_NE(secs.back().markdown.find("| `kernel_q (of 2)` | 1000 (c5) | -300 ± 50 [-398, -202] | -6.00 | yes, pays | - | "
+                                      "test (streams, key 262) (100) | validation (20 truths) |"),
+            std::string::npos)
+      << secs.back().markdown;
+  // knn without a score: the test figures choose (knn), and the row says so.
+  runs[2].objectives.resize(runs[2].objectives.size() - 2);
+  pts = adaptivity_points(runs);
+  EXPECT_EQ(pts[0].best_rule, "knn");
+  EXPECT_EQ(pts[0].chosen_on, "test (no validation score stored)");
+}
+
 }  // namespace areabench::runner

@@ -156,6 +156,9 @@ std::vector<AdaptivityPoint> adaptivity_points(const std::vector<StoredRun>& run
     pt.problem = M.front()->problem;
     pt.unit = M.front()->unit;
     const StoredRun* best = nullptr;
+    const StoredRun* best_val = nullptr;  // smallest validation score
+    bool all_val = true;                  // every adaptive rule has one
+    double val_truths = 0;
     for (const auto* r : M) {
       bool f1 = false, f2 = false;
       const double d = objective(*r, "routing_mc_tl.diff_vs_best_static", &f1);
@@ -169,8 +172,22 @@ std::vector<AdaptivityPoint> adaptivity_points(const std::vector<StoredRun>& run
       if (!adaptive_rule(r->solver)) continue;
       ++pt.adaptive_rules;
       if (!best || r->value < best->value) best = r;
+      bool fv = false;
+      const double v = objective(*r, "routing_mc_tl.validation_policy", &fv);
+      if (!fv || !std::isfinite(v)) {
+        all_val = false;
+        continue;
+      }
+      if (!best_val || v < objective(*best_val, "routing_mc_tl.validation_policy")) best_val = r;
+      val_truths = objective(*r, "routing_mc_tl.validation_truths");
     }
     if (!best) continue;
+    if (all_val && best_val) {
+      best = best_val;
+      pt.chosen_on = "validation (" + std::to_string(static_cast<int>(val_truths)) + " truths)";
+    } else {
+      pt.chosen_on = "test (no validation score stored)";
+    }
     pt.best_rule = best->solver;
     pt.gain = objective(*best, "routing_mc_tl.diff_vs_best_static");
     pt.gain_se = objective(*best, "routing_mc_tl.diff_vs_best_static_se");
@@ -198,18 +215,19 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
   sec.id = "routing-where-adaptivity-pays";
   sec.title = "Adaptive routing: where adaptivity pays";
   const std::string intro =
-      "Per family point (instance x problem spec): the gain of the best adaptive policy (the rule with the smallest test mean "
-      "among every rule but static and oracle; picked on the test figures, so optimistic when several rules ran) over the best "
-      "static path (the best single candidate of the tree in hindsight on the same test truths: a bound that flatters the "
+      "Per family point (instance x problem spec): the gain of the best adaptive policy (the rule with the smallest validation "
+      "score routing_mc_tl.validation_policy among every rule but static and oracle, so the test truths only judge it; when a "
+      "run stored no validation score, the smallest test mean, optimistic when several rules ran: the last column says which "
+      "stream chose) over the best static path (the best single candidate of the tree in hindsight on the same test truths: a bound that flatters the "
       "static side), paired per truth: mean ± SE, 95 % CI (± 1.96 SE), z. Negative: adaptivity pays. \"significant\": |z| > 3. "
       "The oracle row is the room no flyable policy can exceed.";
   std::ostringstream h, md, dat;
   json gain_pts = json::array(), gain_err = json::array(), gain_labels = json::array(), oracle_pts = json::array();
   h << "<p>" << html_escape(intro) << "</p>\n<table><tr><th>point</th><th>instance, problem</th><th>best adaptive rule (of n)</th>"
        "<th>best static (cand.)</th><th>gain ± SE [95 % CI]</th><th>z</th><th>significant</th><th>oracle − best static</th>"
-       "<th>stream (test truths)</th></tr>\n";
+       "<th>stream (test truths)</th><th>rule chosen on</th></tr>\n";
   md << intro << "\n\n| point | instance, problem | best adaptive rule (of n) | best static (cand.) | gain ± SE [95 % CI] | z | "
-        "significant | oracle − best static | stream (test truths) |\n|---|---|---|---|---|---|---|---|---|\n";
+        "significant | oracle − best static | stream (test truths) | rule chosen on |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < pts.size(); ++i) {
     const auto& p = pts[i];
     const double z = p.gain_se > 0 ? p.gain / p.gain_se : 0.0;
@@ -225,9 +243,9 @@ ReportSection adaptivity_section(const std::vector<AdaptivityPoint>& pts, Report
     for (size_t at = spec.find(','); at != std::string::npos; at = spec.find(',', at + 1)) spec.insert(at + 1, "<wbr>");
     h << "<tr><td>" << i + 1 << "</td><td>" << html_escape(p.instance) << "<br><code>" << spec << "</code></td><td><code>"
       << html_escape(rule) << "</code></td><td>" << bs << "</td><td>" << gain << "</td><td>" << num(z, "%.2f") << "</td><td>" << sig
-      << "</td><td>" << orc << "</td><td>" << html_escape(stream) << "</td></tr>\n";
+      << "</td><td>" << orc << "</td><td>" << html_escape(stream) << "</td><td>" << html_escape(p.chosen_on) << "</td></tr>\n";
     md << "| " << i + 1 << " | " << p.instance << ", `" << p.problem << "` | `" << rule << "` | " << bs << " | " << gain << " | "
-       << num(z, "%.2f") << " | " << sig << " | " << orc << " | " << stream << " |\n";
+       << num(z, "%.2f") << " | " << sig << " | " << orc << " | " << stream << " | " << p.chosen_on << " |\n";
     dat << i + 1 << " " << p.gain << " " << 1.96 * p.gain_se << " " << (std::isfinite(p.oracle_gain) ? p.oracle_gain : 0.0) << "\n";
     gain_pts.push_back({static_cast<double>(i + 1), p.gain});
     gain_err.push_back(finite_or_null(1.96 * p.gain_se));

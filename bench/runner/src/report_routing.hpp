@@ -17,7 +17,11 @@ std::vector<ReportSection> routing_sections(ReportContext& ctx);
 // routing_mc_tl.diff_vs_best_static. Points in the order of their first run.
 struct AdaptivityPoint {
   std::string instance, problem, unit;
-  std::string best_rule;        // smallest test mean among the adaptive rules
+  // The adaptive rule with the smallest validation score (routing_mc_tl.validation_policy) when
+  // every adaptive rule of the point stored one; else the smallest test mean (older runs,
+  // power_truths=0), and chosen_on says which.
+  std::string best_rule;
+  std::string chosen_on;        // "validation (N truths)" or "test (no validation score stored)"
   int adaptive_rules = 0;
   double gain = 0, gain_se = 0;  // best adaptive − best static in hindsight, paired over the test truths
   double best_static = 0;

@@ -14,6 +14,7 @@
 #include "areabench/errors.hpp"
 #include "areabench/fileio.hpp"
 #include "areabench/format.hpp"
+#include "json_reader.hpp"
 
 namespace areabench::routing {
 
@@ -444,10 +445,12 @@ std::vector<double> numbers(const json& v, const std::string& file, const std::s
   out.reserve(v.size());
   // The element's path is spelled only for an error: building it per element was a tenth of
   // the on-board load of a trained policy.
-  for (size_t i = 0; i < v.size(); ++i) {
+  const auto& a = v.get_ref<const json::array_t&>();
+  for (size_t i = 0; i < a.size(); ++i) {
     const auto at = [&] { return path + "[" + std::to_string(i) + "]"; };
-    if (!v[i].is_number()) bad(file, at(), "expected a finite number in " + r.text());
-    const double x = v[i].get<double>();
+    const double* d = a[i].get_ptr<const double*>();  // a double (the common case) without the type switch
+    if (!d && !a[i].is_number()) bad(file, at(), "expected a finite number in " + r.text());
+    const double x = d ? *d : a[i].get<double>();
     if (!std::isfinite(x)) bad(file, at(), "expected a finite number in " + r.text());
     if (!r.holds(x)) bad(file, at(), "expected a number in " + r.text() + ", got " + num(x, 6));
     out.push_back(x);
@@ -555,7 +558,9 @@ std::string policy_to_json(const Policy& p) {
 }
 
 Policy parse_policy(const std::string& text, const std::string& file) {
-  json j = json::parse(text, nullptr, false);
+  // The fast reader takes well-formed files; nlohmann judges everything it does not take.
+  json j;
+  if (!detail::fast_json_parse(text, j)) j = json::parse(text, nullptr, false);
   if (j.is_discarded()) bad(file, "(document)", "expected a JSON policy file");
   if (!j.is_object()) bad(file, "(document)", "expected a JSON object");
   if (!j.contains("format") || j["format"] != kPolicyFormat) bad(file, "format", std::string("expected \"") + kPolicyFormat + "\"");

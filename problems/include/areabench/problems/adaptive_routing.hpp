@@ -133,6 +133,7 @@ struct RoutingPower {
   StreamInfo stream;   // validation
   int truths = 0;
   int best_static = 0;  // the candidate with the smallest validation mean (a choice on validation)
+  double policy_mean = 0;  // the policy's mean terminal cost on the validation truths (its validation score)
   double minus_base_mean = 0, minus_base_sd = 0;                // policy − base per truth
   double minus_best_static_mean = 0, minus_best_static_sd = 0;  // policy − best_static per truth
 };
@@ -144,10 +145,26 @@ long long test_truths_needed(double sd, double delta);
 
 // Receding-horizon planning on the OA posterior (rules replan and rollout, problems/routing/README.md):
 // parameters read from the policy's meta.planning.
+// prior (meta.planning.prior): "oa" (default) plans on the OA prior alone, whose mean has no
+// regimes; "mixture" plans on the truths' generative prior when the instance has
+// routing.truth_regimes: regime j (shift s_j = thermocline_shift_m[j] · regime_scale, equal shifts
+// merged, prior weights equal as the truths draw them) has mean c̄(r, max(0, z − s_j)) and the OA
+// covariance; the flown data give the regime weights (regime_weights) and every candidate's
+// score is the weighted mean of its per-regime scores (regimes below kMixtureMinWeight skipped).
 struct PlanningOptions {
   int realizations = 10;  // MC realizations per planning estimate (>= 2)
   int completions = 4;    // rollout: posterior-predictive completions of the future data per child
+  bool mixture = false;   // prior = mixture (above)
 };
+inline constexpr double kMixtureMinWeight = 1e-6;
+// Posterior regime weights w_j ∝ prior_j · exp(−q_j / 2), q_j = e_jᵀ C⁻¹ e_j: the Gaussian likelihood
+// of the flown data (innovation e_j under regime j, covariance C common to all regimes, so its
+// determinant cancels), normalised by log-sum-exp. Throws std::invalid_argument on mismatched
+// sizes, an empty or non-positive prior.
+std::vector<double> regime_weights(const std::vector<double>& quad, const std::vector<double>& prior);
+// The same from C (m x m, row-major, symmetric positive definite) and the innovations e_j (m each).
+std::vector<double> regime_weights(const std::vector<double>& cov, const std::vector<std::vector<double>>& innovations,
+                                   const std::vector<double>& prior);
 
 class AdaptiveRoutingProblem : public Problem {
  public:
@@ -208,6 +225,10 @@ class AdaptiveRoutingProblem : public Problem {
   // Receding-horizon rules (replan, rollout): planning cost of the decisions (PE runs, seconds).
   long long planning_pe_runs() const;
   double planning_seconds() const;
+  // replan / rollout with prior=mixture: per test truth, the regime weights (over
+  // routing.truth_regimes, merged regimes share their weight equally) at the last decision the
+  // vehicle made on it; empty for other rules and prior=oa.
+  std::vector<std::vector<double>> plan_regime_weights(const routing::Policy& p);
 
  private:
   // A sample's measured sound speed on truth t (truth, regime shift, noise), m/s.
