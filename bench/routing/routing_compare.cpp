@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
     const StreamInfo ts = rp.stream_info(TruthStream::Test);
     out["test_stream"] = {{"seeding", to_string(ts.seeding)}, {"key", ts.key}, {"seed", ts.seed}, {"first_truth", ts.first}};
     std::vector<double> best_static;
+    routing::Policy first_policy;  // the first rule's (its test simulation: the per-regime table below)
+    bool have_first = false;
     for (size_t i = 2; i < args.size(); ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const SolveSummary s = make_solver(args[i])->solve(*prob, SolveOptions{});
@@ -82,6 +84,8 @@ int main(int argc, char** argv) {
       const RoutingEvaluation e = rp.evaluate_policy(pol);
       const json meta = json::parse(pol.meta_json);
       if (best_static.empty()) {
+        first_policy = pol;
+        have_first = true;
         best_static.resize(e.base_cost.size());
         const RoutingSimulation& sim = rp.test_simulation(pol);
         for (int t = 0; t < sim.truths; ++t) best_static[t] = sim.c(t, e.best_static);
@@ -198,6 +202,43 @@ int main(int argc, char** argv) {
         }
       }
       std::fflush(stdout);
+    }
+    // Per truth regime (routing.truth_regimes): each candidate's test mean, and the best candidate
+    // per regime: the bound of a vehicle told the regime (chosen in hindsight on the test truths).
+    if (have_first && inst.routing && !inst.routing->regime_shift_m.empty()) {
+      const RoutingSimulation* sim = &rp.test_simulation(first_policy);
+      const int R = static_cast<int>(inst.routing->regime_shift_m.size());
+      json per = json::array();
+      std::vector<double> told(sim->truths, 0.0), bs(sim->truths, 0.0);
+      for (int g = 0; g < R; ++g) {
+        std::vector<double> mean(sim->candidates, 0.0);
+        int n = 0;
+        for (int t = 0; t < sim->truths; ++t)
+          if (sim->regime[t] == g) {
+            ++n;
+            for (int c = 0; c < sim->candidates; ++c) mean[c] += sim->c(t, c);
+          }
+        int best = 0;
+        for (int c = 0; c < sim->candidates; ++c) {
+          mean[c] /= std::max(1, n);
+          if (mean[c] < mean[best]) best = c;
+        }
+        for (int t = 0; t < sim->truths; ++t)
+          if (sim->regime[t] == g) told[t] = sim->c(t, best);
+        per.push_back({{"regime", g}, {"shift_m", inst.routing->regime_shift_m[g]}, {"truths", n}, {"candidate_mean", mean}, {"best", best}});
+        if (!as_json) {
+          std::printf("regime %d (shift %g m, %d test truths): candidate means", g, inst.routing->regime_shift_m[g], n);
+          for (int c = 0; c < sim->candidates; ++c) std::printf(" c%d %.0f", c, mean[c]);
+          std::printf("; best c%d\n", best);
+        }
+      }
+      double dm, dse;
+      for (int t = 0; t < sim->truths; ++t) bs[t] = best_static[t];
+      paired(told, bs, dm, dse);
+      out["regime_told"] = {{"regimes", per}, {"minus_best_static", dm}, {"minus_best_static_se", dse}};
+      if (!as_json)
+        std::printf("regime told (best candidate per regime, in hindsight) − best static: %.2f ± %.2f (z %.2f)\n", dm, dse,
+                    dse > 0 ? dm / dse : 0.0);
     }
     if (as_json) std::cout << out.dump(1) << "\n";
     else

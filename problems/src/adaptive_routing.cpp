@@ -477,6 +477,8 @@ namespace {
 
 PlanningOptions planning_of(const routing::Policy& p) {
   PlanningOptions o;
+  const bool replan = p.rule == routing::Rule::Replan;
+  if (replan) o.completions = 0;  // certainty equivalence unless meta.planning.completions says otherwise
   const nlohmann::json meta = nlohmann::json::parse(p.meta_json.empty() ? "{}" : p.meta_json, nullptr, false);
   if (meta.is_object() && meta.contains("planning") && meta["planning"].is_object()) {
     const auto& pl = meta["planning"];
@@ -488,7 +490,8 @@ PlanningOptions planning_of(const routing::Policy& p) {
     }
   }
   if (o.realizations < 2) throw InfeasibleSolution("routing policy: meta.planning.realizations must be >= 2");
-  if (o.completions < 1) throw InfeasibleSolution("routing policy: meta.planning.completions must be >= 1");
+  if (o.completions < (replan ? 0 : 1))
+    throw InfeasibleSolution(std::string("routing policy: meta.planning.completions must be >= ") + (replan ? "0" : "1"));
   return o;
 }
 
@@ -546,6 +549,9 @@ std::vector<double> regime_weights(const std::vector<double>& cov, const std::ve
 std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, const RoutingSimulation& ts) {
   const PlanningOptions po = planning_of(p);
   const bool rollout = p.rule == routing::Rule::Rollout;
+  // Future data drawn from the predictive law (rollout; replan with completions > 0), else set
+  // to its mean (replan's certainty equivalence).
+  const bool sampled = rollout || po.completions > 0;
   const std::string key = nlohmann::json(p.candidates).dump() + "|" + routing::to_string(p.rule) + "|" +
                           std::to_string(po.realizations) + "|" + std::to_string(po.completions) + "|" +
                           to_string(ts.stream.stream) + "|" + std::to_string(ts.stream.seed) + "|" + std::to_string(ts.truths) +
@@ -699,7 +705,7 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
           // the covariance is the same under every regime).
           std::vector<Eigen::Index> fut;
           Eigen::LLT<Eigen::MatrixXd> L;
-          if (rollout) {
+          if (sampled) {
             oa::DataSet df;
             for (Eigen::Index a = 0; a < m; ++a)
               if (dc[a].count - flown[a] > 0.5) {
@@ -723,7 +729,7 @@ std::vector<int> AdaptiveRoutingProblem::plan_choices(const routing::Policy& p, 
             if (mixture) mean += cand_offset[j][c];
             if (!dk.empty()) mean.noalias() += cross * w[j];
             double cj = 0;
-            if (!rollout) {
+            if (!sampled) {
               value_with(mean);
               cj = impl_->mc->posterior_given_data(dc, vals, po.realizations, stream, tl::Field::Tlr).value;
               pe += po.realizations;

@@ -77,6 +77,11 @@ ParamSet<RoutingTrainOptions> make_params(routing::Rule rule) {
         .choices({"oa", "mixture"});
   if (rule == routing::Rule::Rollout)
     s.add("M", &RoutingTrainOptions::completions, "posterior-predictive completions of the future data per child").range(1, 100000);
+  if (rule == routing::Rule::Replan)
+    s.add("M", &RoutingTrainOptions::replan_completions,
+          "posterior-predictive completions of the future data per candidate (0: certainty equivalence, the future data "
+          "at their predictive mean; M > 0: each candidate's cost averaged over M draws)")
+        .range(0, 100000);
   return s;
 }
 
@@ -744,6 +749,11 @@ SolveSummary solve_routing(Problem& prob, const SolveOptions& so, const RoutingT
                           {"stream", "plan (key = seed)"},
                           {"prior", o.plan_prior}};
       if (o.rule == routing::Rule::Rollout) meta["planning"]["completions"] = o.completions;
+      if (o.rule == routing::Rule::Replan && o.replan_completions > 0) {
+        meta["planning"]["completions"] = o.replan_completions;
+        meta["planning"]["planner"] = "re-planning over the candidate tree at every decision node, each candidate's cost averaged "
+                                      "over posterior-predictive completions of its future data";
+      }
     }
     pol.meta_json = meta.dump();
     Solution s;

@@ -153,7 +153,9 @@ long long test_truths_needed(double sd, double delta);
 // score is the weighted mean of its per-regime scores (regimes below kMixtureMinWeight skipped).
 struct PlanningOptions {
   int realizations = 10;  // MC realizations per planning estimate (>= 2)
-  int completions = 4;    // rollout: posterior-predictive completions of the future data per child
+  // Posterior-predictive completions of the future data: rollout per child (>= 1, default 4);
+  // replan per candidate (0, its default: certainty equivalence, the future data at their mean).
+  int completions = 4;
   bool mixture = false;   // prior = mixture (above)
 };
 inline constexpr double kMixtureMinWeight = 1e-6;

@@ -37,6 +37,7 @@ struct RoutingTrainOptions {
   // Receding horizon (replan, rollout): no training.
   int plan_realizations = 10;  // MC realizations per planning estimate
   int completions = 4;         // rollout: completions of the future data per child
+  int replan_completions = 0;  // replan: completions per candidate (0: certainty equivalence)
   // Planning prior: "oa" (the OA prior, the default) | "mixture" (the truths' regime mixture;
   // areabench/problems/adaptive_routing.hpp, PlanningOptions).
   std::string plan_prior = "oa";
