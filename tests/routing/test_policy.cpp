@@ -8,9 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "areabench/errors.hpp"
 #include "areabench/routing/policy.hpp"
+#include "json_reader.hpp"
 #include <nlohmann/json.hpp>
 
 using namespace areabench;
@@ -307,4 +311,62 @@ TEST(RoutingRoute, CtdLogChecksAndTheLegAfterTheLastWaypoint) {
     EXPECT_THROW(read_ctd_csv(path.string()), InputError) << bad;
   }
   std::filesystem::remove(path);
+}
+
+// The loader's fast JSON reader builds the DOM nlohmann's parser builds (same values, same number
+// types: the dumps are equal), and declines (false: the loader then asks nlohmann) whatever it
+// does not take, so every invalid file gets nlohmann's verdict as before.
+TEST(RoutingPolicyFile, FastReaderIsNlohmannsDomOrDeclines) {
+  const std::vector<std::string> same = {
+      "{}", "[]", " [1, -1, 0, -0, 1.5, -2.25e-3, 1E5, 18446744073709551615, -9223372036854775808] ",
+      R"({"a": 1, "b": [true, false, null], "c": {"d": "x y", "e": []}})",
+      R"({"a": 1, "a": 2})",                                 // a repeated key: the last wins in both
+      R"(["esc \" \\ \/ \b \f \n \r \t \u00e9 \ud83d\ude00", "cafÃ©"])",  // escapes, UTF-8: through nlohmann
+      "\t\r\n{\"k\" :\n[ 1 ,2 ]}\n"};
+  for (const std::string& text : same) {
+    SCOPED_TRACE(text);
+    nlohmann::json fast;
+    ASSERT_TRUE(detail::fast_json_parse(text, fast));
+    const nlohmann::json ref = nlohmann::json::parse(text);
+    EXPECT_EQ(fast, ref);
+    EXPECT_EQ(fast.dump(), ref.dump());  // 1 and 1.0 compare equal; their dumps do not
+  }
+  nlohmann::json v;
+  ASSERT_TRUE(detail::fast_json_parse("[3, -3, 3.0]", v));
+  EXPECT_TRUE(v[0].is_number_unsigned());
+  EXPECT_TRUE(v[1].is_number_integer() && !v[1].is_number_unsigned());
+  EXPECT_TRUE(v[2].is_number_float());
+  ASSERT_TRUE(detail::fast_json_parse(R"({"a": 1, "a": 2})", v));
+  EXPECT_EQ(v.at("a"), 2);
+  const std::vector<std::string> declined = {
+      "", "01", "1.", ".5", "+1", "-", "1e", "1e400", "-1e400", "18446744073709551616", "-9223372036854775809", "[1,]",
+      R"({"a":1,})", R"({"a" 1})", "[1] x", "nul", "tru", "\"abc", R"("\x")", "\"a\x01b\"", "\"\xff\"", "[1 2]",
+      "{1: 2}", "/* c */ 1", std::string(300, '[') + std::string(300, ']')};
+  for (const std::string& text : declined) {
+    SCOPED_TRACE(text);
+    nlohmann::json out;
+    EXPECT_FALSE(detail::fast_json_parse(text, out));
+  }
+  // Nesting to 256 levels is read; the 300-level document above goes to nlohmann, which reads it.
+  const std::string deep = std::string(256, '[') + std::string(256, ']');
+  ASSERT_TRUE(detail::fast_json_parse(deep, v));
+  EXPECT_EQ(v.dump(), nlohmann::json::parse(deep).dump());
+  EXPECT_NO_THROW(nlohmann::json::parse(std::string(300, '[') + std::string(300, ']')));
+  // A policy file whose text the fast reader declines (an extra top-level integer past 64 bits)
+  // loads exactly as the file without it.
+  const std::string ex = std::string(AREABENCH_SOURCE_DIR) + "/problems/routing/examples/policy.json";
+  std::ifstream f(ex);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string text = ss.str();
+  const Policy a = parse_policy(text, ex);
+  const auto at = text.rfind('}');
+  ASSERT_NE(at, std::string::npos);
+  std::string odd = text;
+  odd.insert(at, R"(,"big":18446744073709551616)");  // past 64 bits: nlohmann reads it as a double
+  nlohmann::json j;
+  EXPECT_FALSE(detail::fast_json_parse(odd, j));
+  const Policy b = parse_policy(odd, ex);
+  EXPECT_EQ(policy_to_json(a), policy_to_json(b));
+  EXPECT_EQ(a.meta_json, b.meta_json);
 }
