@@ -806,11 +806,13 @@ long long test_truths_needed(double sd, double delta) {
   return n < 9e18 ? static_cast<long long>(n) : -1;
 }
 
-RoutingPower AdaptiveRoutingProblem::validation_power(const routing::Policy& p) {
-  if (sim_.power_truths < 2)
-    throw std::invalid_argument("adaptive_routing: the power calculation needs power_truths >= 2 (got " +
-                                std::to_string(sim_.power_truths) + ")");
-  const auto vs = simulate_cached(p.candidates, p.groups, TruthStream::Validation, sim_.power_truths);
+RoutingPower AdaptiveRoutingProblem::validation_power(const routing::Policy& p) { return validation_power(p, sim_.power_truths); }
+
+RoutingPower AdaptiveRoutingProblem::validation_power(const routing::Policy& p, int truths) {
+  if (truths < 2)
+    throw std::invalid_argument("adaptive_routing: the power calculation needs power_truths >= 2 (got " + std::to_string(truths) +
+                                ")");
+  const auto vs = simulate_cached(p.candidates, p.groups, TruthStream::Validation, truths);
   const RoutingEvaluation e = evaluate_on(p, *vs);
   RoutingPower w;
   w.stream = vs->stream;
@@ -923,8 +925,11 @@ std::vector<ObjectiveValue> RoutingObjective::details(const Solution& s) const {
   out.insert(out.end(), reduction.begin(), reduction.end());
   // The validation score (power_truths validation truths, never the test stream): what a choice
   // among rules may read, e.g. the report's best adaptive rule.
-  if (p_.sim_options().power_truths >= 2) {
-    const RoutingPower w = p_.validation_power(pol);
+  // On min(power_truths, test_truths) truths: never more work than the test evaluation; the same
+  // truths (and cached simulation) as routing.power when test_truths >= power_truths.
+  const int score_truths = std::min(p_.sim_options().power_truths, p_.test_truths());
+  if (score_truths >= 2) {
+    const RoutingPower w = p_.validation_power(pol, score_truths);
     out.push_back({"routing_mc_tl.validation_policy", w.policy_mean, u});
     out.push_back({"routing_mc_tl.validation_minus_best_static", w.minus_best_static_mean, u});
     out.push_back({"routing_mc_tl.validation_truths", static_cast<double>(w.truths), ""});

@@ -215,6 +215,9 @@ class AdaptiveRoutingProblem : public Problem {
   // The power calculation on power_truths validation truths (simulation cached); throws
   // std::invalid_argument when power_truths < 2.
   RoutingPower validation_power(const routing::Policy& p);
+  // The same on the first `truths` validation truths (>= 2): the objective figures' validation
+  // score uses min(power_truths, test_truths).
+  RoutingPower validation_power(const routing::Policy& p, int truths);
   int test_truths() const { return test_truths_; }
   const RoutingSimOptions& sim_options() const { return sim_; }
   std::string unit() const;
