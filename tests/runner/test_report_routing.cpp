@@ -118,7 +118,7 @@ TEST(ReportRouting, BestAdaptiveRuleIsChosenOnValidation) {
   EXPECT_DOUBLE_EQ(pts[0].gain_se, 50);
   EXPECT_EQ(pts[0].chosen_on, "validation (20 truths)");
   const Comparison c;
-  FakePlotter P;
+  RecordingPlotter P;
   ReportContext ctx{runs, c, P, [](const std::string&) { return std::string("#123456"); }};
   const auto secs = routing_sections(ctx);
   ASSERT_FALSE(secs.empty());
