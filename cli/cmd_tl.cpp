@@ -34,7 +34,7 @@ void run_ram(const std::string& ram_in, const std::string& line_out, const std::
   if (!grid_out.empty()) check_output_path(grid_out, "--grid");
   pe::RamRun run;
   try {
-    run = pe::run_ram_file(ram_in);
+    run = pe::run_ram_file(ram_in, !grid_out.empty());
   } catch (const pe::RamFormatError& e) {
     throw Exit{kExitBadInput, e.what()};
   }

@@ -20,26 +20,27 @@ void add_route(CLI::App&);
 void add_simulate_ctd(CLI::App&);
 void add_completion(CLI::App&);
 
-// One line per subcommand (or subcommand group member, e.g. `export runs`).
-std::vector<CommandAdder> commands() {
+// One line per subcommand (or subcommand group member, e.g. `export runs`), with the name it
+// adds at the top level (main.cpp adds only the adders of the command being run).
+std::vector<Command> commands() {
   return {
-      add_validate,
-      add_graph,
-      add_evaluate,
-      add_solve,
-      add_list,
-      add_sweep,
-      add_run,
-      add_generate,
-      add_compare,
-      add_report,
-      add_tl,
-      add_export_runs,
-      add_import,
-      add_export,
-      add_route,
-      add_simulate_ctd,
-      add_completion,  // walks the app when it runs, so it sees every subcommand
+      {"validate", add_validate},
+      {"graph", add_graph},
+      {"evaluate", add_evaluate},
+      {"solve", add_solve},
+      {"list", add_list},
+      {"sweep", add_sweep},
+      {"run", add_run},
+      {"generate", add_generate},
+      {"compare", add_compare},
+      {"report", add_report},
+      {"tl", add_tl},
+      {"export", add_export_runs},
+      {"import", add_import},
+      {"export", add_export},
+      {"route", add_route},
+      {"simulate-ctd", add_simulate_ctd},
+      {"completion", add_completion},  // walks the app when it runs, so it sees every subcommand
   };
 }
 

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <new>
 #include <string>
+#include <string_view>
 
 #include "areabench/errors.hpp"
 #include "areabench/limits.hpp"
@@ -36,7 +37,24 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&plugins] {
     for (const auto& f : plugins) load_solver_plugin(f, solver_registry());
   });
-  for (auto add : cli::commands()) add(app);
+  // Only the command being run is set up (CLI11's set-up of all of them is a good part of a short
+  // run): its name is the first word that is not an option or --plugin's FILE. Without such a
+  // word, for an unknown one and for `completion` (which walks the app), every command is added.
+  std::string_view run_name;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--plugin") {
+      ++i;
+    } else if (!a.empty() && a[0] != '-') {
+      run_name = a;
+      break;
+    }
+  }
+  const auto table = cli::commands();
+  bool known = false;
+  for (const auto& c : table) known = known || (c.name == run_name && c.name != "completion");
+  for (const auto& c : table)
+    if (!known || c.name == run_name) c.add(app);
   bool help = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

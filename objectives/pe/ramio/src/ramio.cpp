@@ -231,13 +231,13 @@ RamInput read_ram_in(const std::string& path) {
   return parse_ram_in(f, path);
 }
 
-RamRun run_ram_file(const std::string& ram_in_path) {
+RamRun run_ram_file(const std::string& ram_in_path, bool with_grid) {
   RamRun run;
   run.input = read_ram_in(ram_in_path);
   Solver solver(run.input.problem);
   OutputRequest req;
   req.ram_line = true;
-  req.ram_grid = true;
+  req.ram_grid = with_grid;
   solver.run(req, run.result);
   return run;
 }

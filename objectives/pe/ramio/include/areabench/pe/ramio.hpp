@@ -53,11 +53,12 @@ RamInput read_ram_in(const std::string& path);
 
 struct RamRun {
   RamInput input;
-  Result result;  // line_* (tl.line) and grid_* (tl.grid) filled
+  Result result;  // line_* (tl.line) filled, grid_* (tl.grid) too when asked for
 };
 
-// Reads ram_in_path, validates, runs the march with RAM's tl.line and tl.grid outputs.
-RamRun run_ram_file(const std::string& ram_in_path);
+// Reads ram_in_path, validates, runs the march with RAM's tl.line output and, with_grid, the
+// tl.grid (its TL at every grid point and ndr-th range costs a logarithm each; skipped otherwise).
+RamRun run_ram_file(const std::string& ram_in_path, bool with_grid = true);
 
 // Atomic writers by areabench::write_file_atomic (areabench/fileio.hpp: a symlink, device, FIFO or
 // folder at `path` is refused; InputError naming `label` and the errno on any I/O failure).
