@@ -11,6 +11,7 @@
 #include "areabench/pe/range_average.hpp"
 #include "interp.hpp"
 #include "num.hpp"
+#include "prefault.hpp"
 
 namespace areabench::pe {
 namespace {
@@ -70,14 +71,14 @@ Solver::Solver(Problem problem) : problem_(std::move(problem)) {
   eta_ = 1.0 / (40.0 * std::numbers::pi * std::log10(std::exp(1.0)));
 
   const int n = grid_.n;
-  for (auto* v : {&cw_, &cb_, &rhob_, &attn_, &alpw_, &ksqw_, &alpb_}) v->assign(n + 1, 0.0);
-  ksqb_.assign(n + 1, 0.0);
+  for (auto* v : {&cw_, &cb_, &rhob_, &attn_, &alpw_, &ksqw_, &alpb_}) detail::assign_prefaulted(*v, n + 1, 0.0);
+  detail::assign_prefaulted(ksqb_, n + 1, cplx(0.0));
   pc_.resize(n);
   mats_.resize(c.pade_terms, n);
   starter_.resize(1, n);
-  u_.assign(n + 1, 0.0);
-  v_.assign(n + 1, 0.0);
-  u_prev_.assign(n + 1, 0.0);
+  detail::assign_prefaulted(u_, n + 1, cplx(0.0));
+  detail::assign_prefaulted(v_, n + 1, cplx(0.0));
+  detail::assign_prefaulted(u_prev_, n + 1, cplx(0.0));
   bathy_ = problem_.environment.bathymetry;
   bathy_.push_back({std::max(2.0 * c.max_range_m, bathy_.back().range_m + c.dr_m), bathy_.back().depth_m});
   set_water_field(problem_.environment.water_field);

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "prefault.hpp"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #define AREABENCH_PE_AVX2 1
@@ -87,8 +89,8 @@ void StageMatrices::resize(int np, int n) {
   n_ = n;
   iz_ = 0;
   const std::size_t sz = static_cast<std::size_t>(np) * (n + 1);
-  rows_.assign(sz, Row{});  // keeps r3 of row 1 and r1 of row n at zero (boundary rows)
-  rfact_.assign(sz, cplx(1.0));
+  detail::assign_prefaulted(rows_, sz, Row{});  // keeps r3 of row 1 and r1 of row n at zero (boundary rows)
+  detail::assign_prefaulted(rfact_, sz, cplx(1.0));
   pivot_inv_.assign(np, cplx(0.0));
   num_.assign(np, cplx(0.0));
   den_.assign(np, cplx(0.0));
