@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <sys/stat.h>
+#include <vector>
 
 #include "helpers.hpp"
 #include "scratch.hpp"
@@ -126,6 +128,32 @@ TEST(Cli, EvaluateAndSolveAgree) {
   const Result nm = run("evaluate " + inst("small.json") + " --path " + path + " --maps");
   EXPECT_EQ(nm.code, 2);
   EXPECT_NE(nm.out.find("--json"), std::string::npos) << nm.out;
+}
+
+// main.cpp sets up only the command being run (its table name must be the name its adder adds):
+// every subcommand of the full help is reachable alone, with its own help and its subcommands.
+TEST(Cli, EachCommandSetsUpAlone) {
+  const Result all = run("--help", false);
+  ASSERT_EQ(all.code, 0) << all.out;
+  const auto at = all.out.find("Subcommands:\n");
+  ASSERT_NE(at, std::string::npos) << all.out;
+  std::vector<std::string> names;
+  std::istringstream lines(all.out.substr(at + 13));
+  for (std::string line; std::getline(lines, line) && line.rfind("  ", 0) == 0;) names.push_back(line.substr(2, line.find(' ', 2) - 2));
+  ASSERT_GE(names.size(), 17u) << all.out;
+  for (const auto& name : names) {
+    const Result r = run(name + " --help", false);
+    EXPECT_EQ(r.code, 0) << name << ": " << r.out;
+    EXPECT_NE(r.out.find(name), std::string::npos) << name << ": " << r.out;
+  }
+  // A group keeps every member (export: runs from one adder, waypoints and ram-in from another).
+  const Result ex = run("export --help", false);
+  for (const char* sub : {"runs", "waypoints", "ram-in"}) EXPECT_NE(ex.out.find(sub), std::string::npos) << ex.out;
+  // --plugin's FILE is not the command name; an unknown word still lists every command.
+  const Result bad = run("--plugin /nonexistent.so tl --help");
+  EXPECT_EQ(bad.code, 0) << bad.out;  // help exits before the plugins load
+  const Result unknown = run("frobnicate");
+  EXPECT_EQ(unknown.code, 2) << unknown.out;
 }
 
 TEST(Cli, VersionNamesTheBuildCommit) {

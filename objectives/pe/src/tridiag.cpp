@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "prefault.hpp"
 
@@ -15,9 +17,9 @@
 // Complex arithmetic here is compiled with -fcx-limited-range (see CMakeLists.txt): no NaN
 // recovery calls in the recurrences, which are the whole cost of a range step.
 //
-// SIMD. apply_stage has an AVX2 clone (target_clones: the same scalar operations in VEX form).
-// The forward factorisation sweep of assemble() has a hand-packed AVX2 kernel that runs two
-// Padé stages per 256-bit register. Both are bit-identical to the portable code: no FMA is
+// SIMD. apply_stage has a hand-packed AVX2 kernel that runs the surface and bottom sweeps in the
+// two lanes of a 256-bit register, and the forward factorisation sweep of assemble() one that
+// runs two Padé stages per register. Both are bit-identical to the portable code: no FMA is
 // enabled (no contraction), and every packed operation is the scalar one lane by lane, in the
 // same order (see the helpers below). AREABENCH_KERNEL=portable (as for the OA kernels) or
 // StageMatrices::set_portable(true) selects the portable code.
@@ -94,6 +96,8 @@ void StageMatrices::resize(int np, int n) {
   pivot_inv_.assign(np, cplx(0.0));
   num_.assign(np, cplx(0.0));
   den_.assign(np, cplx(0.0));
+  c_.assign(np, cplx(0.0));
+  e_.assign(np, cplx(1.0));
   simd_ = pe_simd_default();
 }
 
@@ -103,12 +107,19 @@ void StageMatrices::assemble(const PointCoefficients& pc, const PadeCoefficients
                              int i2) {
   assert(2 <= iz && iz <= n_ - 2 && 2 <= i1 && i1 <= iz + 1 && iz + 1 <= i2 && i2 <= n_ - 1);
   assert(static_cast<int>(pade.num.size()) == np_ && static_cast<int>(pade.den.size()) == np_);
+  for (int j = 0; j < np_; ++j)
+    if (pade.den[j] == cplx(0.0))
+      throw std::invalid_argument("StageMatrices::assemble: Pade denominator coefficient " + std::to_string(j) + " is 0");
   iz_ = iz;
   for (int j = 0; j < np_; ++j) {
     num_[j] = pade.num[j];
     den_[j] = pade.den[j];
+    c_[j] = num_[j] / den_[j];
+    e_[j] = 1.0 - c_[j];
   }
   const double a1 = k0 * k0 / 6.0, a2 = 2.0 * k0 * k0 / 3.0, a3 = a1;
+  m1_ = a1;
+  m2_ = a2;
   // Forward sweep rows i1..iz: pivot_I = r2_I - r1_I·r3'_{I-1}; the np stages are independent
   // chains, interleaved for instruction-level parallelism.
   if (simd_) {
@@ -126,14 +137,12 @@ void StageMatrices::forward_portable(const PointCoefficients& pc, double dz, dou
     const OperatorRow d = operator_row(pc, i, dz);
     for (int j = j0; j < np_; ++j) {
       Row& row = rows_[j * stride + i];
-      const cplx p2 = den_[j], p1 = num_[j];
+      const cplx p2 = den_[j];
       const cplx r1 = a1 + p2 * d.d1, r2 = a2 + p2 * d.d2, r3 = a3 + p2 * d.d3;
       const cplx rf = 1.0 / (r2 - r1 * rows_[j * stride + i - 1].r3);
       row.r1 = r1 * rf;
       row.r3 = r3 * rf;
-      row.s1 = (a1 + p1 * d.d1) * rf;
-      row.s2 = (a2 + p1 * d.d2) * rf;
-      row.s3 = (a3 + p1 * d.d3) * rf;
+      row.g = rf * e_[j];
       rfact_[j * stride + i] = rf;
     }
   }
@@ -161,16 +170,14 @@ __attribute__((target("avx2"))) void StageMatrices::forward_avx2_kernel(const Po
       const int j = 2 * q;
       Row& ra = rows_[j * stride + i];
       Row& rb = rows_[(j + 1) * stride + i];
-      const __m256d P1 = pair(num_[j], num_[j + 1]), P2 = pair(den_[j], den_[j + 1]);
+      const __m256d E = pair(e_[j], e_[j + 1]), P2 = pair(den_[j], den_[j + 1]);
       const __m256d R1 = _mm256_add_pd(cmul(P2, D1), A1), R2 = _mm256_add_pd(cmul(P2, D2), A2),
                     R3 = _mm256_add_pd(cmul(P2, D3), A3);
       const __m256d prev = pair(rows_[j * stride + i - 1].r3, rows_[(j + 1) * stride + i - 1].r3);
       const __m256d RF = crecip(_mm256_sub_pd(R2, cmul(R1, prev)));
       store_pair(cmul(R1, RF), ra.r1, rb.r1);
       store_pair(cmul(R3, RF), ra.r3, rb.r3);
-      store_pair(cmul(_mm256_add_pd(cmul(P1, D1), A1), RF), ra.s1, rb.s1);
-      store_pair(cmul(_mm256_add_pd(cmul(P1, D2), A2), RF), ra.s2, rb.s2);
-      store_pair(cmul(_mm256_add_pd(cmul(P1, D3), A3), RF), ra.s3, rb.s3);
+      store_pair(cmul(RF, E), ra.g, rb.g);
       store_pair(RF, rfact_[j * stride + i], rfact_[(j + 1) * stride + i]);
     }
   }
@@ -185,14 +192,12 @@ void StageMatrices::backward_and_pivot(const PointCoefficients& pc, double dz, d
     const OperatorRow d = operator_row(pc, i, dz);
     for (int j = 0; j < np_; ++j) {
       Row& row = rows_[j * stride + i];
-      const cplx p2 = den_[j], p1 = num_[j];
+      const cplx p2 = den_[j];
       const cplx r1 = a1 + p2 * d.d1, r2 = a2 + p2 * d.d2, r3 = a3 + p2 * d.d3;
       const cplx rf = 1.0 / (r2 - r3 * rows_[j * stride + i + 1].r1);
       row.r1 = r1 * rf;
       row.r3 = r3 * rf;
-      row.s1 = (a1 + p1 * d.d1) * rf;
-      row.s2 = (a2 + p1 * d.d2) * rf;
-      row.s3 = (a3 + p1 * d.d3) * rf;
+      row.g = rf * e_[j];
       rfact_[j * stride + i] = rf;
     }
   }
@@ -202,68 +207,147 @@ void StageMatrices::backward_and_pivot(const PointCoefficients& pc, double dz, d
     const OperatorRow d = operator_row(pc, i, dz);
     for (int j = 0; j < np_; ++j) {
       Row& row = rows_[j * stride + i];
-      const cplx p2 = den_[j], p1 = num_[j];
+      const cplx p2 = den_[j];
       row.r1 = a1 + p2 * d.d1;
       row.r3 = a3 + p2 * d.d3;
       const cplx r2 = a2 + p2 * d.d2;
-      row.s1 = a1 + p1 * d.d1;
-      row.s2 = a2 + p1 * d.d2;
-      row.s3 = a3 + p1 * d.d3;
+      row.g = e_[j];
       rfact_[j * stride + i] = 1.0;
       pivot_inv_[j] = 1.0 / (r2 - row.r1 * rows_[j * stride + iz].r3 - row.r3 * rows_[j * stride + iz + 2].r1);
     }
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void StageMatrices::apply_stage(int j, cplx* u, cplx* v) const {
+void StageMatrices::apply_stage(int j, cplx* u, cplx* v) const {
+#ifdef AREABENCH_PE_AVX2
+  if (simd_) {
+    apply_stage_avx2(j, u, v);
+    return;
+  }
+#endif
+  apply_stage_portable(j, u, v);
+}
+
+void StageMatrices::apply_stage_portable(int j, cplx* u, cplx* v) const {
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int iz = iz_, n = n_;
+  const double m1 = m1_, m2 = m2_;
+  const cplx c = c_[j];
   v[1] = 0.0;
   v[n] = 0.0;
-  // Right side S_j u fused with the two elimination sweeps; the sweeps are independent
+  // Right side (k0²M u)·g fused with the two elimination sweeps; the sweeps are independent
   // recurrences and run interleaved.
   int it = 2, ib = n - 1;
   const int common = std::min(iz - 1, n - iz - 2);
   for (int k = 0; k < common; ++k, ++it, --ib) {
     const Row& a = rw[it];
     const Row& b = rw[ib];
-    v[it] = a.s1 * u[it - 1] + a.s2 * u[it] + a.s3 * u[it + 1] - a.r1 * v[it - 1];
-    v[ib] = b.s1 * u[ib - 1] + b.s2 * u[ib] + b.s3 * u[ib + 1] - b.r3 * v[ib + 1];
+    v[it] = a.g * (m1 * (u[it - 1] + u[it + 1]) + m2 * u[it]) - a.r1 * v[it - 1];
+    v[ib] = b.g * (m1 * (u[ib - 1] + u[ib + 1]) + m2 * u[ib]) - b.r3 * v[ib + 1];
   }
   for (; it <= iz; ++it) {
     const Row& a = rw[it];
-    v[it] = a.s1 * u[it - 1] + a.s2 * u[it] + a.s3 * u[it + 1] - a.r1 * v[it - 1];
+    v[it] = a.g * (m1 * (u[it - 1] + u[it + 1]) + m2 * u[it]) - a.r1 * v[it - 1];
   }
   for (; ib >= iz + 2; --ib) {
     const Row& b = rw[ib];
-    v[ib] = b.s1 * u[ib - 1] + b.s2 * u[ib] + b.s3 * u[ib + 1] - b.r3 * v[ib + 1];
+    v[ib] = b.g * (m1 * (u[ib - 1] + u[ib + 1]) + m2 * u[ib]) - b.r3 * v[ib + 1];
   }
   const int ip = iz + 1;
   const Row& p = rw[ip];
-  const cplx vp = p.s1 * u[ip - 1] + p.s2 * u[ip] + p.s3 * u[ip + 1];
-  u[ip] = (vp - p.r1 * v[iz] - p.r3 * v[iz + 2]) * pivot_inv_[j];
-  // Back substitution, both halves interleaved.
+  const cplx vp = p.g * (m1 * (u[ip - 1] + u[ip + 1]) + m2 * u[ip]);
+  v[ip] = (vp - p.r1 * v[iz] - p.r3 * v[iz + 2]) * pivot_inv_[j];
+  u[ip] = c * u[ip] + v[ip];
+  // Back substitution (in v), both halves interleaved, then u <- c·u + R^{-1}(...).
   it = iz;
   ib = iz + 2;
   for (int k = 0; k < common; ++k, --it, ++ib) {
-    u[it] = v[it] - rw[it].r3 * u[it + 1];
-    u[ib] = v[ib] - rw[ib].r1 * u[ib - 1];
+    v[it] -= rw[it].r3 * v[it + 1];
+    v[ib] -= rw[ib].r1 * v[ib - 1];
+    u[it] = c * u[it] + v[it];
+    u[ib] = c * u[ib] + v[ib];
   }
-  for (; it >= 2; --it) u[it] = v[it] - rw[it].r3 * u[it + 1];
-  for (; ib <= n - 1; ++ib) u[ib] = v[ib] - rw[ib].r1 * u[ib - 1];
+  for (; it >= 2; --it) {
+    v[it] -= rw[it].r3 * v[it + 1];
+    u[it] = c * u[it] + v[it];
+  }
+  for (; ib <= n - 1; ++ib) {
+    v[ib] -= rw[ib].r1 * v[ib - 1];
+    u[ib] = c * u[ib] + v[ib];
+  }
 }
+
+#ifdef AREABENCH_PE_AVX2
+// apply_stage_portable with the surface and bottom sweeps packed in one register (low lane: the
+// row from the surface, high lane: the row from the bottom) while both run; same roundings.
+__attribute__((target("avx2"))) void StageMatrices::apply_stage_avx2(int j, cplx* u, cplx* v) const {
+  const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
+  const int iz = iz_, n = n_;
+  const double m1 = m1_, m2 = m2_;
+  const cplx c = c_[j];
+  const __m256d M1 = _mm256_set1_pd(m1), M2 = _mm256_set1_pd(m2), C = both(c);
+  v[1] = 0.0;
+  v[n] = 0.0;
+  int it = 2, ib = n - 1;
+  const int common = std::min(iz - 1, n - iz - 2);
+  __m256d V = _mm256_setzero_pd();  // (v[it-1], v[ib+1])
+  for (int k = 0; k < common; ++k, ++it, --ib) {
+    const __m256d T = _mm256_add_pd(_mm256_mul_pd(M1, _mm256_add_pd(pair(u[it - 1], u[ib + 1]), pair(u[it + 1], u[ib - 1]))),
+                                    _mm256_mul_pd(M2, pair(u[it], u[ib])));
+    V = _mm256_sub_pd(cmul(pair(rw[it].g, rw[ib].g), T), cmul(pair(rw[it].r1, rw[ib].r3), V));
+    store_pair(V, v[it], v[ib]);
+  }
+  for (; it <= iz; ++it) {
+    const Row& a = rw[it];
+    v[it] = a.g * (m1 * (u[it - 1] + u[it + 1]) + m2 * u[it]) - a.r1 * v[it - 1];
+  }
+  for (; ib >= iz + 2; --ib) {
+    const Row& b = rw[ib];
+    v[ib] = b.g * (m1 * (u[ib - 1] + u[ib + 1]) + m2 * u[ib]) - b.r3 * v[ib + 1];
+  }
+  const int ip = iz + 1;
+  const Row& p = rw[ip];
+  const cplx vp = p.g * (m1 * (u[ip - 1] + u[ip + 1]) + m2 * u[ip]);
+  v[ip] = (vp - p.r1 * v[iz] - p.r3 * v[iz + 2]) * pivot_inv_[j];
+  u[ip] = c * u[ip] + v[ip];
+  it = iz;
+  ib = iz + 2;
+  __m256d X = both(v[ip]);  // (v[it+1], v[ib-1])
+  for (int k = 0; k < common; ++k, --it, ++ib) {
+    X = _mm256_sub_pd(pair(v[it], v[ib]), cmul(pair(rw[it].r3, rw[ib].r1), X));
+    store_pair(X, v[it], v[ib]);
+    store_pair(_mm256_add_pd(cmul(C, pair(u[it], u[ib])), X), u[it], u[ib]);
+  }
+  for (; it >= 2; --it) {
+    v[it] -= rw[it].r3 * v[it + 1];
+    u[it] = c * u[it] + v[it];
+  }
+  for (; ib <= n - 1; ++ib) {
+    v[ib] -= rw[ib].r1 * v[ib - 1];
+    u[ib] = c * u[ib] + v[ib];
+  }
+}
+#endif
 
 void StageMatrices::eliminate(int j, cplx* u, cplx* v) const {
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int iz = iz_, n = n_;
+  const cplx c = c_[j];
   v[1] = 0.0;
   v[n] = 0.0;
   for (int i = 2; i <= iz; ++i) v[i] -= rw[i].r1 * v[i - 1];
   for (int i = n - 1; i >= iz + 2; --i) v[i] -= rw[i].r3 * v[i + 1];
   const int ip = iz + 1;
-  u[ip] = (v[ip] - rw[ip].r1 * v[iz] - rw[ip].r3 * v[iz + 2]) * pivot_inv_[j];
-  for (int i = iz; i >= 2; --i) u[i] = v[i] - rw[i].r3 * u[i + 1];
-  for (int i = iz + 2; i <= n - 1; ++i) u[i] = v[i] - rw[i].r1 * u[i - 1];
+  v[ip] = (v[ip] - rw[ip].r1 * v[iz] - rw[ip].r3 * v[iz + 2]) * pivot_inv_[j];
+  u[ip] = c * u[ip] + v[ip];
+  for (int i = iz; i >= 2; --i) {
+    v[i] -= rw[i].r3 * v[i + 1];
+    u[i] = c * u[i] + v[i];
+  }
+  for (int i = iz + 2; i <= n - 1; ++i) {
+    v[i] -= rw[i].r1 * v[i - 1];
+    u[i] = c * u[i] + v[i];
+  }
 }
 
 void StageMatrices::tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v, const OperatorRow* dA,
@@ -271,10 +355,8 @@ void StageMatrices::tangent_rhs(int j, const cplx* u_in, const cplx* u_out, cons
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const cplx* rf = rfact_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int n = n_;
-  for (int i = 2; i <= n - 1; ++i) {
-    const Row& a = rw[i];
-    v[i] = a.s1 * du[i - 1] + a.s2 * du[i] + a.s3 * du[i + 1];
-  }
+  const double m1 = m1_, m2 = m2_;
+  for (int i = 2; i <= n - 1; ++i) v[i] = rw[i].g * (m1 * (du[i - 1] + du[i + 1]) + m2 * du[i]);
   if (dA == nullptr) return;
   const cplx p1 = num_[j], p2 = den_[j];
   const int lo = std::max(row_lo, 2), hi = std::min(row_hi, n - 1);
@@ -296,6 +378,7 @@ template <int K>
 void StageMatrices::eliminate_block(int j, cplx* const* u, cplx* const* v) const {
   const Row* rw = rows_.data() + static_cast<std::size_t>(j) * (n_ + 1);
   const int iz = iz_, n = n_;
+  const cplx c = c_[j];
   for (int b = 0; b < K; ++b) v[b][1] = v[b][n] = 0.0;
   for (int i = 2; i <= iz; ++i) {
     const cplx r1 = rw[i].r1;
@@ -306,14 +389,23 @@ void StageMatrices::eliminate_block(int j, cplx* const* u, cplx* const* v) const
     for (int b = 0; b < K; ++b) v[b][i] -= r3 * v[b][i + 1];
   }
   const int ip = iz + 1;
-  for (int b = 0; b < K; ++b) u[b][ip] = (v[b][ip] - rw[ip].r1 * v[b][iz] - rw[ip].r3 * v[b][iz + 2]) * pivot_inv_[j];
+  for (int b = 0; b < K; ++b) {
+    v[b][ip] = (v[b][ip] - rw[ip].r1 * v[b][iz] - rw[ip].r3 * v[b][iz + 2]) * pivot_inv_[j];
+    u[b][ip] = c * u[b][ip] + v[b][ip];
+  }
   for (int i = iz; i >= 2; --i) {
     const cplx r3 = rw[i].r3;
-    for (int b = 0; b < K; ++b) u[b][i] = v[b][i] - r3 * u[b][i + 1];
+    for (int b = 0; b < K; ++b) {
+      v[b][i] -= r3 * v[b][i + 1];
+      u[b][i] = c * u[b][i] + v[b][i];
+    }
   }
   for (int i = iz + 2; i <= n - 1; ++i) {
     const cplx r1 = rw[i].r1;
-    for (int b = 0; b < K; ++b) u[b][i] = v[b][i] - r1 * u[b][i - 1];
+    for (int b = 0; b < K; ++b) {
+      v[b][i] -= r1 * v[b][i - 1];
+      u[b][i] = c * u[b][i] + v[b][i];
+    }
   }
 }
 

@@ -43,16 +43,19 @@ struct OperatorRow {
 };
 OperatorRow operator_row(const PointCoefficients& pc, int i, double dz);
 
-// Factored stage matrices of one range step for np Padé terms. The tridiagonal systems are
-// eliminated from the surface down to row iz and from the grid bottom up to row iz+2; the two
-// sweeps meet at the pivot row iz+1 (RAM), so a change of the seabed index only re-factors the
-// rows in between. Row I of stage j is stored scaled by rfact(j, I) = 1/pivot (except the pivot
-// row, which is stored raw; rfact = 1 there).
+// Factored stage matrices of one range step for np Padé terms. With c_j = num_j/den_j,
+//   S_j = c_j R_j + (1 - c_j) k0²M,   so   R_j^{-1} S_j u = c_j u + R_j^{-1} (1 - c_j) k0²M u:
+// a stage needs R_j's factors and the constant, real k0²M only (half the storage of S_j and R_j,
+// one complex product less per point). The tridiagonal systems are eliminated from the surface
+// down to row iz and from the grid bottom up to row iz+2; the two sweeps meet at the pivot row
+// iz+1 (RAM), so a change of the seabed index only re-factors the rows in between. Row I of
+// stage j is stored scaled by rfact(j, I) = 1/pivot (except the pivot row, which is stored raw;
+// rfact = 1 there).
 class StageMatrices {
  public:
   struct Row {
-    cplx s1, s2, s3;  // S_j row, scaled by rfact
-    cplx r1, r3;      // R_j off-diagonals, scaled by rfact (the L/U multipliers)
+    cplx g;       // (1 - c_j)·rfact: the scale of the right side (k0²M u)_I
+    cplx r1, r3;  // R_j off-diagonals, scaled by rfact (the L/U multipliers)
   };
 
   StageMatrices() = default;
@@ -67,7 +70,7 @@ class StageMatrices {
   // Re-assembles and re-factors rows i1..i2 for interface iz (water I <= iz). Rows outside keep
   // their previous (factored) values, which stay valid iff the point coefficients they depend
   // on did not change. Requires 2 <= iz <= n-2, 2 <= i1 <= iz+1 <= i2 <= n-1, pade.num/den of
-  // size terms(). Allocation-free.
+  // size terms(), every den_j != 0 (std::invalid_argument otherwise). Allocation-free.
   void assemble(const PointCoefficients& pc, const PadeCoefficients& pade, double k0, double dz, int iz, int i1, int i2);
 
   // u <- R_j^{-1} S_j u for stage j (0-based). u, work: 1-based arrays of size n+1 with
@@ -103,8 +106,11 @@ class StageMatrices {
   cplx rfact(int j, int i) const { return rfact_[static_cast<std::size_t>(j) * (n_ + 1) + i]; }
   const cplx& num(int j) const { return num_[j]; }
   const cplx& den(int j) const { return den_[j]; }
+  const cplx& ratio(int j) const { return c_[j]; }  // c_j = num_j / den_j
 
  private:
+  void apply_stage_portable(int j, cplx* u, cplx* work) const;
+  void apply_stage_avx2(int j, cplx* u, cplx* work) const;
   void eliminate(int j, cplx* u, cplx* v) const;  // forward + pivot + back, rhs already in v
   void tangent_rhs(int j, const cplx* u_in, const cplx* u_out, const cplx* du, cplx* v, const OperatorRow* dA, int row_lo,
                    int row_hi) const;
@@ -121,7 +127,8 @@ class StageMatrices {
   std::vector<Row> rows_;
   std::vector<cplx> rfact_;
   std::vector<cplx> pivot_inv_;
-  std::vector<cplx> num_, den_;
+  std::vector<cplx> num_, den_, c_, e_;  // e_j = 1 - c_j
+  double m1_ = 0.0, m2_ = 0.0;            // k0²M = tridiag(m1, m2, m1)
 };
 
 }  // namespace areabench::pe
