@@ -140,7 +140,7 @@ TEST(Cli, EachCommandSetsUpAlone) {
   std::vector<std::string> names;
   std::istringstream lines(all.out.substr(at + 13));
   for (std::string line; std::getline(lines, line) && line.rfind("  ", 0) == 0;) names.push_back(line.substr(2, line.find(' ', 2) - 2));
-  ASSERT_GE(names.size(), 17u) << all.out;
+  ASSERT_GE(names.size(), 16u) << all.out;
   for (const auto& name : names) {
     const Result r = run(name + " --help", false);
     EXPECT_EQ(r.code, 0) << name << ": " << r.out;

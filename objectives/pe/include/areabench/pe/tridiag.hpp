@@ -128,7 +128,7 @@ class StageMatrices {
   std::vector<cplx> rfact_;
   std::vector<cplx> pivot_inv_;
   std::vector<cplx> num_, den_, c_, e_;  // e_j = 1 - c_j
-  double m1_ = 0.0, m2_ = 0.0;            // k0²M = tridiag(m1, m2, m1)
+  double m1_ = 0.0, m2_ = 0.0;           // k0²M = tridiag(m1, m2, m1)
 };
 
 }  // namespace areabench::pe
