@@ -68,6 +68,12 @@ __attribute__((target("avx2"))) inline void store_pair(__m256d v, cplx& lo, cplx
   _mm_storeu_pd(reinterpret_cast<double*>(&lo), _mm256_castpd256_pd128(v));
   _mm_storeu_pd(reinterpret_cast<double*>(&hi), _mm256_extractf128_pd(v, 1));
 }
+// One complex number per 128-bit register, the same roundings as cmul.
+__attribute__((target("avx2"))) inline __m128d cmul1(__m128d a, __m128d b) {
+  return _mm_addsub_pd(_mm_mul_pd(a, _mm_movedup_pd(b)), _mm_mul_pd(_mm_permute_pd(a, 0x1), _mm_permute_pd(b, 0x3)));
+}
+__attribute__((target("avx2"))) inline __m128d ld1(const cplx& z) { return _mm_loadu_pd(reinterpret_cast<const double*>(&z)); }
+__attribute__((target("avx2"))) inline void st1(__m128d v, cplx& z) { _mm_storeu_pd(reinterpret_cast<double*>(&z), v); }
 #endif
 
 }  // namespace
@@ -297,13 +303,18 @@ __attribute__((target("avx2"))) void StageMatrices::apply_stage_avx2(int j, cplx
     V = _mm256_sub_pd(cmul(pair(rw[it].g, rw[ib].g), T), cmul(pair(rw[it].r1, rw[ib].r3), V));
     store_pair(V, v[it], v[ib]);
   }
+  // The longer sweep goes on alone, one complex number per 128-bit register.
+  const __m128d M1s = _mm_set1_pd(m1), M2s = _mm_set1_pd(m2), Cs = ld1(c);
+  __m128d Vt = _mm256_castpd256_pd128(V), Vb = _mm256_extractf128_pd(V, 1);
   for (; it <= iz; ++it) {
-    const Row& a = rw[it];
-    v[it] = a.g * (m1 * (u[it - 1] + u[it + 1]) + m2 * u[it]) - a.r1 * v[it - 1];
+    const __m128d T = _mm_add_pd(_mm_mul_pd(M1s, _mm_add_pd(ld1(u[it - 1]), ld1(u[it + 1]))), _mm_mul_pd(M2s, ld1(u[it])));
+    Vt = _mm_sub_pd(cmul1(ld1(rw[it].g), T), cmul1(ld1(rw[it].r1), Vt));
+    st1(Vt, v[it]);
   }
   for (; ib >= iz + 2; --ib) {
-    const Row& b = rw[ib];
-    v[ib] = b.g * (m1 * (u[ib - 1] + u[ib + 1]) + m2 * u[ib]) - b.r3 * v[ib + 1];
+    const __m128d T = _mm_add_pd(_mm_mul_pd(M1s, _mm_add_pd(ld1(u[ib - 1]), ld1(u[ib + 1]))), _mm_mul_pd(M2s, ld1(u[ib])));
+    Vb = _mm_sub_pd(cmul1(ld1(rw[ib].g), T), cmul1(ld1(rw[ib].r3), Vb));
+    st1(Vb, v[ib]);
   }
   const int ip = iz + 1;
   const Row& p = rw[ip];
@@ -318,13 +329,16 @@ __attribute__((target("avx2"))) void StageMatrices::apply_stage_avx2(int j, cplx
     store_pair(X, v[it], v[ib]);
     store_pair(_mm256_add_pd(cmul(C, pair(u[it], u[ib])), X), u[it], u[ib]);
   }
+  __m128d Xt = _mm256_castpd256_pd128(X), Xb = _mm256_extractf128_pd(X, 1);
   for (; it >= 2; --it) {
-    v[it] -= rw[it].r3 * v[it + 1];
-    u[it] = c * u[it] + v[it];
+    Xt = _mm_sub_pd(ld1(v[it]), cmul1(ld1(rw[it].r3), Xt));
+    st1(Xt, v[it]);
+    st1(_mm_add_pd(cmul1(Cs, ld1(u[it])), Xt), u[it]);
   }
   for (; ib <= n - 1; ++ib) {
-    v[ib] -= rw[ib].r1 * v[ib - 1];
-    u[ib] = c * u[ib] + v[ib];
+    Xb = _mm_sub_pd(ld1(v[ib]), cmul1(ld1(rw[ib].r1), Xb));
+    st1(Xb, v[ib]);
+    st1(_mm_add_pd(cmul1(Cs, ld1(u[ib])), Xb), u[ib]);
   }
 }
 #endif
