@@ -4,7 +4,7 @@
 # routing and of the yoyo parameter grid (linear, SVP, Monte-Carlo) over one of its family points,
 # on this machine (fresh database), then `report` (the interactive page, print figures, the
 # significance section with critical-difference diagrams) into results/reference/report/ (not
-# committed) and the committed summary: summary.md, compare.csv, leaderboard.json.
+# committed) and the committed summary: summary.md, compare.csv.gz, leaderboard.json.
 #
 #   scripts/reference_report.sh [--quick] [BUILD_DIR]   (default build/)
 #
@@ -31,13 +31,18 @@ if ((QUICK == 0)); then
 fi
 # The full report (interactive page, print figures, compare.json) goes to results/reference/report/,
 # which git ignores; git keeps only what a reader needs to check the claims without running
-# anything (issue 21): summary.md, compare.csv and leaderboard.json, well under 2 MB.
+# anything (issue 21): summary.md, compare.csv.gz (gzip -9n: the same bytes for the same table) and
+# leaderboard.json, about 1.2 MB.
 OUT=results/reference/report
 rm -rf "$OUT"
 mkdir -p results/reference
 "$AB" report --db "$DB" --out "$OUT"
 "$AB" compare --db "$DB" --format json > "$OUT/compare.json"
-"$AB" compare --db "$DB" --format csv > results/reference/compare.csv
-cp "$OUT/summary.md" "$OUT/leaderboard.json" results/reference/
-du -sh results/reference/summary.md results/reference/compare.csv results/reference/leaderboard.json
-echo "reference report: $OUT/index.html (not committed); committed: results/reference/{summary.md,compare.csv,leaderboard.json}"
+"$AB" compare --db "$DB" --format csv | gzip -9n > results/reference/compare.csv.gz
+# The committed summary.md sits beside report/, not in it: its figure links point into report/.
+sed -e 's#](\([^)/]*\.svg\))#](report/\1)#g' \
+    -e 's#Figures: SVG beside this file; the interactive version is index.html.#Figures: SVG in report/ and the interactive report/index.html (not committed: scripts/reference_report.sh writes them).#' \
+    "$OUT/summary.md" > results/reference/summary.md
+cp "$OUT/leaderboard.json" results/reference/
+du -sh results/reference/summary.md results/reference/compare.csv.gz results/reference/leaderboard.json
+echo "reference report: $OUT/index.html (not committed); committed: results/reference/{summary.md,compare.csv.gz,leaderboard.json}"
