@@ -1,6 +1,6 @@
 # areabench_core: instances, path graph, problem / solver / objective interfaces, registries.
 add_library(areabench_core STATIC
-  src/grid.cpp src/bigcount.cpp src/json_reader.cpp src/instance.cpp src/graph.cpp
+  src/grid.cpp src/bigcount.cpp src/json_reader.cpp src/instance.cpp src/fleet.cpp src/graph.cpp
   src/params.cpp src/solver.cpp src/solution.cpp src/limits.cpp src/registry.cpp src/format.cpp src/plugin.cpp src/status_line.cpp src/fileio.cpp
   src/distribute.cpp src/plugin_abi_guard.cpp)
 target_include_directories(areabench_core PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include)

@@ -10,7 +10,7 @@ void register_builtin_objectives(Registry<ObjectiveInfo>& r) {
   r.add({"svp_variance", "(m/s)^2*m^2",
          "SVP prediction-error variance reduction, sum_i w_i UR_ii (Eq. 5.19, 7.3); w_i = SVP cell water area",
          {},
-         [](const Instance&) { return true; },
+         [](const Instance& inst) { return !inst.fleet; },
          [](const Instance& inst, const Params&) -> std::unique_ptr<Objective> {
            return std::make_unique<oa::SvpVarianceObjective>(inst);
          },

@@ -38,6 +38,10 @@ SolverInfo static_route_info();
 SolverInfo oracle_info();
 SolverInfo replan_info();
 SolverInfo rollout_info();
+SolverInfo independent_info();
+SolverInfo coordinate_descent_info();
+SolverInfo fleet_exhaustive_info();
+SolverInfo fleet_bnb_info();
 }  // namespace areabench::solvers
 
 namespace areabench {
@@ -77,6 +81,10 @@ void register_builtin_solvers(Registry<SolverInfo>& r) {
   r.add(solvers::oracle_info());
   r.add(solvers::replan_info());
   r.add(solvers::rollout_info());
+  r.add(solvers::independent_info());
+  r.add(solvers::coordinate_descent_info());
+  r.add(solvers::fleet_exhaustive_info());
+  r.add(solvers::fleet_bnb_info());
 }
 
 }  // namespace areabench

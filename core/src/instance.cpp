@@ -9,6 +9,7 @@
 #include "areabench/limits.hpp"
 #include "areabench/json_reader.hpp"
 #include "areabench/format.hpp"
+#include "fleet_parser.hpp"
 
 namespace areabench {
 
@@ -726,6 +727,7 @@ Instance parse_instance(const std::string& text, const std::string& file) {
   const json doc = detail::parse_json_text(text, file);
   JNode root(doc, "", file);
   if (!root.is_object()) root.fail("expected a JSON object at the top level");
+  if (root.has("fleet")) return detail::parse_fleet(doc, file);
   root.only({"$schema", "name", "description", "section", "svp", "auv", "graph", "oa_grid", "weights", "acoustics", "best_known",
              "yoyo", "routing", "geo", "provenance"});
   if (auto sc = root.opt("$schema")) (void)sc->string();  // for editors; must be a string (as the schema says)
@@ -792,7 +794,7 @@ bool looks_like_instance(const std::string& path) {
   }
   const json j = json::parse(text, nullptr, /*allow_exceptions=*/false, /*ignore_comments=*/true);
   if (j.is_discarded() || !j.is_object()) return true;
-  return j.contains("section") || j.contains("svp") || j.contains("auv");
+  return j.contains("section") || j.contains("svp") || j.contains("auv") || j.contains("fleet");
 }
 
 Instance load_instance(const std::string& path) { return parse_instance(detail::read_text_file(path, path), path); }

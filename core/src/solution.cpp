@@ -18,6 +18,11 @@ std::string solution_to_json(const Solution& s) {
   if (!s.depths_m.empty()) j["depths_m"] = nums(s.depths_m);
   if (!s.return_depths_m.empty()) j["return_depths_m"] = nums(s.return_depths_m);
   if (!s.params.empty()) j["params"] = nums(s.params);
+  if (!s.vehicle_depths_m.empty()) {
+    json a = json::array();
+    for (const auto& v : s.vehicle_depths_m) a.push_back(nums(v));
+    j["vehicle_depths_m"] = a;
+  }
   if (!s.policy_json.empty()) {
     // A policy the problem serialised as JSON is stored as JSON; anything else as a string.
     json p = json::parse(s.policy_json, nullptr, /*allow_exceptions=*/false);
@@ -39,6 +44,16 @@ Solution solution_from_json(const std::string& text) {
   nums("depths_m", s.depths_m);
   nums("return_depths_m", s.return_depths_m);
   nums("params", s.params);
+  if (j.contains("vehicle_depths_m")) {
+    const json& a = j.at("vehicle_depths_m");
+    if (!a.is_array()) throw std::runtime_error("malformed solution JSON: 'vehicle_depths_m' is not an array");
+    for (const auto& v : a) {
+      if (!v.is_array()) throw std::runtime_error("malformed solution JSON: 'vehicle_depths_m' holds a non-array");
+      std::vector<double> z;
+      for (const auto& x : v) z.push_back(x.is_number() ? x.get<double>() : std::nan(""));
+      s.vehicle_depths_m.push_back(std::move(z));
+    }
+  }
   if (j.contains("policy")) {
     const json& p = j.at("policy");
     s.policy_json = p.is_string() ? p.get<std::string>() : p.dump();

@@ -19,6 +19,8 @@ const char* to_string(DecisionSpace s) {
       return "integer_real";
     case DecisionSpace::Policy:
       return "policy";
+    case DecisionSpace::FleetPaths:
+      return "fleet_paths";
   }
   return "?";
 }

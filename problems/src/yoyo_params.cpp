@@ -117,8 +117,8 @@ ProblemInfo yoyo_params_info() {
           "thermocline-oriented yoyo controller parameters (p, gamma) minimising the expected posterior TLr variance "
           "over truths (Eq. 6.8-6.10); evaluator linear, mc or svp",
           params,
-          // Every instance: the svp evaluator needs no acoustics; make() refuses linear / mc without.
-          [](const Instance&) { return true; },
+          // Every single-section instance: the svp evaluator needs no acoustics; make() refuses linear / mc without.
+          [](const Instance& inst) { return !inst.fleet; },
           [](const Instance& inst, const Params& p) -> std::unique_ptr<Problem> {
             const YoyoParamsConfig c = yoyo_params_params().read(p);
             yoyo::YoyoOptions o;

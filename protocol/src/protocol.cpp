@@ -49,6 +49,22 @@ std::string no_path_reason(const Instance& inst, const PathGraph& g) {
 }  // namespace
 
 void validate_instance(const Instance& inst) {
+  if (inst.fleet) {
+    // Every section and every vehicle's view of its section passes the single-section verdict.
+    auto part = [&](const Instance& i, const std::string& field, const std::string& what) {
+      try {
+        validate_instance(i);
+      } catch (const InputError& e) {
+        throw InputError(label(inst), field, what + " (" + e.what() + ")");
+      }
+    };
+    const auto& f = *inst.fleet;
+    for (size_t j = 0; j < f.sections.size(); ++j)
+      part(*f.sections[j].instance, "fleet.sections[" + std::to_string(j) + "].instance", "a valid section instance");
+    for (size_t k = 0; k < f.vehicles.size(); ++k)
+      part(*f.vehicles[k].plan, "fleet.vehicles[" + std::to_string(k) + "]", "a vehicle that fits its section");
+    return;
+  }
   {
     const PathGraph g(inst);
     if (g.stage_nodes(g.stages()).empty()) throw InputError(label(inst), "graph", no_path_reason(inst, g));
@@ -65,6 +81,11 @@ Instance load_valid_instance(const std::string& path) {
 
 std::vector<std::string> instance_warnings(const Instance& inst) {
   std::vector<std::string> w;
+  if (inst.fleet) {
+    for (const auto& v : inst.fleet->vehicles)
+      for (const auto& s : instance_warnings(*v.plan)) w.push_back(label(inst) + ": vehicle '" + v.name + "': " + s);
+    return w;
+  }
   const std::string file = label(inst);
   const PathGraph g(inst);
   if (g.path_count() == BigCount(1))

@@ -24,6 +24,7 @@ json summary_json(const SolveSummary& s) {
   j["message"] = s.message;
   j["path_m"] = s.solution.depths_m;
   if (!s.solution.return_depths_m.empty()) j["return_path_m"] = s.solution.return_depths_m;
+  if (!s.solution.vehicle_depths_m.empty()) j["paths_m"] = s.solution.vehicle_depths_m;  // fleet: one path per vehicle
   if (!s.solution.params.empty()) j["params"] = s.solution.params;
   j["wall_s"] = s.wall_s;
   j["evaluations"] = s.evaluations;

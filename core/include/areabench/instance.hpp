@@ -2,6 +2,8 @@
 // An areabench instance: one vertical section, its SVP prior, the AUV, the path graph, the OA
 // grid and the acoustic set-up. The file format is documented in instances/README.md and
 // instances/instance.schema.json; load_instance() is the only parser.
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -134,6 +136,34 @@ struct RoutingSpec {
   std::vector<double> regime_shift_m;
 };
 
+struct Instance;
+
+// Optional "fleet" file (issue 24, the thesis's future work 4): an area of parallel vertical
+// sections, each a single-section instance on a line at cross-range y_m (all ranges from one
+// baseline r = 0), and K vehicles, each planning one path on its section. The prior of C1 is
+// Eq. 5.16 times exp(-(dy/Ly)^2/2) across sections (problems/fleet/README.md).
+struct FleetSection {
+  double y_m = 0;       // cross-range of the section's line, m
+  std::string source;   // the section's file as resolved ("" when given inline)
+  // The section as a single-section instance, its auv.depth_max_m raised to the deepest vehicle
+  // on it (the OA grid must hold every vehicle's data).
+  std::shared_ptr<const Instance> instance;
+};
+struct FleetVehicle {
+  std::string name;  // "v<i>" unless given
+  int section = 0;   // index into FleetSpec::sections
+  // The section as this vehicle sees it: its auv block (the section's, overridden field by field),
+  // max_range_m cut to the stages it can fly within its mission time.
+  std::shared_ptr<const Instance> plan;
+  double mission_time_s = std::numeric_limits<double>::infinity();  // in force (own, else shared); inf: none
+};
+struct FleetSpec {
+  double Ly_m = 0;  // cross-section correlation length of C1, m (> 0)
+  double mission_time_s = std::numeric_limits<double>::infinity();  // shared limit; inf: none
+  std::vector<FleetSection> sections;
+  std::vector<FleetVehicle> vehicles;
+};
+
 struct Instance {
   std::string name, description;
   std::string file;          // where it was loaded from ("" if built in code)
@@ -157,6 +187,9 @@ struct Instance {
   GeoReference geo;
   Provenance provenance;
   std::optional<RoutingSpec> routing;  // the `routing` block when present
+  // A fleet file: the area and its vehicles (then the fields above are those of section 0, and
+  // no single-section problem or objective applies); null for a single-section instance.
+  std::shared_ptr<const FleetSpec> fleet;
 
   int stages() const;  // N = max_range / Δr
   const BestKnown* best_for(const std::string& objective) const;

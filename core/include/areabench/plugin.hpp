@@ -87,6 +87,7 @@ struct PluginAbiRecord {
 };
 inline constexpr PluginAbiRecord kPluginAbiHistory[] = {
     {2, 0x4fb9c3cbf8f0cc13ULL},  // areabench 0.1: the versioned ABI (1 was the header-text fingerprint)
+    {3, 0x26e5bc396eb80dfbULL},  // issue 24: Solution::vehicle_depths_m, Instance::fleet, DecisionSpace::FleetPaths
 };
 inline constexpr std::uint32_t kPluginAbiMajor = std::end(kPluginAbiHistory)[-1].major;
 inline constexpr std::uint32_t kPluginAbiMinor = 0;

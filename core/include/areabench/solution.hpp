@@ -10,6 +10,7 @@ enum class DecisionSpace {
   ContinuousDepths,  // waypoint depths z1..zN anywhere in [UB, LB] (z0 fixed)
   IntegerReal,       // yoyo controller parameters (p integer >= 1, gamma >= 0)
   Policy,            // adaptive routing policy
+  FleetPaths,        // one graph path per vehicle of a fleet instance (Solution::vehicle_depths_m)
 };
 const char* to_string(DecisionSpace s);
 
@@ -21,11 +22,15 @@ struct Solution {
   // stage N back to stage 0 (first = depths_m.back(), last = z0). Not scored by Objective::evaluate,
   // which sees the outbound leg depths_m only; empty for one-way paths.
   std::vector<double> return_depths_m;
-  bool empty() const { return depths_m.empty() && params.empty() && policy_json.empty(); }
+  // FleetPaths: vehicle k's waypoint depths z0..zN_k on its section's graph, in the order of the
+  // fleet file's vehicles (depths_m stays empty).
+  std::vector<std::vector<double>> vehicle_depths_m;
+  bool empty() const { return depths_m.empty() && params.empty() && policy_json.empty() && vehicle_depths_m.empty(); }
 };
 
 // The whole solution as one JSON object (the runner's runs.solution_json, bench/runner/README.md):
-// {"depths_m": [...], "return_depths_m": [...], "params": [...], "policy": <JSON or string>}, each
+// {"depths_m": [...], "return_depths_m": [...], "params": [...], "policy": <JSON or string>,
+// "vehicle_depths_m": [[...], ...]}, each
 // key only when its field is non-empty; a non-finite number is null. A new Solution field is
 // added here and in solution_from_json (which throws std::runtime_error on malformed text).
 std::string solution_to_json(const Solution& s);
