@@ -29,7 +29,7 @@ namespace {
 using json = nlohmann::json;
 
 // A tiny section: 3 stages of 100 m, 4 levels, at most 2 level changes per stage.
-json tiny_section(double thermo_m, double rmax = 300, double lr = 200) {
+json tiny_section(double thermo_m, double rmax = 300, double lr = 200, double depth_max = 35) {
   return json::parse(R"({
     "name": "tiny",
     "section": {"max_range_m": )" + std::to_string(rmax) + R"(, "bathymetry_m": [[0, 100], [400, 100]]},
@@ -40,7 +40,7 @@ json tiny_section(double thermo_m, double rmax = 300, double lr = 200) {
       "Lr_m": )" + std::to_string(lr) + R"(, "Lz_m": 5, "noise_variance_m2_s2": 0.04
     },
     "auv": {"speed_m_s": 1.54, "ctd_rate_hz": 1, "max_pitch_deg": 11.5,
-            "depth_min_m": 5, "depth_max_m": 35, "seabed_clearance_m": 5, "start_depth_m": 5},
+            "depth_min_m": 5, "depth_max_m": )" + std::to_string(depth_max) + R"(, "seabed_clearance_m": 5, "start_depth_m": 5},
     "graph": {"stage_spacing_m": 100, "level_spacing_m": 10},
     "oa_grid": {"range_step_m": 25, "depth_step_m": 2.5}
   })");
@@ -56,14 +56,14 @@ json fleet_doc(const std::vector<json>& sections, const std::vector<double>& ys,
 
 Instance parse(const json& doc) { return parse_instance(doc.dump(), "test-fleet.json"); }
 
-struct Run {
+struct Outcome {
   SolveStatus status;
   double value;
   Solution solution;
   std::map<std::string, double> stats;
 };
 
-Run solve(const Instance& inst, const std::string& solver) {
+Outcome solve(const Instance& inst, const std::string& solver) {
   auto p = make_applicable_problem("fleet_svp", inst);
   const RunOutcome out = run_solver(*p, *make_solver(solver), SolveOptions{});
   EXPECT_TRUE(out.has_value()) << solver << ": " << out.summary.message;
@@ -80,9 +80,9 @@ double single_optimum(const Instance& plan) {
 TEST(Fleet, OneSectionOneVehicleEqualsSvpPath) {
   for (const std::string name : {"small", "fig7-10"}) {
     const Instance single = load_instance(std::string(AREABENCH_INSTANCES) + "/" + name + ".json");
-    json f = {{"name", "one"},
-              {"fleet", {{"Ly_m", 1000}, {"sections", {{{"y_m", 0}, {"instance", std::string(AREABENCH_INSTANCES) + "/" + name + ".json"}}}},
-                         {"vehicles", {{{"section", 0}}}}}}};
+    json f = fleet_doc({}, {}, {}, 1000);
+    f["fleet"]["sections"].push_back({{"y_m", 0}, {"instance", std::string(AREABENCH_INSTANCES) + "/" + name + ".json"}});
+    f["fleet"]["vehicles"].push_back({{"section", 0}});
     const Instance inst = parse(f);
     fleet::FleetSvpProblem fp(inst);
     oa::SvpVarianceObjective svp(single);
@@ -138,9 +138,9 @@ TEST(Fleet, FarApartSectionsJointOptimumEqualsIndependentOptima) {
   const Instance inst = parse(fleet_doc({tiny_section(20), tiny_section(27)}, {0, 20 * 200.0}, {0, 1}, 200));
   const fleet::FleetModel m(inst);
   const double indep = single_optimum(m.plan(0)) + single_optimum(m.plan(1));
-  const Run ex = solve(inst, "fleet_exhaustive");
-  const Run bnb = solve(inst, "fleet_bnb");
-  const Run ind = solve(inst, "independent:method=exhaustive");
+  const Outcome ex = solve(inst, "fleet_exhaustive");
+  const Outcome bnb = solve(inst, "fleet_bnb");
+  const Outcome ind = solve(inst, "independent:method=exhaustive");
   EXPECT_EQ(ex.status, SolveStatus::Optimal);
   EXPECT_EQ(bnb.status, SolveStatus::Optimal);
   EXPECT_NEAR(ex.value, indep, 1e-9 * indep);
@@ -150,8 +150,9 @@ TEST(Fleet, FarApartSectionsJointOptimumEqualsIndependentOptima) {
 
 // Six small random areas: 2 or 3 sections, 0.25 to 2 Ly apart, 2 or 3 vehicles (two may share a
 // section), random thermoclines.
-std::vector<Instance> random_cases() {
-  std::vector<Instance> out;
+const std::vector<Instance>& random_cases() {
+  static std::vector<Instance> out;
+  if (!out.empty()) return out;
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> u(0, 1);
   for (int c = 0; c < 6; ++c) {
@@ -161,7 +162,8 @@ std::vector<Instance> random_cases() {
     std::vector<double> ys;
     double y = 0;
     for (int s = 0; s < S; ++s) {
-      secs.push_back(tiny_section(12 + 20 * u(rng)));
+      // Three vehicles: 3 levels (the exhaustive reference stays at 21^3 combinations).
+      secs.push_back(tiny_section(12 + 20 * u(rng), 300, 200, c % 3 == 2 ? 25 : 35));
       ys.push_back(y);
       y += Ly * (0.25 + 1.75 * u(rng));
     }
@@ -172,10 +174,19 @@ std::vector<Instance> random_cases() {
   return out;
 }
 
+// The fleet_exhaustive optimum of random case i (computed once).
+const Outcome& exhaustive_of(int i) {
+  static std::map<int, Outcome> cache;
+  auto it = cache.find(i);
+  if (it == cache.end()) it = cache.emplace(i, solve(random_cases()[i], "fleet_exhaustive")).first;
+  return it->second;
+}
+
 TEST(Fleet, BnbEqualsExhaustiveOnSixRandomAreas) {
-  for (const Instance& inst : random_cases()) {
-    const Run ex = solve(inst, "fleet_exhaustive");
-    const Run bnb = solve(inst, "fleet_bnb");
+  for (int i = 0; i < 6; ++i) {
+    const Instance& inst = random_cases()[i];
+    const Outcome& ex = exhaustive_of(i);
+    const Outcome bnb = solve(inst, "fleet_bnb");
     ASSERT_EQ(ex.status, SolveStatus::Optimal);
     ASSERT_EQ(bnb.status, SolveStatus::Optimal);
     EXPECT_NEAR(bnb.value, ex.value, 1e-9 * ex.value);
@@ -184,23 +195,49 @@ TEST(Fleet, BnbEqualsExhaustiveOnSixRandomAreas) {
 }
 
 TEST(Fleet, CoordinateDescentNeverWorseThanItsIndependentStart) {
-  for (const Instance& inst : random_cases()) {
+  for (int i = 0; i < 6; ++i) {
+    const Instance& inst = random_cases()[i];
     for (const std::string n : {"0", "1", "2"}) {
-      const Run ind = solve(inst, "independent:n=" + n);
-      const Run cd = solve(inst, "coordinate_descent:n=" + n);
+      const Outcome ind = solve(inst, "independent:n=" + n);
+      const Outcome cd = solve(inst, "coordinate_descent:n=" + n);
       ASSERT_EQ(cd.status, SolveStatus::Feasible);
       EXPECT_GE(cd.value, ind.value * (1 - 1e-12));
       EXPECT_NEAR(cd.stats.at("start_reduction_m2_s2_m2"), ind.value, 1e-12 * ind.value);
       EXPECT_GE(cd.stats.at("rounds"), 1);
-      const Run ex = solve(inst, "fleet_exhaustive");
-      EXPECT_LE(cd.value, ex.value * (1 + 1e-12));
+      EXPECT_LE(cd.value, exhaustive_of(i).value * (1 + 1e-12));
+    }
+  }
+}
+
+// The vehicle subproblem's incremental evaluator (conditioned on the others' data) equals its
+// whole-path objective, R(others ∪ path) − R(others), and the fleet objective's difference.
+TEST(Fleet, VehicleSubproblemIncrementalEqualsWholeMarginal) {
+  const Instance& inst = random_cases()[2];
+  fleet::FleetSvpProblem fp(inst);
+  const auto& m = fp.model();
+  std::vector<std::vector<double>> paths = {{5, 15, 25, 15}, {5, 5, 15, 25}, {5, 15, 15, 5}};
+  for (int k = 0; k < 3; ++k) {
+    fleet::VehicleSubproblem sub(fp.shared_model(), k, paths);
+    auto ev = sub.objective().incremental();
+    for (const std::vector<double>& z : {std::vector<double>{5, 15, 25, 25}, std::vector<double>{5, 5, 5, 15}}) {
+      ev->clear();
+      for (int j = 0; j < 3; ++j) ev->push(j * 100.0, z[j], (j + 1) * 100.0, z[j + 1]);
+      Solution s;
+      s.depths_m = z;
+      const double whole = sub.objective().evaluate(s);
+      EXPECT_NEAR(ev->value(), whole, 1e-10 * whole);
+      auto all = paths;
+      all[k] = z;
+      const double joint = m.reduction(m.project_all(all));
+      EXPECT_NEAR(sub.base_reduction() + whole, joint, 1e-10 * joint);
+      EXPECT_GT(whole, 0);
     }
   }
 }
 
 TEST(Fleet, SolutionJsonCarriesEveryVehiclePath) {
   const Instance inst = random_cases()[2];
-  const Run cd = solve(inst, "coordinate_descent");
+  const Outcome cd = solve(inst, "coordinate_descent");
   ASSERT_EQ(cd.solution.vehicle_depths_m.size(), 3u);
   const Solution back = solution_from_json(solution_to_json(cd.solution));
   EXPECT_EQ(back.vehicle_depths_m, cd.solution.vehicle_depths_m);
@@ -234,8 +271,10 @@ TEST(Fleet, SinglePathSolversAnswerUnsupportedAndFleetSolversRefuseSinglePaths) 
 
 TEST(Fleet, ExhaustiveRefusesAboveItsLimit) {
   const Instance inst = random_cases()[0];
-  const Run r = solve(inst, "fleet_exhaustive:max_paths=10");
-  EXPECT_EQ(r.status, SolveStatus::Unsupported);
+  auto p = make_problem("fleet_svp", inst);
+  const RunOutcome r = run_solver(*p, *make_solver("fleet_exhaustive:max_paths=10"), SolveOptions{});
+  EXPECT_EQ(r.summary.status, SolveStatus::Unsupported);
+  EXPECT_NE(r.summary.message.find("max_paths"), std::string::npos);
 }
 
 // Bad fleet files: InputError naming the field (exit 2 at the command line).

@@ -85,6 +85,10 @@ class FleetIncremental {
   double value() const { return values_.empty() ? 0.0 : values_.back(); }
   int data_size() const { return m_; }
   double bytes() const;  // memory held by the factor and the whitened rows
+  const FleetData& data() const { return data_; }
+  // The lower factor of Cov(d', d') of the pushed data and the whitened rows L⁻¹ (G diag √w)ᵀ.
+  Eigen::Block<const Eigen::MatrixXd> factor() const { return L_.topLeftCorner(m_, m_); }
+  Eigen::Block<const Eigen::MatrixXd> whitened() const { return Y_.topRows(m_); }
 
  private:
   void reserve(int m);
