@@ -32,39 +32,41 @@ std::shared_ptr<const Instance> parse_part(const json& doc, const std::string& l
 }
 
 struct RawSection {
+  RawSection(json d, std::string l, std::string s, double y)
+      : doc(std::move(d)), label(std::move(l)), source(std::move(s)), y_m(y) {}
   json doc;           // the section's instance document
   std::string label;  // the file its relative paths (CSV grids) resolve against
   std::string source;
-  double y_m = 0;
+  double y_m;
 };
 
 RawSection read_section_entry(const JNode& s, const std::string& file, size_t i) {
   s.only({"y_m", "instance"});
-  RawSection r;
-  r.y_m = s.at("y_m").in_range(-1e7, 1e7, "m");
+  const double y = s.at("y_m").in_range(-1e7, 1e7, "m");
   const JNode in = s.at("instance");
+  json doc;
+  std::string label = file, source;
   if (in.is_string()) {
     std::filesystem::path p(in.string());
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
-    r.source = r.label = p.lexically_normal().string();
-    r.doc = parse_json_text(read_text_file(r.label, file + ": field '" + in.path() + "'"), r.label);
+    source = label = p.lexically_normal().string();
+    doc = parse_json_text(read_text_file(label, file + ": field '" + in.path() + "'"), label);
   } else if (in.is_object()) {
-    r.doc = in.raw();
-    r.label = file;
+    doc = in.raw();
   } else {
     in.fail("expected an instance file name (relative to the fleet file) or an inline instance object");
   }
-  if (!r.doc.is_object() || r.doc.contains("fleet"))
+  if (!doc.is_object() || doc.contains("fleet"))
     in.fail("expected a single-section instance (a JSON object without \"fleet\"), section " + std::to_string(i));
-  return r;
+  return {std::move(doc), std::move(label), std::move(source), y};
 }
 
 void check_spacing(const std::vector<RawSection>& raw, const JNode& secs) {
   for (size_t i = 0; i < raw.size(); ++i)
     for (size_t j = i + 1; j < raw.size(); ++j)
       if (std::abs(raw[i].y_m - raw[j].y_m) < kMinSpacingM)
-        secs[j].at("y_m").fail("sections at least " + num(kMinSpacingM) + " m apart in cross-range; section " + std::to_string(i) +
-                               " is at y_m = " + num(raw[i].y_m) + " (overlapping sections)");
+        secs[j].at("y_m").fail("sections at least " + num(kMinSpacingM) + " m apart in cross-range; section " +
+                               std::to_string(i) + " is at y_m = " + num(raw[i].y_m) + " (overlapping sections)");
 }
 
 // The separable 3-D prior has one Lr and one Lz for the area.
@@ -74,9 +76,11 @@ void check_lengths(const std::vector<std::shared_ptr<const Instance>>& secs, con
     const SvpPrior& p = secs[j]->svp;
     auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); };
     if (!same(p.Lr_m, p0.Lr_m) || !same(p.Lz_m, p0.Lz_m))
-      jsecs[j].at("instance").fail("svp.Lr_m = " + num(p0.Lr_m) + " and svp.Lz_m = " + num(p0.Lz_m) +
-                                   " as section 0 (the 3-D prior is separable: one Lr and Lz for the area), got " +
-                                   num(p.Lr_m) + " and " + num(p.Lz_m));
+      jsecs[j]
+          .at("instance")
+          .fail("svp.Lr_m = " + num(p0.Lr_m) + " and svp.Lz_m = " + num(p0.Lz_m) +
+                " as section 0 (the 3-D prior is separable: one Lr and Lz for the area), got " + num(p.Lr_m) + " and " +
+                num(p.Lz_m));
   }
 }
 
@@ -159,7 +163,7 @@ Instance parse_fleet(const json& doc, const std::string& file) {
     fv.section = static_cast<int>(s);
     fv.mission_time_s = spec->mission_time_s;
     if (auto t = v.opt("mission_time_s")) fv.mission_time_s = t->positive();
-    const std::string field = v.path();
+    const std::string& field = v.path();
     const json vdoc = vehicle_doc(v, raw[s].doc, fv.mission_time_s, raw[s].label, file, i);
     fv.plan = parse_part(vdoc, raw[s].label, file, field, "a vehicle that fits section " + std::to_string(s));
     const PathGraph g(*fv.plan);

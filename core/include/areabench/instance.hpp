@@ -143,8 +143,8 @@ struct Instance;
 // baseline r = 0), and K vehicles, each planning one path on its section. The prior of C1 is
 // Eq. 5.16 times exp(-(dy/Ly)^2/2) across sections (problems/fleet/README.md).
 struct FleetSection {
-  double y_m = 0;       // cross-range of the section's line, m
-  std::string source;   // the section's file as resolved ("" when given inline)
+  double y_m = 0;      // cross-range of the section's line, m
+  std::string source;  // the section's file as resolved ("" when given inline)
   // The section as a single-section instance, its auv.depth_max_m raised to the deepest vehicle
   // on it (the OA grid must hold every vehicle's data).
   std::shared_ptr<const Instance> instance;
@@ -158,7 +158,7 @@ struct FleetVehicle {
   double mission_time_s = std::numeric_limits<double>::infinity();  // in force (own, else shared); inf: none
 };
 struct FleetSpec {
-  double Ly_m = 0;  // cross-section correlation length of C1, m (> 0)
+  double Ly_m = 0;                                                  // cross-section correlation length of C1, m (> 0)
   double mission_time_s = std::numeric_limits<double>::infinity();  // shared limit; inf: none
   std::vector<FleetSection> sections;
   std::vector<FleetVehicle> vehicles;
