@@ -52,7 +52,7 @@ def main():
             for i in range(a.per_spacing):
                 name = f"fleet{S}-sp{sp:g}ly-{i}"
                 doc = {
-                    "$schema": "../../fleet.schema.json",
+                    "$schema": "../fleet.schema.json",
                     "name": name,
                     "description": f"{S} sections {sp:g} Ly = {sp * LY_M:g} m apart, one vehicle each (generated, seed {a.seed})",
                     "fleet": {
