@@ -245,9 +245,11 @@ TEST(ConformanceBudget, LookbackStopsOnTheClock) {
 // made problem's spaces(), and a solver that does not take any of them (solver_takes_problem false,
 // so a suite's "*" leaves it out) refuses the problem (so no run is lost by leaving it out).
 TEST(RegistrySpaces, DeclaredSpacesMatchProblemsAndSolvers) {
+  // The path instances and the bundled fleet example, the only kind of file fleet_svp applies to.
+  const std::vector<std::string> instances = {"fig7-10", "small", "fleet/small-pair"};
   for (const auto& pi : problem_registry().all()) {
     int made = 0;
-    for (const auto& inst : kInstances) {
+    for (const auto& inst : instances) {
       if (!pi.applicable(instance(inst))) continue;
       auto prob = make_problem(pi.name, instance(inst));
       ++made;
