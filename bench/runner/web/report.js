@@ -413,9 +413,9 @@
     if (a && a.interval) o.interval = a.interval;
     return o;
   }
-  // Vertical error bars: rows [x, y, e] drawn from y - e to y + e (x a category index when
-  // `category`), hover "name: y ± e".
-  function errorBars(name, color, rows, digits, xn, yn, ename) {
+  // Vertical error bars: rows [x, y, e] drawn from y - e to y + e (rows whose e is null are left
+  // out), hover "name: y ± e".
+  function errorBars(name, color, rows, xn, yn, ename) {
     return { type: 'custom', name: name, z: 5, clip: true, data: rows.filter((r) => r[2] !== null && isFinite(r[2])).map((r) => [r[0], r[1] - r[2], r[1] + r[2], r[1], r[2]]),
       encode: { x: 0, y: [1, 2] },
       tooltip: { formatter: (p) => name + '<br>' + (xn ? xn + ': ' + (typeof p.value[0] === 'number' ? num(p.value[0], 5) : p.value[0]) + '<br>' : '') +
@@ -435,8 +435,7 @@
     const names = C.bars.map((b) => b.name), u = unit((C.y && C.y.unit) || '');
     const ename = C.error_name || '± 1 SE';
     const data = C.bars.map((b) => ({ value: b.value, itemStyle: { color: b.solver ? seriesStyle(b.solver).color : (b.color || '#4686fb') } }));
-    const err = errorBars(ename, '#000', C.bars.map((b, i) => [i, b.value, b.error]), 5, null, (C.y && C.y.name) || '', null);
-    err.encode = { x: 0, y: [1, 2] };
+    const err = errorBars(ename, '#000', C.bars.map((b, i) => [i, b.value, b.error]), null, (C.y && C.y.name) || '', null);
     err.tooltip = { formatter: (p) => names[p.value[0]] + '<br>' + num(p.value[3], 5) + ' ± ' + num(p.value[4], 4) + ' ' + u + ' (' + ename + ')' };
     return {
       title: { text: C.title, left: 'center', textStyle: { fontSize: 13 } },
@@ -472,7 +471,7 @@
     for (const S of C.series || []) {
       const st = S.solver ? seriesStyle(S.solver) : { color: S.color || '#000', lineStyle: { color: S.color || '#000', width: S.width || 2 }, itemStyle: { color: S.color || '#000' } };
       const line = S.type === 'line';
-      if (S.errors) series.push(errorBars(S.name, st.color, S.points.map((q, i) => [q[0], q[1], S.errors[i]]), 0, xn, yn, S.error_name));
+      if (S.errors) series.push(errorBars(S.name, st.color, S.points.map((q, i) => [q[0], q[1], S.errors[i]]), xn, yn, S.error_name));
       series.push(Object.assign({ name: S.name, type: line ? 'line' : 'scatter', data: S.points.map((q, i) => S.labels ? q.concat([S.labels[i]]) : q),
         symbolSize: S.size || (line ? 3 : 10), showSymbol: !line || !!S.symbols, z: 4 }, st,
         S.symbol ? { symbol: S.symbol } : {}, line && S.width ? { lineStyle: Object.assign({}, st.lineStyle, { width: S.width }) } : {}));
